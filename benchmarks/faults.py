@@ -31,8 +31,7 @@ AXES = tuple(AxisLimits(f"j{k + 1}", unit, -1.0, 1.0, 2.0, 20.0, 0.5)
 CYCLE, AT_SYNC = 0.004, 50
 FAULTS = ["drop:0.01", "drop:0.1", "delay:1", "delay:5", "duplicate:0.1", "reorder", "heartbeat:3", "emcy:3",
           "error:1", "busoff"]
-TOLERATED = {"drop:0.01": "tolerated by design: a TPDO may miss 2 cycles running (values held), < 5 % in 20",
-             "reorder": "tolerated by design: order inside one SYNC's answers carries no meaning"}
+TOLERATED = {"reorder": "tolerated by design: order inside one SYNC's answers carries no meaning"}
 TESTS = {"heartbeat": "test_heartbeat_loss_is_detected_within_the_consumer_time",
          "emcy": "test_emcy_of_one_drive_is_detected_in_its_own_cycle_and_the_others_quick_stop"}
 
@@ -82,7 +81,8 @@ def one(fault: str, seed: int, cycles: int) -> dict:
 def _rule(reason: str) -> str:
     for key, name in (("EMCY", "EMCY + statusword FAULT"), ("heartbeat lost", "heartbeat older than consumer time"),
                       ("bus-off", "bus-off error frame"), ("error frame", "error frame"),
-                      ("TPDOs expected", "TPDO loss > 5 % in 20 SYNCs"), ("consecutive", "TPDO missing 3 SYNCs"),
+                      ("TPDOs expected", "TPDO loss over a window"), ("consecutive", "TPDO missing N SYNCs"),
+                      ("missing after SYNC", "TPDO missing after its SYNC"),
                       ("duplicated or late", "TPDO twice after one SYNC")):
         if key in reason:
             return name
@@ -98,9 +98,7 @@ def table(rows: list[dict]) -> str:
         det = [r for r in rs if r["detected"]]
         kind = fault.split(":")[0]
         test = TESTS.get(kind, "test_bus_fault_is_detected_within_three_cycles_and_every_drive_quick_stops"
-                         if fault not in TOLERATED else "test_faults_tolerated_by_design_end_the_run_normally")
-        if fault in ("delay:1",):
-            test = "(table only)"
+                         if fault not in TOLERATED else "test_reordering_inside_a_cycle_ends_the_run_normally")
         if not det:
             lines.append(f"| `{fault}` | {TOLERATED.get(fault, 'NOT DETECTED')} ({len(rs)} of {len(rs)} runs "
                          f"complete) | - | - | - | - | none needed | - | `{test}` |")

@@ -40,16 +40,21 @@ class BusMonitor:
 
     Per SYNC window it counts every frame by COB-ID and every error frame. `check()` at the end of a cycle turns
     them into fault lines: an error frame or bus-off; an expected TPDO received more than once after one SYNC
-    (duplicated or late: a synchronous PDO comes exactly once per SYNC); a TPDO missing for `miss_limit`
-    consecutive SYNCs (up to two missing cycles are tolerated: the last values are held) or more than
-    `loss_limit` of the TPDOs of the last `loss_window` SYNCs missing; a node whose heartbeat is older than the
-    consumer time.
+    (duplicated or late: a synchronous PDO comes exactly once per SYNC); a TPDO missing; a node whose heartbeat is
+    older than the consumer time.
+
+    A missing TPDO is a fault in the cycle it is missed (`miss_limit` = 1): the bench dry-runs a command stream
+    before any motor moves, and a lossy cyclic exchange is a defect of the bus to be fixed, not averaged away. A
+    monitor for a bus known to be lossy may tolerate `miss_limit` - 1 consecutive misses per TPDO (its values are
+    held) and up to `loss_limit` of the TPDOs of the last `loss_window` SYNCs; `tolerated_misses` counts them.
     """
 
-    def __init__(self, tpdo_nodes: dict[int, int], consumer_s: float, miss_limit: int = 3, loss_window: int = 20,
+    def __init__(self, tpdo_nodes: dict[int, int], consumer_s: float, miss_limit: int = 1, loss_window: int = 20,
                  loss_limit: float = 0.05) -> None:
         self.tpdo_nodes = tpdo_nodes            # COB-ID -> node ID of every expected TPDO
         self.consumer_s = consumer_s
+        if miss_limit < 1 or not 0.0 <= loss_limit < 1.0:
+            raise ValueError(f"miss_limit = {miss_limit} (>= 1), loss_limit = {loss_limit} (in [0, 1))")
         self.miss_limit = miss_limit
         self.loss_limit = loss_limit            # share of the expected TPDOs of the last `loss_window` SYNCs
         self._losses: collections.deque[tuple[int, int]] = collections.deque(maxlen=loss_window)
@@ -99,13 +104,14 @@ class BusMonitor:
                 causes.append(sync)
             self.misses[cob] = self.misses[cob] + 1 if n == 0 else 0
             if self.misses[cob] >= self.miss_limit:
-                out.append(f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
+                out.append(f"node {node}: TPDO 0x{cob:03X} missing after SYNC {sync}" if self.misses[cob] == 1 else
+                           f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
                            f"(up to SYNC {sync})")
                 causes.append(sync - self.misses[cob] + 1)
         lost = sum(1 for cob in self.tpdo_nodes if counts.get(cob, 0) == 0)
         self._losses.append((sync, lost))
         expected = self._losses.maxlen * len(self.tpdo_nodes)
-        if (total := sum(n for _, n in self._losses)) > self.loss_limit * expected:
+        if self.miss_limit > 1 and (total := sum(n for _, n in self._losses)) > self.loss_limit * expected:
             out.append(f"bus: {total} of the {expected} TPDOs expected in the last {self._losses.maxlen} SYNCs "
                        f"missing (> {self.loss_limit:.0%}, up to SYNC {sync})")
             causes.append(next(k for k, n in self._losses if n))

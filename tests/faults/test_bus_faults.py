@@ -1,6 +1,7 @@
 """Each injected bus fault is detected within 3 control cycles of the first cycle that shows it (heartbeat loss
 within the consumer time), every drive is sent quick stop, the run ends with the fault named, and the bus ends
-with disable and NMT stop to every node. The faults tolerated by design end the run normally."""
+with disable and NMT stop to every node. Reordering inside one SYNC's answers carries no meaning and ends the run
+normally; a monitor configured as tolerant holds a TPDO's values for its allowed misses."""
 
 from __future__ import annotations
 
@@ -29,8 +30,10 @@ def _assert_stopped(run, faulted: int | None = None) -> None:
 
 
 @pytest.mark.parametrize(("fault", "what"), [
-    ("drop:0.1", "TPDOs expected in the last 20 SYNCs missing"),
-    ("delay:5", "bus: "),
+    ("drop:0.01", "missing after SYNC"),
+    ("drop:0.1", "missing after SYNC"),
+    ("delay:1", "missing after SYNC"),
+    ("delay:5", "missing after SYNC"),     # a frame held back is missing in its own cycle first
     ("duplicate:0.1", "duplicated or late"),
     ("error:1", "error frame (class 0x004)"),
     ("busoff", "bus-off"),
@@ -38,10 +41,9 @@ def _assert_stopped(run, faulted: int | None = None) -> None:
 def test_bus_fault_is_detected_within_three_cycles_and_every_drive_quick_stops(fault: str, what: str) -> None:
     run = run_with_fault(fault)
     assert what in run.driver.detected["reason"], run.driver.detected
-    if fault.startswith(("drop", "delay")):     # a loss rate: judged over a 20-cycle window from the injection on
-        assert run.driver.detected["sync"] - run.record["injected"]["sync"] <= 20
-    else:
-        assert run.latency_cycles <= 3
+    assert run.latency_cycles <= 3
+    if fault.startswith("drop"):    # the first dropped TPDO is the fault: seen in the cycle that should carry it
+        assert run.latency_cycles == 0 and run.record["counts"]["dropped"] >= 1
     _assert_stopped(run)
 
 
@@ -64,12 +66,8 @@ def test_heartbeat_loss_is_detected_within_the_consumer_time() -> None:
     _assert_stopped(run)
 
 
-@pytest.mark.parametrize("fault", ["drop:0.01", "reorder"])
-def test_faults_tolerated_by_design_end_the_run_normally(fault: str) -> None:
-    run = run_with_fault(fault, seed=1)
+def test_reordering_inside_a_cycle_ends_the_run_normally() -> None:
+    run = run_with_fault("reorder", seed=1)
     assert run.driver.detected is None and not run.log.faults
     assert len(run.log.t) == 150
-    if fault == "drop:0.01":
-        assert run.record["counts"]["dropped"] > 0 and run.driver.monitor.tolerated_misses > 0
-    else:
-        assert run.record["counts"]["reordered_cycles"] > 100
+    assert run.record["counts"]["reordered_cycles"] > 100

@@ -1,0 +1,50 @@
+"""The bus monitor's rules on synthetic frame counts: strict by default (a TPDO missing once is a fault in that
+cycle), and a tolerant configuration that holds values for `miss_limit` - 1 consecutive misses."""
+
+from __future__ import annotations
+
+import can
+import pytest
+
+from drivers.can.faults import BusMonitor
+
+TPDOS = {0x181: 1, 0x182: 2}
+
+
+def _cycle(mon: BusMonitor, sync: int, present: tuple[int, ...]) -> list[str]:
+    mon.new_window()
+    for cob in present:
+        mon.on_frame(can.Message(arbitration_id=cob, data=bytes(8), is_extended_id=False))
+    return mon.check(sync, {}, 0.0)
+
+
+def test_strict_monitor_faults_on_the_first_missing_tpdo_and_names_it() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.1)
+    assert _cycle(mon, 1, (0x181, 0x182)) == []
+    out = _cycle(mon, 2, (0x181,))
+    assert out == ["node 2: TPDO 0x182 missing after SYNC 2"]
+    assert mon.cause_sync == 2
+
+
+def test_tolerant_monitor_holds_two_misses_and_faults_on_the_third() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.1, miss_limit=3, loss_window=20, loss_limit=0.5)
+    assert _cycle(mon, 1, (0x182,)) == [] and _cycle(mon, 2, (0x182,)) == []
+    assert mon.tolerated_misses == 2
+    out = _cycle(mon, 3, (0x182,))
+    assert out == ["node 1: TPDO 0x181 missing for 3 consecutive SYNCs (up to SYNC 3)"]
+    assert mon.cause_sync == 1
+
+
+def test_tolerant_monitor_faults_when_the_loss_rate_exceeds_its_window_share() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.1, miss_limit=3, loss_window=4, loss_limit=0.25)
+    assert _cycle(mon, 1, (0x182,)) == [] and _cycle(mon, 2, (0x181, 0x182)) == []
+    out = _cycle(mon, 3, (0x181,))     # 2 of the 8 TPDOs of the last 4 SYNCs: not above 25 %
+    assert out == []
+    out = _cycle(mon, 4, (0x182,))     # 3 of 8
+    assert out and out[0].startswith("bus: 3 of the 8 TPDOs expected in the last 4 SYNCs missing")
+
+
+@pytest.mark.parametrize(("miss_limit", "loss_limit"), [(0, 0.05), (3, 1.0), (3, -0.1)])
+def test_monitor_refuses_limits_out_of_range(miss_limit: int, loss_limit: float) -> None:
+    with pytest.raises(ValueError, match="miss_limit"):
+        BusMonitor(TPDOS, consumer_s=0.1, miss_limit=miss_limit, loss_limit=loss_limit)
