@@ -20,6 +20,7 @@ import numpy as np
 
 from planner.corrected_profiles import WATER_TANK_CORNER_TIMES, optimise_corner_times, water_tank_global_unit
 from planner.min_time import plan_min_time
+from planner.min_time_bound import slosh_lower_bound
 from planner.min_time_ltv import nonlinear_path_response
 from planner.min_time_segment import Limits
 from planner.paper_profiles import global_profiles, paper_envelope, piecewise_profile
@@ -191,6 +192,12 @@ def comparison(cfg: StudyConfig) -> list[Row]:
                          f"to the Ruckig lower bound {100 * plan.gap:.1f} %"))
     rows.append(Row("lower bound", plan.lower_bound, math.nan, math.nan, math.nan, lim.a_max, lim.j_max, False,
                     "sum of Ruckig rest-to-rest times at a_max, j_max: no plan that stops at corners is faster"))
+    sb = slosh_lower_bound(p, cfg.lengths, cfg.angles, lim)
+    rows.append(Row("slosh lower bound", sb.duration, math.nan, math.nan, math.nan, lim.a_max, lim.j_max, False,
+                    f"eq. 19, each segment alone from the best corner state (relaxed LP; {sb.coarse:.4f} s at N = "
+                    f"{sb.segments[0].n}, {sb.fine:.4f} s at {sb.segments[0].n_check}, extrapolated): no "
+                    "corner-stopping plan is faster; "
+                    f"ours is {100 * (plan.duration / sb.duration - 1):.1f} % above it"))
     return rows
 
 

@@ -55,7 +55,10 @@ def run_timing(args: argparse.Namespace) -> int:
     ratios = {"ours_over_paper_piecewise_searched": ours / by["paper-piecewise"].duration,
               "ours_over_paper_piecewise_stated": ours / by["paper-piecewise (stated accelerations)"].duration,
               "ours_over_paper_2_91_s": ours / 2.91,
-              "ours_over_ruckig_zv": ours / by["ruckig+zv"].duration}
+              "ours_over_ruckig_zv": ours / by["ruckig+zv"].duration,
+              "ours_over_slosh_lower_bound": ours / by["slosh lower bound"].duration,
+              "slosh_lower_bound_over_paper_piecewise_searched": by["slosh lower bound"].duration
+              / by["paper-piecewise"].duration}
     doc = {"scenario": sc.name, "model": {"omega_n": cfg.params.omega_n, "zeta": cfg.params.zeta,
                                           "pendulum_length": cfg.params.length, "reading": "consistent eq. 19"},
            "limits": vars(cfg.limits), "table": [r.as_dict() for r in rows], "ratios": ratios,

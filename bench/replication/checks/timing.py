@@ -102,7 +102,18 @@ def _experiment() -> list[Entry]:
                 None, old.peak_motion, "rad", note=f"residual {old.residual:.3f} rad: eq. 19 is not enough "
                 "on this steep path"),
     ]
-    g, pw = rows["paper-global"], rows["paper-piecewise"]
+    pw, bound = rows["paper-piecewise"], rows["slosh lower bound"]
+    out += [
+        Entry("goal.min_time_vs_piecewise", "issue #4 goal: ours <= 0.4 x the paper's piecewise time (searched)",
+              "<= 0.4", f"{ours.duration / pw.duration:.3f}", "1", ours.duration <= 0.4 * pw.duration,
+              f"the slosh lower bound ({bound.duration:.3f} s) is {bound.duration / pw.duration:.3f} x: no plan that "
+              "stops at the corners (the path's corners are sharp) can meet 0.4 x at these limits"),
+        compare("sec5_min_time.slosh_lower_bound", "relaxed slosh-aware lower bound on the motion time", None,
+                bound.duration, "s", note=f"ours {ours.duration:.3f} s is "
+                f"{100 * (ours.duration / bound.duration - 1):.1f} % above it; Ruckig's slosh-free bound "
+                f"{rows['lower bound'].duration:.3f} s"),
+    ]
+    g = rows["paper-global"]
     out.append(Entry("fig12_13.global_vs_piecewise", "which plan is faster at equal phi_max = 0.08 rad",
                      "piecewise (sec. 5.2.1 b)", f"global {g.duration:.3f} s vs piecewise {pw.duration:.3f} s", "s",
                      g.duration >= pw.duration, "global with corrected corners (the printed one is not executable)"))
