@@ -52,6 +52,19 @@ def injecting(spec: FaultSpec | None):
         INJECTED_FAULT.reset(token)
 
 
+# `bench run --eds`: the drives' EDS (a vendor's) for both ends of a local pair; None: the shipped one
+DRIVE_EDS: ContextVar[Path | None] = ContextVar("DRIVE_EDS", default=None)
+
+
+@contextmanager
+def using_eds(path: str | Path | None):
+    token = DRIVE_EDS.set(Path(path) if path is not None else None)
+    try:
+        yield
+    finally:
+        DRIVE_EDS.reset(token)
+
+
 class HeldLevels:
     """The level sensors' latest reading, held between samples (a sensor node sends what it last measured);
     `source` is set to anything with a `last_levels` (dp1, dp2) attribute, e.g. the liquid rig."""
@@ -96,7 +109,7 @@ def open_drives(kind: str, plant: JointPlant, axes: tuple[AxisLimits, ...], cycl
         return DriveSetup(driver, "can", bus_log=log, held=held)
     driver, _rack = local_can_pair(len(axes), plant, axes, cycle_time, held,
                                    channel=None if channel == "virtual" else channel, node_ids=node_ids,
-                                   log_path=log, realtime=realtime)
+                                   log_path=log, realtime=realtime, eds=DRIVE_EDS.get())
     return DriveSetup(driver, "can", bus_log=log, held=held)
 
 

@@ -42,7 +42,7 @@ class MasterRun:
 
 
 def run_master(sc: Scenario, channel: str, log_dir: Path, *, hardware: bool = False,
-               realtime: bool = False) -> MasterRun:
+               realtime: bool = False, eds: Path | None = None) -> MasterRun:
     plan = plan_arm(sc)
     axes = arm_axes()
     check_setpoint_stream(plan.control_t, plan.q, axes)
@@ -52,7 +52,7 @@ def run_master(sc: Scenario, channel: str, log_dir: Path, *, hardware: bool = Fa
     # generous bounds (not pacing): drives in another process, or an emulated kernel, answer late
     driver = CanDriver(axes, sc.bench.control_period, channel=channel, node_ids=nodes, sensor_id=SENSOR_NODE_ID,
                        physics_dt=sc.bench.physics_dt, log_path=log_path, realtime=realtime, boot_timeout=10.0,
-                       sync_timeout=2.0)
+                       sync_timeout=2.0, eds=eds)
     levels = np.empty((len(plan.q) - 1, 2))
     try:
         log = run_setpoints(driver, plan.q[1:], realtime=realtime, label=sc.name,

@@ -31,7 +31,7 @@ from drivers.can.faults import BusMonitor, fault_lines
 from drivers.can.layout import MASTER_ID, RPDO_CONTROL, AxisBus, BusLayout, dbc_path, layout_path
 from drivers.can.pacing import SyncPacer
 from drivers.dbc_export import export_dbc
-from drivers.drive_node import EDS_PATH
+from drivers.eds_check import load_eds
 from drivers.sensor_node import decode_level, sensor_object_dictionary
 
 
@@ -41,11 +41,13 @@ class CanDriver(Driver):
                  heartbeat_ms: int = 100, consumer_ms: int = 1000, realtime: bool = False,
                  sync_timeout: float = 0.5, boot_timeout: float = 2.0, physics_dt: float | None = None,
                  log_path: str | Path | None = None, bus_log: BusLog | None = None,
-                 sdo_timeout: float = 1.0, burst_gap: float = 0.02) -> None:
+                 sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None) -> None:
         super().__init__(axes, cycle_time)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if len(ids) != self.n_axes or len(set(ids)) != len(ids) or not all(1 <= i <= 127 for i in ids):
             raise ValueError(f"node_ids = {ids}: must be {self.n_axes} distinct IDs in 1..127, one per axis")
+        # the drives' object dictionaries (the shipped EDS, or `eds`, a vendor's), checked before the bus opens
+        drive_ods = [load_eds(eds, i) for i in ids]
         self.channel, self.realtime, self.sync_timeout = channel, realtime, sync_timeout
         self.sync_count = 0
         self.sync_times: list[float] = []           # perf_counter of every SYNC sent (jitter statistics)
@@ -70,7 +72,7 @@ class CanDriver(Driver):
         self._net = canopen.Network(open_bus(channel))
         self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
         self._net.connect()
-        self._nodes = [BaseNode402(i, str(EDS_PATH)) for i in ids]
+        self._nodes = [BaseNode402(i, od) for i, od in zip(ids, drive_ods, strict=True)]
         self._sensor = canopen.RemoteNode(sensor_id, sensor_object_dictionary(sensor_id)) if sensor_id else None
         self._hb: dict[int, tuple[float, int]] = {}
         for node in self._all_nodes:

@@ -2,7 +2,8 @@
 
 Written from the same `PdoSpec`s the master configures over SDO, with each drive's counts-per-unit as the
 signal factor: a decoded target or actual position reads in rad or m. Besides the PDOs: NMT, SYNC, EMCY and
-heartbeats. SDO frames are left out (multiplexed by index, not useful as signals).
+heartbeats. SDO frames are left out (multiplexed by index, not useful as signals). The comments carry the rest
+of the layout (cycle, physics step, each axis's limits), so `drivers.dbc_import` reads the whole layout back.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from drivers.can.layout import (
     NMT_ID,
     SENSOR_TPDOS,
     SYNC_ID,
+    AxisBus,
     BusLayout,
     Entry,
     PdoSpec,
@@ -65,8 +67,9 @@ def dbc_text(layout: BusLayout) -> str:
     out += [f"BO_ {NMT_ID} NMT: 2 Master", _signal("NmtCommand", 0, 8, False, 1.0, "", ",".join(drives + sensor)),
             _signal("NmtNodeId", 8, 8, False, 1.0, "", ",".join(drives + sensor)), ""]
     out += [f"BO_ {SYNC_ID} SYNC: 0 Master", ""]
+    physics = f"; physics step {_fmt(layout.physics_dt)} s" if layout.physics_dt is not None else ""
     comments = [f'CM_ BO_ {SYNC_ID} "SYNC: every drive applies its RPDO and answers with its TPDOs; '
-                f'cycle {_fmt(layout.cycle_time)} s";']
+                f'cycle {_fmt(layout.cycle_time)} s{physics}";']
     values = []
     for a in layout.axes:
         nid, drive, unit = a.node_id, f"Drive{a.node_id}", a.axis.unit
@@ -80,8 +83,7 @@ def dbc_text(layout: BusLayout) -> str:
                 _signal(f"EmcyData_{nid}", 24, 32, True, 1.0, "", "Master"), ""]
         out += [f"BO_ {0x700 + nid} Heartbeat_node{nid}: 1 {drive}",
                 _signal(f"NmtState_{nid}", 0, 7, False, 1.0, "", "Master"), ""]
-        comments.append(f'CM_ BO_ {_rpdo_cob(nid)} "axis {a.axis.name}: {_fmt(a.counts_per_unit)} counts per '
-                        f'{unit}; limits [{_fmt(a.axis.lower)}, {_fmt(a.axis.upper)}] {unit}";')
+        comments.append(f'CM_ BO_ {_rpdo_cob(nid)} "{axis_comment(a)}";')
         values.append(f"VAL_ {0x700 + nid} NmtState_{nid} " + " ".join(f'{k} "{v}"' for k, v in NMT_STATES.items())
                       + " ;")
     if layout.sensor_id is not None:
@@ -94,6 +96,14 @@ def dbc_text(layout: BusLayout) -> str:
     out += [f"BO_ {0x700 + mid} Heartbeat_master: 1 Master",
             _signal("NmtState_master", 0, 7, False, 1.0, "", ",".join(drives)), ""]
     return "\n".join(out + [""] + comments + [""] + values) + "\n"
+
+
+def axis_comment(a: AxisBus) -> str:
+    """The RPDO's comment: the axis, its counts per unit and its limits (`drivers.dbc_import` reads it back)."""
+    ax, u = a.axis, a.axis.unit
+    return (f"axis {ax.name}: {_fmt(a.counts_per_unit)} counts per {u}; limits [{_fmt(ax.lower)}, {_fmt(ax.upper)}] "
+            f"{u}; max velocity {_fmt(ax.max_velocity)} {u}/s; max acceleration {_fmt(ax.max_acceleration)} {u}/s^2; "
+            f"following error window {_fmt(ax.following_error_window)} {u}")
 
 
 def _rpdo_cob(node_id: int) -> int:

@@ -20,6 +20,7 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
+from drivers.eds_check import load_eds
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
@@ -32,10 +33,12 @@ _MOVING = (DriveState.OPERATION_ENABLED, DriveState.QUICK_STOP_ACTIVE)
 class DriveNode:
     """One simulated drive; every method runs in the drive network's receive thread (one thread, no locks)."""
 
-    def __init__(self, node_id: int, *, period_check: Callable[[float], bool] | None = None) -> None:
+    def __init__(self, node_id: int, *, period_check: Callable[[float], bool] | None = None,
+                 eds: str | Path | None = None) -> None:
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
-        self.node = canopen.LocalNode(node_id, str(EDS_PATH))
+        # the shipped EDS unless a vendor's is given; checked for every object the drive uses (EdsError)
+        self.node = canopen.LocalNode(node_id, load_eds(eds or EDS_PATH, node_id, simulated=True))
         self.id = node_id
         self._period_check = period_check
         self.faults: list[str] = []

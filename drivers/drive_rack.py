@@ -12,12 +12,14 @@ from __future__ import annotations
 import logging
 import threading
 from collections.abc import Sequence
+from pathlib import Path
 
 import can
 import canopen
 import numpy as np
 
 from drivers.drive_node import DriveNode
+from drivers.eds_check import check_eds
 from drivers.plant import JointPlant
 from drivers.sensor_node import SENSOR_NODE_ID, LevelSource, SensorNode
 
@@ -26,7 +28,8 @@ log = logging.getLogger(__name__)
 
 class DriveRack:
     def __init__(self, network: canopen.Network, node_ids: Sequence[int], plant: JointPlant,
-                 level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID) -> None:
+                 level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID,
+                 eds: str | Path | None = None) -> None:
         ids = list(node_ids)
         q, _ = plant.joint_state()
         if len(ids) != len(q):
@@ -35,7 +38,7 @@ class DriveRack:
             raise ValueError(f"node IDs {ids} (sensor {sensor_id}): must be distinct")
         self.network = network
         self.plant = plant
-        self.drives = [DriveNode(i, period_check=self._period_fits) for i in ids]
+        self.drives = [DriveNode(i, period_check=self._period_fits, eds=eds) for i in ids]   # eds: a vendor's
         self.sensor = SensorNode(level_source, sensor_id) if level_source is not None else None
         self.sync_count = 0
         self.errors: list[str] = []      # exceptions raised while handling a SYNC (the bus thread must not die)
@@ -103,10 +106,19 @@ class DriveRack:
 
 
 def run_drive_rack(bus: can.BusABC, nodes: Sequence[int], plant: JointPlant,
-                   level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID) -> DriveRack:
+                   level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID,
+                   eds: str | Path | None = None) -> DriveRack:
     """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at once, the drives
-    answer from the bus's receive thread until `close()`. The plant is any `JointPlant` (ServoPlant, PyBullet)."""
+    answer from the bus's receive thread until `close()`. The plant is any `JointPlant` (ServoPlant, PyBullet).
+    `eds`: the drives' EDS (default the shipped one); an unusable file raises `EdsError` before anything starts."""
+    if eds is not None:
+        check_eds(eds, simulated=True)
     network = canopen.Network(bus)
     network.NOTIFIER_CYCLE = 0.05     # receive timeout: bounds how long close() waits for the thread
     network.connect()
-    return DriveRack(network, nodes, plant, level_source, sensor_id)
+    try:
+        return DriveRack(network, nodes, plant, level_source, sensor_id, eds)
+    except BaseException:
+        network.notifier.stop(1.0)     # the bus stays open: it belongs to the caller
+        network.notifier = None
+        raise

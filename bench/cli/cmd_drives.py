@@ -61,6 +61,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--exit-on-stop", action="store_true", help="exit once the master sent NMT stop to every node")
     p.add_argument("--scenario", default=None,
                    help="host this scenario's plant (PyBullet arm, liquid, level sensors) instead of ideal servos")
+    p.add_argument("--eds", metavar="FILE", default=None,
+                   help="build the simulated drives from this EDS (a vendor's) instead of drivers/cia402_csp_drive.eds")
     p.add_argument("--out", default="runs", help="--scenario: where the plant's ground-truth recording goes")
     p.add_argument("--recording-id", default=None, help="--scenario: rerun recording id shared with the master")
 
@@ -74,6 +76,13 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--sensor-id {args.sensor_id}: must be 0 (none) or an ID in 1..127 not in --nodes")
     if not args.physics_dt > 0:
         raise CliError(f"--physics-dt {args.physics_dt}: must be > 0 s")
+    if args.eds is not None:
+        from drivers.eds_check import EdsError, check_eds
+
+        try:
+            check_eds(args.eds, simulated=True)
+        except EdsError as exc:
+            raise CliError(str(exc)) from None
     try:
         bus = open_bus(args.channel)
     except ChannelError as exc:
@@ -99,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         plant = PLANT_FACTORY(len(nodes), args.physics_dt)
         levels = LEVEL_SOURCE_FACTORY() if args.sensor_id else None
-    rack = run_drive_rack(bus, nodes, plant, levels, args.sensor_id or 0x20)
+    rack = run_drive_rack(bus, nodes, plant, levels, args.sensor_id or 0x20, args.eds)
     print(f"bench drives: nodes {nodes}" + (f" and sensor {args.sensor_id}" if levels else "")
           + f" ready on {args.channel}", flush=True)
     started = time.monotonic()

@@ -33,6 +33,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--inject", metavar="FAULT[:PARAM]", default=None,
                    help="--driver can: inject a bus fault between the drives and the master (drop:0.01, delay:5, "
                         "duplicate:0.1, reorder, heartbeat:NODE, emcy:NODE, error:N, busoff); see docs/faults.md")
+    p.add_argument("--eds", metavar="FILE", default=None,
+                   help="--driver can: the drives' EDS (a vendor's); the master's object dictionaries, and with "
+                        "--drives local the simulated drives', come from it (default drivers/cia402_csp_drive.eds)")
     p.add_argument("--realtime", action="store_true", help="pace the bench clock to the wall clock")
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer where there is a display")
     p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
@@ -40,7 +43,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bench.arm_run import run_arm_scenario
-    from bench.drive_setup import injecting
+    from bench.drive_setup import injecting, using_eds
     from bench.run_outputs import write_run
     from bench.signals import hold_signals
     from drivers.fault_injector import FaultSpecError, parse_fault
@@ -52,6 +55,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     if spec is not None and args.driver != "can":
         raise CliError(f"--inject {args.inject}: needs --driver can (faults are injected on the CAN bus)")
+    _check_eds(args, spec)
     sc = scenarios.load(args.scenario)
     extra: dict = {}
     if args.driver == "can" and args.drives == "remote":
@@ -71,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         run_scenario, write = run_arm_scenario, write_run
     received: list[int] = []
-    with injecting(spec):
+    with injecting(spec), using_eds(args.eds):
         result, code = _guarded(sc, lambda: run_scenario(sc, realtime=args.realtime, held_signals=received, **extra))
     if result is None:
         return code
@@ -95,6 +99,22 @@ def run(args: argparse.Namespace) -> int:
                   f"{f['detected']['sync']}: {f['detected']['reason']}; drives quick-stopped", file=sys.stderr)
         return 1
     return 0
+
+
+def _check_eds(args: argparse.Namespace, spec) -> None:
+    """--eds: refused unless the run is over CAN, and checked whole before anything is planned or started."""
+    if args.eds is None:
+        return
+    from drivers.eds_check import EdsError, check_eds
+
+    if args.driver != "can":
+        raise CliError(f"--eds {args.eds}: needs --driver can (the EDS describes the CAN drives)")
+    if spec is not None:
+        raise CliError(f"--eds {args.eds}: not built yet with --inject (the injector's drives use the shipped EDS)")
+    try:   # local drives are built from it as well, so their defaults must be usable too
+        check_eds(args.eds, simulated=args.drives == "local")
+    except EdsError as exc:
+        raise CliError(str(exc)) from None
 
 
 def _signal_exit(sc, log, received: list[int], t: float) -> int | None:
@@ -136,7 +156,7 @@ def _run_remote(sc, args: argparse.Namespace) -> int:
         raise CliError(f"--drives remote: not built yet for scenario.robot = {sc.meta.robot!r} (arm only)")
     log_dir = Path(tempfile.mkdtemp(prefix="pourbench-bus-"))
     run, code = _guarded(sc, lambda: run_master(sc, args.channel, log_dir, hardware=args.hardware,
-                                                realtime=args.realtime))
+                                                realtime=args.realtime, eds=args.eds))
     if run is None:
         return code
     received: list[int] = []

@@ -1,0 +1,253 @@
+"""A drive's EDS (CiA 306), imported with canopen and checked for everything the bench uses of it.
+
+Both ends build their object dictionary here: the master's `BaseNode402`s (`CanDriver(eds=...)`) and the
+simulated drives' `LocalNode`s (`DriveRack(eds=...)`), from the shipped `cia402_csp_drive.eds` or a vendor's
+file (`bench drives --eds`, `bench run --driver can --eds`). Every object the bring-up writes or reads, every
+object the PDO layout maps and the PDO communication and mapping parameters must exist with a usable data type
+and access; anything else the file gets wrong (not an INI file, a bad number, a sub-index without its object),
+whatever canopen or configparser raise on it, is one `EdsError` naming the file, the object and the fault.
+
+For a simulated drive (`simulated=True`) the defaults matter too: they are the drive's parameters until the
+master writes them (its encoder resolution, its device type), so they must be present and in range.
+"""
+
+from __future__ import annotations
+
+import io
+import logging
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+
+import canopen
+from canopen.objectdictionary import ODArray, ODRecord, ODVariable, datatypes
+from canopen.objectdictionary.eds import import_eds
+
+from drivers import cia402 as c
+from drivers.base import DriverError
+from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS
+
+SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
+
+U8, U16, U32 = datatypes.UNSIGNED8, datatypes.UNSIGNED16, datatypes.UNSIGNED32
+I8, I16, I32 = datatypes.INTEGER8, datatypes.INTEGER16, datatypes.INTEGER32
+_TYPE_NAMES = {U8: "UNSIGNED8", U16: "UNSIGNED16", U32: "UNSIGNED32", I8: "INTEGER8", I16: "INTEGER16",
+               I32: "INTEGER32"}
+_BITS_TYPE = {(8, False): U8, (16, False): U16, (32, False): U32, (8, True): I8, (16, True): I16, (32, True): I32}
+
+
+class EdsError(DriverError):
+    """An EDS the bench cannot use: the message names the file, the object (index:subindex) and what is wrong."""
+
+
+@dataclass(frozen=True)
+class Need:
+    index: int
+    subindex: int
+    data_type: int
+    access: str            # "r", "w" or "rw": what the bench does with it
+    what: str
+    pdo: bool = False      # mapped into a PDO by the layout
+
+
+def _needs() -> tuple[Need, ...]:
+    needs = [
+        Need(0x1000, 0, U32, "r", "device type"),
+        Need(0x1006, 0, U32, "rw", "communication cycle period"),
+        Need(0x1016, 1, U32, "rw", "consumer heartbeat time"),
+        Need(0x1017, 0, U16, "rw", "producer heartbeat time"),
+        Need(c.QUICK_STOP_OPTION, 0, I16, "rw", "quick stop option code"),
+        Need(c.MODES_OF_OPERATION, 0, I8, "rw", "modes of operation"),
+        Need(c.FOLLOWING_ERROR_WINDOW, 0, U32, "rw", "following error window"),
+        Need(c.FOLLOWING_ERROR_TIMEOUT, 0, U16, "rw", "following error time out"),
+        Need(c.SOFTWARE_POSITION_LIMIT, 1, I32, "rw", "min position limit"),
+        Need(c.SOFTWARE_POSITION_LIMIT, 2, I32, "rw", "max position limit"),
+        Need(c.MAX_PROFILE_VELOCITY, 0, U32, "rw", "max profile velocity"),
+        Need(c.QUICK_STOP_DECELERATION, 0, U32, "rw", "quick stop deceleration"),
+        Need(c.ENCODER_RESOLUTION, 1, U32, "r", "encoder increments"),
+        Need(c.ENCODER_RESOLUTION, 2, U32, "r", "motor revolutions"),
+        Need(c.GEAR_RATIO, 1, U32, "r", "gear ratio motor revolutions"),
+        Need(c.GEAR_RATIO, 2, U32, "r", "gear ratio shaft revolutions"),
+        Need(c.FEED_CONSTANT, 1, U32, "r", "feed"),
+        Need(c.FEED_CONSTANT, 2, U32, "r", "feed shaft revolutions"),
+        Need(c.SI_UNIT_POSITION, 0, U32, "rw", "SI unit position"),
+        Need(c.INTERPOLATION_PERIOD, 1, U8, "rw", "interpolation time period value"),
+        Need(c.INTERPOLATION_PERIOD, 2, I8, "rw", "interpolation time index"),
+        Need(c.SUPPORTED_DRIVE_MODES, 0, U32, "r", "supported drive modes"),
+    ]
+    for specs, access in ((DRIVE_RPDOS, "w"), (DRIVE_TPDOS, "r")):
+        for spec in specs:
+            needs += [Need(e.index, e.subindex, _BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
+                      for e in spec.entries]
+    return tuple(needs)
+
+
+NEEDS = _needs()
+_eds_log = logging.getLogger("canopen.objectdictionary.eds")
+_log_lock = threading.Lock()
+
+
+def _where(index: int, subindex: int) -> str:
+    return f"0x{index:04X}" + (f":{subindex}" if subindex else "")
+
+
+def _import(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
+    """canopen's EDS import with every failure of the file named: the root where malformed input is caught."""
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise EdsError(f"{path}: no such EDS file") from None
+    except UnicodeDecodeError as exc:
+        raise EdsError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
+    except OSError as exc:
+        raise EdsError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    with _log_lock:   # canopen logs what it skips; the check below names what matters, in one line
+        was = _eds_log.disabled
+        _eds_log.disabled = True
+        try:
+            return import_eds(io.StringIO(text), node_id)
+        except Exception as exc:  # noqa: BLE001 - whatever configparser/canopen raise on a malformed file
+            detail = " ".join(str(exc).split())[:200]
+            raise EdsError(f"{path}: not a usable EDS ({type(exc).__name__}: {detail})") from None
+        finally:
+            _eds_log.disabled = was
+
+
+def _variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
+    if index not in od:
+        raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing")
+    obj = od[index]
+    if isinstance(obj, (ODRecord, ODArray)):
+        if subindex == 0 and isinstance(obj, ODRecord) and 0 not in obj.subindices:
+            raise EdsError(f"{path}: object 0x{index:04X} ({what}) is a record, the bench needs a variable")
+        if isinstance(obj, ODArray) and subindex not in obj.subindices:
+            # canopen describes a missing array entry by sub-index 1; sub-index 0 says how many there are
+            count = obj.subindices[0].default if 0 in obj.subindices else None
+            if 1 not in obj.subindices or not isinstance(count, int) or not 0 < subindex <= count:
+                raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing (array 0x{index:04X} "
+                               f"has sub-indices {sorted(obj.subindices)}, {count} entries)")
+        elif subindex not in obj.subindices:
+            raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing (0x{index:04X} has "
+                           f"sub-indices {sorted(obj.subindices)})")
+        try:
+            var = obj[subindex]
+        except (KeyError, ValueError):
+            raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing") from None
+    elif subindex != 0:
+        raise EdsError(f"{path}: object 0x{index:04X} is a variable, the bench needs sub-index {subindex} ({what})")
+    else:
+        var = obj
+    if not isinstance(var, ODVariable):
+        raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is not a variable")
+    return var
+
+
+def _check_var(var: ODVariable, path: Path, index: int, subindex: int, what: str, types: set[int],
+               access: str, pdo: bool = False) -> None:
+    where = f"{path}: object {_where(index, subindex)} ({what})"
+    if var.data_type not in types:
+        want = " or ".join(_TYPE_NAMES.get(t, hex(t)) for t in sorted(types))
+        got = _TYPE_NAMES.get(var.data_type, f"0x{var.data_type:04X}" if isinstance(var.data_type, int) else "?")
+        raise EdsError(f"{where}: data type {got}, the bench needs {want}")
+    if "r" in access and not var.readable:
+        raise EdsError(f"{where}: access {var.access_type!r} is not readable")
+    if "w" in access and not var.writable:
+        raise EdsError(f"{where}: access {var.access_type!r} is not writable")
+    if pdo and not var.pdo_mappable:
+        raise EdsError(f"{where}: PDOMapping=0, the bench maps it into a PDO")
+
+
+def _default(var: ODVariable, path: Path, index: int, subindex: int, what: str) -> int:
+    where = f"{path}: object {_where(index, subindex)} ({what})"
+    if not isinstance(var.default, int) or isinstance(var.default, bool):
+        raise EdsError(f"{where}: no usable DefaultValue (a simulated drive starts from it)")
+    try:
+        var.encode_raw(var.default)
+    except Exception:  # noqa: BLE001 - struct.error, OverflowError, ValueError: out of the type's range
+        raise EdsError(f"{where}: DefaultValue {var.default} does not fit its data type") from None
+    return var.default
+
+
+def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> None:
+    """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's PdoMap uses."""
+    used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {("tx", s.number): len(s.entries)
+                                                                       for s in DRIVE_TPDOS}
+    for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
+        for n in range(512):
+            entries = used.get((direction, n + 1))
+            name = f"{'R' if direction == 'rx' else 'T'}PDO{n + 1}"
+            if com + n not in od:
+                if entries is not None:
+                    raise EdsError(f"{path}: object 0x{com + n:04X} ({name} communication parameter) is missing")
+                continue
+            if mapping + n not in od:
+                raise EdsError(f"{path}: object 0x{mapping + n:04X} ({name} mapping parameter) is missing "
+                               f"(0x{com + n:04X} is there)")
+            if n >= 4 and entries is None:
+                continue   # no pre-defined COB-ID: the master leaves these alone
+            for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
+                var = _variable(od, path, com + n, sub, f"{name} {what}")
+                _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
+            var = _variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
+            _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, "rw")
+            for sub in range(1, (entries or 0) + 1):
+                what = f"{name} mapped object {sub}"
+                var = _variable(od, path, mapping + n, sub, what)
+                _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
+            if simulated:
+                for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
+                    _default(_variable(od, path, com + n, sub, what), path, com + n, sub, what)
+
+
+def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
+    """What a simulated drive reads from its own defaults before (or without) the master writing them."""
+    def default(index: int, sub: int, what: str) -> int:
+        return _default(_variable(od, path, index, sub, what), path, index, sub, what)
+
+    for need in NEEDS:
+        if not need.pdo:
+            default(need.index, need.subindex, need.what)
+    device = default(0x1000, 0, "device type")
+    if device & 0xFFFF != 402:
+        raise EdsError(f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word must be 402")
+    if not default(c.SUPPORTED_DRIVE_MODES, 0, "supported drive modes") & c.SUPPORTED_CSP_BIT:
+        raise EdsError(f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
+                       "synchronous position)")
+    unit = default(c.SI_UNIT_POSITION, 0, "SI unit position")
+    if unit not in c.SI_UNIT_CODES.values():
+        raise EdsError(f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
+                       + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items()))
+    for index, sub, what in ((c.ENCODER_RESOLUTION, 1, "encoder increments"),
+                             (c.ENCODER_RESOLUTION, 2, "motor revolutions"),
+                             (c.GEAR_RATIO, 1, "gear ratio motor revolutions"),
+                             (c.GEAR_RATIO, 2, "gear ratio shaft revolutions"),
+                             (c.FEED_CONSTANT, 1, "feed"), (c.FEED_CONSTANT, 2, "feed shaft revolutions")):
+        if default(index, sub, what) < 1:
+            raise EdsError(f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1")
+
+
+def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool = False) -> None:
+    """Raise `EdsError` unless `od` has every object the bench uses, with a usable data type and access."""
+    path = Path(path)
+    for need in NEEDS:
+        var = _variable(od, path, need.index, need.subindex, need.what)
+        _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo)
+    _check_pdos(od, path, simulated)
+    if simulated:
+        _check_simulated(od, path)
+
+
+def load_eds(path: str | Path | None = None, node_id: int | None = None, *,
+             simulated: bool = False) -> canopen.ObjectDictionary:
+    """The object dictionary of one node from `path` (default: the shipped EDS), checked; `EdsError` otherwise.
+
+    `node_id` resolves `$NODEID` in the file's values (COB-IDs), as canopen's own import does."""
+    p = Path(path) if path is not None else SHIPPED_EDS
+    od = _import(p, node_id)
+    check_od(od, p, simulated=simulated)
+    return od
+
+
+def check_eds(path: str | Path, *, simulated: bool = False) -> None:
+    """Check a file once, before anything is started (the CLI: one line and exit 2 on `EdsError`)."""
+    load_eds(path, 1, simulated=simulated)

@@ -1,0 +1,192 @@
+"""A drive's EDS as input: the shipped one passes the check, a broken one is one `EdsError` naming the object,
+a vendor's copy drives the bus end to end (both ends built from it), and the CLI refuses a bad file in one line
+with exit 2 before anything is written."""
+
+from __future__ import annotations
+
+import math
+import re
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench.cli import main
+from drivers.can_driver import CanDriver
+from drivers.can_setup import local_can_pair
+from drivers.eds_check import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
+from drivers.servo_plant import ServoPlant
+from tests.can.conftest import AXES, CYCLE, START, fresh_channel
+
+SHIPPED = SHIPPED_EDS.read_text()
+
+
+def without_section(text: str, section: str) -> str:
+    """The EDS text with [section] (header and keys) removed; a regex, e.g. 1A01(sub.)? for an object whole."""
+    return re.sub(rf"^\[(?:{section})\]\n(?:[^\[\n][^\n]*\n|\n)*", "", text, flags=re.M)
+
+
+def with_key(text: str, section: str, key: str, value: str) -> str:
+    pattern = rf"(^\[{section}\]\n(?:[^\[\n][^\n]*\n|\n)*?){key}=[^\n]*\n"
+    out, n = re.subn(pattern, rf"\g<1>{key}={value}\n", text, count=1, flags=re.M)
+    assert n == 1, (section, key)
+    return out
+
+
+def vendor_eds(tmp_path: Path, increments: int = 2**17) -> Path:
+    """A vendor's copy: another vendor and product, and an encoder of 2^17 increments per revolution."""
+    text = with_key(SHIPPED, "DeviceInfo", "VendorName", "Acme Motion GmbH")
+    text = with_key(text, "DeviceInfo", "ProductName", "AM-402 servo")
+    text = with_key(text, "608Fsub1", "DefaultValue", f"0x{increments:08X}")
+    p = tmp_path / "acme_am402.eds"
+    p.write_text(text)
+    return p
+
+
+def write(tmp_path: Path, text: str, name: str = "vendor.eds") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_the_shipped_eds_has_everything_the_bench_needs() -> None:
+    check_eds(SHIPPED_EDS, simulated=True)
+    od = load_eds(None, 3, simulated=True)
+    assert {n.index for n in NEEDS} <= set(od.indices)
+    assert od[0x1800][1].default == 0x183          # $NODEID resolved for the node
+    assert {0x6040, 0x6041, 0x607A, 0x6064, 0x606C, 0x6060, 0x6061, 0x60C2, 0x6065, 0x607D, 0x1017, 0x1016} <= \
+        {n.index for n in NEEDS}
+
+
+def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
+    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    with pytest.raises(EdsError) as exc:
+        check_eds(p)
+    assert str(exc.value) == f"{p}: object 0x607A (TargetPosition) is missing"
+
+
+@pytest.mark.parametrize(("section", "key", "value", "message"), [
+    ("6064", "DataType", "0x0007", "object 0x6064 (PositionActual): data type UNSIGNED32, the bench needs INTEGER32"),
+    ("6040", "AccessType", "ro", "object 0x6040 (Controlword): access 'ro' is not writable"),
+    ("606C", "PDOMapping", "0", "object 0x606C (VelocityActual): PDOMapping=0"),
+    ("60C2sub2", "DataType", "0x0005", "object 0x60C2:2 (interpolation time index): data type UNSIGNED8"),
+    ("1A00sub0", "AccessType", "ro", "object 0x1A00 (TPDO1 number of mapped objects): access 'ro'"),
+    ("1016sub1", "DataType", "0x0006", "object 0x1016:1 (consumer heartbeat time): data type UNSIGNED16"),
+])
+def test_a_wrong_type_or_access_names_the_object(tmp_path: Path, section, key, value, message) -> None:
+    p = write(tmp_path, with_key(SHIPPED, section, key, value))
+    with pytest.raises(EdsError, match=re.escape(message)):
+        check_eds(p)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (without_section(SHIPPED, "1A01(?:sub.)?"), "object 0x1A01 (TPDO2 mapping parameter) is missing (0x1801 is there)"),
+    (without_section(SHIPPED, "1017"), "object 0x1017 (producer heartbeat time) is missing"),
+    (without_section(SHIPPED, "60C2sub2"), "object 0x60C2:2 (interpolation time index) is missing (0x60C2 has "
+                                           "sub-indices [0, 1])"),
+    (with_key(without_section(SHIPPED, "607Dsub2"), "607Dsub0", "DefaultValue", "1"),
+     "object 0x607D:2 (max position limit) is missing (array"),
+    (without_section(SHIPPED, "1A01"), "not a usable EDS (KeyError: '0x1A01 was not found"),
+    ("[1000\nParameterName=x\n", "not a usable EDS (MissingSectionHeaderError"),
+    (SHIPPED.replace("[6041]\n", "[6041]\nDataType=0x0006\n", 1), "not a usable EDS (DuplicateOptionError"),
+    (with_key(SHIPPED, "6041", "DataType", "sixteen"), "not a usable EDS (ValueError"),
+])
+def test_a_malformed_file_is_one_named_error(tmp_path: Path, text: str, message: str) -> None:
+    p = write(tmp_path, text)
+    with pytest.raises(EdsError, match=re.escape(f"{p}: {message}")):
+        check_eds(p)
+
+
+def test_a_simulated_drive_also_needs_usable_defaults(tmp_path: Path) -> None:
+    p = write(tmp_path, with_key(SHIPPED, "60A8", "DefaultValue", "0x00FA0000"))
+    check_eds(p)                                   # a master only reads and writes it
+    with pytest.raises(EdsError, match=re.escape("object 0x60A8 (SI unit position) DefaultValue 0x00FA0000")):
+        check_eds(p, simulated=True)
+    p = write(tmp_path, with_key(SHIPPED, "1000", "DefaultValue", "0x00020191"), "v2.eds")
+    with pytest.raises(EdsError, match="0x1000 .* low word must be 402"):
+        check_eds(p, simulated=True)
+
+
+def test_not_a_file_and_not_text(tmp_path: Path) -> None:
+    with pytest.raises(EdsError, match="no such EDS file"):
+        check_eds(tmp_path / "none.eds")
+    p = tmp_path / "bin.eds"
+    p.write_bytes(b"\xff\xfe[1000]\n")
+    with pytest.raises(EdsError, match="not a text file"):
+        check_eds(p)
+
+
+def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
+    eds = vendor_eds(tmp_path)
+    driver, rack = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE,
+                                  channel=fresh_channel(), heartbeat_ms=20, eds=eds, log_path=tmp_path / "bus.log")
+    try:
+        assert rack.drives[0].node.object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
+        assert driver._nodes[0].object_dictionary.device_information.product_name == "AM-402 servo"
+        # the master read the vendor's encoder over SDO: 2^17 counts per revolution, not the shipped 2^20
+        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
+        q = driver.enable().position
+        for k in range(1, 21):
+            driver.write(q + 1e-4 * k * np.array([1.0, 0.5]))
+            fb = driver.sync()
+        assert fb.enabled and not fb.faults
+        np.testing.assert_allclose(fb.position, q + 2e-3 * np.array([1.0, 0.5]), atol=2e-3)
+    finally:
+        driver.close()
+    assert rack.errors == []
+    assert main(["replay", str(tmp_path / "bus.log")]) == 0
+
+
+def test_a_bad_eds_is_refused_before_any_bus_is_opened(tmp_path: Path) -> None:
+    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    with pytest.raises(EdsError, match="0x607A"):
+        local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(), eds=p)
+    with pytest.raises(EdsError, match="0x607A"):
+        CanDriver(AXES, CYCLE, channel=fresh_channel(), eds=p)
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    return err.strip()
+
+
+def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path, capsys) -> None:
+    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    out = tmp_path / "runs"
+    assert main(["drives", "--channel", fresh_channel(), "--eds", str(p), "--out", str(out)]) == 2
+    assert _one_line(capsys) == f"bench drives: {p}: object 0x607A (TargetPosition) is missing"
+    for drives in ("local", "remote"):
+        assert main(["run", "water_tank", "--driver", "can", "--drives", drives, "--eds", str(p),
+                     "--out", str(out)]) == 2
+        assert _one_line(capsys) == f"bench run: {p}: object 0x607A (TargetPosition) is missing"
+    assert main(["run", "water_tank", "--eds", str(SHIPPED_EDS), "--out", str(out)]) == 2
+    assert _one_line(capsys).startswith(f"bench run: --eds {SHIPPED_EDS}: needs --driver can")
+    assert main(["run", "water_tank", "--driver", "can", "--eds", str(tmp_path / "none.eds"), "--out", str(out)]) == 2
+    assert "no such EDS file" in _one_line(capsys)
+    assert not out.exists()
+
+
+def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, capsys) -> None:
+    eds, channel, result = vendor_eds(tmp_path), fresh_channel(), []
+    t = threading.Thread(target=lambda: result.append(main(
+        ["drives", "--channel", channel, "--nodes", "1-2", "--eds", str(eds), "--exit-on-stop", "--duration", "20"])),
+        daemon=True)
+    t.start()
+    for _ in range(200):
+        if "ready" in capsys.readouterr().out:
+            break
+        t.join(0.02)
+    driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, eds=eds)
+    try:
+        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
+        start = driver.enable().position
+        for k in range(1, 11):
+            driver.write(start + 1e-3 * k * np.array([1.0, 0.5]))
+            fb = driver.sync()
+        assert fb.enabled and not fb.faults
+    finally:
+        driver.close()
+    t.join(5.0)
+    assert not t.is_alive() and result == [0]
