@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         run_dir = write(result, Path(args.out), time.perf_counter() - t0)
     s = json.loads((run_dir / "summary.json").read_text())
     print(f"{sc.name}: {s['cycles']} cycles, {s['duration_s']:.2f} s simulated in {s['loop_wall_time_s']:.2f} s "
-          f"(x{s['real_time_factor']:.0f} real time); peak container tracking error "
+          f"(x{s['real_time_factor']:.3g} real time); peak container tracking error "
           f"{s['peak_container_error_m'] * 1e3:.3f} mm")
     print(f"wrote {run_dir}/")
     code = _signal_exit(sc, result.log, received, s["duration_s"])
