@@ -7,7 +7,6 @@ failed validation or plan leaves no partial folder.
 from __future__ import annotations
 
 import dataclasses
-import math
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -120,14 +119,12 @@ def _finish(sc: Scenario, plan: ArmPlan, log: CycleLog, poses: np.ndarray, urdf_
 
 def liquid_rig(sc: Scenario, world: ArmWorld, plan: ArmPlan) -> LiquidRig:
     """The liquid plant and level sensors of the scenario, reading the container link of the world."""
-    # The plant advances every `every` physics steps: the finest step that lands on both every control-cycle
-    # boundary and every sensor instant, so each reading sees the state of its own instant.
-    every = math.gcd(sc.bench.steps_per_control, sc.bench.steps_per_sensor)
+    # One read per control cycle (window 1): the liquid rig steps the plant once per cycle with its mean acceleration.
     motion = ContainerMotion(world.client, world.arm.body, world.arm.link_index("container"),
-                             world.physics_dt * every, window=sc.bench.steps_per_control // every)
+                             world.physics_dt * sc.bench.steps_per_control)
     s = sc.sensors
     spec = LevelSensorSpec(sample_rate=sc.bench.sensor_rate, noise_std=s.noise_std, resolution=s.resolution,
                            latency_samples=s.latency_samples, transduction=s.transduction,
                            calibration_density=sc.liquid.density)
     return LiquidRig(motion, plan.container, spec, sc.liquid.n_modes, sc.liquid.kinematic_viscosity,
-                     sc.liquid.density, s.seed, every=every)
+                     sc.liquid.density, s.seed, sensor_every=sc.bench.steps_per_sensor, physics_dt=world.physics_dt)

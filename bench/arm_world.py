@@ -1,7 +1,14 @@
 """The arm's PyBullet world, seen by the drivers as a `JointPlant` (drivers/plant.py).
 
-It owns the PyBullet client (DIRECT, headless) and the arm body; per-physics-step observers (the liquid
-plant, the level sensors) ride on `step()` so that they see the container's actual motion, not the plan.
+It owns the PyBullet client (DIRECT, headless) and the arm body; observers (the liquid plant, the level sensors)
+ride on the clock so that they see the container's actual motion, not the plan.
+
+A control cycle is ONE PyBullet call of `steps` 1 ms sub-steps (`SteppedWorld.batched`). Linear CSP interpolation
+is a constant velocity over the cycle, so the drive becomes PyBullet's velocity motor (the same force-limited
+velocity constraint its position motor solves every sub-step) on v = (end - start)/T + K e0: the cycle's
+feed-forward plus the position error at the cycle's start, e0 = start - q, times the gain the position motor had,
+K = POSITION_GAIN / physics_dt (50 1/s). Only the position correction is sampled per cycle instead of per
+sub-step: the error decays by 1 - 4 K dt = 0.80 per 4 ms cycle instead of (1 - K dt)^4 = 0.815.
 """
 
 from __future__ import annotations
@@ -28,7 +35,9 @@ def arm_axes(spec: ArmSpec = UR5E, following_error_window: float = ARM_FOLLOWING
 
 
 class ArmWorld(SteppedWorld):
-    """PyBullet DIRECT world with the arm at `initial_q`, stepped at `physics_dt`."""
+    """PyBullet DIRECT world with the arm at `initial_q`, stepped at `physics_dt`, one call per cycle."""
+
+    batched = True
 
     def __init__(self, urdf_path: Path, initial_q: np.ndarray, physics_dt: float = 1e-3) -> None:
         super().__init__(physics_dt)
@@ -44,6 +53,11 @@ class ArmWorld(SteppedWorld):
 
     def _servo_on(self, q: np.ndarray) -> None:
         self.arm.set_position_targets(q)
+
+    def _velocity_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
+        q, _ = self.arm.joint_states()
+        gain = self.arm.position_gain / self._dt
+        self.arm.set_velocity_targets((end - start) / (steps * self._dt) + gain * (start - q))
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         return self.arm.joint_states()

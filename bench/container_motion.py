@@ -51,10 +51,12 @@ class ContainerMotion:
         v = v_com + np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]])
         return frame, rot, v, w
 
-    def update(self) -> ContainerKinematics:
-        """Call once every `dt` (after the physics step that ends it)."""
+    def update(self, span: float | None = None) -> ContainerKinematics:
+        """Call once every `dt` (after the physics step that ends it). With window 1, `span` (s) is the time
+        since the last read when reads are not evenly spaced (one read per control cycle or hold)."""
         p, rot, v, w = self._read()
         self._history.append((v, w))
         v0, w0 = self._history[0]
-        self.state = ContainerKinematics(p, rot, v, w, (v - v0) / self._span, (w - w0) / self._span)
+        dt = self._span if span is None else span
+        self.state = ContainerKinematics(p, rot, v, w, (v - v0) / dt, (w - w0) / dt)
         return self.state

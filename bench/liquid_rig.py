@@ -1,7 +1,15 @@
-"""The liquid plant and the level sensors riding on the PyBullet world, advanced with the physics steps.
+"""The liquid plant and the level sensors riding on the PyBullet world, advanced once per control cycle.
 
 The plant sees the container's ACTUAL motion (PyBullet), never the plan: this is what makes the slosh figures
 of a run an independent check of the planner's pendulum. Sampled at the sensor rate for the recorder.
+
+One call per advance of the world (a control cycle of CSP interpolation): the input is the cycle's mean
+acceleration (velocity difference over the cycle, see bench/container_motion.py), held over the cycle, so the
+plant's exact zero-order-hold update covers the whole cycle in one step. A sensor or surface instant inside the
+cycle splits it: the plant is advanced exactly to the instant with the same held input, read, then on to the
+cycle's end (the ZOH solution over a + b equals the one over a, then over b). This is the state the former
+per-physics-step stepping gave at the same instants: its sliding one-cycle window held the same mean over the
+same steps.
 """
 
 from __future__ import annotations
@@ -67,16 +75,17 @@ def surface_grid(radius: float) -> np.ndarray:
 
 
 class LiquidRig:
-    """Call once per physics step (an observer of the world); `record()` afterwards."""
+    """Call once per control cycle (an observer of a batched world: it reads `world.steps`); `record()` afterwards.
+
+    `sensor_every`: physics steps per sensor sample. `motion` reads once per call (window 1)."""
 
     def __init__(self, motion: ContainerMotion, container: ContainerGeometry, sensor_spec: LevelSensorSpec,
-                 n_modes: int, nu: float, density: float, seed: int, every: int = 1) -> None:
-        if every < 1:
-            raise ValueError(f"every = {every}: must be >= 1 physics step")
+                 n_modes: int, nu: float, density: float, seed: int, sensor_every: int, physics_dt: float) -> None:
+        if sensor_every < 1:
+            raise ValueError(f"sensor_every = {sensor_every}: must be >= 1 physics step")
         self.motion = motion
-        self.every = every              # the plant advances every `every` physics steps
-        self.dt = motion.dt                  # plant step (s)
-        self._physics_dt = motion.dt / every
+        self.sensor_every = sensor_every
+        self._physics_dt = float(physics_dt)
         self.plant = MultiModeSlosh(container.inner_radius, container.fill_depth, n_modes, nu=nu, density=density,
                                     g_ref=GRAVITY, g_rtol=G_RTOL)
         self.sensors = LevelSensorPair(self.plant, container.fill_depth, container.sensor_spacing, sensor_spec,
@@ -93,27 +102,43 @@ class LiquidRig:
         self._surf: list[np.ndarray] = []
 
     def __call__(self, world) -> None:
-        self._steps += 1
-        if self._steps % self.every:
+        start, end = self._steps, world.steps
+        if end <= start:
             return
-        kin = self.motion.update()
+        self._steps = end
+        dt = self._physics_dt
+        kin = self.motion.update((end - start) * dt)
         f, w, a = container_inputs(kin.acceleration, kin.rotation, kin.omega, kin.alpha, g=GRAVITY)
-        t = self._steps * self._physics_dt
         if self.invalid_at is None and f[2] < MIN_G_EFF * GRAVITY:
             # the container drops faster than the liquid would fall (a quick stop's deceleration spike): the liquid
             # leaves the bottom and the linear model has no answer; the plant freezes and the run says when
+            t = end * dt
             self.invalid_at = t
             self.invalid_reason = (f"liquid model invalid from t = {t:.3f} s: effective gravity {f[2]:.2f} m/s^2 "
                                    f"< {MIN_G_EFF:g} g (the liquid would leave the bottom); plant frozen")
-        if self.invalid_at is None:
-            self.plant.step(self.dt, f, w, a)
+        at = start
+        for k in self._instants(start, end):
+            if self.invalid_at is None and k > at:
+                self.plant.step((k - at) * dt, f, w, a)
+            at = k
+            if k == end or k % self.sensor_every == 0 or k % self._surface_every == 0:
+                self._observe(k * dt, kin.acceleration, f[2], k % self._surface_every == 0)
+
+    def _instants(self, start: int, end: int) -> list[int]:
+        """Physics steps in (start, end] at which something is read, and `end`, in order."""
+        out = {end}
+        for every in (self.sensor_every, self._surface_every):
+            out.update(range((start // every + 1) * every, end + 1, every))
+        return sorted(out)
+
+    def _observe(self, t: float, accel: np.ndarray, g_eff: float, surface: bool) -> None:
         sample = self.sensors.poll(t)
         if sample is not None:
             self.last_levels = (float(sample.levels[0]), float(sample.levels[1]))
             sx, sy = self.plant.surface_slope()
             plane = float(self._fit_w @ self.plant.elevation(self._fit_pts))
-            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, kin.acceleration.copy(), f[2]))
-        if self._steps % self._surface_every == 0:
+            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel.copy(), g_eff))
+        if surface:
             self._surf_t.append(t)
             self._surf.append(self.plant.elevation(self._grid))
 

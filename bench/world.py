@@ -1,5 +1,11 @@
-"""What every PyBullet world of the bench shares as a `JointPlant`: one fixed-step clock and the per-step
-observers (the liquid plant, the level sensors) that must see every physics step of the actual motion."""
+"""What every PyBullet world of the bench shares as a `JointPlant`: one fixed-step clock and the observers (the
+liquid plant, the level sensors) that must see the actual motion.
+
+Observers are called after every advance of the clock and read `world.steps` to know how far it went. A world
+whose `batched` is True advances a whole cycle (or hold) in ONE `stepSimulation` with PyBullet sub-steps of
+`physics_dt` each (the Python per physics step, not the physics, was the bench's cost), so its observers see
+one call per cycle; otherwise each physics step is its own call.
+"""
 
 from __future__ import annotations
 
@@ -8,15 +14,20 @@ from collections.abc import Callable
 import numpy as np
 import pybullet as pb
 
+from drivers.plant import interpolate_cycle
+
 
 class SteppedWorld:
-    """Subclasses set `client` and implement `set_joint_targets`, `joint_state` and `_servo_on(q)`."""
+    """Subclasses set `client` and implement `set_joint_targets`, `joint_state` and `_servo_on(q)`; batched ones
+    also `_velocity_cycle`."""
 
     client: int | None
+    batched: bool = False
 
     def __init__(self, physics_dt: float) -> None:
         self._dt = float(physics_dt)
         self._steps = 0
+        self._substeps = 1
         self.observers: list[Callable[[SteppedWorld], None]] = []
 
     @property
@@ -24,14 +35,37 @@ class SteppedWorld:
         return self._dt
 
     @property
+    def steps(self) -> int:
+        """Physics steps since the world was built."""
+        return self._steps
+
+    @property
     def time(self) -> float:
         return self._steps * self._dt
 
-    def step(self) -> None:
+    def step(self, n: int = 1) -> None:
+        if not self.batched:
+            for _ in range(n):
+                self._advance(1)
+            return
+        self._advance(n)
+
+    def _advance(self, n: int) -> None:
+        """n physics steps of physics_dt in one PyBullet call, then every observer once."""
+        if n != self._substeps:
+            pb.setPhysicsEngineParameter(fixedTimeStep=n * self._dt, numSubSteps=n, physicsClientId=self.client)
+            self._substeps = n
         pb.stepSimulation(physicsClientId=self.client)
-        self._steps += 1
+        self._steps += n
         for observe in self.observers:
             observe(self)
+
+    def move_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
+        if not self.batched:
+            interpolate_cycle(self, start, end, steps)
+            return
+        self._velocity_cycle(start, end, steps)
+        self._advance(steps)
 
     def hold(self) -> None:
         q, _ = self.joint_state()
@@ -44,4 +78,8 @@ class SteppedWorld:
         raise NotImplementedError
 
     def _servo_on(self, q: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def _velocity_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
+        """Command the whole cycle at once (batched worlds): the motors' targets constant over its sub-steps."""
         raise NotImplementedError

@@ -88,6 +88,9 @@ class Driver(ABC):
             raise ValueError(f"cycle_time = {cycle_time}: must be > 0 s")
         self.axes = tuple(axes)
         self.cycle_time = float(cycle_time)
+        # lower, upper, max velocity and acceleration with the checks' 1 % margin, per axis (vectorised checks)
+        self._limits = np.array([[a.lower, a.upper, 1.01 * a.max_velocity, 1.01 * a.max_acceleration]
+                                 for a in self.axes]).T
         self._last: np.ndarray | None = None
         self._last_v: np.ndarray | None = None   # velocity of the last step; zero after enable or a stop
 
@@ -102,7 +105,9 @@ class Driver(ABC):
         q = np.asarray(setpoints, dtype=float)
         if q.shape != (self.n_axes,):
             raise SetpointError(f"setpoints have shape {q.shape}: must be ({self.n_axes},), one per axis")
-        for k, ax in enumerate(self.axes):
+        if self._within_limits(q):
+            return q
+        for k, ax in enumerate(self.axes):   # something fails: find the first axis and check that says what
             v = q[k]
             if not math.isfinite(v):
                 raise SetpointError(f"axis {ax.name}: setpoint {v} is not finite")
@@ -120,6 +125,18 @@ class Driver(ABC):
                         raise SetpointError(f"axis {ax.name}: setpoint {v:.6g} {ax.unit} changes the velocity by "
                                             f"{acc:.6g} {ax.unit}/s^2 > limit {ax.max_acceleration:.6g} {ax.unit}/s^2")
         return q
+
+    def _within_limits(self, q: np.ndarray) -> bool:
+        """All of `check_setpoints`'s tests at once for every axis (the per-axis loop runs only to name a failure:
+        it is most of a cycle's Python otherwise)."""
+        lower, upper, vmax, amax = self._limits
+        ok = np.isfinite(q) & (q >= lower) & (q <= upper)
+        if self._last is not None:
+            v = (q - self._last) / self.cycle_time
+            ok &= np.abs(v) <= vmax
+            if self._last_v is not None:
+                ok &= (self._last_v == 0.0) | (np.abs(v - self._last_v) / self.cycle_time <= amax)
+        return bool(ok.all())
 
     def write(self, setpoints: np.ndarray) -> None:
         """Hand over one cycle of position setpoints (checked first; nothing is sent when a check fails)."""

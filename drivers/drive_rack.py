@@ -1,10 +1,9 @@
 """The drive rack: the simulated drives and sensor on one CAN network, and the one owner of the plant's stepping.
 
-On each SYNC every drive applies its latest RPDO (state machine, target), the cycle is interpolated over the
-plant's physics steps exactly as `SimDriver` does it (linear, each step targeting the point at its start, with
-the cycle's velocity as feed-forward), the
-plant is stepped once per physics step for all axes together, and then each node sends its EMCY (if it faulted)
-and its TPDOs. Axis k of the plant belongs to the k-th node ID given.
+On each SYNC every drive applies its latest RPDO (state machine, target), the plant runs the cycle exactly as
+under `SimDriver` (`JointPlant.move_cycle`: linear interpolation at the cycle's constant velocity, all axes
+together), and then each node sends its EMCY (if it faulted) and its TPDOs. A quick-stop ramp's cycle is
+interpolated the same way, at its mean velocity. Axis k of the plant belongs to the k-th node ID given.
 """
 
 from __future__ import annotations
@@ -67,10 +66,8 @@ class DriveRack:
         steps = round(cycle / self.plant.physics_dt)
         q, _ = self.plant.joint_state()
         seg = np.array([d.begin_cycle(float(q[k]), cycle) for k, d in enumerate(self.drives)])
-        start, end, vel = seg[:, 0], seg[:, 1], seg[:, 2]
-        for k in range(steps):           # as SimDriver: step k (0-based) targets the point at k/n, rate vel
-            self.plant.set_joint_targets(start + (end - start) * (k / steps), vel)
-            self.plant.step()
+        # as SimDriver: the demand runs linearly from start to end, at the cycle's constant velocity
+        self.plant.move_cycle(seg[:, 0], seg[:, 1], steps)
         q, qd = self.plant.joint_state()
         for k, d in enumerate(self.drives):
             d.end_cycle(float(q[k]), float(qd[k]), cycle)

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
+from drivers.plant import interpolate_cycle
+
 
 class ServoPlant:
     def __init__(self, n_axes: int, physics_dt: float = 1e-3, bandwidth_hz: float = 30.0,
@@ -46,11 +48,15 @@ class ServoPlant:
     def hold(self) -> None:
         self._ref = np.vstack([self.q, np.zeros_like(self.q)])
 
-    def step(self) -> None:
-        x = np.vstack([self.q, self.qd])
-        x = self._ad @ x + self._bd @ self._ref
-        self.q, self.qd = x[0].copy(), x[1].copy()
-        self._steps += 1
+    def move_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
+        interpolate_cycle(self, start, end, steps)
+
+    def step(self, n: int = 1) -> None:
+        for _ in range(n):
+            x = np.vstack([self.q, self.qd])
+            x = self._ad @ x + self._bd @ self._ref
+            self.q, self.qd = x[0].copy(), x[1].copy()
+            self._steps += 1
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         return self.q.copy(), self.qd.copy()

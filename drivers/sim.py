@@ -48,25 +48,22 @@ class SimDriver(Driver):
 
     def sync(self) -> Feedback:
         running = all(s is DriveState.OPERATION_ENABLED for s in self._states)
-        start = self._demand
         if running:
-            vel = (self._target - start) / self.cycle_time
-            # The plant's servo acts on the target of the step's START with the feed-forward rate, so step k
-            # (0-based) gets the interpolated point at k/n and the cycle ends on the setpoint.
-            for k in range(self.steps_per_cycle):
-                self.plant.set_joint_targets(start + (self._target - start) * (k / self.steps_per_cycle), vel)
-                self.plant.step()
+            # CSP: the demand runs linearly from the last setpoint to this one over the cycle (the plant's
+            # `move_cycle`; step k of it targets the point at k/n with the cycle's velocity as feed-forward)
+            self.plant.move_cycle(self._demand, self._target, self.steps_per_cycle)
             self._demand = self._target.copy()
         else:
             self.plant.hold()
-            for _ in range(self.steps_per_cycle):
-                self.plant.step()
+            self.plant.step(self.steps_per_cycle)
             self._demand, _ = self.plant.joint_state()
             self._demand = np.asarray(self._demand, dtype=float).copy()
         fb = self.read()
         if running:
             self._monitor_following_error(fb)
-        return self.read()
+            if self._faults:
+                fb = self.read()
+        return fb
 
     def _monitor_following_error(self, fb: Feedback) -> None:
         err = np.abs(fb.following_error)

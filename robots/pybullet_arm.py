@@ -129,6 +129,14 @@ class PyBulletArm:
                                      positionGain=self.position_gain, velocityGain=self.velocity_gain,
                                      maxVelocity=vmax[k], physicsClientId=self.client)
 
+    def set_velocity_targets(self, qd: np.ndarray) -> None:
+        """Command joint rates qd (rad/s) within the datasheet torques: PyBullet's velocity motor, the same
+        force-limited velocity constraint as the position motor without its position term (for a drive whose
+        demand moves at constant velocity over a whole control cycle of sub-steps)."""
+        pb.setJointMotorControlArray(self.body, self.joint_indices, pb.VELOCITY_CONTROL,
+                                     targetVelocities=np.asarray(qd, dtype=float).tolist(), forces=self._effort,
+                                     velocityGains=self._kd, physicsClientId=self.client)
+
     def step(self, n: int = 1) -> None:
         """Advance the physics by n steps."""
         for _ in range(n):

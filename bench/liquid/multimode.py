@@ -27,6 +27,8 @@ from bench.liquid.base import G0, LiquidState
 from bench.liquid.damping import damping_ratio as estimated_damping
 from bench.liquid.modes import CylinderModes, _need
 
+_POINT_SETS = 32   # point sets whose tables are kept (the bench asks for the same few every sample)
+
 
 class MultiModeSlosh:
     """The bench's liquid plant: `n_modes` antisymmetric modes in both horizontal directions. SI units."""
@@ -66,6 +68,7 @@ class MultiModeSlosh:
         one = estimated_damping(m.xi, m.radius, m.depth, np.ones(n), self.nu) - 2.0 * self.nu * m.k**2
         self._sigma_c, self._sigma_b = one, 2.0 * self.nu * m.k**2
         self._inp = np.zeros((2, 2))
+        self._points: dict[tuple, tuple] = {}
         self.reset()
 
     # --- discretisation -------------------------------------------------------------------------------------
@@ -78,7 +81,16 @@ class MultiModeSlosh:
         return w, sigma / w, sigma
 
     def _retune(self, g: float, dt: float | None) -> None:
-        """New g_eff and/or dt: re-express the state for the new (sigma, w_d), recompute e^{s dt}."""
+        """New g_eff and/or dt: re-express the state for the new (sigma, w_d), recompute e^{s dt}. A new dt at
+        the same g_eff takes the step's exponentials from a per-g cache (a bench cycle split at a sensor instant
+        alternates between a few fixed dt)."""
+        if self._wd is not None and dt is not None and g == self._g:
+            cached = self._disc.get(dt)
+            if cached is None:
+                cached = self._disc[dt] = self._discretise(dt)
+            self._e, self._gb = cached
+            self._dt = dt
+            return
         w, zeta, sigma = self._coefficients(g)
         wd2 = w * w - sigma * sigma
         if wd2.min() <= 0.0:
@@ -91,9 +103,15 @@ class MultiModeSlosh:
         if self._wd is not None:  # keep A = -Im u / w_d and A': u' = Re u + (sigma' - sigma - i w_d') A
             self._u = self._u.real + (self._u.imag / self._wd) * (s.conjugate() + self._sigma)
         self._g, self._w, self._zeta, self._sigma, self._wd, self._dt = g, w, zeta, sigma, wd, dt
+        self._s = s
+        self._disc: dict[float, tuple[np.ndarray, np.ndarray]] = {}
         if dt is not None:
-            self._e = np.exp(s * dt)
-            self._gb = ((self._e - 1.0) / s) * self._b  # (2, n): per unit f and per unit alpha
+            self._e, self._gb = self._disc[dt] = self._discretise(dt)
+
+    def _discretise(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """e^{s dt} and its zero-order-hold input matrix (2, n): per unit f and per unit alpha."""
+        e = np.exp(self._s * dt)
+        return e, ((e - 1.0) / self._s) * self._b
 
     # --- LiquidModel ----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -114,8 +132,10 @@ class MultiModeSlosh:
             raise ValueError(f"specific_force {specific_force!r}, alpha {alpha!r}, omega {omega!r}: must be finite")
         if not fz > 0.0:
             raise ValueError(f"specific_force[2] = g_eff = {fz!r}: must be > 0 m/s^2 (liquid resting on the bottom)")
-        if dt != self._dt or abs(fz - self._g) > self.g_rtol * self._g:
+        if abs(fz - self._g) > self.g_rtol * self._g:
             self._retune(float(fz), float(dt))
+        elif dt != self._dt:
+            self._retune(self._g, float(dt))
         if wz != 0.0 or self._yaw != 0.0:
             mid = self._yaw + 0.5 * wz * dt
             c, s = math.cos(mid), math.sin(mid)
@@ -128,22 +148,35 @@ class MultiModeSlosh:
         self._f, self._a = (float(fx), float(fy), float(fz)), (float(ay), float(-ax))
         self._t += dt
 
-    def _free_points(self, points_xy: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[int, ...]]:
-        """Points turned into the yaw-free frame, and their radius taken BEFORE turning: the radius does not
-        change with yaw, and computing it from the caller's fixed points lets `CylinderModes.radial` reuse its
-        Bessel tables while the container drifts in yaw by micro-radians."""
+    def _free_points(self, points_xy: ArrayLike) -> tuple[np.ndarray, np.ndarray, tuple, tuple[int, ...]]:
+        """Points turned into the yaw-free frame, and their tables (`_tables`). The radius is taken BEFORE
+        turning: it does not change with yaw, so the caller's fixed point sets (sensors, plane-fit nodes, surface
+        grid) are validated and tabulated once and then only turned by the current yaw."""
         p = np.asarray(points_xy, dtype=float)
+        key = (p.shape, p.tobytes())
+        hit = self._points.get(key)
+        if hit is None:
+            hit = self._tables(p)
+            if len(self._points) < _POINT_SETS:
+                self._points[key] = hit
+        x, y, tables, shape = hit
+        if self._yaw != 0.0:
+            c, s = math.cos(self._yaw), math.sin(self._yaw)
+            x, y = c * x - s * y, s * x + c * y
+        return x, y, tables, shape
+
+    def _tables(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple, tuple[int, ...]]:
+        """Validated (x, y), and per point: radial table g (P, n), static-correction weights 1 - g.c and
+        tail . d_tail, the tail's radial table (P, n_tail)."""
         if p.shape[-1:] != (2,) or not np.all(np.isfinite(p)):
             raise ValueError(f"points_xy has shape {p.shape}: must be finite, shape (..., 2) in m")
         flat = p.reshape(-1, 2)
         r = np.hypot(flat[:, 0], flat[:, 1])
         if np.any(r > self.modes.radius * (1 + 1e-12)):
             raise ValueError(f"points_xy: must lie within the inner radius {self.modes.radius} m of the axis")
-        x, y = flat[:, 0], flat[:, 1]
-        if self._yaw != 0.0:
-            c, s = math.cos(self._yaw), math.sin(self._yaw)
-            x, y = c * x - s * y, s * x + c * y
-        return x, y, r, p.shape[:-1]
+        g = self.modes.radial(r)
+        gt = self._tail_radial(r)
+        return flat[:, 0].copy(), flat[:, 1].copy(), (g, 1.0 - g @ self.modes.c, gt @ self._d_tail, gt), p.shape[:-1]
 
     def _fam(self) -> tuple[np.ndarray, np.ndarray]:
         """Per family: q = f + h alpha and alpha, yaw-free frame."""
@@ -151,14 +184,11 @@ class MultiModeSlosh:
         return np.array(self._f[:2]) + self.modes.depth * a, a
 
     def elevation(self, points_xy: ArrayLike) -> np.ndarray:
-        x, y, r, shape = self._free_points(points_xy)
-        g = self.modes.radial(r)  # (P, n)
+        x, y, (g, rest, tail, _), shape = self._free_points(points_xy)
         coef = g @ self.amplitudes.T  # (P, 2)
         if self.static_correction:
             q, a = self._fam()
-            rest = 1.0 - g @ self.modes.c
-            tail = self._tail_radial(r) @ self._d_tail
-            coef = coef + (-np.outer(rest, q) + np.outer(tail, a)) / self._f[2]
+            coef = coef + (np.outer(tail, a) - np.outer(rest, q)) / self._f[2]
         return (coef[:, 0] * x + coef[:, 1] * y).reshape(shape)
 
     def _tail_radial(self, r: np.ndarray) -> np.ndarray:
@@ -178,15 +208,13 @@ class MultiModeSlosh:
         A mode's dynamic pressure decays with depth as cosh(k z)/cosh(k h): a bottom pressure sensor sees free
         sloshing of mode 1 attenuated by sech(k_1 h) (0.160 for R = 0.073 m, h = 0.10 m); quasi-static tilt fully.
         """
-        x, y, r, shape = self._free_points(points_xy)
+        x, y, (g, _, _, gt), shape = self._free_points(points_xy)
         m = self.modes
-        g = m.radial(r)
         q, a = self._fam()
         modal = (self._g * self.amplitudes + np.outer(q, m.c)) * m.sech  # (2, n)
         coef = g @ modal.T - np.outer(g @ self._chi, a)  # (P, 2)
         f = np.array(self._f[:2])
         if self.static_correction:
-            gt = self._tail_radial(r)
             coef += np.outer(gt @ (self._tail.sech[self._tail_slice] * self._d_tail), a)
             coef -= np.outer(gt @ self._chi_tail, a) + f[None, :]
         else:
