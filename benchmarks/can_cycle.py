@@ -3,13 +3,17 @@
     python benchmarks/can_cycle.py fast --cycles 5000            # frames/s as fast as possible (virtual)
     python benchmarks/can_cycle.py realtime --rate 1000 --duration 60   # missed cycles, p99 SYNC jitter
 
-`--channel vcan0` runs both ends over SocketCAN instead. Prints one JSON object.
+`--channel vcan0` runs both ends over SocketCAN instead; `--drives-process` (SocketCAN only) runs the drives in a
+second process (`bench drives`), as hardware would be: the master's process then carries the master alone, and
+on a 2-CPU machine the two ends run in parallel. Prints one JSON object.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -19,6 +23,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from drivers.base import AxisLimits  # noqa: E402
+from drivers.can_driver import CanDriver  # noqa: E402
 from drivers.can_setup import local_can_pair  # noqa: E402
 from drivers.servo_plant import ServoPlant  # noqa: E402
 
@@ -31,10 +36,41 @@ class _Levels:
         return 0.1, 0.1
 
 
-def _run(cycle: float, cycles: int, realtime: bool, channel: str | None) -> dict:
-    plant = ServoPlant(len(AXES), physics_dt=min(cycle, 1e-3))
-    driver, rack = local_can_pair(len(AXES), plant, AXES, cycle, _Levels(), channel=channel, realtime=realtime,
-                                  sync_timeout=1.0)
+@contextlib.contextmanager
+def _drives_process(channel: str, physics_dt: float):
+    """`bench drives` for the 6 axes and the level sensor in a process of its own, until NMT stop."""
+    cmd = [sys.executable, "-m", "bench", "drives", "--channel", channel, "--nodes", f"1-{len(AXES)}",
+           "--physics-dt", repr(physics_dt), "--exit-on-stop", "--duration", "3600"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        while "ready" not in line and proc.poll() is None:
+            line = proc.stdout.readline()
+        if "ready" not in line:
+            raise RuntimeError(f"bench drives did not come up: {line!r}")
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.terminate()
+        proc.wait(30)
+
+
+def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_process: bool = False) -> dict:
+    physics_dt = min(cycle, 1e-3)
+    with contextlib.ExitStack() as stack:
+        if drives_process:
+            stack.enter_context(_drives_process(channel, physics_dt))
+            driver = CanDriver(AXES, cycle, channel=channel, node_ids=list(range(1, len(AXES) + 1)),
+                               sensor_id=0x20, realtime=realtime, boot_timeout=20.0, sync_timeout=1.0,
+                               physics_dt=physics_dt)
+            rack = None
+        else:
+            driver, rack = local_can_pair(len(AXES), ServoPlant(len(AXES), physics_dt=physics_dt), AXES, cycle,
+                                          _Levels(), channel=channel, realtime=realtime, sync_timeout=1.0)
+        return _measure(driver, rack, cycle, cycles)
+
+
+def _measure(driver, rack, cycle: float, cycles: int) -> dict:
     try:
         start = driver.enable().position
         phase = np.arange(len(AXES))
@@ -56,7 +92,8 @@ def _run(cycle: float, cycles: int, realtime: bool, channel: str | None) -> dict
             "cycles_per_s": cycles / elapsed, "frames_per_cycle": per_cycle,
             "frames_per_s": per_cycle * cycles / elapsed, "missed_cycles": missed,
             "sync_period_mean_s": float(np.mean(periods)), "sync_jitter_p99_s": float(np.percentile(jitter, 99)),
-            "sync_jitter_max_s": float(np.max(jitter)), "rack_errors": rack.errors}
+            "sync_jitter_max_s": float(np.max(jitter)),
+            "rack_errors": None if rack is None else rack.errors, "drives": "process" if rack is None else "local"}
 
 
 def main() -> int:
@@ -66,10 +103,14 @@ def main() -> int:
     p.add_argument("--cycles", type=int, default=5000, help="fast mode: number of cycles")
     p.add_argument("--duration", type=float, default=60.0, help="realtime mode: s")
     p.add_argument("--channel", default=None, help="default: a fresh virtual channel; or vcan0")
+    p.add_argument("--drives-process", action="store_true", help="the drives in a second process (SocketCAN)")
     a = p.parse_args()
+    if a.drives_process and not (a.channel or "").startswith("vcan"):
+        p.error("--drives-process needs --channel vcan0 (a virtual channel is one process's own)")
     cycle = 1.0 / a.rate
     cycles = a.cycles if a.mode == "fast" else int(round(a.duration * a.rate))
-    result = {"mode": a.mode, "channel": a.channel or "virtual"} | _run(cycle, cycles, a.mode == "realtime", a.channel)
+    result = {"mode": a.mode, "channel": a.channel or "virtual"} | _run(cycle, cycles, a.mode == "realtime", a.channel,
+                                                                a.drives_process)
     print(json.dumps(result, indent=2))
     return 0
 

@@ -40,8 +40,9 @@ def motion(cycles: int) -> np.ndarray:
 
 
 def run_with_fault(fault: str, cycles: int = 150, at_sync: int = 20, seed: int = 0, heartbeat_ms: int = 20,
-                   realtime: bool = False) -> FaultRun:
-    ch = fresh_channel()
+                   realtime: bool = False, channel: str | None = None) -> FaultRun:
+    """channel None: a fresh python-can virtual channel; else e.g. "vcan0" (SocketCAN)."""
+    ch = channel or fresh_channel()
     cap = Capture(ch)
     try:
         driver, _rack, injector = injected_can_pair(parse_fault(fault, at_sync, seed),
