@@ -13,8 +13,10 @@ signal, a moved signal, inconsistent scaling - is one `DbcLayoutError` naming th
 
 from __future__ import annotations
 
+import logging
 import math
 import re
+import threading
 from pathlib import Path
 
 from drivers.base import AxisLimits
@@ -43,6 +45,10 @@ _OPTIONAL = {0x6061, 0x60F4}           # carried in the PDO, not read by the rep
 REL_TOL = 1e-9                         # factor * counts per unit == 1 (the DBC writes 17 digits)
 
 
+_cantools_log = logging.getLogger("cantools")
+_log_lock = threading.Lock()
+
+
 class DbcLayoutError(ReplayError):
     """A DBC the replay cannot decode a log with: names the file, the message (or signal) and what is wrong."""
 
@@ -62,11 +68,25 @@ def _load(path: Path):
         raise DbcLayoutError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
     except OSError as exc:
         raise DbcLayoutError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    try:
-        return cantools.database.load_string(text, database_format="dbc", strict=True)
-    except Exception as exc:  # noqa: BLE001 - whatever cantools/textparser raise on a malformed file
-        detail = " ".join(str(exc).split())[:200]
-        raise DbcLayoutError(f"{path}: not a usable DBC ({type(exc).__name__}: {detail})") from None
+    with _log_lock:   # cantools logs what it overwrites (a repeated message): here that is refused, in one line
+        was = _cantools_log.level
+        _cantools_log.setLevel(logging.CRITICAL + 1)      # for its child loggers too
+        try:
+            db = cantools.database.load_string(text, database_format="dbc", strict=True)
+        except Exception as exc:  # noqa: BLE001 - whatever cantools/textparser raise on a malformed file
+            detail = " ".join(str(exc).split())[:200]
+            raise DbcLayoutError(f"{path}: not a usable DBC ({type(exc).__name__}: {detail})") from None
+        finally:
+            _cantools_log.setLevel(was)
+    for key, what in ((lambda m: m.frame_id, "frame ID"), (lambda m: m.name, "name")):
+        seen: dict = {}
+        for m in db.messages:
+            if key(m) in seen:
+                first = seen[key(m)]
+                raise DbcLayoutError(f"{path}: {_msg_label(m.frame_id, m.name)}: the same {what} as "
+                                     f"{_msg_label(first.frame_id, first.name)}")
+            seen[key(m)] = m
+    return db
 
 
 def _message(db, path: Path, frame_id: int, what: str):

@@ -20,7 +20,6 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.eds_check import load_eds
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
@@ -37,7 +36,8 @@ class DriveNode:
                  eds: str | Path | None = None) -> None:
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
-        # the shipped EDS unless a vendor's is given; checked for every object the drive uses (EdsError)
+        from drivers.eds_check import load_eds  # the shipped EDS unless a vendor's is given; checked (EdsError)
+
         self.node = canopen.LocalNode(node_id, load_eds(eds or EDS_PATH, node_id, simulated=True))
         self.id = node_id
         self._period_check = period_check

@@ -83,7 +83,7 @@ def _needs() -> tuple[Need, ...]:
 
 
 NEEDS = _needs()
-_eds_log = logging.getLogger("canopen.objectdictionary.eds")
+_eds_log = logging.getLogger("canopen")
 _log_lock = threading.Lock()
 
 
@@ -102,15 +102,15 @@ def _import(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
     except OSError as exc:
         raise EdsError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     with _log_lock:   # canopen logs what it skips; the check below names what matters, in one line
-        was = _eds_log.disabled
-        _eds_log.disabled = True
+        was = _eds_log.level
+        _eds_log.setLevel(logging.CRITICAL + 1)
         try:
             return import_eds(io.StringIO(text), node_id)
         except Exception as exc:  # noqa: BLE001 - whatever configparser/canopen raise on a malformed file
             detail = " ".join(str(exc).split())[:200]
             raise EdsError(f"{path}: not a usable EDS ({type(exc).__name__}: {detail})") from None
         finally:
-            _eds_log.disabled = was
+            _eds_log.setLevel(was)
 
 
 def _variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
@@ -118,8 +118,6 @@ def _variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: in
         raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing")
     obj = od[index]
     if isinstance(obj, (ODRecord, ODArray)):
-        if subindex == 0 and isinstance(obj, ODRecord) and 0 not in obj.subindices:
-            raise EdsError(f"{path}: object 0x{index:04X} ({what}) is a record, the bench needs a variable")
         if isinstance(obj, ODArray) and subindex not in obj.subindices:
             # canopen describes a missing array entry by sub-index 1; sub-index 0 says how many there are
             count = obj.subindices[0].default if 0 in obj.subindices else None
@@ -230,6 +228,10 @@ def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool 
     """Raise `EdsError` unless `od` has every object the bench uses, with a usable data type and access."""
     path = Path(path)
     for need in NEEDS:
+        obj = od.get(need.index)
+        if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
+            kind = "a record" if isinstance(obj, ODRecord) else "an array"
+            raise EdsError(f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a variable")
         var = _variable(od, path, need.index, need.subindex, need.what)
         _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo)
     _check_pdos(od, path, simulated)

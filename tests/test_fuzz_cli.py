@@ -1,4 +1,4 @@
-"""Fuzzing the command line: `bench run` with arbitrary scenario names, drivers, channels and `--inject` values,
+"""Fuzzing the command line: `bench run` with arbitrary scenario names, drivers, channels, `--inject` and `--eds`,
 and the fault parser alone. Only a one-line named error (exit 2, argparse's usage exit 2) may come out, never an
 exception, and a refused run leaves no run folder behind."""
 
@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
+from drivers.eds_check import SHIPPED_EDS
 from drivers.fault_injector import DEFAULT_PARAMS, FaultSpec, FaultSpecError, parse_fault
 from scenarios.loader import SHIPPED
 
@@ -54,6 +55,7 @@ options = st.lists(st.one_of(
     st.tuples(st.just("--driver"), st.sampled_from(["sim", "can", "Can", ""])).map(list),
     st.tuples(st.just("--channel"), text).map(list),
     st.tuples(st.just("--inject"), faults).map(list),
+    st.tuples(st.just("--eds"), st.one_of(text, st.just(str(SHIPPED_EDS)))).map(list),
     st.just(["--realtime"]), st.just(["--hardware"]),
 ), max_size=4)
 

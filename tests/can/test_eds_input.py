@@ -83,6 +83,8 @@ def test_a_wrong_type_or_access_names_the_object(tmp_path: Path, section, key, v
 @pytest.mark.parametrize(("text", "message"), [
     (without_section(SHIPPED, "1A01(?:sub.)?"), "object 0x1A01 (TPDO2 mapping parameter) is missing (0x1801 is there)"),
     (without_section(SHIPPED, "1017"), "object 0x1017 (producer heartbeat time) is missing"),
+    (with_key(SHIPPED, "1017", "ObjectType", "0x9"), "object 0x1017 (producer heartbeat time) is a record, the bench "
+                                                      "needs a variable"),
     (without_section(SHIPPED, "60C2sub2"), "object 0x60C2:2 (interpolation time index) is missing (0x60C2 has "
                                            "sub-indices [0, 1])"),
     (with_key(without_section(SHIPPED, "607Dsub2"), "607Dsub0", "DefaultValue", "1"),
