@@ -76,10 +76,17 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
         phase = np.arange(len(AXES))
         first = len(driver.sync_times)
         t0 = time.perf_counter()
+        faults: tuple[str, ...] = ()
+        done = 0
         for k in range(cycles):
             t = k * cycle
             driver.write(start + 0.05 * np.sin(2 * np.pi * 0.5 * t + phase) - 0.05 * np.sin(phase))
-            driver.sync()
+            fb = driver.sync()
+            done = k + 1
+            if fb.faults:               # e.g. a TPDO that missed its cycle: the run ends as a bench run would
+                faults = fb.faults
+                driver.quick_stop()
+                break
         elapsed = time.perf_counter() - t0
         syncs = np.array(driver.sync_times[first:])
         missed = driver.missed_cycles
@@ -88,9 +95,9 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
     per_cycle = len(AXES) + 1 + 2 * len(AXES) + 1        # RPDOs, SYNC, two TPDOs per drive, the sensor's TPDO
     periods = np.diff(syncs)
     jitter = np.abs(periods - cycle)
-    return {"axes": len(AXES), "cycle_time": cycle, "cycles": cycles, "elapsed_s": elapsed,
-            "cycles_per_s": cycles / elapsed, "frames_per_cycle": per_cycle,
-            "frames_per_s": per_cycle * cycles / elapsed, "missed_cycles": missed,
+    return {"axes": len(AXES), "cycle_time": cycle, "cycles": done, "elapsed_s": elapsed, "faults": list(faults),
+            "cycles_per_s": done / elapsed, "frames_per_cycle": per_cycle,
+            "frames_per_s": per_cycle * done / elapsed, "missed_cycles": missed,
             "sync_period_mean_s": float(np.mean(periods)), "sync_jitter_p99_s": float(np.percentile(jitter, 99)),
             "sync_jitter_max_s": float(np.max(jitter)),
             "rack_errors": None if rack is None else rack.errors, "drives": "process" if rack is None else "local"}
@@ -104,7 +111,10 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=60.0, help="realtime mode: s")
     p.add_argument("--channel", default=None, help="default: a fresh virtual channel; or vcan0")
     p.add_argument("--drives-process", action="store_true", help="the drives in a second process (SocketCAN)")
+    p.add_argument("--switch-interval", type=float, default=None, help="sys.setswitchinterval (s); default 5 ms")
     a = p.parse_args()
+    if a.switch_interval is not None:
+        sys.setswitchinterval(a.switch_interval)
     if a.drives_process and not (a.channel or "").startswith("vcan"):
         p.error("--drives-process needs --channel vcan0 (a virtual channel is one process's own)")
     cycle = 1.0 / a.rate
