@@ -79,11 +79,12 @@ def run_arm_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
                             log_dir=log_dir, still_depth=plan.container.fill_depth, realtime=realtime)
         if setup.held is not None:
             setup.held.source = rig
-        poses = np.empty((len(stream_q), 4, 4))
+        poses = np.tile(np.eye(4), (len(stream_q), 1, 1))
         levels = np.empty((len(stream_q), 2)) if setup.kind == "can" else None
 
         def record(k: int, _fb) -> None:
-            poses[k] = world.link_transform("container")
+            kin = rig.motion.state       # the container frame as the rig read it at the end of this cycle
+            poses[k, :3, :3], poses[k, :3, 3] = kin.rotation, kin.position
             if levels is not None:
                 levels[k] = setup.master_levels()
 

@@ -46,6 +46,8 @@ class ArmWorld(SteppedWorld):
         pb.setTimeStep(physics_dt, physicsClientId=self.client)
         self.arm.reset(initial_q)
         self.arm.set_position_targets(np.asarray(initial_q, dtype=float))
+        self._state_at = -1     # the clock's step at which `_state` was read (-1: not yet)
+        self._state: tuple[np.ndarray, np.ndarray] = (np.zeros(0), np.zeros(0))
 
     # --- JointPlant (clock, step and observers in SteppedWorld) ---------------------------------------------
     def set_joint_targets(self, position: np.ndarray, velocity: np.ndarray) -> None:
@@ -55,12 +57,17 @@ class ArmWorld(SteppedWorld):
         self.arm.set_position_targets(q)
 
     def _velocity_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
-        q, _ = self.arm.joint_states()
+        q, _ = self.joint_state()
         gain = self.arm.position_gain / self._dt
         self.arm.set_velocity_targets((end - start) / (steps * self._dt) + gain * (start - q))
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.arm.joint_states()
+        """Read-only arrays, read once per advance of the clock (a driver asks before and after every cycle)."""
+        if self._state_at != self._steps:
+            q, qd = self.arm.joint_states()
+            q.flags.writeable = qd.flags.writeable = False
+            self._state, self._state_at = (q, qd), self._steps
+        return self._state
 
     # --- for the recorder and the liquid plant ------------------------------------------------------------
     def link_transform(self, name: str) -> np.ndarray:

@@ -43,13 +43,13 @@ class ContainerMotion:
     def _read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         s = pb.getLinkState(self.body, self.link, computeLinkVelocity=1, computeForwardKinematics=1,
                             physicsClientId=self.client)
-        com, frame, quat = np.array(s[0]), np.array(s[4]), s[5]
-        v_com, w = np.array(s[6]), np.array(s[7])
+        (cx, cy, cz), frame, quat, (vx, vy, vz), w = s[0], s[4], s[5], s[6], s[7]
         rot = np.array(pb.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        r = frame - com
-        # omega x r written out: np.cross costs ~50 us per call, a third of the physics step
-        v = v_com + np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]])
-        return frame, rot, v, w
+        rx, ry, rz = frame[0] - cx, frame[1] - cy, frame[2] - cz
+        wx, wy, wz = w
+        # v_com + omega x r written out on floats: numpy's per-call cost on 3-vectors is most of a read
+        v = np.array([vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx])
+        return np.array(frame), rot, v, np.array(w)
 
     def update(self, span: float | None = None) -> ContainerKinematics:
         """Call once every `dt` (after the physics step that ends it). With window 1, `span` (s) is the time

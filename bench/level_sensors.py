@@ -108,8 +108,8 @@ class LevelSensorPair:
         true = self.true_levels()
         meas = true + s.noise_std * self._rng.standard_normal(2) if s.noise_std > 0 else true.copy()
         if s.resolution > 0:
-            meas = np.round(meas / s.resolution) * s.resolution
-        self._line.append((t, np.clip(meas, 0.0, s.full_scale), true))
+            meas = np.rint(meas / s.resolution) * s.resolution   # np.round's own kernel, without its wrapper
+        self._line.append((t, np.minimum(np.maximum(meas, 0.0), s.full_scale), true))   # = np.clip, ufuncs
         t_meas, levels, true_then = self._line[0]  # before the line fills, the first reading repeats
         return LevelSample(t, t_meas, levels, true_then)
 

@@ -108,7 +108,8 @@ class LiquidRig:
         self._steps = end
         dt = self._physics_dt
         kin = self.motion.update((end - start) * dt)
-        f, w, a = container_inputs(kin.acceleration, kin.rotation, kin.omega, kin.alpha, g=GRAVITY)
+        f, w, a = (v.tolist() for v in container_inputs(kin.acceleration, kin.rotation, kin.omega, kin.alpha,
+                                                         g=GRAVITY))   # floats: the plant's step is scalar code
         if self.invalid_at is None and f[2] < MIN_G_EFF * GRAVITY:
             # the container drops faster than the liquid would fall (a quick stop's deceleration spike): the liquid
             # leaves the bottom and the linear model has no answer; the plant freezes and the run says when

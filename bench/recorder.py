@@ -17,6 +17,52 @@ import rerun.urdf as rru
 TIMELINE = "sim_time"
 
 
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of xyzw quaternions, broadcast over leading axes."""
+    ax, ay, az, aw = np.moveaxis(a, -1, 0)
+    bx, by, bz, bw = np.moveaxis(b, -1, 0)
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+
+
+def joint_transform_columns(joint: rru.UrdfJoint, q: np.ndarray) -> rr.ComponentColumnList:
+    """`joint.compute_transform_columns(q, clamp=False)`, vectorised for a revolute joint: origin (xyz, rpy)
+    then the turn q about the axis, as rerun's URDF support composes it. Rerun's version builds Python lists
+    of every quaternion, which was a third of the recording's time; the first samples are checked against it,
+    and any other joint type (or a mismatch) uses it as is."""
+    reference = joint.compute_transform_columns(q[:2].tolist(), clamp=False)
+    if joint.joint_type not in ("revolute", "continuous") or len(q) < 2:
+        return joint.compute_transform_columns(q.tolist(), clamp=False)
+    roll, pitch, yaw = joint.origin_rpy
+    half = 0.5 * np.array([roll, pitch, yaw])
+    c, s = np.cos(half), np.sin(half)
+    qx, qy, qz = ([s[0], 0, 0, c[0]], [0, s[1], 0, c[1]], [0, 0, s[2], c[2]])
+    origin = _quat_mul(_quat_mul(np.array(qz), np.array(qy)), np.array(qx))          # R = Rz Ry Rx (URDF)
+    axis = np.asarray(joint.axis, dtype=float)
+    turn = np.column_stack([np.outer(np.sin(0.5 * q), axis / np.linalg.norm(axis)), np.cos(0.5 * q)])
+    quat = _quat_mul(origin, turn)
+    n = len(q)
+    cols = rr.Transform3D.columns(translation=np.tile(np.asarray(joint.origin_xyz, dtype=float), (n, 1)),
+                                  quaternion=quat, parent_frame=[joint.parent_link] * n,
+                                  child_frame=[joint.child_link] * n)
+    if not _same_columns(cols, reference, 2):
+        return joint.compute_transform_columns(q.tolist(), clamp=False)
+    return cols
+
+
+def _same_columns(cols: rr.ComponentColumnList, reference: rr.ComponentColumnList, n: int) -> bool:
+    """The first n rows of every component column equal (float32 to 1e-6, strings exactly)."""
+    got = {c.component_descriptor().component: c.as_arrow_array() for c in cols}
+    for ref in reference:
+        name = ref.component_descriptor().component
+        if name not in got:
+            return False
+        a, b = got[name].slice(0, n).to_pylist(), ref.as_arrow_array().slice(0, n).to_pylist()
+        if a != b and not np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float), atol=1e-6):
+            return False
+    return True
+
+
 class RerunRecorder:
     """One recording, saved to `rrd_path`. Call the `log_*` methods, then `close()`."""
 
@@ -44,8 +90,8 @@ class RerunRecorder:
             joint = tree.get_joint_by_name(name)
             if joint is None:
                 raise KeyError(f"joint {name!r} is not in the URDF logged under {prefix!r}")
-            cols = joint.compute_transform_columns(np.asarray(q[:, k], dtype=float).tolist(), clamp=False)
-            self.rec.send_columns(f"{prefix}/joint_transforms/{name}", indexes=times, columns=cols)
+            self.rec.send_columns(f"{prefix}/joint_transforms/{name}", indexes=times,
+                                  columns=joint_transform_columns(joint, np.asarray(q[:, k], dtype=float)))
 
     def place_in_frame(self, entity: str, frame: str) -> None:
         """Put an entity's data in a named (URDF) frame, e.g. the arm's `base_link`, rather than its implicit

@@ -24,6 +24,7 @@ class SimDriver(Driver):
                              f"({plant.physics_dt} s)")
         self.plant = plant
         self.steps_per_cycle = round(steps)
+        self._windows = np.array([ax.following_error_window for ax in self.axes])
         self._states = [DriveState.SWITCH_ON_DISABLED] * self.n_axes
         self._faults: list[str] = []
         q, _ = plant.joint_state()
@@ -41,13 +42,13 @@ class SimDriver(Driver):
         return self.read()
 
     def _write(self, setpoints: np.ndarray) -> None:
-        if not all(s is DriveState.OPERATION_ENABLED for s in self._states):
+        if self._states.count(DriveState.OPERATION_ENABLED) != self.n_axes:
             raise DriverError(f"setpoints refused: drives are {sorted({s.value for s in self._states})}, "
                               "not operation_enabled")
         self._target = setpoints.copy()
 
     def sync(self) -> Feedback:
-        running = all(s is DriveState.OPERATION_ENABLED for s in self._states)
+        running = self._states.count(DriveState.OPERATION_ENABLED) == self.n_axes
         if running:
             # CSP: the demand runs linearly from the last setpoint to this one over the cycle (the plant's
             # `move_cycle`; step k of it targets the point at k/n with the cycle's velocity as feed-forward)
@@ -67,6 +68,8 @@ class SimDriver(Driver):
 
     def _monitor_following_error(self, fb: Feedback) -> None:
         err = np.abs(fb.following_error)
+        if not np.any(err > self._windows):
+            return
         for k, ax in enumerate(self.axes):
             if err[k] > ax.following_error_window:
                 self._states[k] = DriveState.FAULT

@@ -69,6 +69,7 @@ class MultiModeSlosh:
         self._sigma_c, self._sigma_b = one, 2.0 * self.nu * m.k**2
         self._inp = np.zeros((2, 2))
         self._points: dict[tuple, tuple] = {}
+        self._z = np.zeros(2 * n + 4)
         self.reset()
 
     # --- discretisation -------------------------------------------------------------------------------------
@@ -148,10 +149,9 @@ class MultiModeSlosh:
         self._f, self._a = (float(fx), float(fy), float(fz)), (float(ay), float(-ax))
         self._t += dt
 
-    def _free_points(self, points_xy: ArrayLike) -> tuple[np.ndarray, np.ndarray, tuple, tuple[int, ...]]:
-        """Points turned into the yaw-free frame, and their tables (`_tables`). The radius is taken BEFORE
-        turning: it does not change with yaw, so the caller's fixed point sets (sensors, plane-fit nodes, surface
-        grid) are validated and tabulated once and then only turned by the current yaw."""
+    def _point_set(self, points_xy: ArrayLike) -> tuple:
+        """The tables of a point set (`_tables`), validated and built once: the bench asks for the same few sets
+        (sensors, plane-fit nodes, surface grid) every sample."""
         p = np.asarray(points_xy, dtype=float)
         key = (p.shape, p.tobytes())
         hit = self._points.get(key)
@@ -159,15 +159,22 @@ class MultiModeSlosh:
             hit = self._tables(p)
             if len(self._points) < _POINT_SETS:
                 self._points[key] = hit
-        x, y, tables, shape = hit
+        return hit
+
+    def _free_points(self, points_xy: ArrayLike) -> tuple[np.ndarray, np.ndarray, tuple, tuple[int, ...]]:
+        """Points turned into the yaw-free frame, and their tables. The radius is taken BEFORE turning: it does
+        not change with yaw, so a fixed point set is tabulated once and then only turned by the current yaw."""
+        x, y, tables, shape, _ = self._point_set(points_xy)
         if self._yaw != 0.0:
             c, s = math.cos(self._yaw), math.sin(self._yaw)
             x, y = c * x - s * y, s * x + c * y
         return x, y, tables, shape
 
-    def _tables(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple, tuple[int, ...]]:
-        """Validated (x, y), and per point: radial table g (P, n), static-correction weights 1 - g.c and
-        tail . d_tail, the tail's radial table (P, n_tail)."""
+    def _tables(self, p: np.ndarray) -> tuple:
+        """Validated (x, y); per point the radial table g (P, n), the static-correction weights rest = 1 - g.c
+        and tail = tail radial . d_tail, the tail's radial table (P, n_tail); and the elevation as two linear
+        maps of the state z = [A_cos, A_sin, alpha/g_eff, q/g_eff]: eta = cos(yaw) K1 z + sin(yaw) K2 z (the
+        points turned into the yaw-free frame, written out)."""
         if p.shape[-1:] != (2,) or not np.all(np.isfinite(p)):
             raise ValueError(f"points_xy has shape {p.shape}: must be finite, shape (..., 2) in m")
         flat = p.reshape(-1, 2)
@@ -176,31 +183,51 @@ class MultiModeSlosh:
             raise ValueError(f"points_xy: must lie within the inner radius {self.modes.radius} m of the axis")
         g = self.modes.radial(r)
         gt = self._tail_radial(r)
-        return flat[:, 0].copy(), flat[:, 1].copy(), (g, 1.0 - g @ self.modes.c, gt @ self._d_tail, gt), p.shape[:-1]
+        rest, tail = 1.0 - g @ self.modes.c, gt @ self._d_tail
+        x, y = flat[:, 0].copy(), flat[:, 1].copy()
+        X, Y = x[:, None], y[:, None]
+        k1 = np.hstack([g * X, g * Y, (tail * x)[:, None], (tail * y)[:, None], -(rest * x)[:, None],
+                        -(rest * y)[:, None]])
+        k2 = np.hstack([-g * Y, g * X, -(tail * y)[:, None], (tail * x)[:, None], (rest * y)[:, None],
+                        -(rest * x)[:, None]])
+        return x, y, (g, rest, tail, gt), p.shape[:-1], (k1, k2)
 
     def _fam(self) -> tuple[np.ndarray, np.ndarray]:
         """Per family: q = f + h alpha and alpha, yaw-free frame."""
         a = np.array(self._a)
         return np.array(self._f[:2]) + self.modes.depth * a, a
 
-    def elevation(self, points_xy: ArrayLike) -> np.ndarray:
-        x, y, (g, rest, tail, _), shape = self._free_points(points_xy)
-        coef = g @ self.amplitudes.T  # (P, 2)
+    def _elevation_state(self) -> np.ndarray:
+        """z of `_tables`: the modal amplitudes, then the static correction's inputs over g_eff (or zeros)."""
+        z = self._z
+        n = self.modes.n
+        z[: 2 * n] = (-self._u.imag / self._wd).ravel()
         if self.static_correction:
-            q, a = self._fam()
-            coef = coef + (np.outer(tail, a) - np.outer(rest, q)) / self._f[2]
-        return (coef[:, 0] * x + coef[:, 1] * y).reshape(shape)
+            a0, a1 = self._a
+            fz, h = self._f[2], self.modes.depth
+            z[2 * n:] = (a0 / fz, a1 / fz, (self._f[0] + h * a0) / fz, (self._f[1] + h * a1) / fz)
+        return z
+
+    def elevation(self, points_xy: ArrayLike) -> np.ndarray:
+        _, _, _, shape, (k1, k2) = self._point_set(points_xy)
+        z = self._elevation_state()
+        eta = k1 @ z
+        if self._yaw != 0.0:
+            eta = math.cos(self._yaw) * eta + math.sin(self._yaw) * (k2 @ z)
+        return eta.reshape(shape)
 
     def _tail_radial(self, r: np.ndarray) -> np.ndarray:
         return self._tail.radial(r)[:, self._tail_slice]
 
     def surface_slope(self) -> tuple[float, float]:
-        s = 0.5 * (self.amplitudes @ self.modes.k)
+        s0, s1 = (-0.5 * (self._u.imag / self._wd) @ self.modes.k).tolist()   # 0.5 A.k per family
         if self.static_correction:
-            q, a = self._fam()
-            s = s + (-q * self._plane_rest_centre + a * self._tail_centre) / self._f[2]
+            (f0, f1, fz), (a0, a1), h = self._f, self._a, self.modes.depth
+            rc, tc = self._plane_rest_centre, self._tail_centre
+            s0 += (-(f0 + h * a0) * rc + a0 * tc) / fz
+            s1 += (-(f1 + h * a1) * rc + a1 * tc) / fz
         c, sn = math.cos(self._yaw), math.sin(self._yaw)
-        return float(c * s[0] + sn * s[1]), float(-sn * s[0] + c * s[1])
+        return c * s0 + sn * s1, -sn * s0 + c * s1
 
     def bottom_pressure(self, points_xy: ArrayLike) -> np.ndarray:
         """Gauge pressure (Pa) on the inner bottom: rho [g_eff h + sum sech_m (g A_m + c_m q) psi_m - f.x - alpha chi].
