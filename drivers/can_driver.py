@@ -192,13 +192,16 @@ class CanDriver(Driver):
         return self._fb
 
     def _wait_tpdos(self, tolerant: bool) -> tuple[bool, list[int]]:
-        """Wait (at most sync_timeout) for every TPDO of this SYNC. While running (`tolerant`), a burst that
-        went quiet with TPDOs still missing is over: the cycle goes on, the monitor judges it. Quiet means no new
-        TPDO for `burst_gap` or three times the longest complete answer of the last 200 cycles, whichever is
-        longer (a slow host or a remote rack answers slowly, and that is no fault)."""
+        """Wait (at most sync_timeout) for every TPDO of this SYNC. While running (`tolerant`) the cycle goes on
+        without them, and the monitor judges it: as fast as possible, only after sync_timeout (a stalled host is
+        no lost frame, and the wait costs time only when a frame really is lost); in real time, or while
+        stopping, once the burst went quiet with TPDOs still missing. Quiet means no new TPDO for `burst_gap` or
+        three times the longest complete answer of the last 200 cycles, whichever is longer (a slow host or a
+        remote rack answers slowly, and that is no fault)."""
         sent = time.monotonic()
         deadline = sent + self.sync_timeout
         gap = max(self.burst_gap, 3 * max(self._answer_times, default=0.0))
+        by_quiet = tolerant and (self.realtime or self._stopping)
         seen = -1
 
         def complete() -> bool:
@@ -208,10 +211,10 @@ class CanDriver(Driver):
             while not complete():
                 left = deadline - time.monotonic()
                 quiet = self._rx_frames == seen and (self._rx_frames > 0 or self._stopping)
-                if left <= 0 or (tolerant and quiet):
+                if left <= 0 or (by_quiet and quiet):
                     break
                 seen = self._rx_frames
-                self._rx.wait_for(complete, min(left, gap) if tolerant else left)
+                self._rx.wait_for(complete, min(left, gap) if by_quiet else left)
             ok = self._received >= self._expected
             if ok:
                 self._answer_times.append(time.monotonic() - sent)

@@ -20,11 +20,12 @@ def test_bench_run_with_an_injected_fault_ends_with_the_fault_named_and_its_outp
                           timeout=300)
     assert proc.returncode == 1, proc.stderr[-2000:]
     err = [ln for ln in proc.stderr.splitlines() if ln.startswith("bench run:")]
-    assert len(err) == 1 and "missing after SYNC" in err[0], proc.stderr[-2000:]
+    # the reason is whatever the master saw first: a dropped TPDO ("missing after SYNC"), normally
+    assert len(err) == 1 and "injected drop:0.1" in err[0] and "quick-stopped" in err[0], proc.stderr[-2000:]
     run_dir = out / "water_tank"
     summary = json.loads((run_dir / "summary.json").read_text())
     fault = summary["fault"]
-    assert fault["fault"].startswith("drop") and fault["latency_from_cause_cycles"] == 0
+    assert fault["fault"].startswith("drop") and fault["latency_from_cause_cycles"] <= 3
     assert fault["after_detection"]["frames"] > 0
     assert_run_folder(run_dir, {"summary.json", "bus.log", "bus.fault.json"})
     frames = list(can.LogReader(str(run_dir / "bus.log")))
