@@ -128,7 +128,9 @@ def main() -> None:
             f"{AT_SYNC}, {a.seeds} seeds, {a.cycles} cycles each)\n\nWritten by `python benchmarks/faults.py "
             f"--seeds {a.seeds} --cycles {a.cycles}`; semantics in docs/faults.md. 'first sign' is the first "
             "cycle whose answers showed the fault; heartbeat runs are paced to the wall clock (consumer time "
-            "150 ms).\n\n")
+            "150 ms), the others run as fast as possible, where the master waits sync_timeout (0.5 s) for a "
+            "missing TPDO before the cycle is judged: hence the ~500 wall ms of a lost frame (in real time it is "
+            "the quiet gap, 20 ms or more).\n\n")
     a.out.write_text(head + table(rows))
     print(a.out.read_text())
 
