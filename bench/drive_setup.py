@@ -127,7 +127,8 @@ def _faulty_pair(spec: FaultSpec, plant: JointPlant, axes: tuple[AxisLimits, ...
     def record() -> None:
         if log is not None:
             doc = injector.record() | {"detected": driver.detected, "cause_sync": driver.monitor.cause_sync,
-                                       "tolerated_missing_cycles": driver.monitor.tolerated_misses}
+                                       "tolerated_missing_cycles": driver.monitor.tolerated_misses,
+                                       "late_tpdos": driver.monitor.late_tpdos}
             (log.parent / FAULT_RECORD).write_text(json.dumps(doc, indent=2) + "\n")
 
     driver.close_hooks.append(record)

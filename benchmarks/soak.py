@@ -46,13 +46,18 @@ def soak(duration: float, rate: float, window: float) -> dict:
         first_sync: float | None = None
         k = 0
         missed0 = driver.missed_cycles
-        while (now := time.perf_counter()) - t0 < duration:
+        faults: list[str] = []
+        while (now := time.perf_counter()) - t0 < duration and not faults:
             w_end = now + window
             while time.perf_counter() < w_end and time.perf_counter() - t0 < duration:
                 t = k * cycle
                 driver.write(start + 0.05 * np.sin(2 * np.pi * 0.5 * t + phase) - 0.05 * np.sin(phase))
-                driver.sync()
+                fb = driver.sync()
                 k += 1
+                if fb.faults:          # e.g. a TPDO that missed its cycle: the soak ends there, as a run would
+                    faults = list(fb.faults)
+                    driver.quick_stop()
+                    break
             syncs = np.array(driver.sync_times)
             driver.sync_times.clear()
             if first_sync is None and len(syncs):
@@ -70,6 +75,7 @@ def soak(duration: float, rate: float, window: float) -> dict:
     grid = (k - 1 + total_missed) * cycle
     first, last = windows[0], windows[-1]
     return {"axes": len(AXES), "rate_hz": rate, "duration_s": duration, "cycles": k, "missed_cycles": total_missed,
+            "faults": faults, "ran_s": windows[-1]["t_s"],
             "period_drift_s": last["period_mean_s"] - first["period_mean_s"],
             "schedule_drift_s": (last["last_sync"] - first_sync) - grid if first_sync is not None else None,
             "memory_growth": (last["rss_mb"] - first["rss_mb"]) / first["rss_mb"],

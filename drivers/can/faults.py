@@ -43,10 +43,13 @@ class BusMonitor:
     (duplicated or late: a synchronous PDO comes exactly once per SYNC); a TPDO missing; a node whose heartbeat is
     older than the consumer time.
 
-    A missing TPDO is a fault in the cycle it is missed (`miss_limit` = 1): the bench dry-runs a command stream
-    before any motor moves, and a lossy cyclic exchange is a defect of the bus to be fixed, not averaged away. A
-    monitor for a bus known to be lossy may tolerate `miss_limit` - 1 consecutive misses per TPDO (its values are
-    held) and up to `loss_limit` of the TPDOs of the last `loss_window` SYNCs; `tolerated_misses` counts them.
+    A TPDO missing after its SYNC is pending until the next SYNC goes out: if it arrived by then it was late
+    (counted in `late_tpdos`, no fault: the host or the rack was slow, and the dry-run report shows the missed
+    deadlines), if not it was lost, and the next `check()` names it (one cycle after the first sign). The bench
+    dry-runs a command stream before any motor moves, and a cyclic exchange that loses frames is a defect of the
+    bus to be fixed, not averaged away: one lost TPDO is a fault (`miss_limit` = 1). A monitor for a bus known to
+    be lossy may instead tolerate `miss_limit` - 1 consecutive misses per TPDO (its values are held) and up to
+    `loss_limit` of the TPDOs of the last `loss_window` SYNCs; `tolerated_misses` counts them.
     """
 
     def __init__(self, tpdo_nodes: dict[int, int], consumer_s: float, miss_limit: int = 1, loss_window: int = 20,
@@ -65,6 +68,9 @@ class BusMonitor:
         self._checked: dict[int, int] = {}
         self.cause_sync: int | None = None      # the SYNC whose answers first showed the fault detected
         self._late: list[tuple[int, int]] = []
+        self._pending: dict[int, int] = {}      # strict: COB-ID -> the SYNC after which it was missing
+        self._lost: list[tuple[int, int]] = []  # strict: (COB-ID, SYNC) still missing when the next SYNC went out
+        self.late_tpdos = 0                     # strict: TPDOs that came after their cycle was judged
         self._lock = threading.Lock()
 
     def on_frame(self, msg: can.Message) -> None:
@@ -75,18 +81,26 @@ class BusMonitor:
                 self.counts[msg.arbitration_id] = self.counts.get(msg.arbitration_id, 0) + 1
 
     def new_window(self) -> None:
-        """Called just before a SYNC goes out: a TPDO that came again after its cycle was checked was late."""
+        """Called just before a SYNC goes out: a TPDO that came again after its cycle was checked was late
+        (duplicated or late, a fault); one missing at the check and here now was late; one still missing, lost."""
         with self._lock:
             for cob, n in self.counts.items():
                 if n > 1 and self._checked.get(cob, 0) <= 1 and cob in self.tpdo_nodes:
                     self._late.append((cob, n))
-            self.counts, self._checked = {}, {}
+            for cob, sync in self._pending.items():
+                if self.counts.get(cob, 0) == 1:
+                    self.late_tpdos += 1
+                elif self.counts.get(cob, 0) == 0:
+                    self._lost.append((cob, sync))
+            self.counts, self._checked, self._pending = {}, {}, {}
 
     def check(self, sync: int, heartbeats: dict[int, float], now: float) -> list[str]:
         """Fault lines of the cycle just closed (SYNC number `sync`); empty when the bus is healthy."""
         with self._lock:
-            counts, errors, late = dict(self.counts), self.errors, self._late
-            self.errors, self._late, self._checked = [], [], counts
+            counts, errors, late, gone = dict(self.counts), self.errors, self._late, self._lost
+            self.errors, self._late, self._lost, self._checked = [], [], [], counts
+            if self.miss_limit == 1:
+                self._pending = {cob: sync for cob in self.tpdo_nodes if counts.get(cob, 0) == 0}
         out: list[str] = []
         causes: list[int] = []
         for cls in sorted(set(errors)):
@@ -102,12 +116,17 @@ class BusMonitor:
             if n > 1:
                 out.append(f"node {node}: TPDO 0x{cob:03X} received {n} times after SYNC {sync}: duplicated or late")
                 causes.append(sync)
+            if self.miss_limit == 1:
+                continue
             self.misses[cob] = self.misses[cob] + 1 if n == 0 else 0
             if self.misses[cob] >= self.miss_limit:
-                out.append(f"node {node}: TPDO 0x{cob:03X} missing after SYNC {sync}" if self.misses[cob] == 1 else
-                           f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
+                out.append(f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
                            f"(up to SYNC {sync})")
                 causes.append(sync - self.misses[cob] + 1)
+        for cob, k in gone:
+            out.append(f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} of SYNC {k} lost: missing after it and not "
+                       "received before the next SYNC")
+            causes.append(k)
         lost = sum(1 for cob in self.tpdo_nodes if counts.get(cob, 0) == 0)
         self._losses.append((sync, lost))
         expected = self._losses.maxlen * len(self.tpdo_nodes)
@@ -115,7 +134,7 @@ class BusMonitor:
             out.append(f"bus: {total} of the {expected} TPDOs expected in the last {self._losses.maxlen} SYNCs "
                        f"missing (> {self.loss_limit:.0%}, up to SYNC {sync})")
             causes.append(next(k for k, n in self._losses if n))
-        if lost and not out:
+        if lost and not out and self.miss_limit > 1:
             self.tolerated_misses += 1
         for node, last in sorted(heartbeats.items()):
             if now - last > self.consumer_s:

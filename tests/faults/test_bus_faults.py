@@ -30,10 +30,10 @@ def _assert_stopped(run, faulted: int | None = None) -> None:
 
 
 @pytest.mark.parametrize(("fault", "what"), [
-    ("drop:0.01", "missing after SYNC"),
-    ("drop:0.1", "missing after SYNC"),
-    ("delay:1", "missing after SYNC"),
-    ("delay:5", "missing after SYNC"),     # a frame held back is missing in its own cycle first
+    ("drop:0.01", "lost: missing after it"),
+    ("drop:0.1", "lost: missing after it"),
+    ("delay:1", "duplicated or late"),       # held back one cycle: it comes after the next SYNC, beside its own
+    ("delay:5", "lost: missing after it"),   # held back up to 5 cycles: not there before the next SYNC
     ("duplicate:0.1", "duplicated or late"),
     ("error:1", "error frame (class 0x004)"),
     ("busoff", "bus-off"),
@@ -42,8 +42,8 @@ def test_bus_fault_is_detected_within_three_cycles_and_every_drive_quick_stops(f
     run = run_with_fault(fault)
     assert what in run.driver.detected["reason"], run.driver.detected
     assert run.latency_cycles <= 3
-    if fault.startswith("drop"):    # the first dropped TPDO is the fault: seen in the cycle that should carry it
-        assert run.latency_cycles == 0 and run.record["counts"]["dropped"] >= 1
+    if fault.startswith("drop"):    # the first dropped TPDO is the fault: named once the next SYNC went out
+        assert run.latency_cycles == 1 and run.record["counts"]["dropped"] >= 1
     _assert_stopped(run)
 
 

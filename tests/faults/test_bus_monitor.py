@@ -1,5 +1,6 @@
-"""The bus monitor's rules on synthetic frame counts: strict by default (a TPDO missing once is a fault in that
-cycle), and a tolerant configuration that holds values for `miss_limit` - 1 consecutive misses."""
+"""The bus monitor's rules on synthetic frame counts: strict by default (a TPDO that never comes is a fault one
+cycle after it was due; one that comes before the next SYNC was late, counted, no fault), and a tolerant
+configuration that holds values for `miss_limit` - 1 consecutive misses."""
 
 from __future__ import annotations
 
@@ -11,19 +12,39 @@ from drivers.can.faults import BusMonitor
 TPDOS = {0x181: 1, 0x182: 2}
 
 
-def _cycle(mon: BusMonitor, sync: int, present: tuple[int, ...]) -> list[str]:
-    mon.new_window()
+def _frames(mon: BusMonitor, present: tuple[int, ...]) -> None:
     for cob in present:
         mon.on_frame(can.Message(arbitration_id=cob, data=bytes(8), is_extended_id=False))
+
+
+def _cycle(mon: BusMonitor, sync: int, present: tuple[int, ...]) -> list[str]:
+    mon.new_window()
+    _frames(mon, present)
     return mon.check(sync, {}, 0.0)
 
 
-def test_strict_monitor_faults_on_the_first_missing_tpdo_and_names_it() -> None:
+def test_strict_monitor_names_a_tpdo_that_never_comes_one_cycle_after_it_was_due() -> None:
     mon = BusMonitor(TPDOS, consumer_s=0.1)
     assert _cycle(mon, 1, (0x181, 0x182)) == []
-    out = _cycle(mon, 2, (0x181,))
-    assert out == ["node 2: TPDO 0x182 missing after SYNC 2"]
-    assert mon.cause_sync == 2
+    assert _cycle(mon, 2, (0x181,)) == []            # pending: it may still come before the next SYNC
+    out = _cycle(mon, 3, (0x181, 0x182))
+    assert out == ["node 2: TPDO 0x182 of SYNC 2 lost: missing after it and not received before the next SYNC"]
+    assert mon.cause_sync == 2 and mon.late_tpdos == 0
+
+
+def test_strict_monitor_counts_a_tpdo_that_comes_after_its_check_but_before_the_next_sync_as_late() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.1)
+    assert _cycle(mon, 1, (0x181,)) == []
+    _frames(mon, (0x182,))                           # after the check, before SYNC 2
+    assert _cycle(mon, 2, (0x181, 0x182)) == [] and _cycle(mon, 3, (0x181, 0x182)) == []
+    assert mon.late_tpdos == 1 and mon.cause_sync is None
+
+
+def test_a_late_tpdo_that_arrives_after_the_next_sync_shows_as_duplicated_or_late() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.1)
+    assert _cycle(mon, 1, (0x181,)) == []
+    out = _cycle(mon, 2, (0x181, 0x182, 0x182))      # the late one and its own
+    assert out[0] == "node 2: TPDO 0x182 received 2 times after SYNC 2: duplicated or late"
 
 
 def test_tolerant_monitor_holds_two_misses_and_faults_on_the_third() -> None:
