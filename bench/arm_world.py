@@ -42,7 +42,7 @@ class ArmWorld(SteppedWorld):
     def __init__(self, urdf_path: Path, initial_q: np.ndarray, physics_dt: float = 1e-3) -> None:
         super().__init__(physics_dt)
         self.client = pb.connect(pb.DIRECT)
-        self.arm = PyBulletArm(self.client, urdf_path)
+        self.arm = PyBulletArm(self.client, urdf_path, collision_shapes=False)   # it touches nothing
         pb.setTimeStep(physics_dt, physicsClientId=self.client)
         self.arm.reset(initial_q)
         self.arm.set_position_targets(np.asarray(initial_q, dtype=float))

@@ -4,11 +4,14 @@ The client is passed in (the bench's plant owns the world); by default this conf
 gravity 9.81 m/s^2 along -z, a 1 ms physics step. The base is fixed. Inertias are taken from the URDF
 (URDF_USE_INERTIA_FROM_FILE; PyBullet otherwise recomputes them from the collision shapes), PyBullet's default
 link damping is zeroed, and the default velocity motors PyBullet puts on every joint are switched off (zero
-force), so only `set_position_targets` drives the joints.
+force), so only `set_position_targets` (or `set_velocity_targets`) drives the joints. With
+`collision_shapes=False` the body has no collision shapes: the same motion, cheaper (`without_collisions`).
 """
 
 from __future__ import annotations
 
+import tempfile
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +28,21 @@ POSITION_GAIN = 0.05
 VELOCITY_GAIN = 1.0
 
 
+def without_collisions(urdf_path: Path, out_dir: Path) -> str:
+    """A copy of the URDF without its <collision> elements, in out_dir: for a world in which the arm touches
+    nothing. Self-collision is off (no URDF_USE_SELF_COLLISION) and there is no other body, so the shapes never
+    make a contact, yet PyBullet updates their bounds and pairs every step: the container's walls alone cost
+    ~40 % of a physics step. Masses and inertias come from the <inertial> elements either way
+    (URDF_USE_INERTIA_FROM_FILE), so the motion is bit for bit the same (tests/test_arm_pybullet.py)."""
+    tree = ET.parse(urdf_path)
+    for link in tree.getroot().iter("link"):
+        for shape in link.findall("collision"):
+            link.remove(shape)
+    out = out_dir / urdf_path.name
+    tree.write(out)
+    return str(out)
+
+
 class PyBulletArm:
     """One fixed-base arm body in a PyBullet client, driven joint by joint in POSITION_CONTROL."""
 
@@ -32,14 +50,17 @@ class PyBulletArm:
                  base_pose: tuple[tuple[float, float, float], tuple[float, float, float, float]] = (
                      (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)),
                  configure_world: bool = True, position_gain: float = POSITION_GAIN,
-                 velocity_gain: float = VELOCITY_GAIN) -> None:
+                 velocity_gain: float = VELOCITY_GAIN, collision_shapes: bool = True) -> None:
         self.client, self.spec = client, spec
         self.position_gain, self.velocity_gain = position_gain, velocity_gain
         if configure_world:
             pb.setGravity(0.0, 0.0, -GRAVITY, physicsClientId=client)
             pb.setTimeStep(PHYSICS_STEP, physicsClientId=client)
-        self.body = pb.loadURDF(str(urdf_path), base_pose[0], base_pose[1], useFixedBase=True,
-                                flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        if collision_shapes:
+            self.body = self._load(str(urdf_path), base_pose)
+        else:
+            with tempfile.TemporaryDirectory(prefix="pourbench-dyn-") as tmp:
+                self.body = self._load(without_collisions(Path(urdf_path), Path(tmp)), base_pose)
         self._joints: dict[str, int] = {}
         self._links: dict[str, int] = {pb.getBodyInfo(self.body, physicsClientId=client)[0].decode(): -1}
         for j in range(pb.getNumJoints(self.body, physicsClientId=client)):
@@ -58,6 +79,10 @@ class PyBulletArm:
             pb.changeDynamics(self.body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
         pb.setJointMotorControlArray(self.body, self.joint_indices, pb.VELOCITY_CONTROL,
                                      targetVelocities=[0.0] * 6, forces=[0.0] * 6, physicsClientId=client)
+
+    def _load(self, path: str, base_pose) -> int:
+        return pb.loadURDF(path, base_pose[0], base_pose[1], useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE,
+                           physicsClientId=self.client)
 
     # --- lookup ---------------------------------------------------------------------------------------------
     def joint_index(self, name: str) -> int:

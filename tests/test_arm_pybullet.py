@@ -123,3 +123,31 @@ def test_container_tracks_a_straight_line(arm):
     assert max(rest[200:]) < 0.01e-3  # m, at rest after 0.2 s
     assert max(tilt) < 1e-4  # rad
     assert np.all(np.max(torque, axis=0) < UR5E.max_effort)
+
+
+def test_without_collision_shapes_the_motion_is_bit_for_bit_the_same(tmp_path):
+    """The bench's world drops the collision shapes (the arm touches nothing): same masses, same motion."""
+    from robots.arm_urdf import DEFAULT_URDF_PATH
+
+    q0 = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
+    finals = []
+    for shapes in (True, False):
+        client = pb.connect(pb.DIRECT)
+        try:
+            arm = PyBulletArm(client, DEFAULT_URDF_PATH, collision_shapes=shapes)
+            n_shapes = sum(len(pb.getCollisionShapeData(arm.body, link, physicsClientId=client))
+                           for link in range(-1, pb.getNumJoints(arm.body, physicsClientId=client)))
+            assert (n_shapes > 0) is shapes
+            arm.reset(q0)
+            for k in range(200):
+                arm.set_velocity_targets(0.3 * np.sin(np.arange(6) + 0.01 * k))
+                arm.step()
+            arm.set_velocity_targets(np.zeros(6))   # zero rate, full torque: then a free fall with no motors
+            pb.setJointMotorControlArray(arm.body, arm.joint_indices, pb.VELOCITY_CONTROL, forces=[0.0] * 6,
+                                         physicsClientId=client)
+            arm.step(200)
+            finals.append(np.concatenate(arm.joint_states()))
+        finally:
+            pb.disconnect(client)
+    assert np.abs(finals[0][:6] - q0).max() > 0.1   # it did move
+    np.testing.assert_array_equal(finals[0], finals[1])

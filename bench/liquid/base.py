@@ -75,5 +75,7 @@ def container_inputs(accel_world: ArrayLike, rot_world_from_container: ArrayLike
     rot = np.asarray(rot_world_from_container, dtype=float)
     if rot.shape != (3, 3):
         raise ValueError(f"rot_world_from_container has shape {rot.shape}: must be (3, 3)")
-    f_world = np.asarray(accel_world, dtype=float) + np.array([0.0, 0.0, g])
-    return rot.T @ f_world, rot.T @ np.asarray(omega_world, dtype=float), rot.T @ np.asarray(alpha_world, float)
+    rows = np.array([accel_world, omega_world, alpha_world], dtype=float)   # one product for the three: the
+    rows[0, 2] += g                                                           # bench calls this every cycle
+    f, w, a = rows @ rot      # row v @ rot = rot.T @ v
+    return f, w, a
