@@ -82,7 +82,7 @@ def _rule(reason: str) -> str:
     for key, name in (("EMCY", "EMCY + statusword FAULT"), ("heartbeat lost", "heartbeat older than consumer time"),
                       ("bus-off", "bus-off error frame"), ("error frame", "error frame"),
                       ("TPDOs expected", "TPDO loss over a window"), ("consecutive", "TPDO missing N SYNCs"),
-                      ("missing after SYNC", "TPDO missing after its SYNC"),
+                      ("lost: missing", "TPDO lost (not there by the next SYNC)"),
                       ("duplicated or late", "TPDO twice after one SYNC")):
         if key in reason:
             return name
@@ -128,8 +128,8 @@ def main() -> None:
             f"{AT_SYNC}, {a.seeds} seeds, {a.cycles} cycles each)\n\nWritten by `python benchmarks/faults.py "
             f"--seeds {a.seeds} --cycles {a.cycles}`; semantics in docs/faults.md. 'first sign' is the first "
             "cycle whose answers showed the fault; heartbeat runs are paced to the wall clock (consumer time "
-            "150 ms), the others run as fast as possible, where the master waits sync_timeout (0.5 s) for a "
-            "missing TPDO before the cycle is judged: hence the ~500 wall ms of a lost frame (in real time it is "
+            "150 ms), the others run as fast as possible, where the master waits sync_timeout (1 s here) for a "
+            "missing TPDO before the cycle is judged: hence the ~1000 wall ms of a lost frame (in real time it is "
             "the quiet gap, 20 ms or more).\n\n")
     a.out.write_text(head + table(rows))
     print(a.out.read_text())
