@@ -89,8 +89,8 @@ class Driver(ABC):
         self.axes = tuple(axes)
         self.cycle_time = float(cycle_time)
         # lower, upper, max velocity and acceleration with the checks' 1 % margin, per axis (vectorised checks)
-        self._limits = np.array([[a.lower, a.upper, 1.01 * a.max_velocity, 1.01 * a.max_acceleration]
-                                 for a in self.axes]).T
+        self._limits = tuple(list(x) for x in zip(*[(a.lower, a.upper, 1.01 * a.max_velocity,
+                                                     1.01 * a.max_acceleration) for a in self.axes], strict=True))
         self._last: np.ndarray | None = None
         self._last_v: np.ndarray | None = None   # velocity of the last step; zero after enable or a stop
 
@@ -127,16 +127,22 @@ class Driver(ABC):
         return q
 
     def _within_limits(self, q: np.ndarray) -> bool:
-        """All of `check_setpoints`'s tests at once for every axis (the per-axis loop runs only to name a failure:
-        it is most of a cycle's Python otherwise)."""
+        """All of `check_setpoints`'s tests at once for every axis, on floats (numpy's per-call cost on a few
+        axes is most of a cycle's Python); the per-axis loop then runs only to name a failure."""
         lower, upper, vmax, amax = self._limits
-        ok = np.isfinite(q) & (q >= lower) & (q <= upper)
-        if self._last is not None:
-            v = (q - self._last) / self.cycle_time
-            ok &= np.abs(v) <= vmax
-            if self._last_v is not None:
-                ok &= (self._last_v == 0.0) | (np.abs(v - self._last_v) / self.cycle_time <= amax)
-        return bool(ok.all())
+        ct = self.cycle_time
+        last = None if self._last is None else self._last.tolist()
+        last_v = None if self._last_v is None else self._last_v.tolist()
+        for k, v in enumerate(q.tolist()):
+            if not (math.isfinite(v) and lower[k] <= v <= upper[k]):
+                return False
+            if last is not None:
+                rate = (v - last[k]) / ct
+                if abs(rate) > vmax[k]:
+                    return False
+                if last_v is not None and last_v[k] != 0.0 and abs(rate - last_v[k]) / ct > amax[k]:
+                    return False
+        return True
 
     def write(self, setpoints: np.ndarray) -> None:
         """Hand over one cycle of position setpoints (checked first; nothing is sent when a check fails)."""
