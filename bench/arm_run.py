@@ -15,7 +15,7 @@ import numpy as np
 
 from bench.arm_plan import ArmPlan, plan_arm
 from bench.arm_world import ArmWorld, arm_axes
-from bench.container_motion import ContainerMotion
+from bench.container_motion import CycleMotion
 from bench.drive_setup import open_drives
 from bench.level_sensors import LevelSensorSpec
 from bench.liquid_rig import LiquidRecord, LiquidRig
@@ -83,8 +83,7 @@ def run_arm_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
         levels = np.empty((len(stream_q), 2)) if setup.kind == "can" else None
 
         def record(k: int, _fb) -> None:
-            kin = rig.motion.state       # the container frame as the rig read it at the end of this cycle
-            poses[k, :3, :3], poses[k, :3, 3] = kin.rotation, kin.position
+            rig.motion.pose_into(poses[k])     # the container frame as the rig read it at the end of this cycle
             if levels is not None:
                 levels[k] = setup.master_levels()
 
@@ -121,8 +120,7 @@ def _finish(sc: Scenario, plan: ArmPlan, log: CycleLog, poses: np.ndarray, urdf_
 def liquid_rig(sc: Scenario, world: ArmWorld, plan: ArmPlan) -> LiquidRig:
     """The liquid plant and level sensors of the scenario, reading the container link of the world."""
     # One read per control cycle (window 1): the liquid rig steps the plant once per cycle with its mean acceleration.
-    motion = ContainerMotion(world.client, world.arm.body, world.arm.link_index("container"),
-                             world.physics_dt * sc.bench.steps_per_control)
+    motion = CycleMotion(world.client, world.arm.body, world.arm.link_index("container"))
     s = sc.sensors
     spec = LevelSensorSpec(sample_rate=sc.bench.sensor_rate, noise_std=s.noise_std, resolution=s.resolution,
                            latency_samples=s.latency_samples, transduction=s.transduction,

@@ -18,9 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.container_motion import ContainerMotion
+from bench.container_motion import CycleMotion
 from bench.level_sensors import LevelSensorPair, LevelSensorSpec
-from bench.liquid.base import container_inputs
 from bench.liquid.multimode import MultiModeSlosh
 from robots.container import ContainerGeometry
 from robots.pybullet_arm import GRAVITY
@@ -77,9 +76,9 @@ def surface_grid(radius: float) -> np.ndarray:
 class LiquidRig:
     """Call once per control cycle (an observer of a batched world: it reads `world.steps`); `record()` afterwards.
 
-    `sensor_every`: physics steps per sensor sample. `motion` reads once per call (window 1)."""
+    `sensor_every`: physics steps per sensor sample. `motion` reads the container once per call."""
 
-    def __init__(self, motion: ContainerMotion, container: ContainerGeometry, sensor_spec: LevelSensorSpec,
+    def __init__(self, motion: CycleMotion, container: ContainerGeometry, sensor_spec: LevelSensorSpec,
                  n_modes: int, nu: float, density: float, seed: int, sensor_every: int, physics_dt: float) -> None:
         if sensor_every < 1:
             raise ValueError(f"sensor_every = {sensor_every}: must be >= 1 physics step")
@@ -107,9 +106,9 @@ class LiquidRig:
             return
         self._steps = end
         dt = self._physics_dt
-        kin = self.motion.update((end - start) * dt)
-        f, w, a = (v.tolist() for v in container_inputs(kin.acceleration, kin.rotation, kin.omega, kin.alpha,
-                                                         g=GRAVITY))   # floats: the plant's step is scalar code
+        motion = self.motion
+        motion.update((end - start) * dt)
+        f, w, a = motion.inputs(GRAVITY)
         if self.invalid_at is None and f[2] < MIN_G_EFF * GRAVITY:
             # the container drops faster than the liquid would fall (a quick stop's deceleration spike): the liquid
             # leaves the bottom and the linear model has no answer; the plant freezes and the run says when
@@ -123,7 +122,7 @@ class LiquidRig:
                 self.plant.step((k - at) * dt, f, w, a)
             at = k
             if k == end or k % self.sensor_every == 0 or k % self._surface_every == 0:
-                self._observe(k * dt, kin.acceleration, f[2], k % self._surface_every == 0)
+                self._observe(k * dt, motion.acceleration, f[2], k % self._surface_every == 0)
 
     def _instants(self, start: int, end: int) -> list[int]:
         """Physics steps in (start, end] at which something is read, and `end`, in order."""
@@ -132,13 +131,13 @@ class LiquidRig:
             out.update(range((start // every + 1) * every, end + 1, every))
         return sorted(out)
 
-    def _observe(self, t: float, accel: np.ndarray, g_eff: float, surface: bool) -> None:
+    def _observe(self, t: float, accel: tuple[float, float, float], g_eff: float, surface: bool) -> None:
         sample = self.sensors.poll(t)
         if sample is not None:
             self.last_levels = (float(sample.levels[0]), float(sample.levels[1]))
             sx, sy = self.plant.surface_slope()
             plane = float(self._fit_w @ self.plant.elevation(self._fit_pts))
-            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel.copy(), g_eff))
+            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel, g_eff))
         if surface:
             self._surf_t.append(t)
             self._surf.append(self.plant.elevation(self._grid))
