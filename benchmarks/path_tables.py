@@ -1,8 +1,8 @@
-"""Tables 1-2 of the paper for our planner, the optimum ratios, the stop-rule reading, the model's singular
-margin over the workspace, and Figs. 8-10 analogues. Writes benchmarks/path_tables.md, path_results.json and
-benchmarks/figures/path_*.png.
+"""Tables 1-2 of the paper for our planner, the optimum ratios, the model's singular margin over the workspace,
+Figs. 8-10 analogues, and issue #5's convergence study (ablation, readings, stop rules, common targets).
+Writes benchmarks/path_tables.md, path_results.json and benchmarks/figures/path_*.png.
 
-    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/path_tables.py [--seeds 10]
+    OMP_NUM_THREADS=1 .venv/bin/python benchmarks/path_tables.py [--seeds 10] [--workers 2]
 """
 
 from __future__ import annotations
@@ -20,6 +20,17 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bench.path_plots import plot_paths, plot_tilt  # noqa: E402
+from planner.path.convergence import (  # noqa: E402
+    ABLATION,
+    READINGS,
+    Job,
+    apply_rule,
+    first_reach,
+    improvements,
+    run_jobs,
+    stop_rules,
+    stop_window,
+)
 from planner.path.experiments import DELTAS, delta1_optimum, lattice_for, run_seeds  # noqa: E402
 from planner.path.layout import CROSSING_CASE, DEG, MM, PAPER_CASE, PlannerParams  # noqa: E402
 
@@ -44,10 +55,136 @@ def model_margin_min() -> float:
     return float(min(np.min(model_margin(ox[:, None], oz[None, :], gi)) for gi in g))
 
 
+def _reach(runs, target: float) -> tuple[str, list[int | None]]:
+    r = [first_reach(x.history, target) for x in runs]
+    ok = [v for v in r if v is not None]
+    never = len(r) - len(ok)
+    text = "never" if not ok else f"{np.mean(ok):.1f}" + (f" ({never} never)" if never else "")
+    return text, r
+
+
+def convergence(seeds: tuple[int, ...], workers: int, lattice: float) -> tuple[list[str], dict]:
+    """Issue #5: ablation, readings of the paper, stop-rule sensitivity and common fitness targets, paper case,
+    delta = 0.5; every run to 1000 iterations, stop rules applied to its record afterwards (exact)."""
+    base = PlannerParams()
+    jobs = {name: Job(v) for name, v in ABLATION.items()}
+    jobs |= {name: Job(v) for name, v in READINGS.items()}
+    sched = {f"GA-IPSO, reduce every {e} iterations": Job(ABLATION["IPSO + GA + reduction = GA-IPSO"],
+                                                          replace(base, reduce_every=e)) for e in (1, 2, 10)}
+    jobs |= sched
+    jobs["PSO with n = 60 control points from the start"] = Job(None, n=60)
+    runs = run_jobs(PAPER_CASE, jobs, seeds, workers)
+    pso_runs, ga_runs = runs["PSO (eqs. 9-12)"], runs["IPSO + GA + reduction = GA-IPSO"]
+    w50 = lambda r: stop_window(r.history, base.stall_window)  # noqa: E731
+    pso_final = float(np.mean(apply_rule(pso_runs, w50).fitness))
+    targets = {"PSO's final (W = 50)": pso_final, "1.05 x lattice": 1.05 * lattice, "1.01 x lattice": 1.01 * lattice}
+    out: dict = {"pso_final_mean": pso_final, "lattice": lattice, "targets": targets, "rows": {}}
+    head = ("| variant | best G at 1000 | stop W = 50: iterations / G | "
+            + " | ".join(f"first reach {k} = {v:.2f}" for k, v in targets.items())
+            + " | best improvements (of them not at a reduction step) |")
+    md = ["## Convergence: issue #5 (does GA-IPSO need fewer iterations than PSO?)", "",
+          f"Case `paper`, delta = 0.5, seeds {seeds[0]}..{seeds[-1]}, mean over seeds. Every run goes to 1000 "
+          "iterations and each stop rule is applied to its record afterwards: exact, since a stop rule only reads "
+          "the history (the stopped run is the full run cut short). 'first reach' = the first iteration whose best "
+          f"G is <= the target (lattice optimum G = {lattice:.3f}, an upper bound; mean over the seeds that reach "
+          "it).", "", "### Ablation (components added one at a time; our parameters, zeta = 1.25 / 0.8)", "",
+          head, "|---|---|---|---|---|---|---|"]
+
+    def row(name: str) -> str:
+        rs = runs[name]
+        st = apply_rule(rs, w50)
+        reach = {k: _reach(rs, t) for k, t in targets.items()}
+        imp = [improvements(r) for r in rs]
+        out["rows"][name] = {"final": [r.history[-1] for r in rs], "stop50_iterations": st.iterations,
+                             "stop50_fitness": st.fitness, "reach": {k: v[1] for k, v in reach.items()},
+                             "improvements": imp}
+        i, f = st.mean()
+        return (f"| {name} | {np.mean([r.history[-1] for r in rs]):.2f} | {i:.1f} / {f:.2f} | "
+                + " | ".join(v[0] for v in reach.values())
+                + f" | {np.mean([a for a, _ in imp]):.1f} ({np.mean([b for _, b in imp]):.1f}) |")
+
+    md += [row(n) for n in ABLATION]
+    md += ["", "### Other readings of the paper (GA-IPSO with one thing changed)", "", head,
+           "|---|---|---|---|---|---|---|"]
+    md += [row(n) for n in READINGS]
+    md += ["", "### Our unspecified choices (the reduction schedule; standard PSO's dimension)", "", head,
+           "|---|---|---|---|---|---|---|"]
+    md += [row(n) for n in (*sched, "PSO with n = 60 control points from the start")]
+    rules = stop_rules()
+    md += ["", "### Stop-rule readings: iterations / best G at the stop (both methods under the same rule)", "",
+           "| rule | standard PSO | GA-IPSO | GA-IPSO fewer iterations (seeds fewer / equal / more) | G no worse |",
+           "|---|---|---|---|---|"]
+    out["stop_rules"] = {}
+    for name, rule in rules.items():
+        a, b = apply_rule(pso_runs, rule), apply_rule(ga_runs, rule)
+        (ia, fa), (ib, fb) = a.mean(), b.mean()
+        d = np.sign(np.asarray(b.iterations) - np.asarray(a.iterations))
+        out["stop_rules"][name] = {"pso": {"iterations": a.iterations, "fitness": a.fitness},
+                                   "gaipso": {"iterations": b.iterations, "fitness": b.fitness}}
+        md.append(f"| {name} | {ia:.1f} / {fa:.2f} | {ib:.1f} / {fb:.2f} | {'yes' if ib < ia else 'NO'} "
+                  f"({int(np.sum(d < 0))} / {int(np.sum(d == 0))} / {int(np.sum(d > 0))}) | "
+                  f"{'yes' if fb <= fa else 'NO'} |")
+    rows = out["rows"]
+    fewer = [n for n, v in out["stop_rules"].items()
+             if np.mean(v["gaipso"]["iterations"]) < np.mean(v["pso"]["iterations"])
+             and np.mean(v["gaipso"]["fitness"]) <= np.mean(v["pso"]["fitness"])]
+    imp = rows["IPSO + GA + reduction = GA-IPSO"]["improvements"]
+    t0 = next(iter(targets))
+    ga_reach = [v for v in rows["IPSO + GA + reduction = GA-IPSO"]["reach"][t0] if v is not None]
+
+    def fin(name: str) -> float:
+        return float(np.mean(rows[name]["final"]))
+
+    def reach_txt(name: str, key: str) -> str:
+        return _reach(runs[name], targets[key])[0]
+
+    d1 = np.sign(np.asarray(rows["GA-IPSO, reduce every 1 iterations"]["stop50_iterations"])
+                 - np.asarray(rows["PSO (eqs. 9-12)"]["stop50_iterations"]))
+    r1 = (int(np.sum(d1 < 0)), int(np.sum(d1 == 0)), int(np.sum(d1 > 0)))
+    n60 = [r.n_history.index(60) + 1 for r in ga_runs if 60 in r.n_history]
+    same = [n for n, v in out["stop_rules"].items() if v["gaipso"]["iterations"] == v["pso"]["iterations"]]
+    md += ["", "### What this says", "",
+           f"- Iterations to termination: under {len(fewer)} of the {len(rules)} stop-rule readings does GA-IPSO stop "
+           "in fewer iterations (mean) with a best G no worse" + (f" ({', '.join(fewer)})" if fewer else "")
+           + f". Under {len(same)} readings both stop at the same iteration on every seed (the short windows and "
+           "the literal 'two successive iterations': within the first few iterations, long before either "
+           "converges); under the others GA-IPSO stops later. The paper's 413 vs 791 is not reproduced on any "
+           "reading: a stall rule rewards the method that stalls, and standard PSO stalls first, at a worse G.",
+           f"- Iterations to a common target: GA-IPSO first reaches PSO's final G ({pso_final:.2f}) after "
+           f"{np.mean(ga_reach):.1f} iterations; PSO itself first reaches that mean after "
+           f"{reach_txt('PSO (eqs. 9-12)', t0)} within 1000. Within 5 % of the lattice optimum: GA-IPSO "
+           f"{reach_txt('IPSO + GA + reduction = GA-IPSO', '1.05 x lattice')}, PSO "
+           f"{reach_txt('PSO (eqs. 9-12)', '1.05 x lattice')}.",
+           f"- Which component does it: the random dimensionality reduction. {sum(b for _, b in imp)} of GA-IPSO's "
+           f"{sum(a for a, _ in imp)} improvements of the global best (all seeds) came from the swarm's moves; the "
+           "rest happened at a reduction step (deleting points of the best). Without the reduction, best G at "
+           f"1000 iterations: IPSO {fin('IPSO (eqs. 13-16 gains)'):.2f}, IPSO + GA {fin('IPSO + GA'):.2f}, "
+           f"PSO + GA {fin('PSO + GA'):.2f}, against standard PSO {fin('PSO (eqs. 9-12)'):.2f}: the adaptive gains "
+           "and the GA each make the swarm worse on this problem (180 rounded points on a 163 mm path are a 1 mm "
+           "staircase; a move either rounds back or lengthens it). PSO + reduction alone: "
+           f"{fin('PSO + reduction'):.2f} at 1000, first reach of PSO's final G after "
+           f"{reach_txt('PSO + reduction', t0)} iterations (GA-IPSO {np.mean(ga_reach):.1f}).",
+           f"- The reduction is also what costs GA-IPSO iterations to termination: its best keeps improving by >= 1 "
+           f"step per 50 iterations until n reaches 60 (iteration {min(n60)}..{max(n60)} with our schedule, one block "
+           "of <= 10 points every 5 iterations), then it stalls. The paper gives no schedule; with one block every "
+           "iteration GA-IPSO stops after "
+           f"{np.mean(rows['GA-IPSO, reduce every 1 iterations']['stop50_iterations']):.1f} iterations (PSO "
+           f"{np.mean(rows['PSO (eqs. 9-12)']['stop50_iterations']):.1f}; per seed GA-IPSO fewer / equal / more: "
+           f"{r1[0]} / {r1[1]} / {r1[2]}): the termination count is set by that unstated schedule, not by the "
+           "optimiser's search, so we report it and do not pick it.",
+           "- The fitness gap is the staircase too: standard PSO on 60 control points from the start has best G "
+           f"{np.mean([r.history[0] for r in runs['PSO with n = 60 control points from the start']]):.2f} after one "
+           "iteration, better than either method on 180; the output B-spline paths of both methods have nearly "
+           "the same G (Table 2, path G).", ""]
+    return md, out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=10)
-    seeds = tuple(range(ap.parse_args().seeds))
+    ap.add_argument("--workers", type=int, default=1, help="processes for the convergence section (no CPU times)")
+    args = ap.parse_args()
+    seeds = tuple(range(args.seeds))
     t_start = time.time()
     out: dict = {"seeds": list(seeds), "cases": {}}
     md = ["# Path planning: Tables 1-2, optimum ratios, figures", "",
@@ -142,14 +279,8 @@ def main() -> int:
         md += [f"![paths](figures/path_{case.name}_fig8.png) ![tilt z](figures/path_{case.name}_fig9_tilt_z.png) "
                f"![tilt x](figures/path_{case.name}_fig10_tilt_x.png)", ""]
         out["cases"][case.name] = c
-    # the stop rule: the paper's literal window vs ours
-    md += ["## Stop rule", "", "GA-IPSO, case `paper`, delta = 0.5: iterations with the best fitness required to "
-           "improve by >= 1 step over a window of W iterations.", "", "| W | iterations | fitness |", "|---|---|---|"]
-    out["stop_rule"] = {}
-    for w in (1, 2, 50):
-        st, _ = run_seeds(PAPER_CASE, "gaipso", 0.5, seeds, replace(PlannerParams(), stall_window=w))
-        out["stop_rule"][str(w)] = asdict(st)
-        md.append(f"| {w} | {ms(st, 'iterations')} | {ms(st, 'fitness', '.2f')} |")
+    conv_md, out["convergence"] = convergence(seeds, args.workers, out["cases"]["paper"]["lattice_delta05"])
+    md += conv_md
     md += ["", f"Total benchmark wall time {time.time() - t_start:.0f} s.", ""]
     (HERE / "path_tables.md").write_text("\n".join(md), encoding="utf-8")
     (HERE / "path_results.json").write_text(json.dumps(out, indent=1), encoding="utf-8")

@@ -1,19 +1,67 @@
-"""GA-IPSO against standard PSO on the paper's case (delta = 0.5), same seeds: GA-IPSO ends with a fitness no
-worse, and reaches standard PSO's final fitness in fewer iterations than PSO needed to stop. (Under the sec. 4c
-stop rule PSO itself stops earlier, stalled on its staircase of rounded control points: see
-docs/path_planning.md; both readings are reported in benchmarks/path_tables.md.)"""
+"""Issue #5 measured (benchmarks/path_tables.md, "Convergence"): on the paper's case (delta = 0.5, same seeds)
+GA-IPSO does NOT stop in fewer iterations than standard PSO under the sec. 4c stop rule, on any window; it reaches
+PSO's final fitness sooner and ends no worse; and every improvement of its global best comes from the random
+dimensionality reduction, not from the IPSO/GA moves (IPSO alone ends worse than PSO).
+
+If a change to the planner makes one of these fail, the finding changed: re-run benchmarks/path_tables.py and
+update docs/path_planning.md and bench/replication/checks/path.py with it."""
 
 from __future__ import annotations
 
+import numpy as np
+import pytest
+
+from planner.path.convergence import WINDOWS, full_run, improvements, stop_each, stop_window
 from planner.path.experiments import run_seeds
-from planner.path.layout import PAPER_CASE
+from planner.path.gaipso import Variant
+from planner.path.layout import PAPER_CASE, PlannerParams
+
+SEEDS = (0, 1, 2)
 
 
-def test_gaipso_reaches_pso_quality_sooner_and_ends_no_worse() -> None:
-    seeds = (0, 1, 2)
-    _, pso = run_seeds(PAPER_CASE, "pso", 0.5, seeds)
-    _, gai = run_seeds(PAPER_CASE, "gaipso", 0.5, seeds)
-    for p, g in zip(pso, gai, strict=True):
+@pytest.fixture(scope="module")
+def runs():
+    _, pso = run_seeds(PAPER_CASE, "pso", 0.5, SEEDS)
+    _, gai = run_seeds(PAPER_CASE, "gaipso", 0.5, SEEDS)
+    return pso, gai
+
+
+def test_gaipso_reaches_pso_quality_sooner_and_ends_no_worse(runs) -> None:
+    for p, g in zip(*runs, strict=True):
         assert g.swarm.best_cost <= p.swarm.best_cost + 1e-9
         reach = next(k for k, c in enumerate(g.swarm.history, 1) if c <= p.swarm.best_cost)
         assert reach < p.swarm.iterations, (reach, p.swarm.iterations)
+
+
+def test_gaipso_does_not_stop_sooner_than_pso_on_any_window(runs) -> None:
+    """The issue's goal, as stated, is not met. Windows <= 50 are read off the W = 50 runs: the best never
+    worsens, so a shorter window (or 'each of c steps' with c <= 50) fires at or before the W = 50 stop."""
+    pso, gai = runs
+    assert PlannerParams().stall_window == 50
+    for p, g in zip(pso, gai, strict=True):
+        assert g.swarm.iterations > p.swarm.iterations                   # W = 50: later on every seed
+    rules = [lambda h, w=w: stop_window(h, w) for w in WINDOWS] + [lambda h, c=c: stop_each(h, c) for c in (2, 5, 10)]
+    for rule in rules:
+        ip = np.mean([rule(r.swarm.history) for r in pso])
+        ig = np.mean([rule(r.swarm.history) for r in gai])
+        assert ig >= ip, (ig, ip)
+
+
+def test_every_gaipso_best_improvement_is_a_reduction_step(runs) -> None:
+    for g in runs[1]:
+        total, by_moves = improvements(g.swarm)
+        assert total > 0 and by_moves == 0, (total, by_moves)
+
+
+def test_ipso_gains_alone_end_worse_than_standard_pso(runs) -> None:
+    ipso = Variant(gains=True, ga=False, reduce=False)
+    for seed, p in zip(SEEDS, runs[0], strict=True):
+        r = full_run(PAPER_CASE, ipso, seed, PlannerParams(max_iter=60))
+        assert r.history[stop_window(r.history, 50) - 1] > p.swarm.best_cost
+
+
+def test_ablation_without_components_is_standard_pso_bit_for_bit() -> None:
+    p = PlannerParams(max_iter=30)
+    a = full_run(PAPER_CASE, None, 4, p)
+    b = full_run(PAPER_CASE, Variant(gains=False, ga=False, reduce=False), 4, p)
+    assert a.history == b.history and a.mean_history == b.mean_history and np.array_equal(a.best, b.best)

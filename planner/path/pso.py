@@ -27,6 +27,7 @@ def pso(objective: Objective, params: PlannerParams, seed: int, n: int | None = 
         pb[better], pbf[better] = X[better], f[better]
         gb, gbf = gbest_update(pb, pbf, gb, gbf)                                    # eq. 10
         res.history.append(gbf)
+        res.mean_history.append(float(np.mean(f)))
         res.n_history.append(X.shape[1])
         res.evaluations += params.particles
         res.iterations = k + 1

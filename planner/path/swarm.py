@@ -35,6 +35,7 @@ class SwarmResult:
     iterations: int
     history: list[float] = field(default_factory=list)   # global best cost after each iteration
     n_history: list[int] = field(default_factory=list)   # number of points after each iteration
+    mean_history: list[float] = field(default_factory=list)  # the swarm's mean current cost after each iteration
     evaluations: int = 0
 
 
