@@ -44,6 +44,8 @@ class SteppedWorld:
         return self._steps * self._dt
 
     def step(self, n: int = 1) -> None:
+        if n < 1:
+            raise ValueError(f"n = {n}: must be >= 1 physics step")
         if not self.batched:
             for _ in range(n):
                 self._advance(1)
