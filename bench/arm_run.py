@@ -79,8 +79,9 @@ def run_arm_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
                             log_dir=log_dir, still_depth=plan.container.fill_depth, realtime=realtime)
         if setup.held is not None:
             setup.held.source = rig
-        poses = np.tile(np.eye(4), (len(stream_q), 1, 1))
-        levels = np.empty((len(stream_q), 2)) if setup.kind == "can" else None
+        rows = len(stream_q) + setup.driver.quick_stop_cycles()    # a quick stop's ramp is recorded too
+        poses = np.tile(np.eye(4), (rows, 1, 1))
+        levels = np.empty((rows, 2)) if setup.kind == "can" else None
 
         def record(k: int, _fb) -> None:
             rig.motion.pose_into(poses[k])     # the container frame as the rig read it at the end of this cycle

@@ -35,11 +35,13 @@ class CycleLog:
 def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = False,
                   on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run") -> CycleLog:
     """Enable, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
-    (inside `bench.signals.interrupt_on_signals`), quick-stop every drive first and end the run."""
+    (inside `bench.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
+    and end the run."""
     driver.enable()
     n_cycles = len(setpoints)
-    t = np.empty(n_cycles)
-    dem = np.empty((n_cycles, driver.n_axes))
+    size = n_cycles + driver.quick_stop_cycles()       # room for the ramp down after a quick stop
+    t = np.empty(size)
+    dem = np.empty((size, driver.n_axes))
     pos = np.empty_like(dem)
     vel = np.empty_like(dem)
     faults: list[str] = []
@@ -67,14 +69,31 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
             if fb.faults:
                 faults.extend(fb.faults)
                 driver.quick_stop()
+                done = _record_ramp(driver, done, (t, dem, pos, vel), on_cycle)
                 break
     except RunInterrupted as exc:
         driver.quick_stop()
         faults.append(str(exc))
         interrupted = exc.signum
+        try:
+            done = _record_ramp(driver, done, (t, dem, pos, vel), on_cycle)
+        except RunInterrupted:           # a second signal: stop ramping, disable now
+            pass
     finally:
         driver.disable()
         progress.close()
     wall = time.perf_counter() - start
     return CycleLog(t=t[:done], demand=dem[:done], position=pos[:done], velocity=vel[:done], faults=tuple(faults),
                     wall_time=wall, late_cycles=late, interrupted=interrupted)
+
+
+def _record_ramp(driver: Driver, done: int, log: tuple[np.ndarray, ...],
+                 on_cycle: Callable[[int, Feedback], None] | None) -> int:
+    """The quick stop's ramp down, cycle by cycle into the log (and `on_cycle`) after the `done` cycles there."""
+    t, dem, pos, vel = log
+    for fb in driver.ramp_down():
+        t[done], dem[done], pos[done], vel[done] = fb.time, fb.demand, fb.position, fb.velocity
+        if on_cycle is not None:
+            on_cycle(done, fb)
+        done += 1
+    return done

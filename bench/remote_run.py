@@ -53,7 +53,7 @@ def run_master(sc: Scenario, channel: str, log_dir: Path, *, hardware: bool = Fa
     driver = CanDriver(axes, sc.bench.control_period, channel=channel, node_ids=nodes, sensor_id=SENSOR_NODE_ID,
                        physics_dt=sc.bench.physics_dt, log_path=log_path, realtime=realtime, boot_timeout=10.0,
                        sync_timeout=2.0, eds=eds)
-    levels = np.empty((len(plan.q) - 1, 2))
+    levels = np.empty((len(plan.q) - 1 + driver.quick_stop_cycles(), 2))   # a quick stop's ramp is recorded too
     try:
         log = run_setpoints(driver, plan.q[1:], realtime=realtime, label=sc.name,
                             on_cycle=lambda k, _fb: levels.__setitem__(k, driver.read_levels()))

@@ -273,7 +273,7 @@ def run_upu_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
         liquid = LadleLiquid(sc, world)
         world.observers.append(liquid)
         driver = BandCheckedDriver(world, axes, sc.bench.control_period, p.pose[0])
-        n = len(p.q) - 1
+        n = len(p.q) - 1 + driver.quick_stop_cycles()    # a quick stop's ramp is recorded too
         names = tuple(world.sim.joints)
         pose, off, loop = np.empty((n, 4)), np.empty(n), np.empty((n, 2))
         frames, joints = np.empty((n, 4, 4)), np.empty((n, len(names)))

@@ -174,7 +174,29 @@ class Driver(ABC):
 
     @abstractmethod
     def quick_stop(self) -> None:
-        """Stop every axis at once (CiA 402 quick stop), e.g. on a fault anywhere."""
+        """Stop every axis at once (CiA 402 quick stop), e.g. on a fault anywhere: each axis ramps down at its
+        quick-stop deceleration (0x6085 = its max acceleration, option 6: ramp, then stay) over the next
+        `sync()`s; `ramp_down()` runs them."""
+
+    def quick_stop_cycles(self) -> int:
+        """Cycles the slowest axis needs to ramp from its max velocity to rest, plus two."""
+        return max(math.ceil(a.max_velocity / a.max_acceleration / self.cycle_time) for a in self.axes) + 2
+
+    def ramp_down(self) -> list[Feedback]:
+        """After `quick_stop()`: run cycles until every axis is at rest (speed within one cycle's deceleration),
+        at most `quick_stop_cycles()`; their feedback, for the record. A driver whose bus cannot carry the ramp
+        returns what it got."""
+        out: list[Feedback] = []
+        rest = np.array([a.max_acceleration * self.cycle_time for a in self.axes])
+        for _ in range(self.quick_stop_cycles()):
+            out.append(fb := self.sync())
+            if not self._answering() or np.all(np.abs(fb.velocity) <= rest):
+                break
+        return out
+
+    def _answering(self) -> bool:
+        """Did the last cycle bring fresh feedback? (A bus that went silent carries no ramp.)"""
+        return True
 
     @abstractmethod
     def disable(self) -> None:

@@ -201,7 +201,7 @@ class CanDriver(Driver):
         sent = time.monotonic()
         deadline = sent + self.sync_timeout
         gap = max(self.burst_gap, 3 * max(self._answer_times, default=0.0))
-        by_quiet = tolerant and (self.realtime or self._stopping)
+        by_quiet = tolerant and (self.realtime or self._stopping or self.detected is not None)
         seen = -1
 
         def complete() -> bool:
@@ -332,6 +332,9 @@ class CanDriver(Driver):
         self._cw = [c.CW_DISABLE_VOLTAGE] * self.n_axes
         self._stopping = False
         self._bus_faults = []
+
+    def _answering(self) -> bool:
+        return self._rx_frames > 0
 
     def _ramp_to_rest(self) -> None:
         """Decelerate from the last commanded velocity at each axis's max acceleration, then hold."""

@@ -2,7 +2,9 @@
 
 Each cycle's setpoint is reached by linear interpolation over the cycle's physics steps, with the cycle's
 constant velocity as feed-forward (what a CiA 402 drive does with 0x60C2, the interpolation period). A
-following error beyond an axis's window faults that axis, as the drive's 0x6065 monitoring would.
+following error beyond an axis's window faults that axis, as the drive's 0x6065 monitoring would. A quick stop
+ramps each axis down at its max acceleration (the CAN master configures the same as 0x6085, option 6), from the
+last cycle's velocity, and then holds; a faulted axis holds where it is.
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ class SimDriver(Driver):
         q, _ = plant.joint_state()
         self._demand = np.asarray(q, dtype=float).copy()
         self._target = self._demand.copy()
+        self._v = np.zeros(self.n_axes)             # the demand's velocity over the last cycle
+        self._decel = np.array([ax.max_acceleration for ax in self.axes]) * cycle_time
 
     def enable(self) -> Feedback:
         if any(s is DriveState.FAULT for s in self._states):
@@ -37,6 +41,7 @@ class SimDriver(Driver):
         q, _ = self.plant.joint_state()
         self._demand = np.asarray(q, dtype=float).copy()   # hold where we are: nothing jumps
         self._target = self._demand.copy()
+        self._v = np.zeros(self.n_axes)
         self._remember_actual(q)
         self._states = [DriveState.OPERATION_ENABLED] * self.n_axes
         return self.read()
@@ -53,7 +58,14 @@ class SimDriver(Driver):
             # CSP: the demand runs linearly from the last setpoint to this one over the cycle (the plant's
             # `move_cycle`; step k of it targets the point at k/n with the cycle's velocity as feed-forward)
             self.plant.move_cycle(self._demand, self._target, self.steps_per_cycle)
+            self._v = (self._target - self._demand) / self.cycle_time
             self._demand = self._target.copy()
+        elif DriveState.QUICK_STOP_ACTIVE in self._states:
+            v = np.sign(self._v) * np.maximum(np.abs(self._v) - self._decel, 0.0)
+            v[np.array([s is not DriveState.QUICK_STOP_ACTIVE for s in self._states])] = 0.0
+            end = self._demand + 0.5 * (self._v + v) * self.cycle_time
+            self.plant.move_cycle(self._demand, end, self.steps_per_cycle)
+            self._demand, self._v = end, v
         else:
             self.plant.hold()
             self.plant.step(self.steps_per_cycle)
@@ -85,7 +97,11 @@ class SimDriver(Driver):
                         states=tuple(self._states), faults=tuple(self._faults))
 
     def quick_stop(self) -> None:
-        self.plant.hold()
+        if DriveState.FAULT in self._states:           # a faulted axis holds where it stands now
+            q, _ = self.plant.joint_state()
+            faulted = np.array([s is DriveState.FAULT for s in self._states])
+            self._demand = np.where(faulted, np.asarray(q, dtype=float), self._demand)
+            self._v[faulted] = 0.0
         self._states = [DriveState.FAULT if s is DriveState.FAULT else DriveState.QUICK_STOP_ACTIVE
                         for s in self._states]
         q, _ = self.plant.joint_state()
@@ -93,6 +109,7 @@ class SimDriver(Driver):
 
     def disable(self) -> None:
         self.plant.hold()
+        self._v = np.zeros(self.n_axes)
         self._states = [DriveState.FAULT if s is DriveState.FAULT else DriveState.SWITCH_ON_DISABLED
                         for s in self._states]
 

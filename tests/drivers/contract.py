@@ -129,6 +129,23 @@ class DriverContract:
         with pytest.raises(DriverError):
             driver.write(fb.position)
 
+    def test_quick_stop_ramps_each_axis_to_rest_at_its_max_acceleration(self, driver: Driver) -> None:
+        start = driver.enable().position
+        delta = self._small_delta(driver, start, fraction=0.2)
+        gen = self._move(driver, start, delta, 1.0)
+        for _ in range(int(0.5 / driver.cycle_time)):     # mid-move: the quintic's peak speed
+            fb = next(gen)
+        driver.quick_stop()
+        ramp = driver.ramp_down()
+        a_t = np.array([ax.max_acceleration for ax in driver.axes]) * driver.cycle_time
+        speeds = np.abs(np.array([fb.velocity, *[f.velocity for f in ramp]]))
+        assert np.all(speeds[-1] <= a_t), "at rest at the end of the ramp"
+        drops = -np.diff(speeds, axis=0)
+        assert np.all(drops <= 1.5 * a_t + 1e-6), f"faster than the quick-stop deceleration: {drops.max(0)}"
+        cycles = np.max(np.abs(fb.velocity) / a_t)
+        assert len(ramp) >= int(cycles), f"{len(ramp)} cycles: a ramp from {fb.velocity} needs ~{cycles:.1f}"
+        assert all(s is DriveState.QUICK_STOP_ACTIVE for s in ramp[-1].states)
+
     def test_following_error_beyond_the_window_faults_the_axis(self) -> None:
         d = self.make_driver(following_error_window=1e-5)
         try:
