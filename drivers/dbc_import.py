@@ -16,7 +16,6 @@ from __future__ import annotations
 import logging
 import math
 import re
-import threading
 from pathlib import Path
 
 from drivers.base import AxisLimits
@@ -31,6 +30,7 @@ from drivers.can.layout import (
     BusLayout,
     PdoSpec,
 )
+from drivers.input_file import parse_quietly, read_text
 from drivers.replay import ReplayError
 from drivers.sensor_node import DECIMAL_DIGITS
 
@@ -46,7 +46,6 @@ REL_TOL = 1e-9                         # factor * counts per unit == 1 (the DBC 
 
 
 _cantools_log = logging.getLogger("cantools")
-_log_lock = threading.Lock()
 
 
 class DbcLayoutError(ReplayError):
@@ -60,24 +59,10 @@ def _msg_label(frame_id: int, name: str) -> str:
 def _load(path: Path):
     import cantools
 
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise DbcLayoutError(f"{path}: no such DBC file") from None
-    except UnicodeDecodeError as exc:
-        raise DbcLayoutError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
-    except OSError as exc:
-        raise DbcLayoutError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    with _log_lock:   # cantools logs what it overwrites (a repeated message): here that is refused, in one line
-        was = _cantools_log.level
-        _cantools_log.setLevel(logging.CRITICAL + 1)      # for its child loggers too
-        try:
-            db = cantools.database.load_string(text, database_format="dbc", strict=True)
-        except Exception as exc:  # noqa: BLE001 - whatever cantools/textparser raise on a malformed file
-            detail = " ".join(str(exc).split())[:200]
-            raise DbcLayoutError(f"{path}: not a usable DBC ({type(exc).__name__}: {detail})") from None
-        finally:
-            _cantools_log.setLevel(was)
+    text = read_text(path, "DBC", DbcLayoutError)
+    # cantools logs what it overwrites (a repeated message): here that is refused below, in one line
+    db = parse_quietly(path, "DBC", DbcLayoutError, _cantools_log,
+                       lambda: cantools.database.load_string(text, database_format="dbc", strict=True))
     for key, what in ((lambda m: m.frame_id, "frame ID"), (lambda m: m.name, "name")):
         seen: dict = {}
         for m in db.messages:

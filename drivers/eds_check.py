@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import io
 import logging
-import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +25,7 @@ from canopen.objectdictionary.eds import import_eds
 from drivers import cia402 as c
 from drivers.base import DriverError
 from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS
+from drivers.input_file import parse_quietly, read_text
 
 SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
 
@@ -84,7 +84,6 @@ def _needs() -> tuple[Need, ...]:
 
 NEEDS = _needs()
 _eds_log = logging.getLogger("canopen")
-_log_lock = threading.Lock()
 
 
 def _where(index: int, subindex: int) -> str:
@@ -92,25 +91,10 @@ def _where(index: int, subindex: int) -> str:
 
 
 def _import(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
-    """canopen's EDS import with every failure of the file named: the root where malformed input is caught."""
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise EdsError(f"{path}: no such EDS file") from None
-    except UnicodeDecodeError as exc:
-        raise EdsError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
-    except OSError as exc:
-        raise EdsError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    with _log_lock:   # canopen logs what it skips; the check below names what matters, in one line
-        was = _eds_log.level
-        _eds_log.setLevel(logging.CRITICAL + 1)
-        try:
-            return import_eds(io.StringIO(text), node_id)
-        except Exception as exc:  # noqa: BLE001 - whatever configparser/canopen raise on a malformed file
-            detail = " ".join(str(exc).split())[:200]
-            raise EdsError(f"{path}: not a usable EDS ({type(exc).__name__}: {detail})") from None
-        finally:
-            _eds_log.setLevel(was)
+    """canopen's EDS import with every failure of the file named: the root where malformed input is caught
+    (canopen logs what it skips; the check below names what matters, in one line)."""
+    text = read_text(path, "EDS", EdsError)
+    return parse_quietly(path, "EDS", EdsError, _eds_log, lambda: import_eds(io.StringIO(text), node_id))
 
 
 def _variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
