@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
-from planner.min_time_segment import Limits, Schedule, SegmentLP
+from planner.min_time_ltv import jerk_steps
+from planner.min_time_segment import Limits, Schedule, SegmentLP, octagon_rows, segment_step
 from planner.ruckig_baseline import ruckig_profile
 from planner.slosh.params import SloshParams
 
@@ -63,13 +64,19 @@ class SloshBound:
         return float(sum(s.duration_check for s in self.segments))
 
 
-def _octagon_rows(p: SloshParams) -> np.ndarray:
-    """Unit directions in the (phi, (phi' + zeta w phi) / w_d) plane, as rows on (phi, phi'): |row . x| <= r holds
-    on the whole disk of amplitude r, so the 8 half-planes at distance r circumscribe it."""
-    zw, wd = p.zeta * p.omega_n, p.omega_d
-    r = math.sqrt(0.5)
-    dirs = np.array([(1.0, 0.0), (0.0, 1.0), (r, r), (r, -r)])
-    return np.column_stack([dirs[:, 0] + dirs[:, 1] * zw / wd, dirs[:, 1] / wd])
+def _start_responses(p: SloshParams, cos_th: float, duration: float, m: int,
+                     schedule: Schedule | None) -> np.ndarray:
+    """(M+1, 5, 2): the fine-grid state's response to a unit start phi and a unit start phi' (no jerk)."""
+    h = duration / m
+    if schedule is None:
+        ads = np.broadcast_to(segment_step(p, cos_th, h)[0], (m, 5, 5))
+    else:
+        ads = jerk_steps(p, cos_th, h, schedule(duration, m))[0]
+    out = np.zeros((m + 1, 5, 2))
+    out[0, 3, 0] = out[0, 4, 1] = 1.0
+    for k in range(m):
+        out[k + 1] = ads[k] @ out[k]
+    return out
 
 
 def reach(p: SloshParams, cos_th: float, duration: float, n: int, lim: Limits, start_radius: float,
@@ -78,11 +85,9 @@ def reach(p: SloshParams, cos_th: float, duration: float, n: int, lim: Limits, s
 
     Variables: the n jerks and the start slosh state (phi0, phi0'); the response is linear in all of them."""
     lp = SegmentLP.build(p, cos_th, duration, n, sub, (0.0, 0.0), schedule)
-    e1 = SegmentLP.build(p, cos_th, duration, n, sub, (1.0, 0.0), schedule).free
-    e2 = SegmentLP.build(p, cos_th, duration, n, sub, (0.0, 1.0), schedule).free
-    g = np.concatenate([lp.gain, e1[:, :, None], e2[:, :, None]], axis=2)   # (M+1, 5, n+2)
+    g = np.concatenate([lp.gain, _start_responses(p, cos_th, duration, n * sub, schedule)], axis=2)  # (M+1, 5, n+2)
     knots = g[::sub]
-    rows = _octagon_rows(p)
+    rows = octagon_rows(p)
     a_ub = np.vstack([g[1:, 3], -g[1:, 3], knots[1:, 2], -knots[1:, 2], knots[1:, 1], -knots[1:, 1],
                       rows @ g[-1, 3:], -(rows @ g[-1, 3:])])
     b_ub = np.concatenate([np.full(2 * (g.shape[0] - 1), lim.phi_max), np.repeat(

@@ -100,12 +100,18 @@ class SegmentLP:
         return cls(free, gain, sub)
 
 
-def _octagon(p: SloshParams, radius: float) -> tuple[np.ndarray, float]:
-    """Rows (on phi, phi') of the octagon inscribed in the residual circle, and its bound."""
+def octagon_rows(p: SloshParams) -> np.ndarray:
+    """Four unit directions in the free-slosh amplitude plane (phi, (phi' + zeta w phi) / w_d), as rows on
+    (phi, phi'): |row . x| <= r for all 8 signs is the regular octagon circumscribed about amplitude r."""
     zw, wd = p.zeta * p.omega_n, p.omega_d
     r = math.sqrt(0.5)
     dirs = np.array([(1.0, 0.0), (0.0, 1.0), (r, r), (r, -r)])
-    rows = np.column_stack([dirs[:, 0] + dirs[:, 1] * zw / wd, dirs[:, 1] / wd])
+    return np.column_stack([dirs[:, 0] + dirs[:, 1] * zw / wd, dirs[:, 1] / wd])
+
+
+def _octagon(p: SloshParams, radius: float) -> tuple[np.ndarray, float]:
+    """Rows (on phi, phi') of the octagon inscribed in the residual circle, and its bound."""
+    rows = octagon_rows(p)
     return np.vstack([rows, -rows]), radius * math.cos(math.pi / 8.0) * (1.0 - 1e-4)  # strictly inside
 
 
