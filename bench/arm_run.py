@@ -19,7 +19,7 @@ from bench.container_motion import CycleMotion
 from bench.drive_setup import open_drives
 from bench.level_sensors import LevelSensorSpec
 from bench.liquid_rig import LiquidRecord, LiquidRig
-from bench.loop import CycleLog, run_setpoints
+from bench.loop import CycleLog, log_rows, run_setpoints
 from bench.signals import hold_signals
 from bench.slosh_estimates import SloshEstimates, estimate
 from drivers.trajectory_check import check_setpoint_stream
@@ -79,7 +79,7 @@ def run_arm_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
                             log_dir=log_dir, still_depth=plan.container.fill_depth, realtime=realtime)
         if setup.held is not None:
             setup.held.source = rig
-        rows = len(stream_q) + setup.driver.quick_stop_cycles()    # a quick stop's ramp is recorded too
+        rows = log_rows(setup.driver, len(stream_q))
         poses = np.tile(np.eye(4), (rows, 1, 1))
         levels = np.empty((rows, 2)) if setup.kind == "can" else None
 

@@ -32,6 +32,12 @@ class CycleLog:
         return self.demand - self.position
 
 
+def log_rows(driver: Driver, n_setpoints: int) -> int:
+    """Rows a run of `n_setpoints` cycles may log: the setpoints and a quick stop's ramp down after them; callers
+    that record per cycle (`on_cycle`) size their arrays with this."""
+    return n_setpoints + driver.quick_stop_cycles()
+
+
 def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = False,
                   on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run") -> CycleLog:
     """Enable, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
@@ -39,7 +45,7 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
     and end the run."""
     driver.enable()
     n_cycles = len(setpoints)
-    size = n_cycles + driver.quick_stop_cycles()       # room for the ramp down after a quick stop
+    size = log_rows(driver, n_cycles)
     t = np.empty(size)
     dem = np.empty((size, driver.n_axes))
     pos = np.empty_like(dem)

@@ -18,7 +18,7 @@ from bench.arm_plan import ArmPlan, plan_arm
 from bench.arm_world import arm_axes
 from bench.drive_setup import check_channel
 from bench.formula38 import phi_formula38, phi_two_point
-from bench.loop import CycleLog, run_setpoints
+from bench.loop import CycleLog, log_rows, run_setpoints
 from bench.recorder import RerunRecorder
 from bench.run_folder import staged_run_folder
 from bench.run_outputs import versions
@@ -53,7 +53,7 @@ def run_master(sc: Scenario, channel: str, log_dir: Path, *, hardware: bool = Fa
     driver = CanDriver(axes, sc.bench.control_period, channel=channel, node_ids=nodes, sensor_id=SENSOR_NODE_ID,
                        physics_dt=sc.bench.physics_dt, log_path=log_path, realtime=realtime, boot_timeout=10.0,
                        sync_timeout=2.0, eds=eds)
-    levels = np.empty((len(plan.q) - 1 + driver.quick_stop_cycles(), 2))   # a quick stop's ramp is recorded too
+    levels = np.empty((log_rows(driver, len(plan.q) - 1), 2))
     try:
         log = run_setpoints(driver, plan.q[1:], realtime=realtime, label=sc.name,
                             on_cycle=lambda k, _fb: levels.__setitem__(k, driver.read_levels()))

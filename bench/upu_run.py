@@ -17,7 +17,7 @@ from bench.container_motion import ContainerMotion
 from bench.liquid.base import container_inputs
 from bench.liquid.multimode import MultiModeSlosh
 from bench.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid
-from bench.loop import CycleLog, run_setpoints
+from bench.loop import CycleLog, log_rows, run_setpoints
 from bench.plan_path import case_and_params
 from bench.signals import hold_signals
 from bench.upu_world import UpuWorld, upu_axes
@@ -273,7 +273,7 @@ def run_upu_scenario(sc: Scenario, *, realtime: bool = False, held_signals: list
         liquid = LadleLiquid(sc, world)
         world.observers.append(liquid)
         driver = BandCheckedDriver(world, axes, sc.bench.control_period, p.pose[0])
-        n = len(p.q) - 1 + driver.quick_stop_cycles()    # a quick stop's ramp is recorded too
+        n = log_rows(driver, len(p.q) - 1)
         names = tuple(world.sim.joints)
         pose, off, loop = np.empty((n, 4)), np.empty(n), np.empty((n, 2))
         frames, joints = np.empty((n, 4, 4)), np.empty((n, len(names)))
