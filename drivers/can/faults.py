@@ -112,30 +112,15 @@ class BusMonitor:
                        "duplicated or late")
             causes.append(sync - 1)
         for cob, node in self.tpdo_nodes.items():
-            n = counts.get(cob, 0)
-            if n > 1:
+            if (n := counts.get(cob, 0)) > 1:
                 out.append(f"node {node}: TPDO 0x{cob:03X} received {n} times after SYNC {sync}: duplicated or late")
                 causes.append(sync)
-            if self.miss_limit == 1:
-                continue
-            self.misses[cob] = self.misses[cob] + 1 if n == 0 else 0
-            if self.misses[cob] >= self.miss_limit:
-                out.append(f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
-                           f"(up to SYNC {sync})")
-                causes.append(sync - self.misses[cob] + 1)
         for cob, k in gone:
             out.append(f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} of SYNC {k} lost: missing after it and not "
                        "received before the next SYNC")
             causes.append(k)
-        lost = sum(1 for cob in self.tpdo_nodes if counts.get(cob, 0) == 0)
-        self._losses.append((sync, lost))
-        expected = self._losses.maxlen * len(self.tpdo_nodes)
-        if self.miss_limit > 1 and (total := sum(n for _, n in self._losses)) > self.loss_limit * expected:
-            out.append(f"bus: {total} of the {expected} TPDOs expected in the last {self._losses.maxlen} SYNCs "
-                       f"missing (> {self.loss_limit:.0%}, up to SYNC {sync})")
-            causes.append(next(k for k, n in self._losses if n))
-        if lost and not out and self.miss_limit > 1:
-            self.tolerated_misses += 1
+        if self.miss_limit > 1:
+            self._tolerant_lines(counts, sync, out, causes)
         for node, last in sorted(heartbeats.items()):
             if now - last > self.consumer_s:
                 out.append(f"node {node}: heartbeat lost: none for {(now - last) * 1e3:.0f} ms > consumer time "
@@ -144,6 +129,26 @@ class BusMonitor:
         if causes and self.cause_sync is None:
             self.cause_sync = min(causes)
         return out
+
+
+    def _tolerant_lines(self, counts: dict[int, int], sync: int, out: list[str], causes: list[int]) -> None:
+        """The tolerant monitor's rules (`miss_limit` > 1): consecutive misses per TPDO, the loss share over the
+        window, and the cycles it held values for."""
+        for cob, node in self.tpdo_nodes.items():
+            self.misses[cob] = self.misses[cob] + 1 if counts.get(cob, 0) == 0 else 0
+            if self.misses[cob] >= self.miss_limit:
+                out.append(f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
+                           f"(up to SYNC {sync})")
+                causes.append(sync - self.misses[cob] + 1)
+        lost = sum(1 for cob in self.tpdo_nodes if counts.get(cob, 0) == 0)
+        self._losses.append((sync, lost))
+        expected = self._losses.maxlen * len(self.tpdo_nodes)
+        if (total := sum(n for _, n in self._losses)) > self.loss_limit * expected:
+            out.append(f"bus: {total} of the {expected} TPDOs expected in the last {self._losses.maxlen} SYNCs "
+                       f"missing (> {self.loss_limit:.0%}, up to SYNC {sync})")
+            causes.append(next(k for k, n in self._losses if n))
+        if lost and not out:
+            self.tolerated_misses += 1
 
 
 FAULT_RECORD = "bus.fault.json"   # beside bus.log: what was injected, what the master detected
