@@ -268,8 +268,12 @@ class CanDriver(Driver):
 
     def _write(self, setpoints: np.ndarray) -> None:
         if self._stopping or not all(s is DriveState.OPERATION_ENABLED for s in self._states):
-            raise DriverError(f"setpoints refused: drives are {sorted({s.value for s in self._states})}"
-                              + (", quick stop commanded" if self._stopping else "") + ", not operation_enabled")
+            why = ""
+            if self._stopping:
+                cause = self.detected["reason"] if self.detected is not None else "by the caller"
+                why = f", quick stop commanded ({cause})"
+            raise DriverError(f"setpoints refused: drives are {sorted({s.value for s in self._states})}{why}"
+                              ", not operation_enabled")
         self._prev_setpoints = self._last
         self._targets = np.rint(setpoints * self.counts_per_unit).astype(np.int64)
         self._cw = [c.CW_ENABLE_OPERATION] * self.n_axes

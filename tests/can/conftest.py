@@ -26,6 +26,13 @@ def axes_with_window(window: float) -> list[AxisLimits]:
     return [AxisLimits(a.name, a.unit, a.lower, a.upper, a.max_velocity, a.max_acceleration, window) for a in AXES]
 
 
+def heartbeat_ms(channel: str) -> int:
+    """The node heartbeat period for a test on `channel` (the master's consumer time is three of them). 20 ms
+    in-process; 100 ms on vcan0, in the qemu TCG guest, whose threads can sleep past 60 ms when the host is busy
+    (a CI run failed on that: a heartbeat-loss quick stop in the middle of a contract test)."""
+    return 100 if channel.startswith("vcan") else 20
+
+
 def fresh_channel() -> str:
     """A virtual channel no other test hears."""
     return f"virtual:test-{os.getpid()}-{next(_names)}"

@@ -8,7 +8,7 @@ import pytest
 from drivers.can_driver import CanDriver
 from drivers.can_setup import local_can_pair
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import CYCLE, START, axes_with_window, fresh_channel
+from tests.can.conftest import CYCLE, START, axes_with_window, fresh_channel, heartbeat_ms
 from tests.drivers.contract import DriverContract
 
 
@@ -20,8 +20,9 @@ class _CanContract(DriverContract):
 
     def make_driver(self, following_error_window: float = 0.5) -> CanDriver:
         plant = ServoPlant(2, 1e-3, initial=START.copy())
+        channel = self.channel or fresh_channel()
         driver, _ = local_can_pair(2, plant, axes_with_window(following_error_window), CYCLE,
-                                   channel=self.channel or fresh_channel(), heartbeat_ms=20)
+                                   channel=channel, heartbeat_ms=heartbeat_ms(channel))
         return driver
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pytest
 
+from tests.can.conftest import heartbeat_ms
 from tests.faults.harness import run_with_fault
 from tests.faults.test_bus_faults import _assert_stopped
 
@@ -16,14 +17,14 @@ pytestmark = pytest.mark.vcan
                                                         ("duplicate:0.1", "duplicated or late", 0)])
 def test_bus_fault_on_vcan0_is_detected_within_a_cycle_and_every_drive_quick_stops(fault: str, what: str,
                                                                                    latency: int) -> None:
-    run = run_with_fault(fault, channel="vcan0", heartbeat_ms=100)   # consumer 300 ms: TCG is slow to wake
+    run = run_with_fault(fault, channel="vcan0", heartbeat_ms=heartbeat_ms("vcan0"))
     assert what in run.driver.detected["reason"], run.driver.detected
     assert run.latency_cycles == latency
     _assert_stopped(run)
 
 
 def test_emcy_on_vcan0_is_detected_in_its_own_cycle() -> None:
-    run = run_with_fault("emcy:2", channel="vcan0", heartbeat_ms=100)
+    run = run_with_fault("emcy:2", channel="vcan0", heartbeat_ms=heartbeat_ms("vcan0"))
     assert "EMCY 0x2310" in run.driver.detected["reason"] and "node 2" in run.driver.detected["reason"]
     assert run.driver.detected["sync"] - run.record["injected"]["sync"] == 0
     _assert_stopped(run, faulted=2)
