@@ -186,8 +186,7 @@ class CanDriver(Driver):
         self.sync_count += 1
         self._rpdo_sent = False
         if self.monitor is not None and self._running and self.detected is None and not self._bus_faults:
-            heartbeats = {nid: t for nid, (t, _state) in self._hb.items()}
-            self._bus_faults = self.monitor.check(self.sync_count, heartbeats, time.monotonic())
+            self._bus_faults = self.monitor.check(self.sync_count)
         self._fb = self._feedback()
         return self._fb
 

@@ -41,7 +41,10 @@ class BusMonitor:
     Per SYNC window it counts every frame by COB-ID and every error frame. `check()` at the end of a cycle turns
     them into fault lines: an error frame or bus-off; an expected TPDO received more than once after one SYNC
     (duplicated or late: a synchronous PDO comes exactly once per SYNC); a TPDO missing; a node whose heartbeat is
-    older than the consumer time.
+    older than the consumer time. Heartbeat age is measured on the bus's own clock, the receive timestamps of the
+    frames: the newest frame the master has taken in against the node's newest heartbeat. A master that was itself
+    late to read its queue (a GIL-holding collection, a slow host) has the heartbeats that are in the queue read by
+    the time the cycle's TPDOs are, so it does not mistake its own stall for a dead node.
 
     A TPDO missing after its SYNC is pending until the next SYNC goes out: if it arrived by then it was late
     (counted in `late_tpdos`, no fault: the host or the rack was slow, and the dry-run report shows the missed
@@ -71,6 +74,10 @@ class BusMonitor:
         self._pending: dict[int, int] = {}      # strict: COB-ID -> the SYNC after which it was missing
         self._lost: list[tuple[int, int]] = []  # strict: (COB-ID, SYNC) still missing when the next SYNC went out
         self.late_tpdos = 0                     # strict: TPDOs that came after their cycle was judged
+        self._hb_nodes = {0x700 + node: node for node in set(tpdo_nodes.values())}
+        self.heartbeats: dict[int, float] = {}  # node ID -> receive timestamp (s) of its newest heartbeat
+        self.bus_time: float | None = None      # receive timestamp of the newest frame taken in
+        self._first: float | None = None        # ... of the first one: a node silent since then is timed from it
         self._lock = threading.Lock()
 
     def on_frame(self, msg: can.Message) -> None:
@@ -79,6 +86,11 @@ class BusMonitor:
                 self.errors.append(msg.arbitration_id)
             else:
                 self.counts[msg.arbitration_id] = self.counts.get(msg.arbitration_id, 0) + 1
+                if (node := self._hb_nodes.get(msg.arbitration_id)) is not None:
+                    self.heartbeats[node] = msg.timestamp
+            self.bus_time = msg.timestamp if self.bus_time is None else max(self.bus_time, msg.timestamp)
+            if self._first is None:
+                self._first = msg.timestamp
 
     def new_window(self) -> None:
         """Called just before a SYNC goes out: a TPDO that came again after its cycle was checked was late
@@ -94,10 +106,11 @@ class BusMonitor:
                     self._lost.append((cob, sync))
             self.counts, self._checked, self._pending = {}, {}, {}
 
-    def check(self, sync: int, heartbeats: dict[int, float], now: float) -> list[str]:
+    def check(self, sync: int) -> list[str]:
         """Fault lines of the cycle just closed (SYNC number `sync`); empty when the bus is healthy."""
         with self._lock:
             counts, errors, late, gone = dict(self.counts), self.errors, self._late, self._lost
+            now, heard = self.bus_time, {n: self.heartbeats.get(n, self._first) for n in self._hb_nodes.values()}
             self.errors, self._late, self._lost, self._checked = [], [], [], counts
             if self.miss_limit == 1:
                 self._pending = {cob: sync for cob in self.tpdo_nodes if counts.get(cob, 0) == 0}
@@ -121,8 +134,8 @@ class BusMonitor:
             causes.append(k)
         if self.miss_limit > 1:
             self._tolerant_lines(counts, sync, out, causes)
-        for node, last in sorted(heartbeats.items()):
-            if now - last > self.consumer_s:
+        for node, last in sorted(heard.items()):
+            if now is not None and last is not None and now - last > self.consumer_s:
                 out.append(f"node {node}: heartbeat lost: none for {(now - last) * 1e3:.0f} ms > consumer time "
                            f"{self.consumer_s * 1e3:.0f} ms")
                 causes.append(sync)

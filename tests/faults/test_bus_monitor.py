@@ -20,7 +20,7 @@ def _frames(mon: BusMonitor, present: tuple[int, ...]) -> None:
 def _cycle(mon: BusMonitor, sync: int, present: tuple[int, ...]) -> list[str]:
     mon.new_window()
     _frames(mon, present)
-    return mon.check(sync, {}, 0.0)
+    return mon.check(sync)
 
 
 def test_strict_monitor_names_a_tpdo_that_never_comes_one_cycle_after_it_was_due() -> None:
@@ -69,3 +69,42 @@ def test_tolerant_monitor_faults_when_the_loss_rate_exceeds_its_window_share() -
 def test_monitor_refuses_limits_out_of_range(miss_limit: int, loss_limit: float) -> None:
     with pytest.raises(ValueError, match="miss_limit"):
         BusMonitor(TPDOS, consumer_s=0.1, miss_limit=miss_limit, loss_limit=loss_limit)
+
+
+def _stamped(mon: BusMonitor, cob: int, t: float) -> None:
+    mon.on_frame(can.Message(arbitration_id=cob, data=bytes(1 if cob >= 0x700 else 8), is_extended_id=False,
+                             timestamp=t))
+
+
+def test_heartbeat_age_is_read_on_the_bus_clock_so_a_master_that_checks_late_sees_no_loss() -> None:
+    """Both nodes beat every 20 ms (consumer 60 ms) for a second, and the master checks only at the end, as one
+    stalled for that second would: every heartbeat was taken in with its receive timestamp, none is old."""
+    mon = BusMonitor(TPDOS, consumer_s=0.06)
+    for k in range(51):
+        for node in (1, 2):
+            _stamped(mon, 0x700 + node, 0.02 * k)
+    for cob in (0x181, 0x182):
+        _stamped(mon, cob, 1.001)
+    assert mon.check(1) == []
+
+
+def test_a_node_whose_heartbeat_stops_is_named_once_the_bus_clock_passes_the_consumer_time() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.06)
+    for k in range(10):                                 # both beat until 0.18 s; then node 1 alone
+        _stamped(mon, 0x701, 0.02 * k)
+        _stamped(mon, 0x702, 0.02 * k)
+    assert mon.check(1) == []
+    for t in (0.20, 0.22):
+        _stamped(mon, 0x701, t)
+    assert mon.check(2) == []                           # 40 ms of bus time since node 2's last: within 60 ms
+    for t in (0.24, 0.26):
+        _stamped(mon, 0x701, t)
+    assert mon.check(3) == ["node 2: heartbeat lost: none for 80 ms > consumer time 60 ms"]
+    assert mon.cause_sync == 3
+
+
+def test_a_node_never_heard_is_timed_from_the_first_frame_the_monitor_took_in() -> None:
+    mon = BusMonitor(TPDOS, consumer_s=0.06)
+    for t in (0.0, 0.03, 0.061):
+        _stamped(mon, 0x701, t)
+    assert mon.check(1) == ["node 2: heartbeat lost: none for 61 ms > consumer time 60 ms"]
