@@ -3,6 +3,10 @@
 Goals (issue #6): real-time factor >= 50x, peak resident memory <= 500 MB. Three figures, measured in one
 run (best of --repeat): the loop alone (physics 1 kHz + liquid plant + sensors + driver), the loop plus the
 rerun recording, and everything `bench run` does (plan, loop, recording, CSV, PNG plots, summary).
+Two floors, from the same run, say what any design of this loop must spend: the PyBullet world alone (the
+same cycles through `ArmWorld.move_cycle` and one container read per cycle, at the scenario's 1 kHz physics,
+no driver, no liquid, no sensors, no records) and the recording alone; their sum bounds the real-time factor
+with recording from above, whatever the rest costs.
 Usage: .venv/bin/python benchmarks/bench_rtf.py [--repeat N]
 """
 
@@ -28,7 +32,8 @@ def main() -> None:
     from bench.run_outputs import write_run
 
     sc = scenarios.load(args.scenario)
-    best = {"loop": float("inf"), "loop+rrd": float("inf"), "all": float("inf")}
+    best = {"loop": float("inf"), "loop+rrd": float("inf"), "all": float("inf"), "world": float("inf"),
+            "rrd": float("inf")}
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeat):
             t0 = time.perf_counter()
@@ -43,6 +48,8 @@ def main() -> None:
             best["loop"] = min(best["loop"], result.log.wall_time)
             best["loop+rrd"] = min(best["loop+rrd"], result.log.wall_time + (t2 - t1))
             best["all"] = min(best["all"], (t1 - t0) + (t3 - t2))
+            best["rrd"] = min(best["rrd"], t2 - t1)
+            best["world"] = min(best["world"], world_alone(result, urdf))
     sim = float(result.log.t[-1])
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"scenario {sc.name}: {sim:.2f} s simulated, {len(result.log.t)} cycles, best of {args.repeat}, one core")
@@ -50,6 +57,32 @@ def main() -> None:
     print(f"real-time factor, loop + rerun recording:        {sim / best['loop+rrd']:6.1f}x (goal >= 50x)")
     print(f"real-time factor, all of bench run (with plots): {sim / best['all']:6.1f}x")
     print(f"peak resident memory: {peak_mb:.0f} MB (goal <= 500 MB)")
+    floor = best["world"] + best["rrd"]
+    print(f"floor: PyBullet world alone {best['world'] * 1e3:.1f} ms ({sim / best['world']:.1f}x), recording alone "
+          f"{best['rrd'] * 1e3:.1f} ms; with recording at most {sim / floor:.1f}x whatever the rest costs")
+    print(f"the world alone is {best['world'] / best['loop']:.0%} of the loop; the loop + recording spend "
+          f"{best['loop+rrd'] * 1e3:.1f} ms, the 50x goal allows {sim / 50 * 1e3:.1f} ms")
+
+
+def world_alone(result, urdf: Path) -> float:
+    """Wall time (s) of the run's cycles through the PyBullet world and nothing else: the same setpoints, the
+    same `move_cycle` per cycle, one container read per cycle (what the liquid plant needs)."""
+    from bench.arm_world import ArmWorld
+    from bench.container_motion import CycleMotion
+
+    q = result.plan.q
+    world = ArmWorld(urdf, q[0], result.scenario.bench.physics_dt)
+    try:
+        motion = CycleMotion(world.client, world.arm.body, world.arm.link_index("container"))
+        steps = round(result.scenario.bench.control_period / world.physics_dt)
+        span = steps * world.physics_dt
+        t0 = time.perf_counter()
+        for k in range(1, len(q)):
+            world.move_cycle(q[k - 1], q[k], steps)
+            motion.update(span)
+        return time.perf_counter() - t0
+    finally:
+        world.close()
 
 
 if __name__ == "__main__":
