@@ -24,6 +24,19 @@ def index_of(frames: list[str], wanted: str, start: int = 0) -> int:
     raise AssertionError(f"frame {wanted} not found after position {start}")
 
 
+def sdo_answer(frames: list[str], node: int, request_at: int) -> str:
+    """The server's answer to the SDO request at `frames[request_at]`: the k-th response of `node` answers its
+    k-th request (a client has one transfer outstanding: CiA 301). Paired by count, not by position, because a
+    capture on vcan in a multi-CPU guest may take in an answer a moment before the request that caused it (each
+    sender's frame reaches the other sockets from its own CPU), which a real bus, serialised on the wire, never
+    shows."""
+    k = sum(1 for f in frames[:request_at] if f.startswith(f"{0x600 + node:03X}#"))
+    answers = [f for f in frames if f.startswith(f"{0x580 + node:03X}#")]
+    if k >= len(answers):
+        raise AssertionError(f"SDO request {frames[request_at]} has no answer: {len(answers)} answers of node {node}")
+    return answers[k]
+
+
 def sdo_write(node: int, index: int, sub: int, value: int, size: int) -> str:
     """The expedited SDO download request: ccs 1, e = s = 1, n = 4 - size."""
     cmd = {1: 0x2F, 2: 0x2B, 4: 0x23}[size]

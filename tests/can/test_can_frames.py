@@ -14,12 +14,13 @@ from drivers.can.layout import TPDO_LEVELS, TPDO_MOTION, TPDO_STATUS
 from drivers.can_setup import local_can_pair
 from drivers.servo_plant import ServoPlant
 from tests.can import frames as F
-from tests.can.conftest import CYCLE, START, Levels, axes_with_window
+from tests.can.conftest import CYCLE, START, Levels, axes_with_window, heartbeat_ms
 
 
 def _pair(channel: str, window: float = 0.5, levels: Levels | None = None):
     plant = ServoPlant(2, 1e-3, initial=START.copy())
-    return local_can_pair(2, plant, axes_with_window(window), CYCLE, levels, channel=channel, heartbeat_ms=20)
+    return local_can_pair(2, plant, axes_with_window(window), CYCLE, levels, channel=channel,
+                          heartbeat_ms=heartbeat_ms(channel))
 
 
 def _statuswords(cycle: list[str], node: int) -> list[int]:
@@ -30,7 +31,8 @@ def _statuswords(cycle: list[str], node: int) -> list[int]:
 def test_bring_up_sequence(capture_channel) -> None:
     channel, cap = capture_channel
     driver, _ = _pair(channel)
-    time.sleep(0.05)                                                            # a heartbeat or two, operational
+    hb = heartbeat_ms(channel)
+    time.sleep(2.5 * hb / 1000)                                                 # a heartbeat or two, operational
     driver.close()
     fr = F.texts(cap.drain())
     for node in (1, 2):
@@ -42,7 +44,7 @@ def test_bring_up_sequence(capture_channel) -> None:
             F.sdo_write(node, 0x60A8, 0, 0x00100000 if node == 1 else 0x00010000, 4),  # SI unit: rad / m
             F.sdo_write(node, 0x6060, 0, 8, 1),                                 # modes of operation = CSP
             F.sdo_write(node, 0x60C2, 1, 4, 1), F.sdo_write(node, 0x60C2, 2, -3, 1),   # 4 * 10**-3 s
-            F.sdo_write(node, 0x1017, 0, 20, 2),                                # heartbeat producer 20 ms
+            F.sdo_write(node, 0x1017, 0, hb, 2),                                # heartbeat producer (ms)
             F.sdo_write(node, 0x1016, 1, 0x7F << 16 | 1000, 4),                 # consume master 0x7F, 1000 ms
             F.sdo_write(node, 0x1400, 2, 1, 1), F.sdo_write(node, 0x1800, 2, 1, 1), F.sdo_write(node, 0x1801, 2, 1, 1),
             F.sdo_write(node, 0x1600, 1, 0x60400010, 4), F.sdo_write(node, 0x1600, 2, 0x607A0020, 4),
@@ -54,14 +56,12 @@ def test_bring_up_sequence(capture_channel) -> None:
         positions = [F.index_of(fr, w) for w in writes]
         for w, i in zip(writes, positions, strict=True):
             index, sub = int(w[8:10] + w[6:8], 16), int(w[10:12], 16)
-            answer = next(f for f in fr[i + 1:] if f.startswith(f"{0x580 + node:03X}#"))
-            assert answer == F.sdo_write_ok(node, index, sub), f"{w} not confirmed"
+            assert F.sdo_answer(fr, node, i) == F.sdo_write_ok(node, index, sub), f"{w} not confirmed"
         # read back after writing: 0x6061 shows CSP, the mapping is uploaded again
         assert F.index_of(fr, F.sdo_read(node, 0x6061, 0)) > positions[1]
         assert F.index_of(fr, F.sdo_read(node, 0x1A00, 1), max(positions)) > max(positions)
         read = F.index_of(fr, F.sdo_read(node, 0x6061, 0))
-        answer = next(f for f in fr[read + 1:] if f.startswith(f"{0x580 + node:03X}#"))
-        assert answer == f"{0x580 + node:03X}#4F61600008000000"
+        assert F.sdo_answer(fr, node, read) == f"{0x580 + node:03X}#4F61600008000000"
         start = F.index_of(fr, f"000#01{node:02X}")                             # NMT start
         heartbeat_preop = F.index_of(fr, f"{0x700 + node:03X}#7F", max(positions))
         assert max(positions) < heartbeat_preop < start < F.index_of(fr, "080#")
