@@ -68,10 +68,17 @@ class Capture:
 
     def drain(self) -> list[can.Message]:
         """The frames received since the last drain, after `settle` s for the ones still in the kernel queue
-        (python-can's virtual bus queues a frame to every listener when it is sent); all stay in `.frames`."""
+        (python-can's virtual bus queues a frame to every listener when it is sent); all stay in `.frames`.
+
+        In the order they were sent: by receive timestamp, which SocketCAN (and python-can's virtual bus) takes in
+        the sender's context before the frame is queued to anyone, so an answer is always stamped after the
+        frame it answers. The order of arrival is not enough on vcan with two CPUs: each frame reaches the other
+        sockets from its sender's CPU, and a capture can take in an answer just before its request (a real bus,
+        serialised on the wire, never shows that)."""
         time.sleep(self.settle)
         with self._lock:
             new, self._new = self._new, []
+        new.sort(key=lambda m: m.timestamp)      # stable: frames stamped alike keep their arrival order
         self.frames += new
         return new
 
