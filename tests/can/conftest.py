@@ -29,7 +29,8 @@ def axes_with_window(window: float) -> list[AxisLimits]:
 def heartbeat_ms(channel: str) -> int:
     """The node heartbeat period for a test on `channel` (the master's consumer time is three of them). 20 ms
     in-process; 100 ms on vcan0, in the qemu TCG guest, whose threads can sleep past 60 ms when the host is busy
-    (a CI run failed on that: a heartbeat-loss quick stop in the middle of a contract test)."""
+    (a CI run quick-stopped a contract test mid-move for a bus fault it did not name; a heartbeat loss is the one
+    a stall of that length can cause there)."""
     return 100 if channel.startswith("vcan") else 20
 
 

@@ -25,16 +25,12 @@ def index_of(frames: list[str], wanted: str, start: int = 0) -> int:
 
 
 def sdo_answer(frames: list[str], node: int, request_at: int) -> str:
-    """The server's answer to the SDO request at `frames[request_at]`: the k-th response of `node` answers its
-    k-th request (a client has one transfer outstanding: CiA 301). Paired by count, not by position, because a
-    capture on vcan in a multi-CPU guest may take in an answer a moment before the request that caused it (each
-    sender's frame reaches the other sockets from its own CPU), which a real bus, serialised on the wire, never
-    shows."""
-    k = sum(1 for f in frames[:request_at] if f.startswith(f"{0x600 + node:03X}#"))
-    answers = [f for f in frames if f.startswith(f"{0x580 + node:03X}#")]
-    if k >= len(answers):
-        raise AssertionError(f"SDO request {frames[request_at]} has no answer: {len(answers)} answers of node {node}")
-    return answers[k]
+    """The server's answer to the SDO request at `frames[request_at]`: the first response of `node` after it
+    (a client has one transfer outstanding: CiA 301). Frames in send order (`Capture.drain`)."""
+    for f in frames[request_at + 1:]:
+        if f.startswith(f"{0x580 + node:03X}#"):
+            return f
+    raise AssertionError(f"SDO request {frames[request_at]} has no answer after it")
 
 
 def sdo_write(node: int, index: int, sub: int, value: int, size: int) -> str:
