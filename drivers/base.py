@@ -91,6 +91,8 @@ class Driver(ABC):
         # lower, upper, max velocity and acceleration with the checks' 1 % margin, per axis (vectorised checks)
         self._limits = tuple(list(x) for x in zip(*[(a.lower, a.upper, 1.01 * a.max_velocity,
                                                      1.01 * a.max_acceleration) for a in self.axes], strict=True))
+        # the speed each axis sheds in one cycle at its max acceleration: the quick-stop ramp (0x6085) and "at rest"
+        self.decel_per_cycle = np.array([a.max_acceleration for a in self.axes]) * self.cycle_time
         self._last: np.ndarray | None = None
         self._last_v: np.ndarray | None = None   # velocity of the last step; zero after enable or a stop
 
@@ -187,10 +189,9 @@ class Driver(ABC):
         at most `quick_stop_cycles()`; their feedback, for the record. A driver whose bus cannot carry the ramp
         returns what it got."""
         out: list[Feedback] = []
-        rest = np.array([a.max_acceleration * self.cycle_time for a in self.axes])
         for _ in range(self.quick_stop_cycles()):
             out.append(fb := self.sync())
-            if not self._answering() or np.all(np.abs(fb.velocity) <= rest):
+            if not self._answering() or np.all(np.abs(fb.velocity) <= self.decel_per_cycle):
                 break
         return out
 

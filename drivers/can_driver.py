@@ -345,12 +345,12 @@ class CanDriver(Driver):
             return
         q = self._last.copy()
         v = (self._last - self._prev_setpoints) / self.cycle_time
-        a = np.array([ax.max_acceleration for ax in self.axes]) * self.cycle_time
         lo, hi = np.array([ax.lower for ax in self.axes]), np.array([ax.upper for ax in self.axes])
-        for _ in range(int(np.max(np.abs(v) / a)) + 2):
+        dv = self.decel_per_cycle
+        for _ in range(int(np.max(np.abs(v) / dv)) + 2):
             if not np.any(v):
                 return
-            v = np.sign(v) * np.maximum(np.abs(v) - a, 0.0)
+            v = np.sign(v) * np.maximum(np.abs(v) - dv, 0.0)
             q = np.clip(q + v * self.cycle_time, lo, hi)
             self.write(q)
             self.sync()

@@ -33,7 +33,6 @@ class SimDriver(Driver):
         self._demand = np.asarray(q, dtype=float).copy()
         self._target = self._demand.copy()
         self._v = np.zeros(self.n_axes)             # the demand's velocity over the last cycle
-        self._decel = np.array([ax.max_acceleration for ax in self.axes]) * cycle_time
 
     def enable(self) -> Feedback:
         if any(s is DriveState.FAULT for s in self._states):
@@ -61,7 +60,7 @@ class SimDriver(Driver):
             self._v = (self._target - self._demand) / self.cycle_time
             self._demand = self._target.copy()
         elif DriveState.QUICK_STOP_ACTIVE in self._states:
-            v = np.sign(self._v) * np.maximum(np.abs(self._v) - self._decel, 0.0)
+            v = np.sign(self._v) * np.maximum(np.abs(self._v) - self.decel_per_cycle, 0.0)
             v[np.array([s is not DriveState.QUICK_STOP_ACTIVE for s in self._states])] = 0.0
             end = self._demand + 0.5 * (self._v + v) * self.cycle_time
             self.plant.move_cycle(self._demand, end, self.steps_per_cycle)
