@@ -34,6 +34,22 @@ def heartbeat_ms(channel: str) -> int:
     return 100 if channel.startswith("vcan") else 20
 
 
+def drives_command_in_thread(channel: str, capsys, *extra: str) -> tuple[threading.Thread, list[int]]:
+    """`bench drives` for nodes 1-2 on `channel` (plus `extra` arguments) in a thread, until NMT stop or 20 s;
+    returned once it printed "ready" (at most 4 s); its exit code lands in the list."""
+    from bench.cli import main
+
+    result: list[int] = []
+    args = ["drives", "--channel", channel, "--nodes", "1-2", *extra, "--exit-on-stop", "--duration", "20"]
+    t = threading.Thread(target=lambda: result.append(main(args)), daemon=True)
+    t.start()
+    for _ in range(200):
+        if "ready" in capsys.readouterr().out:
+            break
+        t.join(0.02)
+    return t, result
+
+
 def fresh_channel() -> str:
     """A virtual channel no other test hears."""
     return f"virtual:test-{os.getpid()}-{next(_names)}"

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import threading
-
 import numpy as np
 import pytest
 
 from bench.cli import main
 from bench.cli.cmd_drives import parse_nodes
 from drivers.can_driver import CanDriver
-from tests.can.conftest import AXES, CYCLE, fresh_channel
+from tests.can.conftest import AXES, CYCLE, drives_command_in_thread, fresh_channel
 
 
 def test_parse_nodes() -> None:
@@ -23,22 +21,9 @@ def test_bad_nodes_are_one_line_and_exit_2(bad: str, capsys) -> None:
     assert "--nodes" in capsys.readouterr().err
 
 
-def _drives_in_thread(channel: str, ready: threading.Event, result: list[int]) -> threading.Thread:
-    def target() -> None:
-        result.append(main(["drives", "--channel", channel, "--nodes", "1-2", "--exit-on-stop", "--duration", "20"]))
-
-    t = threading.Thread(target=target, daemon=True)
-    t.start()
-    return t
-
-
 def test_drives_command_serves_a_master_then_exits_on_nmt_stop(tmp_path, capsys) -> None:
-    channel, result = fresh_channel(), []
-    t = _drives_in_thread(channel, threading.Event(), result)
-    for _ in range(100):                                         # until the command printed "ready"
-        if "ready" in capsys.readouterr().out:
-            break
-        t.join(0.02)
+    channel = fresh_channel()
+    t, result = drives_command_in_thread(channel, capsys)
     log = tmp_path / "bus.log"
     driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, log_path=log)
     start = driver.enable().position

@@ -6,18 +6,18 @@ from __future__ import annotations
 
 import math
 import re
-import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from bench.cli import main
+from drivers.base import Feedback
 from drivers.can_driver import CanDriver
 from drivers.can_setup import local_can_pair
 from drivers.eds_check import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.can.conftest import AXES, CYCLE, START, drives_command_in_thread, fresh_channel
 
 SHIPPED = SHIPPED_EDS.read_text()
 
@@ -119,6 +119,18 @@ def test_not_a_file_and_not_text(tmp_path: Path) -> None:
         check_eds(p)
 
 
+def _vendor_encoder_and_a_short_move(driver: CanDriver, steps: int, step: float) -> tuple[np.ndarray, Feedback]:
+    """The master read the vendor's encoder over SDO (2^17 counts per revolution, not the shipped 2^20), and
+    `steps` cycles of a move by `step` per cycle end enabled, without a fault: (start, last feedback)."""
+    assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
+    start = driver.enable().position
+    for k in range(1, steps + 1):
+        driver.write(start + step * k * np.array([1.0, 0.5]))
+        fb = driver.sync()
+    assert fb.enabled and not fb.faults
+    return start, fb
+
+
 def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
     eds = vendor_eds(tmp_path)
     driver, rack = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE,
@@ -126,13 +138,7 @@ def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
     try:
         assert rack.drives[0].node.object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
         assert driver._nodes[0].object_dictionary.device_information.product_name == "AM-402 servo"
-        # the master read the vendor's encoder over SDO: 2^17 counts per revolution, not the shipped 2^20
-        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
-        q = driver.enable().position
-        for k in range(1, 21):
-            driver.write(q + 1e-4 * k * np.array([1.0, 0.5]))
-            fb = driver.sync()
-        assert fb.enabled and not fb.faults
+        q, fb = _vendor_encoder_and_a_short_move(driver, 20, 1e-4)
         np.testing.assert_allclose(fb.position, q + 2e-3 * np.array([1.0, 0.5]), atol=2e-3)
     finally:
         driver.close()
@@ -171,23 +177,11 @@ def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path,
 
 
 def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, capsys) -> None:
-    eds, channel, result = vendor_eds(tmp_path), fresh_channel(), []
-    t = threading.Thread(target=lambda: result.append(main(
-        ["drives", "--channel", channel, "--nodes", "1-2", "--eds", str(eds), "--exit-on-stop", "--duration", "20"])),
-        daemon=True)
-    t.start()
-    for _ in range(200):
-        if "ready" in capsys.readouterr().out:
-            break
-        t.join(0.02)
+    eds, channel = vendor_eds(tmp_path), fresh_channel()
+    t, result = drives_command_in_thread(channel, capsys, "--eds", str(eds))
     driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, eds=eds)
     try:
-        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
-        start = driver.enable().position
-        for k in range(1, 11):
-            driver.write(start + 1e-3 * k * np.array([1.0, 0.5]))
-            fb = driver.sync()
-        assert fb.enabled and not fb.faults
+        _vendor_encoder_and_a_short_move(driver, 10, 1e-3)
     finally:
         driver.close()
     t.join(5.0)
