@@ -74,7 +74,7 @@ def world_alone(result, urdf: Path) -> float:
     world = ArmWorld(urdf, q[0], result.scenario.bench.physics_dt)
     try:
         motion = CycleMotion(world.client, world.arm.body, world.arm.link_index("container"))
-        steps = round(result.scenario.bench.control_period / world.physics_dt)
+        steps = result.scenario.bench.steps_per_control
         span = steps * world.physics_dt
         t0 = time.perf_counter()
         for k in range(1, len(q)):
