@@ -43,7 +43,7 @@ replicate: $(STAMP)
 
 # The README's pictures, regenerated from fresh runs through the headless viewer.
 images: $(STAMP) viewer-deps
-	$(BIN)/python -m bench.readme_images
+	$(BIN)/python -m bench.review.readme_images
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -16,7 +16,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from robots.arm_kinematics import ArmKinematics  # noqa: E402
+from robots.arm.kinematics import ArmKinematics  # noqa: E402
 
 GOAL = 50_000
 

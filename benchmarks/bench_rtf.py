@@ -27,9 +27,9 @@ def main() -> None:
     args = ap.parse_args()
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})   # one core
     import scenarios
-    from bench.arm_recording import record_arm_run
-    from bench.arm_run import run_arm_scenario
-    from bench.run_outputs import write_run
+    from bench.record.arm_recording import record_arm_run
+    from bench.rigs.arm import run_arm_scenario
+    from bench.record.arm_outputs import write_run
 
     sc = scenarios.load(args.scenario)
     best = {"loop": float("inf"), "loop+rrd": float("inf"), "all": float("inf"), "world": float("inf"),
@@ -67,8 +67,8 @@ def main() -> None:
 def world_alone(result, urdf: Path) -> float:
     """Wall time (s) of the run's cycles through the PyBullet world and nothing else: the same setpoints, the
     same `move_cycle` per cycle, one container read per cycle (what the liquid plant needs)."""
-    from bench.arm_world import ArmWorld
-    from bench.container_motion import CycleMotion
+    from bench.plant.container_motion import CycleMotion
+    from robots.arm.world import ArmWorld
 
     q = result.plan.q
     world = ArmWorld(urdf, q[0], result.scenario.bench.physics_dt)

@@ -20,7 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench.loop import run_setpoints  # noqa: E402
+from bench.run.loop import run_setpoints  # noqa: E402
 from drivers.base import AxisLimits  # noqa: E402
 from drivers.can.channel import open_bus  # noqa: E402
 from drivers.fault_injector import injected_can_pair, parse_fault  # noqa: E402

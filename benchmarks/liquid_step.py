@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 import time
 
-from bench.liquid import G0, MultiModeSlosh
+from bench.plant.liquid import G0, MultiModeSlosh
 
 
 def rate(n_modes: int, vary_g: bool, steps: int = 100_000) -> float:

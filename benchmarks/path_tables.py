@@ -19,7 +19,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from bench.path_plots import plot_paths, plot_tilt  # noqa: E402
+from bench.record.path_plots import plot_paths, plot_tilt  # noqa: E402
 from planner.path.convergence import (  # noqa: E402
     ABLATION,
     READINGS,

@@ -13,8 +13,17 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from drivers.fault_codes import Fault, FaultCode
+from robots.axes import AxisLimits
+from robots.errors import KinematicsError
+from robots.seam import SetpointGuard
+
+__all__ = ["AxisLimits", "Diagnostics", "DriveState", "Driver", "DriverError", "Fault", "FaultCode", "Feedback",
+           "InterlockError", "SetpointError"]
 
 
 class DriveState(enum.StrEnum):
@@ -38,25 +47,8 @@ class SetpointError(DriverError):
     """A setpoint that must not be sent: not finite, outside the position limits or too fast for one cycle."""
 
 
-@dataclass(frozen=True)
-class AxisLimits:
-    name: str
-    unit: str                      # "rad" or "m"
-    lower: float
-    upper: float
-    max_velocity: float            # unit/s
-    max_acceleration: float        # unit/s^2
-    following_error_window: float  # unit: CiA 402 0x6065; beyond it the drive faults
-
-    def __post_init__(self) -> None:
-        if self.unit not in ("rad", "m"):
-            raise ValueError(f"axis {self.name}: unit = {self.unit!r}: must be 'rad' or 'm'")
-        if not self.lower < self.upper:
-            raise ValueError(f"axis {self.name}: lower = {self.lower} must be < upper = {self.upper}")
-        for field in ("max_velocity", "max_acceleration", "following_error_window"):
-            v = getattr(self, field)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"axis {self.name}: {field} = {v}: must be finite and > 0")
+class InterlockError(SetpointError):
+    """A setpoint the robot's per-cycle interlock refused (e.g. a 4-UPU pose inside the singular band)."""
 
 
 @dataclass(frozen=True)
@@ -66,7 +58,8 @@ class Feedback:
     velocity: np.ndarray           # (n,) actual velocity
     demand: np.ndarray             # (n,) the setpoint the drives were following this cycle
     states: tuple[DriveState, ...]
-    faults: tuple[str, ...]        # one line per active fault, empty when none
+    faults: tuple[Fault, ...]      # one per active fault (code + text), empty when none
+    levels: tuple[float, float] | None = None   # m: both level sensors' latest reading, when the rig has them
 
     @property
     def following_error(self) -> np.ndarray:
@@ -78,10 +71,35 @@ class Feedback:
         return all(s is DriveState.OPERATION_ENABLED for s in self.states)
 
 
-class Driver(ABC):
-    """Base of every driver: the setpoint checks live here once, so no implementation can skip them."""
+def quick_stop_cycles(axes: Sequence[AxisLimits], cycle_time: float) -> int:
+    """Cycles the slowest axis needs to ramp from its max velocity to rest at its max acceleration, plus two."""
+    return max(math.ceil(a.max_velocity / a.max_acceleration / cycle_time) for a in axes) + 2
 
-    def __init__(self, axes: Sequence[AxisLimits], cycle_time: float) -> None:
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """What a driver saw besides the per-cycle feedback: one call at the end of a run (`Driver.diagnostics`)."""
+
+    driver: str                                  # registry name
+    detected: dict | None = None                 # the first fault while running: sync, bench time, reason, lines
+    transitions: tuple[tuple[float, int, str, str], ...] = ()   # (bench time, node, from, to)
+    paced: bool = False                          # cycles paced to the wall clock (timing figures mean something)
+    missed_cycles: int | None = None             # paced runs: deadlines passed by more than a cycle
+    bus: dict | None = None                      # CAN: monitor counts (late TPDOs, tolerated misses, cause SYNC)
+    injected: dict | None = None                 # a fault injector's record (what, when injected, frames touched)
+    bus_log: Path | None = None                  # CAN: candump log of the whole bus (layout and DBC beside it)
+
+
+class Driver(ABC):
+    """Base of every driver: the setpoint checks live here once, so no implementation can skip them.
+
+    Life cycle: construct (validates, opens nothing) -> `configure()` (bring-up: a bus's SDO configuration) ->
+    `enable()` -> cycles of `write()` / `sync()` -> `disable()` -> `close()`. `guard`: the robot's per-cycle
+    interlock (`robots.seam.SetpointGuard`), run after the limit checks of every `write()`."""
+
+    name = "driver"
+
+    def __init__(self, axes: Sequence[AxisLimits], cycle_time: float, guard: SetpointGuard | None = None) -> None:
         if not axes:
             raise ValueError("a driver needs at least one axis")
         if not (math.isfinite(cycle_time) and cycle_time > 0):
@@ -95,6 +113,7 @@ class Driver(ABC):
         self.decel_per_cycle = np.array([a.max_acceleration for a in self.axes]) * self.cycle_time
         self._last: np.ndarray | None = None
         self._last_v: np.ndarray | None = None   # velocity of the last step; zero after enable or a stop
+        self.guard = guard
 
     @property
     def n_axes(self) -> int:
@@ -108,6 +127,7 @@ class Driver(ABC):
         if q.shape != (self.n_axes,):
             raise SetpointError(f"setpoints have shape {q.shape}: must be ({self.n_axes},), one per axis")
         if self._within_limits(q):
+            self._interlock(q)
             return q
         for k, ax in enumerate(self.axes):   # something fails: find the first axis and check that says what
             v = q[k]
@@ -126,7 +146,16 @@ class Driver(ABC):
                     if acc > 1.01 * ax.max_acceleration:
                         raise SetpointError(f"axis {ax.name}: setpoint {v:.6g} {ax.unit} changes the velocity by "
                                             f"{acc:.6g} {ax.unit}/s^2 > limit {ax.max_acceleration:.6g} {ax.unit}/s^2")
+        self._interlock(q)
         return q
+
+    def _interlock(self, q: np.ndarray) -> None:
+        if self.guard is None:
+            return
+        try:
+            self.guard(q)
+        except KinematicsError as exc:
+            raise InterlockError(str(exc)) from exc
 
     def _within_limits(self, q: np.ndarray) -> bool:
         """All of `check_setpoints`'s tests at once for every axis, on floats (numpy's per-call cost on a few
@@ -160,6 +189,10 @@ class Driver(ABC):
         self._last_v = None      # a step from standstill is bounded by the velocity check alone (documented)
 
     @abstractmethod
+    def configure(self) -> None:
+        """Bring the drives up (a bus: NMT, SDO configuration with read-back), once, before `enable()`."""
+
+    @abstractmethod
     def enable(self) -> Feedback:
         """Bring every drive to OPERATION_ENABLED holding its actual position; returns that state."""
 
@@ -182,7 +215,7 @@ class Driver(ABC):
 
     def quick_stop_cycles(self) -> int:
         """Cycles the slowest axis needs to ramp from its max velocity to rest, plus two."""
-        return max(math.ceil(a.max_velocity / a.max_acceleration / self.cycle_time) for a in self.axes) + 2
+        return quick_stop_cycles(self.axes, self.cycle_time)
 
     def ramp_down(self) -> list[Feedback]:
         """After `quick_stop()`: run cycles until every axis is at rest (speed within one cycle's deceleration),
@@ -198,6 +231,15 @@ class Driver(ABC):
     def _answering(self) -> bool:
         """Did the last cycle bring fresh feedback? (A bus that went silent carries no ramp.)"""
         return True
+
+    @abstractmethod
+    def fault_reset(self) -> None:
+        """CiA 402 fault reset (rising edge of controlword bit 7): every drive in FAULT to SWITCH ON DISABLED, its
+        faults cleared; `enable()` may follow."""
+
+    def diagnostics(self) -> Diagnostics:
+        """Everything the run's outputs need beyond the feedback, in one call."""
+        return Diagnostics(driver=self.name)
 
     @abstractmethod
     def disable(self) -> None:

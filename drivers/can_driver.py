@@ -1,7 +1,8 @@
 """`CanDriver`: the `Driver` seam over a CANopen bus of CiA 402 drives in cyclic synchronous position mode.
 
-Bring-up (constructor): NMT pre-operational, SDO configuration of every drive and the level sensor with read-back
-(`drivers.can.bringup`), a heartbeat from every node, NMT start, first SYNC. `enable()` walks the 402 state
+Construction validates and builds the object dictionaries, nothing more. Bring-up (`configure()`): NMT
+pre-operational, SDO configuration of every drive and the level sensor with read-back (`drivers.can.bringup`),
+a heartbeat from every node, NMT start, first SYNC. `enable()` walks the 402 state
 machine (Shutdown 0x06, Switch on 0x07, Enable operation 0x0F) one SYNC per step with the statusword checked,
 after setting each target 0x607A to the drive's own 0x6064. Each cycle `write()` sends one RPDO per axis
 (controlword + target in counts) and `sync()` sends SYNC and waits, bounded, for every node's TPDOs of that cycle.
@@ -14,8 +15,9 @@ import collections
 import math
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Protocol
 
 import can
 import canopen
@@ -23,7 +25,7 @@ import numpy as np
 from canopen.profiles.p402 import BaseNode402
 
 from drivers import cia402 as c
-from drivers.base import AxisLimits, Driver, DriverError, DriveState, Feedback
+from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveState, Feedback
 from drivers.bus_log import BusLog
 from drivers.can.bringup import configure_drive, configure_sensor
 from drivers.can.channel import open_bus
@@ -33,16 +35,27 @@ from drivers.can.pacing import SyncPacer
 from drivers.dbc_export import export_dbc
 from drivers.eds_check import load_eds
 from drivers.sensor_node import decode_level, sensor_object_dictionary
+from robots.seam import SetpointGuard
+
+
+class Closeable(Protocol):
+    def close(self) -> None: ...
 
 
 class CanDriver(Driver):
+    """`owned`: what this driver closes after the bus (a local drive rack, its bus, a fault injector);
+    `injector`: a fault injector whose record `diagnostics()` reports."""
+
+    name = "can"
+
     def __init__(self, axes: Sequence[AxisLimits], cycle_time: float, *, channel: str = "vcan0",
                  node_ids: Sequence[int] | None = None, sensor_id: int | None = None, master_id: int = MASTER_ID,
                  heartbeat_ms: int = 100, consumer_ms: int = 1000, realtime: bool = False,
                  sync_timeout: float = 0.5, boot_timeout: float = 2.0, physics_dt: float | None = None,
                  log_path: str | Path | None = None, bus_log: BusLog | None = None,
-                 sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None) -> None:
-        super().__init__(axes, cycle_time)
+                 sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None,
+                 guard: SetpointGuard | None = None, owned: Sequence[Closeable] = (), injector=None) -> None:
+        super().__init__(axes, cycle_time, guard)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if len(ids) != self.n_axes or len(set(ids)) != len(ids) or not all(1 <= i <= 127 for i in ids):
             raise ValueError(f"node_ids = {ids}: must be {self.n_axes} distinct IDs in 1..127, one per axis")
@@ -52,8 +65,10 @@ class CanDriver(Driver):
         self.sync_count = 0
         self.sync_times: list[float] = []           # perf_counter of every SYNC sent (jitter statistics)
         self.transitions: list[tuple[float, int, str, str]] = []  # (bench time, node, from, to)
-        self.close_hooks: list[Callable[[], None]] = []   # run after the bus is released (local drive rack)
+        self._owned = list(owned)
+        self.injector = injector
         self._closed = False
+        self._configured = False
         self._stopping = False
         self._running = False                       # enabled and streaming: bus faults become fault lines
         self.burst_gap = burst_gap                  # s without a new TPDO after which a cycle's answers are over
@@ -67,24 +82,47 @@ class CanDriver(Driver):
         self._pacer = SyncPacer(cycle_time) if realtime else None
         self._received: set[int] = set()
         self._rx = threading.Condition()
-        # the log starts before any frame is sent (or is handed in, started before the drives booted)
-        self.bus_log = bus_log if bus_log is not None else BusLog(channel, log_path) if log_path is not None else None
-        self._net = canopen.Network(open_bus(channel))
-        self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
-        self._net.connect()
+        self.bus_log = bus_log
+        self._log_path = log_path
         self._nodes = [BaseNode402(i, od) for i, od in zip(ids, drive_ods, strict=True)]
         self._sensor = canopen.RemoteNode(sensor_id, sensor_object_dictionary(sensor_id)) if sensor_id else None
         self._hb: dict[int, tuple[float, int]] = {}
-        for node in self._all_nodes:
-            node.sdo.RESPONSE_TIMEOUT = sdo_timeout      # canopen's 0.3 s is short for a loaded (emulated) host
-            self._net.add_node(node)
-            node.nmt.add_heartbeat_callback(lambda state, nid=node.id: self._on_heartbeat(nid, state))
-        self._hb_task = self._net.send_periodic(0x700 + master_id, bytes([0x05]), heartbeat_ms / 1000)
+        self._bring_up_args = (master_id, heartbeat_ms, consumer_ms, boot_timeout, physics_dt, sdo_timeout)
+        self._net: canopen.Network | None = None
+        self._hb_task = None
+
+    def configure(self) -> None:
+        """Open the bus and bring every node up: NMT pre-operational, SDO configuration with read-back, heartbeats,
+        NMT start, first SYNC. On any failure the bus is released and the error raised."""
+        if self._configured:
+            raise DriverError("configure: the drives are already configured")
+        if self._closed:
+            raise DriverError("configure: driver is closed")
+        self._configured = True
+        master_id, heartbeat_ms, consumer_ms, boot_timeout, physics_dt, sdo_timeout = self._bring_up_args
         try:
+            # the log starts before any frame is sent (or is handed in, started before the drives booted)
+            if self.bus_log is None and self._log_path is not None:
+                self.bus_log = BusLog(self.channel, self._log_path)
+            self._net = canopen.Network(open_bus(self.channel))
+            self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
+            self._net.connect()
+            for node in self._all_nodes:
+                node.sdo.RESPONSE_TIMEOUT = sdo_timeout      # canopen's 0.3 s is short for a loaded (emulated) host
+                self._net.add_node(node)
+                node.nmt.add_heartbeat_callback(lambda state, nid=node.id: self._on_heartbeat(nid, state))
+            self._hb_task = self._net.send_periodic(0x700 + master_id, bytes([0x05]), heartbeat_ms / 1000)
             self._bring_up(master_id, heartbeat_ms, consumer_ms, boot_timeout, physics_dt)
         except BaseException:
             self.close()
             raise
+
+    @classmethod
+    def from_request(cls, request) -> CanDriver:
+        """From a `drivers.registry.DriveRequest` (local pair or master alone, `drivers.can_setup`)."""
+        from drivers.can_setup import can_from_request
+
+        return can_from_request(request)
 
     # --- bring-up -----------------------------------------------------------------------------------------------
     @property
@@ -168,6 +206,8 @@ class CanDriver(Driver):
     def sync(self) -> Feedback:
         if self._closed:
             raise DriverError("driver is closed")
+        if self._net is None:
+            raise DriverError("sync: configure() first (the bus is not up)")
         if not self._rpdo_sent:
             self._send_rpdos()                      # every SYNC has its RPDOs: hold the last targets
         if self._pacer is not None:
@@ -243,7 +283,8 @@ class CanDriver(Driver):
         if faults and not self._stopping:
             self._quick_stop_others()
         return Feedback(time=t, position=position, velocity=velocity, demand=self._targets / cpu,
-                        states=tuple(states), faults=tuple(faults))
+                        states=tuple(states), faults=tuple(faults),
+                        levels=self._levels if self._sensor is not None else None)
 
     def _quick_stop_others(self) -> None:
         """On a fault: quick stop (controlword 0x02) to every drive not in fault, all in one burst of RPDOs."""
@@ -252,6 +293,8 @@ class CanDriver(Driver):
         self._send_rpdos()
 
     def read(self) -> Feedback:
+        if not hasattr(self, "_fb"):
+            raise DriverError("read: configure() first (no feedback before the bus is up)")
         return self._fb
 
     @property
@@ -259,11 +302,14 @@ class CanDriver(Driver):
         """Real-time mode: SYNC deadlines passed by more than a cycle (0 otherwise)."""
         return self._pacer.missed if self._pacer is not None else 0
 
-    def read_levels(self) -> tuple[float, float]:
-        """Both liquid levels (m) from the sensor's TPDO of the last cycle (CiA 404-style, um on the bus)."""
-        if self._sensor is None:
-            raise DriverError("read_levels: no level sensor on this bus (sensor_id was None)")
-        return self._levels
+    def diagnostics(self) -> Diagnostics:
+        m = self.monitor
+        bus = None if m is None else {"cause_sync": m.cause_sync, "tolerated_misses": m.tolerated_misses,
+                                      "late_tpdos": m.late_tpdos}
+        return Diagnostics(driver=self.name, detected=self.detected, transitions=tuple(self.transitions),
+                           paced=self.realtime, missed_cycles=self.missed_cycles if self.realtime else None,
+                           bus=bus, injected=None if self.injector is None else self.injector.record(),
+                           bus_log=None if self.bus_log is None else self.bus_log.path)
 
     def _write(self, setpoints: np.ndarray) -> None:
         if self._stopping or not all(s is DriveState.OPERATION_ENABLED for s in self._states):
@@ -379,14 +425,15 @@ class CanDriver(Driver):
             pass
         finally:
             self._closed = True
-            for node in self._all_nodes:
-                node.nmt.state = "STOPPED"
-            self._hb_task.stop()
-            self._net.disconnect()
+            if self._net is not None:
+                for node in self._all_nodes:
+                    node.nmt.state = "STOPPED"
+                self._hb_task.stop()
+                self._net.disconnect()
             if self.bus_log is not None:
                 self.bus_log.stop()
-            for hook in self.close_hooks:
-                hook()
+            for thing in self._owned:
+                thing.close()
 
     def save_layout(self, path: str | Path) -> None:
         """The bus layout (axes, node IDs, counts per unit, cycle) as JSON, for replay and dry-run reports."""

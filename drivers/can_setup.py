@@ -1,63 +1,160 @@
-"""Both ends of the drive bus in one process: simulated drives over a plant, and the `CanDriver` talking to them.
+"""Opening the CAN driver: both ends in one process (simulated drives over the run's plant, optionally behind a
+fault injector), or the master alone for drives in another process or real drives.
 
-For `bench run --drives local` and the unit tests: python-can's in-process virtual bus (a fresh channel name per
-pair, so pairs never hear each other), the same code paths as over SocketCAN.
+Local pairs use python-can's in-process virtual bus by default (a fresh channel name per pair, so pairs never
+hear each other), or a vcan channel: the same code paths as over SocketCAN.
 """
 
 from __future__ import annotations
 
 import itertools
 import os
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from drivers.base import AxisLimits
+from drivers.base import AxisLimits, DriverError
 from drivers.bus_log import BusLog
 from drivers.can.channel import open_bus
 from drivers.can_driver import CanDriver
 from drivers.drive_rack import DriveRack, run_drive_rack
 from drivers.eds_check import check_eds
-from drivers.plant import JointPlant
-from drivers.sensor_node import SENSOR_NODE_ID, LevelSource
+from drivers.plant import JointPlant, LevelSource
+from drivers.sensor_node import SENSOR_NODE_ID
 
 _pairs = itertools.count(1)
 
 
-def local_can_pair(n_axes: int, plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
-                   level_source: LevelSource | None = None, *, channel: str | None = None,
-                   node_ids: Sequence[int] | None = None, log_path: str | Path | None = None,
-                   eds: str | Path | None = None, **driver_kwargs: Any) -> tuple[CanDriver, DriveRack]:
-    """Start the drive rack on `plant` and bring up a `CanDriver` to it; closing the driver closes the rack.
+class ChannelRefused(DriverError):
+    """A CAN channel that may reach real motors, without --hardware."""
+
+
+def is_virtual_channel(channel: str) -> bool:
+    return channel.startswith("vcan") or channel == "virtual" or channel.startswith("virtual:")
+
+
+def check_channel(channel: str, node_ids: Sequence[int], hardware: bool) -> None:
+    """Only vcan* and virtual channels unless `hardware`; then a warning names the channel and the nodes."""
+    if is_virtual_channel(channel):
+        return
+    if not hardware:
+        raise ChannelRefused(f"--channel {channel}: not a vcan* or virtual channel; it may reach real drives. "
+                             "Give --hardware to enable them")
+    print(f"WARNING: --hardware: enabling CiA 402 nodes {list(node_ids)} on {channel}: real motors may move",
+          file=sys.stderr)
+
+
+class _RackOnBus:
+    """The local rack and the bus it answers on, closed together after the master."""
+
+    def __init__(self, rack: DriveRack, bus) -> None:
+        self.rack, self.bus = rack, bus
+
+    def close(self) -> None:
+        self.rack.close()
+        self.bus.shutdown()
+
+
+def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
+                    level_source: LevelSource | None = None, *, channel: str | None = None,
+                    node_ids: Sequence[int] | None = None, log_path: str | Path | None = None,
+                    eds: str | Path | None = None, inject=None, configure: bool = True,
+                    **driver_kwargs: Any) -> CanDriver:
+    """Start the drive rack on `plant` and a configured `CanDriver` to it; closing the driver closes the rack.
 
     `channel` defaults to a new 'virtual:…' name; give 'vcan0' to run both ends over SocketCAN instead.
-    `eds`: both ends build the drives' object dictionaries from it (default the shipped EDS); checked first,
-    an unusable file raises `EdsError` before any bus is opened.
-    `driver_kwargs` go to `CanDriver` (realtime, heartbeat_ms, sync_timeout, ...).
+    `eds`: both ends build the drives' object dictionaries from it (default the shipped EDS), checked first.
+    `inject`: a `drivers.fault_injector.FaultSpec` put between the rack and the master ('emcy:N' makes drive N
+    fault when the injector arms). `driver_kwargs` go to `CanDriver` (realtime, heartbeat_ms, guard, ...).
     """
-    if n_axes != len(axes):
-        raise ValueError(f"n_axes = {n_axes} but {len(axes)} axes given: one AxisLimits per axis")
-    ids = list(node_ids) if node_ids is not None else list(range(1, n_axes + 1))
+    ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     if eds is not None:
         check_eds(eds, simulated=True)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
     bus_log = BusLog(channel, log_path) if log_path is not None else None   # hears the drives boot too
     rack_bus = open_bus(channel)
+    injector = None
+    if inject is not None:
+        from drivers.fault_injector import FaultInjector, FaultSpecError
+
+        if inject.kind in ("emcy", "heartbeat") and int(inject.param) not in ids:
+            rack_bus.shutdown()
+            raise FaultSpecError(f"--inject {inject.label}: node {int(inject.param)} is not on the bus (drives {ids})")
+        racks: list[DriveRack] = []
+
+        def arm(s) -> None:
+            if s.kind == "emcy":
+                racks[0].drives[ids.index(int(s.param))].inject_fault()
+
+        injector = rack_bus = FaultInjector(rack_bus, inject, on_arm=arm)
     sensor_id = SENSOR_NODE_ID if level_source is not None else None
-    rack = run_drive_rack(rack_bus, ids, plant, level_source, sensor_id or SENSOR_NODE_ID, eds)
     try:
-        driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids, sensor_id=sensor_id,
-                           physics_dt=plant.physics_dt, bus_log=bus_log, eds=eds, **driver_kwargs)
+        rack = run_drive_rack(rack_bus, ids, plant, level_source, sensor_id or SENSOR_NODE_ID, eds)
     except BaseException:
-        rack.close()
         rack_bus.shutdown()
         if bus_log is not None:
             bus_log.stop()
         raise
+    if injector is not None:
+        racks.append(rack)
+    owner = _RackOnBus(rack, rack_bus)
+    try:
+        driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids, sensor_id=sensor_id,
+                           physics_dt=plant.physics_dt, bus_log=bus_log, eds=eds, owned=[owner],
+                           injector=injector, **driver_kwargs)
+    except BaseException:
+        owner.close()
+        if bus_log is not None:
+            bus_log.stop()
+        raise
+    driver.rack = rack
+    if configure:
+        driver.configure()    # on failure it closes itself, the rack and the log with it
+    return driver
 
-    def close_rack() -> None:
-        rack.close()
-        rack_bus.shutdown()
 
-    driver.close_hooks.append(close_rack)
-    return driver, rack
+def local_can_pair(n_axes: int, plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
+                   level_source: LevelSource | None = None, **kwargs: Any) -> tuple[CanDriver, DriveRack]:
+    """`open_local_pair` returning (driver, rack), for tests that reach into the simulated drives."""
+    if n_axes != len(axes):
+        raise ValueError(f"n_axes = {n_axes} but {len(axes)} axes given: one AxisLimits per axis")
+    driver = open_local_pair(plant, axes, cycle_time, level_source, **kwargs)
+    return driver, driver.rack
+
+
+def open_master(axes: Sequence[AxisLimits], cycle_time: float, channel: str, *, sensor: bool,
+                node_ids: Sequence[int] | None = None, hardware: bool = False, configure: bool = True,
+                **driver_kwargs: Any) -> CanDriver:
+    """The master alone, for drives in another process (`bench drives --scenario`) or real drives: generous
+    bounds (not pacing), since drives in another process, or an emulated kernel, answer late."""
+    ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
+    check_channel(channel, ids, hardware)
+    kwargs = {"boot_timeout": 10.0, "sync_timeout": 2.0} | driver_kwargs
+    driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids,
+                       sensor_id=SENSOR_NODE_ID if sensor else None, **kwargs)
+    if configure:
+        driver.configure()
+    return driver
+
+
+def can_from_request(req) -> CanDriver:
+    """`CanDriver.from_request`: a `drivers.registry.DriveRequest` -> the local pair or the master alone."""
+    channel = req.channel or "virtual"
+    drives = req.drives or "local"
+    log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
+    if drives == "remote":
+        if req.inject is not None:
+            raise DriverError(f"--inject {req.inject.label}: needs --drives local (the injector sits in front of "
+                              "the simulated drives)")
+        return open_master(req.axes, req.cycle_time, channel, sensor=req.sensor_node, hardware=req.hardware,
+                           physics_dt=req.physics_dt, log_path=log_path, realtime=req.realtime, eds=req.eds,
+                           guard=req.guard, configure=False)
+    if drives != "local":
+        raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
+    if req.plant is None:
+        raise DriverError("--drives local: needs the run's plant (this process hosts the simulated drives)")
+    check_channel(channel, list(range(1, len(req.axes) + 1)), req.hardware)
+    return open_local_pair(req.plant, req.axes, req.cycle_time, req.levels,
+                           channel=None if channel == "virtual" else channel, log_path=log_path, eds=req.eds,
+                           inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False)

@@ -19,8 +19,8 @@ import numpy as np
 
 from drivers.drive_node import DriveNode
 from drivers.eds_check import check_eds
-from drivers.plant import JointPlant
-from drivers.sensor_node import SENSOR_NODE_ID, LevelSource, SensorNode
+from drivers.plant import JointPlant, LevelSource
+from drivers.sensor_node import SENSOR_NODE_ID, SensorNode
 
 log = logging.getLogger(__name__)
 

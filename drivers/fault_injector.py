@@ -9,7 +9,6 @@ reordering and delays act on whole cycles, with one seeded `numpy` generator: th
 
 from __future__ import annotations
 
-import itertools
 import threading
 import time
 from collections.abc import Callable
@@ -21,7 +20,6 @@ import numpy as np
 SYNC_ID = 0x080
 CAN_ERR_CRTL = 0x004      # SocketCAN error class: controller problems (data[1] says which)
 CAN_ERR_BUSOFF = 0x040    # SocketCAN error class: bus off
-_pairs = itertools.count(1)
 DEFAULT_PARAMS = {"drop": 0.01, "delay": 5, "duplicate": 0.1, "reorder": 1.0, "heartbeat": 1, "emcy": 1,
                   "error": 1, "busoff": 0}
 
@@ -170,46 +168,10 @@ class FaultInjector(can.BusABC):
         self._bus.shutdown()
 
 
-def injected_can_pair(spec: FaultSpec, plant, axes, cycle_time: float, level_source=None, *,
-                      channel: str | None = None, node_ids=None, log_path=None, **driver_kwargs):
-    """`local_can_pair` with a FaultInjector on the rack's bus: (driver, rack, injector); closing the driver
-    closes the rack and the injector. 'emcy:N' makes drive N fault when the injector arms."""
-    import os
+def injected_can_pair(spec: FaultSpec, plant, axes, cycle_time: float, level_source=None, **kwargs):
+    """`open_local_pair` with a FaultInjector on the rack's bus: (driver, rack, injector); closing the driver
+    closes the rack and the injector."""
+    from drivers.can_setup import open_local_pair
 
-    from drivers.bus_log import BusLog
-    from drivers.can.channel import open_bus
-    from drivers.can_driver import CanDriver
-    from drivers.drive_rack import run_drive_rack
-    from drivers.sensor_node import SENSOR_NODE_ID
-
-    ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
-    if spec.kind in ("emcy", "heartbeat") and int(spec.param) not in ids:
-        raise FaultSpecError(f"--inject {spec.label}: node {int(spec.param)} is not on the bus (drives {ids})")
-    name = channel or f"virtual:pourbench-fault-{os.getpid()}-{next(_pairs)}"
-    bus_log = BusLog(name, log_path) if log_path is not None else None
-    racks: list = []
-
-    def arm(s: FaultSpec) -> None:
-        if s.kind == "emcy":
-            racks[0].drives[ids.index(int(s.param))].inject_fault()
-
-    injector = FaultInjector(open_bus(name), spec, on_arm=arm)
-    sensor_id = SENSOR_NODE_ID if level_source is not None else None
-    racks.append(run_drive_rack(injector, ids, plant, level_source, SENSOR_NODE_ID))
-    try:
-        driver = CanDriver(axes, cycle_time, channel=name, node_ids=ids, sensor_id=sensor_id,
-                           physics_dt=plant.physics_dt, bus_log=bus_log, **driver_kwargs)
-    except BaseException:
-        racks[0].close()
-        injector.shutdown()
-        if bus_log is not None:
-            bus_log.stop()
-        raise
-
-    def close() -> None:
-        racks[0].close()
-        injector.shutdown()
-
-    driver.close_hooks.append(close)
-    return driver, racks[0], injector
-
+    driver = open_local_pair(plant, axes, cycle_time, level_source, inject=spec, **kwargs)
+    return driver, driver.rack, driver.injector

@@ -1,5 +1,6 @@
 """What a driver (or a simulated drive) needs of the plant behind it. Defined here, implemented by the bench,
-so `drivers` never imports `bench`."""
+so `drivers` never imports `bench`. `interpolate_cycle`, the step-by-step
+reference of `move_cycle`, lives with the worlds in `robots/stepping.py`."""
 
 from __future__ import annotations
 
@@ -43,10 +44,7 @@ class JointPlant(Protocol):
         ...
 
 
-def interpolate_cycle(plant: JointPlant, start: np.ndarray, end: np.ndarray, steps: int) -> None:
-    """`move_cycle` one physics step at a time: step k (0-based) targets the interpolated point at k/steps, the
-    point at its START, with the cycle's constant velocity as feed-forward, so the cycle ends on `end`."""
-    vel = (end - start) / (steps * plant.physics_dt)
-    for k in range(steps):
-        plant.set_joint_targets(start + (end - start) * (k / steps), vel)
-        plant.step()
+class LevelSource(Protocol):
+    """What the level sensors measure; the bench implements it (levels in m, both sides of the vessel)."""
+
+    def levels(self) -> tuple[float, float]: ...

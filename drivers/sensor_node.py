@@ -7,10 +7,10 @@ is sent on every SYNC. The object dictionary is built here (both ends use it), n
 
 from __future__ import annotations
 
-from typing import Protocol
-
 import canopen
 from canopen import objectdictionary as od
+
+from drivers.plant import LevelSource
 
 LEVEL_PV = 0x9130          # AI input process value, INTEGER32
 LEVEL_UNIT = 0x6131        # AI physical unit process value
@@ -18,12 +18,6 @@ LEVEL_DECIMALS = 0x6132    # AI decimal digits process value
 DECIMAL_DIGITS = 6
 SENSOR_NODE_ID = 0x20
 LEVEL_RANGE = (-2.0, 2.0)  # m: what an INTEGER32 in um must hold, with room
-
-
-class LevelSource(Protocol):
-    """What the sensor measures; the bench implements it (levels in m, both sides of the vessel)."""
-
-    def levels(self) -> tuple[float, float]: ...
 
 
 class SensorError(ValueError):

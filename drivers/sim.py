@@ -13,13 +13,21 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from drivers.base import AxisLimits, Driver, DriverError, DriveState, Feedback
-from drivers.plant import JointPlant
+from drivers.base import AxisLimits, Driver, DriverError, DriveState, Fault, FaultCode, Feedback
+from drivers.plant import JointPlant, LevelSource
+from robots.seam import SetpointGuard
 
 
 class SimDriver(Driver):
-    def __init__(self, plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float) -> None:
-        super().__init__(axes, cycle_time)
+    """`levels`: the rig's level sensors, read into every cycle's feedback (as the CAN master decodes them from
+    the sensor node's TPDO); None for a rig without them."""
+
+    name = "sim"
+
+    def __init__(self, plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float, *,
+                 levels: LevelSource | None = None, guard: SetpointGuard | None = None) -> None:
+        super().__init__(axes, cycle_time, guard)
+        self.levels = levels
         steps = cycle_time / plant.physics_dt
         if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             raise ValueError(f"cycle_time = {cycle_time} s: must be a whole number of physics steps "
@@ -28,11 +36,25 @@ class SimDriver(Driver):
         self.steps_per_cycle = round(steps)
         self._windows = np.array([ax.following_error_window for ax in self.axes])
         self._states = [DriveState.SWITCH_ON_DISABLED] * self.n_axes
-        self._faults: list[str] = []
+        self._faults: list[Fault] = []
         q, _ = plant.joint_state()
         self._demand = np.asarray(q, dtype=float).copy()
         self._target = self._demand.copy()
         self._v = np.zeros(self.n_axes)             # the demand's velocity over the last cycle
+
+    @classmethod
+    def from_request(cls, request) -> SimDriver:
+        """From a `drivers.registry.DriveRequest`: the simulator drives the request's plant; bus options refused."""
+        from drivers.registry import DriverOptionError
+
+        if given := request.given_bus_options():
+            raise DriverOptionError(f"{', '.join(given)}: need --driver can (the simulator driver has no bus)")
+        if request.plant is None:
+            raise DriverOptionError("the simulator driver needs the run's plant (it has no remote drives)")
+        return cls(request.plant, request.axes, request.cycle_time, levels=request.levels, guard=request.guard)
+
+    def configure(self) -> None:
+        """The simulator's servo loops need no bring-up."""
 
     def enable(self) -> Feedback:
         if any(s is DriveState.FAULT for s in self._states):
@@ -84,8 +106,9 @@ class SimDriver(Driver):
         for k, ax in enumerate(self.axes):
             if err[k] > ax.following_error_window:
                 self._states[k] = DriveState.FAULT
-                self._faults.append(f"axis {ax.name}: following error {err[k]:.4g} {ax.unit} > window "
-                                    f"{ax.following_error_window:.4g} {ax.unit} at t = {fb.time:.3f} s")
+                self._faults.append(Fault(FaultCode.FOLLOWING_ERROR, f"axis {ax.name}: following error "
+                                          f"{err[k]:.4g} {ax.unit} > window {ax.following_error_window:.4g} "
+                                          f"{ax.unit} at t = {fb.time:.3f} s"))
         if self._faults:
             self.plant.hold()
 
@@ -93,7 +116,8 @@ class SimDriver(Driver):
         q, qd = self.plant.joint_state()
         return Feedback(time=self.plant.time, position=np.asarray(q, dtype=float).copy(),
                         velocity=np.asarray(qd, dtype=float).copy(), demand=self._demand.copy(),
-                        states=tuple(self._states), faults=tuple(self._faults))
+                        states=tuple(self._states), faults=tuple(self._faults),
+                        levels=None if self.levels is None else tuple(self.levels.levels()))
 
     def quick_stop(self) -> None:
         if DriveState.FAULT in self._states:           # a faulted axis holds where it stands now

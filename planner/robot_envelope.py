@@ -78,9 +78,9 @@ def envelope(gains: list[tuple[np.ndarray, np.ndarray]], lengths, qd_max: np.nda
 
 def scenario_envelope(sc, qdd_max: float | None = None) -> Envelope:
     """The envelope of a [path] scenario's arm (UR5e: 180 deg/s every joint; the bench's 15 rad/s^2)."""
-    from bench.arm_world import ARM_MAX_ACCELERATION
-    from robots.arm_kinematics import ArmKinematics
-    from robots.container import ContainerGeometry
+    from robots.arm.axes import ARM_MAX_ACCELERATION
+    from robots.arm.container import ContainerGeometry
+    from robots.arm.kinematics import ArmKinematics
 
     c = sc.container
     geom = ContainerGeometry(inner_radius=c.inner_radius, inner_height=c.inner_height,

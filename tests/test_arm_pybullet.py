@@ -8,11 +8,11 @@ import pybullet as pb
 import pytest
 
 from planner.quintic import QuinticRestToRest
-from robots.arm_kinematics import ArmKinematics
-from robots.arm_urdf import ARM_LINKS, TOOL_LINKS
-from robots.container import DEFAULT_CONTAINER
-from robots.pybullet_arm import PHYSICS_STEP, PyBulletArm
-from robots.ur5e import UR5E
+from robots.arm.container import DEFAULT_CONTAINER
+from robots.arm.kinematics import ArmKinematics
+from robots.arm.pybullet_arm import PHYSICS_STEP, PyBulletArm
+from robots.arm.ur5e import UR5E
+from robots.arm.urdf import ARM_LINKS, TOOL_LINKS
 
 KIN = ArmKinematics()
 
@@ -127,7 +127,7 @@ def test_container_tracks_a_straight_line(arm):
 
 def test_without_collision_shapes_the_motion_is_bit_for_bit_the_same(tmp_path):
     """The bench's world drops the collision shapes (the arm touches nothing): same masses, same motion."""
-    from robots.arm_urdf import DEFAULT_URDF_PATH
+    from robots.arm.urdf import DEFAULT_URDF_PATH
 
     q0 = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
     finals = []

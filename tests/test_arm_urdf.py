@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from rerun.urdf import UrdfTree
 
-from robots.arm_kinematics import ArmKinematics
-from robots.arm_urdf import ARM_LINKS, DEFAULT_URDF_PATH, TOOL_LINKS, arm_urdf, write_arm_urdf
-from robots.container import DEFAULT_CONTAINER
-from robots.ur5e import UR5E
+from robots.arm.container import DEFAULT_CONTAINER
+from robots.arm.kinematics import ArmKinematics
+from robots.arm.ur5e import UR5E
+from robots.arm.urdf import ARM_LINKS, DEFAULT_URDF_PATH, TOOL_LINKS, arm_urdf, write_arm_urdf
 
 KIN = ArmKinematics()
 ROOT = ET.fromstring(arm_urdf())
@@ -46,7 +46,7 @@ def _quat_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
 
 def test_shipped_file_is_the_generators_output():
     assert DEFAULT_URDF_PATH.read_text(encoding="utf-8") == arm_urdf(), \
-        "regenerate with: python -m robots.arm_urdf"
+        "regenerate with: python -m robots.arm.urdf"
 
 
 def test_write_arm_urdf(tmp_path):

@@ -13,7 +13,7 @@ from rerun.chunk import RrdReader
 import scenarios
 from bench.cli import main
 from planner.trajectory import xz_direction
-from robots.ur5e import UR5E
+from robots.arm.ur5e import UR5E
 from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verify_rrd
 
 
@@ -58,7 +58,7 @@ def test_recording_animates_every_joint_from_the_urdf(run_dir: Path) -> None:
 
 @pytest.fixture(scope="module")
 def water_run():
-    from bench.arm_run import run_arm_scenario
+    from bench.rigs.arm import run_arm_scenario
 
     return run_arm_scenario(scenarios.load("water_tank"))
 
@@ -81,7 +81,7 @@ def test_formula38_as_printed_reads_twice_the_two_point_slope(water_run) -> None
 
 
 def test_free_sloshing_after_arrival_is_the_containers_first_mode(water_run) -> None:
-    from robots.container import ContainerGeometry
+    from robots.arm.container import ContainerGeometry
 
     s, arrival = water_run.slosh, water_run.plan.trajectory.arrival
     after = s.t > arrival + 0.2

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import scenarios
-from bench.arm_run import run_arm_scenario
+from bench.rigs.arm import run_arm_scenario
 from bench.cli import main
 from drivers.bus_log import read_log
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from bench.formula38 import mode1_shape_factor, phi_formula38, phi_mode1_corrected, phi_two_point
-from bench.level_sensors import LevelSensorPair, LevelSensorSpec
-from bench.liquid import G0, MultiModeSlosh
+from bench.estimates.formula38 import mode1_shape_factor, phi_formula38, phi_mode1_corrected, phi_two_point
+from bench.plant.level_sensors import LevelSensorPair, LevelSensorSpec
+from bench.plant.liquid import G0, MultiModeSlosh
 from bench.replication.checks import formula38 as check
 
 R, H, BP = 0.073, 0.10, 0.12

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-import bench.upu_run as upu_run
-from bench.upu_run import BandCheckedDriver, SingularSetpointError, check_singular_band
+import bench.rigs.upu as upu_run
+from bench.rigs.upu import BandCheckedDriver, SingularSetpointError, check_singular_band
 from drivers.base import AxisLimits, DriverError, SetpointError
 from drivers.can.channel import open_bus
 from drivers.can_driver import CanDriver

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bench.level_sensors import HSC_COUNT_M, LevelSensorPair, LevelSensorSpec
-from bench.liquid import G0, MultiModeSlosh
+from bench.plant.level_sensors import HSC_COUNT_M, LevelSensorPair, LevelSensorSpec
+from bench.plant.liquid import G0, MultiModeSlosh
 
 R, H, BP, DT = 0.073, 0.10, 0.12, 1e-3
 ZERO = (0.0, 0.0, 0.0)

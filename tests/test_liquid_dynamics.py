@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from bench.liquid import G0, CylinderModes, LiquidModel, MultiModeSlosh, damping_ratio
+from bench.plant.liquid import G0, CylinderModes, LiquidModel, MultiModeSlosh, damping_ratio
 
 R, H, DT = 0.073, 0.10, 1e-3
 ZERO = (0.0, 0.0, 0.0)

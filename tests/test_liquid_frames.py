@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from bench.liquid import G0, MultiModeSlosh, container_inputs
+from bench.plant.liquid import G0, MultiModeSlosh, container_inputs
 
 R, H, DT = 0.073, 0.10, 1e-3
 ZERO = (0.0, 0.0, 0.0)

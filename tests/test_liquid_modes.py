@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import j1, jvp
 
-from bench.liquid import CylinderModes, boundary_layer_damping, damping_ratio, interior_damping
+from bench.plant.liquid import CylinderModes, boundary_layer_damping, damping_ratio, interior_damping
 
 R, H, G, NU = 0.073, 0.10, 9.80665, 1.0e-6
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bench.loop import run_setpoints
+from bench.run.loop import run_setpoints
 from drivers.base import AxisLimits
 from drivers.servo_plant import ServoPlant
 from drivers.sim import SimDriver

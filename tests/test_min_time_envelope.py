@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 import scenarios
-from bench.arm_world import ARM_MAX_ACCELERATION
 from planner.robot_envelope import scenario_envelope
 from planner.ruckig_baseline import ruckig_profile
 from planner.trajectory import polyline_trajectory
-from robots.arm_kinematics import ArmKinematics
-from robots.container import ContainerGeometry
+from robots.arm.axes import ARM_MAX_ACCELERATION
+from robots.arm.container import ContainerGeometry
+from robots.arm.kinematics import ArmKinematics
 
 
 def test_ruckig_at_the_robot_envelope_stays_inside_the_joint_limits() -> None:

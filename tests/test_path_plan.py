@@ -65,7 +65,7 @@ def test_plan_path_stage_writes_path_json_and_plots(tmp_path, capsys):
     import json
     import types
 
-    from bench.plan_path import run_path
+    from bench.planning.path_case import run_path
 
     assert run_path(types.SimpleNamespace(scenario="paper", out=str(tmp_path))) == 0
     doc = json.loads((tmp_path / "path.json").read_text())

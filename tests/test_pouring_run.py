@@ -13,7 +13,7 @@ from rerun.chunk import RrdReader
 
 import scenarios
 from bench.cli import main
-from bench.upu_run_recording import UPU_PREFIX, WORLD_ENTITIES
+from bench.record.upu_recording import UPU_PREFIX, WORLD_ENTITIES
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.upu.urdf import LEG_JOINTS
 from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verify_rrd
@@ -36,7 +36,7 @@ def csv(run_dir: Path) -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def pour_run():
-    from bench.upu_run import run_upu_scenario
+    from bench.rigs.upu import run_upu_scenario
 
     return run_upu_scenario(scenarios.load("pouring"))
 

@@ -12,7 +12,7 @@ import pytest
 from PIL import Image
 
 from bench.cli import main
-from bench.review import review_run
+from bench.review.checks import review_run
 
 
 @pytest.fixture(scope="module")

@@ -94,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     host = None
     if args.scenario:
         import scenarios
-        from bench.plant_host import ScenarioPlant
+        from bench.plant.host import ScenarioPlant
 
         try:
             host = ScenarioPlant(scenarios.load(args.scenario))

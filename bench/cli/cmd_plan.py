@@ -33,7 +33,7 @@ def _clean(x):
 
 def run_timing(args: argparse.Namespace) -> int:
     import scenarios
-    from bench.timing_plots import write_all
+    from bench.record.timing_plots import write_all
     from planner.min_time import plan_min_time
     from planner.timing_study import StudyConfig, comparison, experiment_53, table_markdown
 
@@ -80,6 +80,6 @@ def run_timing(args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     if args.stage == "timing":
         return run_timing(args)
-    from bench.plan_path import run_path
+    from bench.planning.path_case import run_path
 
     return run_path(args)

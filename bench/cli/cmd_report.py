@@ -17,7 +17,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bench.report_table import ReportError, load_summary, newest_run, render
+    from bench.review.report_table import ReportError, load_summary, newest_run, render
 
     try:
         dirs = [Path(d) for d in args.run_dirs] or [newest_run(Path(args.root))]

@@ -18,8 +18,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bench.review import ReviewError, review_run
-    from bench.viewer import ViewerError
+    from bench.review.checks import ReviewError, review_run
+    from bench.review.viewer import ViewerError
 
     try:
         rev = review_run(args.run_dir, args.at, args.views)

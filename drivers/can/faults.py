@@ -4,20 +4,23 @@ master's bus monitor (missing, duplicated or late TPDOs, error frames, heartbeat
 from __future__ import annotations
 
 import collections
-import json
 import threading
 from collections.abc import Sequence
-from pathlib import Path
 
 import can
 import canopen
 
 from drivers import cia402 as c
-from drivers.base import AxisLimits, DriveState
+from drivers.base import AxisLimits, Diagnostics, DriveState
+from drivers.fault_codes import Fault, FaultCode
+
+#: the CiA 402 EMCY codes the simulated drives send, as the bench's fault codes
+EMCY_FAULT_CODES = {c.EMCY_FOLLOWING_ERROR: FaultCode.FOLLOWING_ERROR, c.EMCY_POSITION_LIMIT: FaultCode.POSITION_LIMIT,
+                    c.EMCY_VELOCITY_LIMIT: FaultCode.VELOCITY_LIMIT, c.EMCY_HEARTBEAT: FaultCode.MASTER_HEARTBEAT_LOST}
 
 
 def fault_lines(nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits], states: Sequence[DriveState],
-                counts_per_unit: Sequence[float], t: float) -> list[str]:
+                counts_per_unit: Sequence[float], t: float) -> list[Fault]:
     out = []
     for node, ax, state, cpu in zip(nodes, axes, states, counts_per_unit, strict=True):
         if state not in (DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE):
@@ -29,9 +32,10 @@ def fault_lines(nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits],
             if e.code == c.EMCY_FOLLOWING_ERROR:
                 fe = int.from_bytes(e.data[:4], "little", signed=True) / cpu
                 detail = f"following error {abs(fe):.4g} {ax.unit} > window {ax.following_error_window:.4g} {ax.unit}"
-            out.append(f"{who}: EMCY 0x{e.code:04X}: {detail} (t = {t:.3f} s)")
+            out.append(Fault(EMCY_FAULT_CODES.get(e.code, FaultCode.DRIVE_FAULT),
+                             f"{who}: EMCY 0x{e.code:04X}: {detail} (t = {t:.3f} s)"))
         if not emcys:
-            out.append(f"{who}: statusword reports {state.value} (t = {t:.3f} s)")
+            out.append(Fault(FaultCode.DRIVE_FAULT, f"{who}: statusword reports {state.value} (t = {t:.3f} s)"))
     return out
 
 
@@ -106,7 +110,7 @@ class BusMonitor:
                     self._lost.append((cob, sync))
             self.counts, self._checked, self._pending = {}, {}, {}
 
-    def check(self, sync: int) -> list[str]:
+    def check(self, sync: int) -> list[Fault]:
         """Fault lines of the cycle just closed (SYNC number `sync`); empty when the bus is healthy."""
         with self._lock:
             counts, errors, late, gone = dict(self.counts), self.errors, self._late, self._lost
@@ -114,73 +118,74 @@ class BusMonitor:
             self.errors, self._late, self._lost, self._checked = [], [], [], counts
             if self.miss_limit == 1:
                 self._pending = {cob: sync for cob in self.tpdo_nodes if counts.get(cob, 0) == 0}
-        out: list[str] = []
+        out: list[Fault] = []
         causes: list[int] = []
         for cls in sorted(set(errors)):
             what = "bus-off" if cls & 0x040 else f"error frame (class 0x{cls:03X})"
-            out.append(f"bus: {what} received around SYNC {sync}")
+            out.append(Fault(FaultCode.BUS_ERROR, f"bus: {what} received around SYNC {sync}"))
             causes.append(sync)
         for cob, n in late:
-            out.append(f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} received {n} times after SYNC {sync - 1}: "
-                       "duplicated or late")
+            out.append(Fault(FaultCode.TPDO_DUPLICATED, f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} received "
+                             f"{n} times after SYNC {sync - 1}: duplicated or late"))
             causes.append(sync - 1)
         for cob, node in self.tpdo_nodes.items():
             if (n := counts.get(cob, 0)) > 1:
-                out.append(f"node {node}: TPDO 0x{cob:03X} received {n} times after SYNC {sync}: duplicated or late")
+                out.append(Fault(FaultCode.TPDO_DUPLICATED, f"node {node}: TPDO 0x{cob:03X} received {n} times "
+                                 f"after SYNC {sync}: duplicated or late"))
                 causes.append(sync)
         for cob, k in gone:
-            out.append(f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} of SYNC {k} lost: missing after it and not "
-                       "received before the next SYNC")
+            out.append(Fault(FaultCode.TPDO_LOST, f"node {self.tpdo_nodes[cob]}: TPDO 0x{cob:03X} of SYNC {k} "
+                             "lost: missing after it and not received before the next SYNC"))
             causes.append(k)
         if self.miss_limit > 1:
             self._tolerant_lines(counts, sync, out, causes)
         for node, last in sorted(heard.items()):
             if now is not None and last is not None and now - last > self.consumer_s:
-                out.append(f"node {node}: heartbeat lost: none for {(now - last) * 1e3:.0f} ms > consumer time "
-                           f"{self.consumer_s * 1e3:.0f} ms")
+                out.append(Fault(FaultCode.HEARTBEAT_LOST, f"node {node}: heartbeat lost: none for "
+                                 f"{(now - last) * 1e3:.0f} ms > consumer time {self.consumer_s * 1e3:.0f} ms"))
                 causes.append(sync)
         if causes and self.cause_sync is None:
             self.cause_sync = min(causes)
         return out
 
 
-    def _tolerant_lines(self, counts: dict[int, int], sync: int, out: list[str], causes: list[int]) -> None:
+    def _tolerant_lines(self, counts: dict[int, int], sync: int, out: list[Fault], causes: list[int]) -> None:
         """The tolerant monitor's rules (`miss_limit` > 1): consecutive misses per TPDO, the loss share over the
         window, and the cycles it held values for."""
         for cob, node in self.tpdo_nodes.items():
             self.misses[cob] = self.misses[cob] + 1 if counts.get(cob, 0) == 0 else 0
             if self.misses[cob] >= self.miss_limit:
-                out.append(f"node {node}: TPDO 0x{cob:03X} missing for {self.misses[cob]} consecutive SYNCs "
-                           f"(up to SYNC {sync})")
+                out.append(Fault(FaultCode.TPDO_LOST, f"node {node}: TPDO 0x{cob:03X} missing for "
+                                 f"{self.misses[cob]} consecutive SYNCs (up to SYNC {sync})"))
                 causes.append(sync - self.misses[cob] + 1)
         lost = sum(1 for cob in self.tpdo_nodes if counts.get(cob, 0) == 0)
         self._losses.append((sync, lost))
         expected = self._losses.maxlen * len(self.tpdo_nodes)
         if (total := sum(n for _, n in self._losses)) > self.loss_limit * expected:
-            out.append(f"bus: {total} of the {expected} TPDOs expected in the last {self._losses.maxlen} SYNCs "
-                       f"missing (> {self.loss_limit:.0%}, up to SYNC {sync})")
+            out.append(Fault(FaultCode.TPDO_LOSS_RATE, f"bus: {total} of the {expected} TPDOs expected in the last "
+                             f"{self._losses.maxlen} SYNCs missing (> {self.loss_limit:.0%}, up to SYNC {sync})"))
             causes.append(next(k for k, n in self._losses if n))
         if lost and not out:
             self.tolerated_misses += 1
 
 
-FAULT_RECORD = "bus.fault.json"   # beside bus.log: what was injected, what the master detected
-
-
-def fault_report(bus_log: Path) -> dict | None:
-    """The "fault" block of summary.json: the injector's and the master's record (beside `bus_log`), with
-    detection latency and every frame the bus carried after the detection, summarised per kind."""
-    record_path = bus_log.parent / FAULT_RECORD
-    if not record_path.exists():
+def fault_report(diag: Diagnostics) -> dict | None:
+    """The "fault" block of summary.json for a run with an injected fault: the injector's record and the master's,
+    with detection latency and every frame the bus carried after the detection (from the log), per kind."""
+    if diag.injected is None:
         return None
-    rec = json.loads(record_path.read_text())
+    bus = diag.bus or {}
+    rec = dict(diag.injected) | {"detected": diag.detected, "cause_sync": bus.get("cause_sync"),
+                                 "tolerated_missing_cycles": bus.get("tolerated_misses"),
+                                 "late_tpdos": bus.get("late_tpdos")}
     det, inj = rec.get("detected"), rec.get("injected") or {}
     if det is not None and inj:
         rec["latency_cycles"] = det["sync"] - inj["sync"]
         rec["latency_ms"] = (det["unix_time"] - inj["unix_time"]) * 1e3
         # from the cycle that first showed it (a drop run or a late frame may start after the injector armed)
         rec["latency_from_cause_cycles"] = det["sync"] - (rec.get("cause_sync") or det["sync"])
-    if det is None or not bus_log.exists():
+    bus_log = diag.bus_log
+    if det is None or bus_log is None or not bus_log.exists():
         rec["after_detection"] = None
         return rec
     controlwords: dict[str, list[str]] = {}

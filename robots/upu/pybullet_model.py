@@ -14,6 +14,7 @@ import numpy as np
 import pybullet as pb
 
 from robots.errors import KinematicsError
+from robots.stepping import GRAVITY
 from robots.upu.geometry import ACTUATORS, GEOMETRY
 from robots.upu.kinematics import as_pose, leg_joints
 from robots.upu.urdf import LEG_JOINTS, URDF_PATH
@@ -134,7 +135,7 @@ def load(pose: np.ndarray, *, gravity: bool = True, solver_iterations: int = 100
     q = as_pose(pose)
     client = pb.connect(pb.DIRECT)
     pb.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=client)
-    pb.setGravity(0, 0, -9.81 if gravity else 0.0, physicsClientId=client)
+    pb.setGravity(0, 0, -GRAVITY if gravity else 0.0, physicsClientId=client)
     pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=client)
     # without URDF_USE_INERTIA_FROM_FILE PyBullet replaces every inertia by that of a tiny default box
     body = pb.loadURDF(str(URDF_PATH), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE,

@@ -1,5 +1,5 @@
 """One short CAN run with a fault injected: two drives and the level sensor on a ServoPlant, a smooth motion
-streamed through `bench.loop.run_setpoints`, every frame captured by a bus of its own."""
+streamed through `bench.run.loop.run_setpoints`, every frame captured by a bus of its own."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.loop import CycleLog, run_setpoints
+from bench.run.loop import CycleLog, run_setpoints
 from drivers.can_driver import CanDriver
 from drivers.fault_injector import injected_can_pair, parse_fault
 from drivers.servo_plant import ServoPlant

@@ -23,7 +23,7 @@ def _period(t: np.ndarray, y: np.ndarray) -> float:
 
 
 def entries() -> list[Entry]:
-    from bench.arm_run import run_arm_scenario
+    from bench.rigs.arm import run_arm_scenario
 
     run = run_arm_scenario(scenarios.load("water_tank"))
     s, traj = run.slosh, run.plan.trajectory

@@ -1,0 +1,42 @@
+"""Scenario -> Cartesian trajectory of the container -> joint stream of the arm (through the robot seam)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.timing_methods import plan_timing
+from planner.trajectory import Trajectory
+from robots.arm.container import ContainerGeometry
+from robots.arm.robot import ArmRobot
+from scenarios import Scenario
+
+
+def container_geometry(sc: Scenario) -> ContainerGeometry:
+    c = sc.container
+    return ContainerGeometry(inner_radius=c.inner_radius, inner_height=c.inner_height,
+                             wall_thickness=c.wall_thickness, fill_depth=c.fill_depth,
+                             sensor_spacing=c.sensor_spacing)
+
+
+def arm_robot(sc: Scenario) -> ArmRobot:
+    """The UR5e with the scenario's container, on the IK branch of its seed."""
+    return ArmRobot(container_geometry(sc), np.asarray(sc.arm.ik_seed))
+
+
+@dataclass(frozen=True)
+class ArmPlan:
+    trajectory: Trajectory      # container frame, physics grid
+    control_t: np.ndarray       # (M,) s: control cycle times
+    q: np.ndarray               # (M, 6) rad: joint setpoints at the control cycles
+    container: ContainerGeometry
+
+
+def plan_arm(sc: Scenario, robot: ArmRobot | None = None) -> ArmPlan:
+    """Plan the container motion ([timing]) and turn it into joint setpoints, one per control cycle."""
+    robot = robot or arm_robot(sc)
+    traj = plan_timing(sc)
+    idx = np.arange(0, len(traj.t), sc.bench.steps_per_control)
+    q = robot.joint_stream(traj.t[idx], traj.position[idx], traj.tilt[idx])
+    return ArmPlan(trajectory=traj, control_t=traj.t[idx], q=q, container=robot.container)

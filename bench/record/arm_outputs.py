@@ -1,0 +1,73 @@
+"""The arm's `RunOutputs`: the rerun recording, the joint CSV, the plots and the arm's summary keys of a finished
+run, written into the run's staging folder (`bench.run.outputs` adds the keys every run has and summary.json)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from bench.record.arm_plots import plot_acceleration, plot_container_tracking, plot_slosh
+from bench.record.arm_recording import VIEW_NAMES, record_arm_run
+from bench.rigs.arm import ArmRun
+from robots.arm.ur5e import UR5E
+
+
+def write_joint_csv(path: Path, run: ArmRun) -> None:
+    names = list(UR5E.joint_names)
+    header = ["t_s"] + [f"{n}_cmd_rad" for n in names] + [f"{n}_act_rad" for n in names] + \
+        ["container_x_m", "container_y_m", "container_z_m"]
+    data = np.column_stack([run.log.t, run.log.demand, run.log.position, run.container_actual[:, :3, 3]])
+    np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
+
+
+def summary(run: ArmRun, wall_time: float) -> dict:
+    sc, log = run.scenario, run.log
+    slosh = run.slosh.peaks(run.plan.trajectory.arrival)
+    return {
+        "motion_start_s": run.plan.trajectory.motion_start,
+        "arrival_s": run.plan.trajectory.arrival,
+        "peak_container_error_m": float(run.container_error.max()),
+        "final_container_error_m": float(run.container_error[-1]),
+        "peak_following_error_rad": [float(v) for v in np.abs(log.following_error).max(axis=0)],
+        "peak_setpoint_velocity_rad_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
+        "peak_setpoint_acceleration_rad_s2": [float(v) for v in run.setpoint_peaks["peak_acceleration"]],
+        "slosh_rad": slosh,
+        "peak_phi_model_rad": slosh["model"]["peak"],
+        "peak_phi_formula38_rad": slosh["formula38"]["peak"],
+        "peak_phi_true_rad": slosh["true"]["peak"],
+        "residual_phi_true_rad": slosh["true"]["residual"],
+        "timing_method": sc.timing.method,
+        "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
+        "review": {"root_frame": "base_link", "carried_frame": "container",
+                   "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
+                   "views": list(VIEW_NAMES)},
+        "sensor_rate_hz": sc.bench.sensor_rate,
+        "slosh_from_bus_rad": _bus_slosh(run),
+        "liquid_model_invalid": run.liquid.invalid_reason or None,
+    }
+
+
+def _bus_slosh(run: ArmRun) -> dict[str, float] | None:
+    """Formula 38 from the levels the CAN master decoded: what the master alone would report."""
+    phi = run.bus_formula38
+    if phi is None:
+        return None
+    moving = run.log.t <= run.plan.trajectory.arrival
+    return {"formula38_peak": float(np.max(np.abs(phi[moving]))) if moving.any() else 0.0,
+            "formula38_residual": float(np.max(np.abs(phi[~moving]))) if (~moving).any() else 0.0}
+
+
+class ArmOutputs:
+    def write(self, run: ArmRun, stage: Path, stamp: str, wall_time: float) -> dict:
+        """Recording, CSV and plots of `run` into `stage`; returns the arm's summary keys."""
+        (stage / f"{run.scenario.name}.urdf").write_text(run.urdf_text)
+        record_arm_run(run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf")
+        write_joint_csv(stage / "joint_trajectory.csv", run)
+        plot_container_tracking(run, stage / "container_tracking.png")
+        plot_slosh(run, stage / "slosh_phi.png")
+        plot_acceleration(run, stage / "acceleration.png")
+        return summary(run, wall_time)
+
+
+OUTPUTS = ArmOutputs()

@@ -1,0 +1,46 @@
+"""Regenerate the README's pictures from fresh runs, so the README never drifts from what the code draws.
+
+`python -m bench.review.readme_images` (or `make images`): runs water_tank (and pouring, when it runs), renders each
+in the headless viewer at its peak slosh / mid-path, and copies the pictures and plots into docs/images/.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from bench.cli import main as bench
+from bench.review.checks import review_run
+
+IMAGES = Path("docs/images")
+
+
+def _render(run_dir: Path, t: float, name: str) -> None:
+    rev = review_run(run_dir, times=[t], views=["3D scene"])
+    if rev.failures:
+        raise SystemExit(f"{run_dir}: review failed: {rev.failures}")
+    shutil.copy(next(p for p in rev.pictures if p.name.startswith("window_")), IMAGES / f"{name}_rerun.png")
+
+
+def main() -> int:
+    IMAGES.mkdir(parents=True, exist_ok=True)
+    runs = Path("runs")
+    if bench(["run", "water_tank", "--out", str(runs)]) != 0:
+        return 1
+    wt = runs / "water_tank"
+    s = json.loads((wt / "summary.json").read_text())
+    _render(wt, s["peak_slosh_time_s"], "water_tank")
+    for png in ("slosh_phi.png", "acceleration.png", "container_tracking.png"):
+        shutil.copy(wt / png, IMAGES / f"water_tank_{png}")
+    if bench(["run", "pouring", "--out", str(runs)]) == 0:
+        po = runs / "pouring"
+        s = json.loads((po / "summary.json").read_text())
+        _render(po, 0.5 * (s.get("motion_start_s", 0.0) + s["arrival_s"]), "pouring")
+    print(f"wrote {sorted(p.name for p in IMAGES.iterdir())}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,139 @@
+"""The 4-UPU's rig: the pouring mechanism carrying the ladle, the ladle's liquid riding on its PyBullet world,
+and the run's record (`UpuRun`). The shared pipeline (`bench.run.pipeline`) drives it; nothing is written here.
+The ladle has no level sensors in the paper, so the plant's mean surface tilt (least-squares plane) is compared
+with the planner's pendulum directly, and no sensor node is on its bus.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from bench.estimates.ladle_slosh import LadleSlosh, ladle_slosh
+from bench.planning.upu_plan import UpuPlan, plan_upu
+from bench.plant.ladle_liquid import LadleLiquid, LadleLiquidRecord
+from bench.run.loop import CycleLog
+from drivers.base import Feedback
+from robots.upu.robot import UpuRobot
+from scenarios import Scenario
+
+
+@dataclass(frozen=True)
+class UpuRun:
+    scenario: Scenario
+    plan: UpuPlan
+    log: CycleLog
+    pose_actual: np.ndarray    # (M, 4) platform [ox, oy, oz, gamma] from PyBullet at the end of each cycle
+    off_axis: np.ndarray       # (M,) rad: platform rotation about any axis but y
+    loop_closure: np.ndarray   # (M, 2) worst loop mismatch: position m, rotation rad
+    ladle_frames: np.ndarray   # (M, 4, 4) the ladle link's world transform
+    joint_values: np.ndarray   # (M, J) every tree joint, for the recording
+    joint_names: tuple[str, ...]
+    setpoint_peaks: dict[str, np.ndarray]
+    liquid: LadleLiquidRecord
+    slosh: LadleSlosh
+    driver: str = "sim"
+
+    @property
+    def pose_demand(self) -> np.ndarray:
+        """(M, 4): the pose whose IK each cycle's setpoint is (the planned pose at the cycle's end)."""
+        return self.plan.pose[1:len(self.log.t) + 1]
+
+    @property
+    def position_error(self) -> np.ndarray:
+        return np.linalg.norm(self.pose_actual[:, :3] - self.pose_demand[:, :3], axis=1)
+
+    @property
+    def tilt_error(self) -> np.ndarray:
+        return np.abs(self.pose_actual[:, 3] - self.pose_demand[:, 3])
+
+
+class UpuPlant:
+    """The 4-UPU world at the plan's start, settled, with the ladle's liquid riding on it; no level sensors."""
+
+    levels = None
+
+    def __init__(self, sc: Scenario, robot: UpuRobot, plan: UpuPlan, rows: int) -> None:
+        self.scenario, self.plan = sc, plan
+        self.world = robot.open_world(plan.q[0], sc.bench.physics_dt)
+        self.liquid = LadleLiquid(sc, self.world)
+        self.world.observers.append(self.liquid)
+        self.names = tuple(self.world.sim.joints)
+        self.pose, self.off = np.empty((rows, 4)), np.empty(rows)
+        self.loop = np.empty((rows, 2))
+        self.frames, self.joints = np.empty((rows, 4, 4)), np.empty((rows, len(self.names)))
+
+    def sample(self, k: int, _fb: Feedback) -> None:
+        sim = self.world.sim
+        self.pose[k], self.off[k] = sim.platform_pose()
+        self.loop[k] = sim.loop_closure_error()
+        self.frames[k] = self.world.carried_frame()
+        values = sim.joint_values()
+        self.joints[k] = [values[j] for j in self.names]
+
+    def finish(self, log: CycleLog, urdf_text: str, peaks: dict[str, np.ndarray], driver: str,
+               levels: np.ndarray | None) -> UpuRun:
+        """On the plan's clock: a CAN bring-up's SYNC cycles before the first setpoint are taken out."""
+        sc, plan = self.scenario, self.plan
+        m = len(log.t)
+        offset = float(log.t[0] - plan.control_t[1]) if m else 0.0
+        log = dataclasses.replace(log, t=log.t - offset)
+        rec = self.liquid.record()
+        if offset:
+            rec = dataclasses.replace(rec, t=rec.t - offset, surface_t=rec.surface_t - offset)
+            keep = rec.t >= 0.0
+            rec = dataclasses.replace(rec, **{f: getattr(rec, f)[keep] for f in
+                                              ("t", "plane_slope", "centre_slope", "tilt", "accel_world", "g_eff")})
+        return UpuRun(scenario=sc, plan=plan, log=log, pose_actual=self.pose[:m], off_axis=self.off[:m],
+                      loop_closure=self.loop[:m], ladle_frames=self.frames[:m], joint_values=self.joints[:m],
+                      joint_names=self.names, setpoint_peaks=peaks, liquid=rec,
+                      slosh=ladle_slosh(sc, plan.trajectory, rec), driver=driver)
+
+    def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
+        """The plant's own view (the ladle's surface tilt against the world horizontal) on the plant's clock."""
+        from bench.record.recorder import RerunRecorder
+
+        try:
+            rec = self.liquid.record()
+        except RuntimeError:
+            return None
+        run_dir.mkdir(parents=True, exist_ok=True)
+        path = run_dir / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-plant.rrd"
+        out = RerunRecorder(path, "pourbench", recording_id=recording_id)
+        out.log_scalars("plots/slosh/plant_true", rec.t, np.arctan(rec.plane_slope) - rec.tilt,
+                        name="plant: mean surface tilt to the horizontal (truth) [rad]")
+        out.log_scalars("plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (PyBullet) [rad]")
+        out.close()
+        return path
+
+    def close(self) -> None:
+        self.world.close()
+
+
+class UpuRig:
+    has_level_sensors = False
+
+    def __init__(self, sc: Scenario) -> None:
+        self.scenario = sc
+        self.robot = UpuRobot()
+
+    def plan(self) -> UpuPlan:
+        return plan_upu(self.scenario, self.robot)
+
+    def open_plant(self, plan: UpuPlan, rows: int) -> UpuPlant:
+        return UpuPlant(self.scenario, self.robot, plan, rows)
+
+
+def rig(sc: Scenario) -> UpuRig:
+    return UpuRig(sc)
+
+
+def outputs():
+    """The rig's `RunOutputs` (imported on use: the recording and the plots need rerun and matplotlib)."""
+    from bench.record.upu_outputs import OUTPUTS
+
+    return OUTPUTS

@@ -1,0 +1,110 @@
+"""The bench clock and loop: one setpoint per control cycle through a `Driver`, feedback recorded per cycle.
+
+As fast as possible by default; `realtime=True` paces each cycle to the wall clock (needed with a real bus).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.run.progress import Progress
+from bench.run.signals import RunInterrupted
+from drivers.base import Driver, Feedback, quick_stop_cycles
+
+
+@dataclass(frozen=True)
+class CycleLog:
+    t: np.ndarray            # (M,) s: bench time at the end of each cycle
+    demand: np.ndarray       # (M, n) setpoints sent
+    position: np.ndarray     # (M, n) actual
+    velocity: np.ndarray     # (M, n) actual
+    faults: tuple[str, ...]  # every fault seen, in order
+    wall_time: float         # s spent in the loop
+    late_cycles: int         # realtime only: cycles that started after their deadline
+    interrupted: int | None = None  # the signal that stopped the run, if one did
+
+    @property
+    def following_error(self) -> np.ndarray:
+        return self.demand - self.position
+
+
+def log_rows(driver: Driver, n_setpoints: int) -> int:
+    """Rows a run of `n_setpoints` cycles may log: the setpoints and a quick stop's ramp down after them; callers
+    that record per cycle (`on_cycle`) size their arrays with this (or `stream_rows` before the driver exists)."""
+    return n_setpoints + driver.quick_stop_cycles()
+
+
+def stream_rows(axes, cycle_time: float, n_setpoints: int) -> int:
+    """`log_rows` from the axes and the cycle alone."""
+    return n_setpoints + quick_stop_cycles(axes, cycle_time)
+
+
+def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = False,
+                  on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run") -> CycleLog:
+    """Enable, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
+    (inside `bench.run.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
+    and end the run."""
+    driver.enable()
+    n_cycles = len(setpoints)
+    size = log_rows(driver, n_cycles)
+    t = np.empty(size)
+    dem = np.empty((size, driver.n_axes))
+    pos = np.empty_like(dem)
+    vel = np.empty_like(dem)
+    faults: list[str] = []
+    late = 0
+    progress = Progress(label, n_cycles * driver.cycle_time)
+    start = time.perf_counter()
+    done = 0
+    interrupted = None
+    try:
+        for k in range(n_cycles):
+            if realtime:
+                deadline = start + k * driver.cycle_time
+                now = time.perf_counter()
+                if now < deadline:
+                    time.sleep(deadline - now)
+                elif now - deadline > driver.cycle_time:
+                    late += 1
+            driver.write(setpoints[k])
+            fb = driver.sync()
+            t[k], dem[k], pos[k], vel[k] = fb.time, fb.demand, fb.position, fb.velocity
+            done = k + 1
+            progress(fb.time)
+            if on_cycle is not None:
+                on_cycle(k, fb)
+            if fb.faults:
+                faults.extend(fb.faults)
+                driver.quick_stop()
+                done = _record_ramp(driver, done, (t, dem, pos, vel), on_cycle)
+                break
+    except RunInterrupted as exc:
+        driver.quick_stop()
+        faults.append(str(exc))
+        interrupted = exc.signum
+        try:
+            done = _record_ramp(driver, done, (t, dem, pos, vel), on_cycle)
+        except RunInterrupted:           # a second signal: stop ramping, disable now
+            pass
+    finally:
+        driver.disable()
+        progress.close()
+    wall = time.perf_counter() - start
+    return CycleLog(t=t[:done], demand=dem[:done], position=pos[:done], velocity=vel[:done], faults=tuple(faults),
+                    wall_time=wall, late_cycles=late, interrupted=interrupted)
+
+
+def _record_ramp(driver: Driver, done: int, log: tuple[np.ndarray, ...],
+                 on_cycle: Callable[[int, Feedback], None] | None) -> int:
+    """The quick stop's ramp down, cycle by cycle into the log (and `on_cycle`) after the `done` cycles there."""
+    t, dem, pos, vel = log
+    for fb in driver.ramp_down():
+        t[done], dem[done], pos[done], vel[done] = fb.time, fb.demand, fb.position, fb.velocity
+        if on_cycle is not None:
+            on_cycle(done, fb)
+        done += 1
+    return done
