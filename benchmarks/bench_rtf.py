@@ -28,8 +28,9 @@ def main() -> None:
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})   # one core
     import scenarios
     from bench.record.arm_recording import record_arm_run
-    from bench.rigs.arm import run_arm_scenario
-    from bench.record.arm_outputs import write_run
+    from bench.run.folder import staged_run_folder
+    from bench.run.outputs import write_outputs
+    from bench.run.pipeline import run_scenario
 
     sc = scenarios.load(args.scenario)
     best = {"loop": float("inf"), "loop+rrd": float("inf"), "all": float("inf"), "world": float("inf"),
@@ -37,13 +38,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeat):
             t0 = time.perf_counter()
-            result = run_arm_scenario(sc)
+            whole = run_scenario(sc)
+            result = whole.record
             t1 = time.perf_counter()
             urdf = Path(tmp) / "arm.urdf"
             urdf.write_text(result.urdf_text)
             record_arm_run(result, Path(tmp) / f"r{i}.rrd", urdf)
             t2 = time.perf_counter()
-            write_run(result, Path(tmp), t1 - t0)
+            with staged_run_folder(Path(tmp), sc.name) as (stage, stamp):
+                write_outputs(whole, stage, stamp, t1 - t0)
             t3 = time.perf_counter()
             best["loop"] = min(best["loop"], result.log.wall_time)
             best["loop+rrd"] = min(best["loop+rrd"], result.log.wall_time + (t2 - t1))

@@ -7,6 +7,8 @@ sockets' frames; python-can's virtual bus copies each frame to every other insta
 
 from __future__ import annotations
 
+import heapq
+import itertools
 import threading
 import time
 from collections.abc import Iterator
@@ -16,9 +18,18 @@ import can
 
 from drivers.can.channel import open_bus
 
+#: s a frame is held before it is written, so that frames reach the file in the order of their timestamps
+REORDER_WINDOW = 0.25
+
 
 class BusLog:
-    """Start before the bring-up so the log holds it; `stop()` drains what is queued, then closes the file."""
+    """Start before the bring-up so the log holds it; `stop()` drains what is queued, then closes the file.
+
+    Frames are written in the order of their timestamps (send order: SocketCAN stamps a frame in its sender's
+    context, python-can's virtual bus in `send`), not of their arrival at this socket: two senders (the master,
+    the drives' thread) can be preempted between stamping a frame and queueing it, and a frame then arrives up
+    to a GIL switch later than a newer one. A reorder buffer of `REORDER_WINDOW` s puts them back in order;
+    equal stamps keep their arrival order."""
 
     def __init__(self, channel: str, path: str | Path) -> None:
         self.path = Path(path)
@@ -32,15 +43,27 @@ class BusLog:
 
     def _run(self) -> None:
         deadline = None
-        while True:
-            msg = self._bus.recv(0.05)
-            if msg is not None:
-                self._writer.on_message_received(msg)
-                self.count += 1
-            if self._stop.is_set():
-                deadline = deadline or time.monotonic() + 0.5
-                if msg is None or time.monotonic() > deadline:
-                    return                   # stop asked: what was queued is written (a busy bus gets 0.5 s)
+        held: list[tuple[float, int, can.Message]] = []
+        arrivals = itertools.count()
+        try:
+            while True:
+                msg = self._bus.recv(0.05)
+                if msg is not None:
+                    heapq.heappush(held, (msg.timestamp, next(arrivals), msg))
+                    newest = msg.timestamp
+                    while held and held[0][0] < newest - REORDER_WINDOW:
+                        self._write(heapq.heappop(held)[2])
+                if self._stop.is_set():
+                    deadline = deadline or time.monotonic() + 0.5
+                    if msg is None or time.monotonic() > deadline:
+                        return               # stop asked: what was queued is written (a busy bus gets 0.5 s)
+        finally:
+            while held:
+                self._write(heapq.heappop(held)[2])
+
+    def _write(self, msg: can.Message) -> None:
+        self._writer.on_message_received(msg)
+        self.count += 1
 
     def stop(self) -> None:
         if self._stop.is_set():

@@ -58,9 +58,9 @@ def test_recording_animates_every_joint_from_the_urdf(run_dir: Path) -> None:
 
 @pytest.fixture(scope="module")
 def water_run():
-    from bench.rigs.arm import run_arm_scenario
+    from bench.run.pipeline import run_scenario
 
-    return run_arm_scenario(scenarios.load("water_tank"))
+    return run_scenario(scenarios.load("water_tank")).record
 
 
 def test_the_liquid_sees_the_actual_motion_and_it_matches_the_plan(water_run) -> None:

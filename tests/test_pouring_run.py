@@ -36,9 +36,9 @@ def csv(run_dir: Path) -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def pour_run():
-    from bench.rigs.upu import run_upu_scenario
+    from bench.run.pipeline import run_scenario
 
-    return run_upu_scenario(scenarios.load("pouring"))
+    return run_scenario(scenarios.load("pouring")).record
 
 
 def test_run_folder_holds_recording_csv_plots_summary(run_dir: Path) -> None:

@@ -1,7 +1,7 @@
 """`bench drives`: simulated CiA 402 drives (and the level sensor) answering on a CAN channel, over a plant.
 
-For now the plant is the ideal `ServoPlant`; `PLANT_FACTORY` and `LEVEL_SOURCE_FACTORY` are the seams where the
-bench's PyBullet plant and its liquid levels go in (both ends of the CAN code are in `drivers/`).
+With `--scenario` the plant is the scenario's own (`bench.plant.host`: the arm or the 4-UPU in PyBullet, the
+liquid riding on it); without, the ideal `ServoPlant` (`PLANT_FACTORY`) with flat levels.
 """
 
 from __future__ import annotations
@@ -54,13 +54,15 @@ def parse_nodes(text: str) -> list[int]:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--channel", default="vcan0", help="CAN channel (vcan0, or 'virtual')")
-    p.add_argument("--nodes", default="1-6", help="node IDs, e.g. 1-6")
+    p.add_argument("--nodes", default=None,
+                   help="node IDs, e.g. 1-6 (default: one per axis of --scenario's robot, else 1-6)")
     p.add_argument("--sensor-id", type=int, default=0x20, help="node ID of the level sensor (0: none)")
     p.add_argument("--physics-dt", type=float, default=1e-3, help="plant step in s (the cycle must be a multiple)")
     p.add_argument("--duration", type=float, default=0.0, help="stop after this many s (0: until stopped)")
     p.add_argument("--exit-on-stop", action="store_true", help="exit once the master sent NMT stop to every node")
     p.add_argument("--scenario", default=None,
-                   help="host this scenario's plant (PyBullet arm, liquid, level sensors) instead of ideal servos")
+                   help="host this scenario's plant (the robot's PyBullet world, its liquid, its level sensors if "
+                        "any) instead of ideal servos")
     p.add_argument("--eds", metavar="FILE", default=None,
                    help="build the simulated drives from this EDS (a vendor's) instead of drivers/cia402_csp_drive.eds")
     p.add_argument("--out", default="runs", help="--scenario: where the plant's ground-truth recording goes")
@@ -71,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     from drivers.can.channel import ChannelError, open_bus
     from drivers.drive_rack import run_drive_rack
 
-    nodes = parse_nodes(args.nodes)
+    nodes = parse_nodes(args.nodes or "1-6")
     if not 0 <= args.sensor_id <= 127 or args.sensor_id in nodes:
         raise CliError(f"--sensor-id {args.sensor_id}: must be 0 (none) or an ID in 1..127 not in --nodes")
     if not args.physics_dt > 0:
@@ -94,16 +96,20 @@ def run(args: argparse.Namespace) -> int:
     host = None
     if args.scenario:
         import scenarios
-        from bench.plant.host import ScenarioPlant
+        from bench.plant.host import scenario_plant
 
         try:
-            host = ScenarioPlant(scenarios.load(args.scenario))
+            host, n_axes = scenario_plant(scenarios.load(args.scenario))
         except (scenarios.ScenarioError, ValueError) as exc:
             bus.shutdown()
             raise CliError(str(exc)) from None
-        if len(nodes) != 6:
+        if args.nodes is None:
+            nodes = list(range(1, n_axes + 1))
+        if len(nodes) != n_axes:
+            host.close()
             bus.shutdown()
-            raise CliError(f"--nodes {args.nodes}: the arm has 6 axes, give 6 node IDs")
+            raise CliError(f"--nodes {args.nodes}: scenario {args.scenario!r} has {n_axes} axes, give {n_axes} "
+                           "node IDs")
         plant, levels = host.world, (host.levels if args.sensor_id else None)
     else:
         plant = PLANT_FACTORY(len(nodes), args.physics_dt)
@@ -124,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
         rack.close()
         bus.shutdown()
         if host is not None:
-            truth = host.write_truth(Path(args.out), args.recording_id)
+            truth = host.write_truth(Path(args.out) / host.scenario.name, args.recording_id)
             host.close()
             if truth is not None:
                 print(f"bench drives: plant ground truth in {truth}", flush=True)

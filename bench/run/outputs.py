@@ -39,7 +39,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
     sim_time = float(log.t[-1]) if len(log.t) else 0.0
     head = {
         "scenario": sc.name, "scenario_file": sc.file, "scenario_sha256": sc.sha256, "robot": sc.meta.robot,
-        "driver": opts.driver, "drives": opts.drives if opts.driver == "can" else None,
+        "driver": opts.driver, "drives": (opts.drives or "local") if opts.driver == "can" else None,
         "channel": (opts.channel or "virtual") if opts.driver == "can" else None, "options": opts.as_dict(),
         "axes": [a.name for a in result.robot.axes],
         "duration_s": sim_time, "cycles": int(len(log.t)), "control_period_s": sc.bench.control_period,

@@ -111,7 +111,7 @@ def test_cycle_pdo_bytes_in_counts(capture_channel) -> None:
     raw = TPDO_LEVELS.decode(bytes.fromhex(level_frame[4:]))
     a, b = 0.1 + 1e-6 * levels.calls, 0.2 - 1e-6 * levels.calls
     assert (raw[0x9130 * 256 + 1], raw[0x9130 * 256 + 2]) == (round(a * 1e6), round(b * 1e6))
-    assert driver.read_levels() == pytest.approx((a, b), abs=1e-12)
+    assert driver.read().levels == pytest.approx((a, b), abs=1e-12)
     driver.close()
 
 

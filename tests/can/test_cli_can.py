@@ -30,7 +30,7 @@ def test_drives_command_serves_a_master_then_exits_on_nmt_stop(tmp_path, capsys)
     for k in range(1, 26):
         driver.write(start + 1e-3 * k * np.array([1.0, 0.5]))
         driver.sync()
-    assert driver.read_levels() == (0.0, 0.0)
+    assert driver.read().levels == (0.0, 0.0)
     driver.close()
     t.join(5.0)
     assert not t.is_alive() and result == [0]

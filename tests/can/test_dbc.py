@@ -26,7 +26,7 @@ def run(tmp_path_factory):
     driver.write(q)
     fb = driver.sync()
     frames = {m.arbitration_id: bytes(m.data) for m in cap.drain()}
-    levels = driver.read_levels()
+    levels = driver.read().levels
     driver.close()
     cap.close()
     return log, driver.layout, q, fb, frames, levels

@@ -188,15 +188,16 @@ def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, 
     assert not t.is_alive() and result == [0]
 
 
-def test_bench_runs_local_drives_take_the_eds_from_the_cli_context(tmp_path: Path) -> None:
-    """`bench run --driver can --eds F`: open_drives builds both ends of the local pair from F."""
-    from bench.drive_setup import open_drives, using_eds
+def test_a_drive_request_with_an_eds_builds_both_ends_of_the_local_pair_from_it(tmp_path: Path) -> None:
+    """`bench run --driver can --eds F` asks the registry for a local pair whose both ends come from F."""
+    from drivers.registry import DriveRequest, open_driver
 
-    with using_eds(vendor_eds(tmp_path)):
-        setup = open_drives("can", ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel="virtual")
+    request = DriveRequest(axes=tuple(AXES), cycle_time=CYCLE, physics_dt=1e-3,
+                           plant=ServoPlant(2, 1e-3, initial=START.copy()), eds=vendor_eds(tmp_path))
+    driver = open_driver("can", request)
     try:
-        assert setup.driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
-        assert setup.driver._nodes[1].object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
-        assert setup.driver.enable().enabled
+        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
+        assert driver._nodes[1].object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
+        assert driver.enable().enabled
     finally:
-        setup.driver.close()
+        driver.close()

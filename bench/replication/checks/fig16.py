@@ -23,9 +23,9 @@ def _period(t: np.ndarray, y: np.ndarray) -> float:
 
 
 def entries() -> list[Entry]:
-    from bench.rigs.arm import run_arm_scenario
+    from bench.run.pipeline import run_scenario
 
-    run = run_arm_scenario(scenarios.load("water_tank"))
+    run = run_scenario(scenarios.load("water_tank")).record
     s, traj = run.slosh, run.plan.trajectory
     peaks = s.peaks(traj.arrival)
     after = s.t > traj.arrival + 0.2
