@@ -9,16 +9,19 @@ import math
 import numpy as np
 import pytest
 
-import bench.rigs.upu as upu_run
-from bench.rigs.upu import BandCheckedDriver, SingularSetpointError, check_singular_band
-from drivers.base import AxisLimits, DriverError, SetpointError
+import scenarios
+from bench.run.options import RunOptions
+from bench.run.pipeline import run_scenario
+from drivers.base import AxisLimits, DriverError, InterlockError, SetpointError
 from drivers.can.channel import open_bus
 from drivers.can_driver import CanDriver
+from drivers.can_setup import open_local_pair
 from drivers.drive_rack import run_drive_rack
 from drivers.servo_plant import ServoPlant
 from drivers.sim import SimDriver
 from robots.errors import SingularPoseError
 from robots.upu.kinematics import inverse_kinematics
+from robots.upu.robot import SingularBandGuard, UpuRobot, check_singular_band
 from tests.can.conftest import AXES, CYCLE, START, Capture, fresh_channel
 from tests.can.frames import texts
 
@@ -65,34 +68,71 @@ def test_a_path_through_the_singular_band_is_refused_before_the_world_starts(mon
     t = np.array([0.0, 0.004, 0.008])
     with pytest.raises(SingularPoseError, match=r"t = 0.0080 s .* margin 0.0970 < band 0.1"):
         check_singular_band(t, np.array([OUTSIDE, OUTSIDE, INSIDE]))
-
-    class Plan:
-        control_t, pose, q = t, np.array([OUTSIDE, INSIDE, INSIDE]), np.zeros((3, 4))
-
-    def no_world(*_a, **_k):
-        raise AssertionError("the world (and the drives) must not start")
-
-    monkeypatch.setattr(upu_run, "plan_upu", lambda sc: Plan())
-    monkeypatch.setattr(upu_run, "UpuWorld", no_world)
-
-    class Sc:
-        path_plan = ladle = object()
-        file = "test.toml"
-
+    pose = np.array([OUTSIDE, INSIDE, INSIDE])
     with pytest.raises(SingularPoseError, match=r"t = 0.0040 s .* inside the 4-UPU singular band; nothing was sent"):
-        upu_run.run_upu_scenario(Sc())
+        UpuRobot().joint_stream(t, pose[:, :3], pose[:, 3])
+
+    class Rig:        # the pouring rig with a plan through the band: the robot's joint stream refuses it
+        robot = UpuRobot()
+        has_level_sensors = False
+
+        def plan(self):
+            return self.robot.joint_stream(t, pose[:, :3], pose[:, 3])
+
+        def open_plant(self, *_a):
+            raise AssertionError("the world (and the drives) must not start")
+
+    import bench.run.pipeline as pipeline
+
+    monkeypatch.setattr(pipeline, "rig_for", lambda sc: Rig())
+    with pytest.raises(SingularPoseError, match=r"inside the 4-UPU singular band; nothing was sent"):
+        run_scenario(scenarios.load("pouring"), RunOptions())
 
 
-def test_a_cycle_setpoint_inside_the_singular_band_is_refused_and_not_sent() -> None:
-    wide = [AxisLimits(f"a{k}", u, -3.0, 3.0, 1.0, 100.0, 0.5) for k, u in enumerate(("m", "m", "m", "rad"))]
+WIDE = [AxisLimits(f"a{k}", u, -3.0, 3.0, 1.0, 10.0, 0.5) for k, u in enumerate(("m", "m", "m", "rad"))]
+
+
+def test_a_cycle_setpoint_inside_the_singular_band_is_refused_and_not_sent_by_the_simulator() -> None:
     q_out, q_in = inverse_kinematics(np.array([OUTSIDE, INSIDE]), limits=False)
-    driver = BandCheckedDriver(ServoPlant(4, 1e-3, initial=q_out), wide, CYCLE, OUTSIDE)
+    driver = SimDriver(ServoPlant(4, 1e-3, initial=q_out), WIDE, CYCLE, guard=SingularBandGuard(OUTSIDE))
     driver.enable()
     driver.write(q_out)                                   # outside: accepted
     driver.sync()
-    with pytest.raises(SingularSetpointError, match=r"singularity margin 0.0970 < band 0.1: refused, nothing sent"):
+    with pytest.raises(InterlockError, match=r"singularity margin 0.0970 < band 0.1: refused, nothing sent"):
         driver.write(q_in)
     assert driver._target == pytest.approx(q_out, abs=0)
+
+
+def test_a_cycle_setpoint_inside_the_singular_band_is_refused_and_no_rpdo_is_sent_over_can() -> None:
+    """Over the bus the stream walks from OUTSIDE toward INSIDE within the axis limits; the first setpoint whose
+    pose is inside the band is refused by the same guard, and no RPDO leaves for it."""
+    poses = OUTSIDE + np.linspace(0.0, 1.0, 41)[:, None] * (INSIDE - OUTSIDE)
+    q = inverse_kinematics(poses, limits=False)
+    ch = fresh_channel()
+    cap = Capture(ch)
+    driver = open_local_pair(ServoPlant(4, 1e-3, initial=q[0]), WIDE, CYCLE, channel=ch, heartbeat_ms=20,
+                             guard=SingularBandGuard(OUTSIDE))
+    try:
+        driver.enable()
+        refused = None
+        for k in range(1, len(q)):
+            cap.drain()
+            try:
+                driver.write(q[k])
+            except InterlockError as exc:
+                refused = k
+                assert "< band 0.1: refused, nothing sent" in str(exc)
+                break
+            driver.sync()
+        assert refused is not None, "a pose inside the band must be refused"
+        from robots.upu.singularity import singularity_margin
+
+        margins = singularity_margin(poses[:, 0], poses[:, 2], poses[:, 3])
+        assert margins[refused] < 0.1 <= margins[refused - 1]
+        assert not [f for f in texts(cap.drain()) if f[:3] in ("201", "202", "203", "204")], "no RPDO sent"
+    finally:
+        driver.close()
+        cap.close()
 
 
 def test_a_node_whose_read_back_differs_is_refused_and_nothing_is_enabled() -> None:
@@ -107,7 +147,7 @@ def test_a_node_whose_read_back_differs_is_refused_and_nothing_is_enabled() -> N
                            if index == 0x6065 else None)
     try:
         with pytest.raises(DriverError, match=r"node 2.*0x6065:0 reads back \d+, written \d+"):
-            CanDriver(AXES, CYCLE, channel=ch, node_ids=[1, 2], heartbeat_ms=20, physics_dt=1e-3)
+            CanDriver(AXES, CYCLE, channel=ch, node_ids=[1, 2], heartbeat_ms=20, physics_dt=1e-3).configure()
         frames = texts(cap.drain())
     finally:
         rack.close()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 import vcan_guest
 from test_socketcan_basics import check_candump_log
 
@@ -26,20 +27,22 @@ def test_candump_log_from_the_guest_reads_back_on_the_host(guest_run):
     check_candump_log(log, json.loads(expected.read_text()))
 
 
-def test_water_tank_bus_log_from_the_guest_reads_back_on_the_host(guest_run):
-    """The short water_tank run over vcan0 (master here, plant in a second process) left its candump log and
-    summary in the results share: every SYNC of the log has its RPDOs before and its TPDOs after."""
+@pytest.mark.parametrize(("scenario", "cycles"), [("water_tank", 50), ("pouring", 300)])
+def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, scenario: str, cycles: int):
+    """The short water_tank and pouring runs over vcan0 (master here, plant in a second process) left their
+    candump logs and summaries in the results share: every SYNC of a log has its RPDOs before and its TPDOs
+    after."""
     from drivers.bus_log import read_log
     from drivers.can.layout import BusLayout, layout_path
     from drivers.can.log_decode import decode_cycles
 
-    run = guest_run.results_dir / "water_tank_remote" / "water_tank"
+    run = guest_run.results_dir / f"{scenario}_remote" / scenario
     log = run / "bus.log"
-    assert log.exists(), f"the guest left no water_tank bus log in {run}"
+    assert log.exists(), f"the guest left no {scenario} bus log in {run}"
     summary = json.loads((run / "summary.json").read_text())
     layout = BusLayout.load(layout_path(log))
     cycles = decode_cycles(read_log(log), layout)
     # every cycle of the motion has its RPDOs before and TPDOs after the SYNC (bring-up and the NMT stop at the
     # end may leave a SYNC whose answers were cut off)
     assert sum(cy.complete(layout) for cy in cycles) >= summary["cycles"]
-    assert summary["faults"] == [] and summary["cycles"] == 50
+    assert summary["faults"] == [] and summary["cycles"] == cycles

@@ -55,5 +55,43 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
             drives.terminate()
             drives.wait(10)
     s = json.loads((results / "water_tank" / "summary.json").read_text())
-    assert s["cycles"] == 50 and s["faults"] == [] and s["final_container_error_m"] < 1e-3
+    assert s["cycles"] == 50 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
     assert (results / "water_tank" / "bus.log").stat().st_size > 0
+
+
+def short_pouring(path: Path) -> Path:
+    """The pouring scenario at 50 Hz control with a small swarm (a plan in well under a second): ~300 cycles of
+    the 4-UPU for TCG; the path is GA-IPSO's as always, only its search is shorter."""
+    text = (SHIPPED / "pouring.toml").read_text()
+    for old, new in (("control_period = 4.0", "control_period = 20.0"), ("sensor_rate = 100.0", "sensor_rate = 50.0"),
+                     ("particles = 40", "particles = 20"), ("n_initial = 180", "n_initial = 40"),
+                     ("n_min = 60", "n_min = 20"), ("max_iter = 1000", "max_iter = 60")):
+        assert old in text, old
+        text = text.replace(old, new)
+    path.write_text(text)
+    return path
+
+
+def test_pouring_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
+    results = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "pouring_remote"
+    scenario = short_pouring(tmp_path / "pouring.toml")
+    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--scenario",
+                               str(scenario), "--exit-on-stop", "--duration", "300", "--out", str(results / "plant"),
+                               "--recording-id", "vcan-pouring"], stdout=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 150
+        line = drives.stdout.readline()
+        while "ready" not in line and time.monotonic() < deadline and drives.poll() is None:
+            line = drives.stdout.readline()
+        assert "nodes [1, 2, 3, 4] ready" in line, f"bench drives --scenario did not come up: {line!r}"
+        code = main(["run", str(scenario), "--driver", "can", "--drives", "remote", "--channel", "vcan0",
+                     "--out", str(results), "--recording-id", "vcan-pouring"])
+        assert code == 0
+        assert drives.wait(90) == 0
+    finally:
+        if drives.poll() is None:
+            drives.terminate()
+            drives.wait(10)
+    s = json.loads((results / "pouring" / "summary.json").read_text())
+    assert s["cycles"] == 300 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
+    assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0
