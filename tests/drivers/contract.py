@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drivers.base import Driver, DriverError, DriveState, SetpointError
+from drivers.base import Driver, DriverError, DriveState, FaultCode, SetpointError
 
 
 class DriverContract:
@@ -17,6 +17,8 @@ class DriverContract:
     position_tolerance: float = 1e-9
     #: largest following error while tracking the contract's smooth 1 s move
     tracking_tolerance: float = 2e-3
+    #: a following-error window the contract's fast move must exceed on this implementation's plant
+    tight_window: float = 1e-5
 
     def make_driver(self, following_error_window: float = 0.5) -> Driver:
         raise NotImplementedError
@@ -147,7 +149,7 @@ class DriverContract:
         assert all(s is DriveState.QUICK_STOP_ACTIVE for s in ramp[-1].states)
 
     def test_following_error_beyond_the_window_faults_the_axis(self) -> None:
-        d = self.make_driver(following_error_window=1e-5)
+        d = self.make_driver(following_error_window=self.tight_window)
         try:
             start = d.enable().position
             delta = self._small_delta(d, start, fraction=0.2)
@@ -156,10 +158,35 @@ class DriverContract:
                 if fb.faults:
                     faulted = fb
                     break
-            assert faulted is not None, "a 1e-5 window must be exceeded by a fast move"
+            assert faulted is not None, f"a {self.tight_window} window must be exceeded by a fast move"
             assert DriveState.FAULT in faulted.states
             assert any(ax.name in f for f in faulted.faults for ax in d.axes)
             with pytest.raises(DriverError):
                 d.write(faulted.position)
         finally:
             d.close()
+
+    def test_fault_reset_clears_a_fault_and_the_drives_enable_again(self) -> None:
+        d = self.make_driver(following_error_window=self.tight_window)
+        try:
+            start = d.enable().position
+            delta = self._small_delta(d, start, fraction=0.2)
+            faulted = next((fb for fb in self._move(d, start, delta, 0.5) if fb.faults), None)
+            assert faulted is not None and DriveState.FAULT in faulted.states
+            assert all(f.code is FaultCode.FOLLOWING_ERROR for f in faulted.faults), faulted.faults
+            with pytest.raises(DriverError):
+                d.enable()                              # a drive in FAULT does not enable
+            d.quick_stop()
+            d.ramp_down()
+            d.fault_reset()
+            fb = d.sync()
+            assert DriveState.FAULT not in fb.states and not fb.faults
+            assert d.enable().enabled
+        finally:
+            d.close()
+
+    def test_close_twice_is_safe(self) -> None:
+        d = self.make_driver()
+        d.enable()
+        d.close()
+        d.close()
