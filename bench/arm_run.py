@@ -127,4 +127,5 @@ def liquid_rig(sc: Scenario, world: ArmWorld, plan: ArmPlan) -> LiquidRig:
                            latency_samples=s.latency_samples, transduction=s.transduction,
                            calibration_density=sc.liquid.density)
     return LiquidRig(motion, plan.container, spec, sc.liquid.n_modes, sc.liquid.kinematic_viscosity,
-                     sc.liquid.density, s.seed, sensor_every=sc.bench.steps_per_sensor, physics_dt=world.physics_dt)
+                     sc.liquid.density, s.seed, sensor_every=sc.bench.steps_per_sensor, physics_dt=world.physics_dt,
+                     damping=sc.liquid.damping)

@@ -79,14 +79,15 @@ class LiquidRig:
     `sensor_every`: physics steps per sensor sample. `motion` reads the container once per call."""
 
     def __init__(self, motion: CycleMotion, container: ContainerGeometry, sensor_spec: LevelSensorSpec,
-                 n_modes: int, nu: float, density: float, seed: int, sensor_every: int, physics_dt: float) -> None:
+                 n_modes: int, nu: float, density: float, seed: int, sensor_every: int, physics_dt: float,
+                 damping: str = "boundary_layer") -> None:
         if sensor_every < 1:
             raise ValueError(f"sensor_every = {sensor_every}: must be >= 1 physics step")
         self.motion = motion
         self.sensor_every = sensor_every
         self._physics_dt = float(physics_dt)
         self.plant = MultiModeSlosh(container.inner_radius, container.fill_depth, n_modes, nu=nu, density=density,
-                                    g_ref=GRAVITY, g_rtol=G_RTOL)
+                                    g_ref=GRAVITY, g_rtol=G_RTOL, damping=damping)
         self.sensors = LevelSensorPair(self.plant, container.fill_depth, container.sensor_spacing, sensor_spec,
                                        rng=seed)
         self._grid = surface_grid(container.inner_radius)

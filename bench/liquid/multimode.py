@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from bench.liquid.base import G0, LiquidState
+from bench.liquid.damping import DAMPING_LAWS, empirical_scale
 from bench.liquid.damping import damping_ratio as estimated_damping
 from bench.liquid.modes import CylinderModes, _need
 
@@ -35,11 +36,14 @@ class MultiModeSlosh:
 
     def __init__(self, radius: float = 0.073, depth: float = 0.100, n_modes: int = 3, *, nu: float = 1.0e-6,
                  density: float = 998.2, damping_ratio: float | Sequence[float] | None = None,
-                 static_correction: bool = True, n_tail: int = 64, g_rtol: float = 1e-4, g_ref: float = G0) -> None:
+                 static_correction: bool = True, n_tail: int = 64, g_rtol: float = 1e-4, g_ref: float = G0,
+                 damping: str = "boundary_layer") -> None:
         _need("nu", nu, nu > 0, "> 0 m^2/s")
         _need("density", density, density > 0, "> 0 kg/m^3")
         _need("g_rtol", g_rtol, 0 <= g_rtol <= 1e-2, "in [0, 1e-2]")
         _need("g_ref", g_ref, g_ref > 0, "> 0 m/s^2")
+        if damping not in DAMPING_LAWS:
+            raise ValueError(f"damping = {damping!r}: must be one of {', '.join(DAMPING_LAWS)}")
         if not (isinstance(n_tail, int) and 0 <= n_tail <= 10000):
             raise ValueError(f"n_tail = {n_tail!r}: must be an integer in [0, 10000]")
         self.modes = m = CylinderModes.build(radius, depth, n_modes)
@@ -67,6 +71,10 @@ class MultiModeSlosh:
         # estimated damping: zeta w = C_m sqrt(w) + 2 nu k^2, i.e. damping.py's formula with w factored out
         one = estimated_damping(m.xi, m.radius, m.depth, np.ones(n), self.nu) - 2.0 * self.nu * m.k**2
         self._sigma_c, self._sigma_b = one, 2.0 * self.nu * m.k**2
+        self.damping = damping
+        if damping == "empirical":   # Stephens et al.'s mode-1 value at standard gravity, one factor on every mode
+            scale = empirical_scale(float(m.xi[0]), m.radius, m.depth, float(m.omega(G0)[0]), self.nu, G0)
+            self._sigma_c, self._sigma_b = scale * self._sigma_c, scale * self._sigma_b
         self._inp = np.zeros((2, 2))
         self._points: dict[tuple, tuple] = {}
         self._z = np.zeros(2 * n + 4)

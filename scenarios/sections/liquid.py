@@ -11,8 +11,12 @@ from scenarios.fields import Where, spec
 class Liquid:
     n_modes: int = spec(3, lo=1, hi=50, doc="antisymmetric modes per horizontal direction (xi_1m roots of J1')")
     kinematic_viscosity: float = spec(1.0e-6, unit="m^2/s", lo=1e-8, hi=1e-2,
-                                      doc="nu; damping from the Stokes boundary layer on wall and bottom")
+                                      doc="nu: sets the damping of either law")
     density: float = spec(998.2, unit="kg/m^3", lo=1.0, hi=20000.0, doc="liquid density")
+    damping: str = spec("empirical", choices=("boundary_layer", "empirical"),
+                        doc="empirical: Stephens et al.'s measured law (zeta_1 = 0.83 Ga^-1/2, 3.35e-3 for the tank; "
+                            "what an experiment with water shows); boundary_layer: clean-surface Stokes layers "
+                            "(2.31e-3, a lower bound)")
 
     def check(self, where: Where) -> None:
         return None
