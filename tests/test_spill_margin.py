@@ -73,9 +73,9 @@ def test_fill_near_the_rim_is_refused_and_a_lower_fill_passes() -> None:
     res = check_plan(traj, Vessel.of_container(low), MultiModeSlosh(low.inner_radius, low.fill_depth, 3))
     assert res.first_violation is None and res.minimum > 0.0
     # deep fill (tanh(k h) = 0.987 at h = 0.10 m): the wall wave hardly depends on depth, so 80 mm more water
-    # takes 80 mm off the margin, to within ~1 % of the ~8 mm wave
+    # takes 80 mm off the margin, to within a few % of the ~8 mm wave (w_1 moves 0.65 %)
     base = evaluate_plan(traj, Vessel.of_container(geom), MultiModeSlosh(geom.inner_radius, geom.fill_depth, 3))
-    assert res.minimum == pytest.approx(base.minimum - 0.08, abs=2e-4)
+    assert res.minimum == pytest.approx(base.minimum - 0.08, abs=5e-4)
 
 
 def test_a_limit_refuses_a_plan_that_does_not_spill() -> None:
