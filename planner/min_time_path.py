@@ -19,7 +19,8 @@ limits shrunk by the excess until it passes.
 Status (issue 16 item 2, not finished): the plan it returns is checked safe in eq. 18 on the true geometry, but
 the linearisation's fixed point does not settle reliably (r(T) is not monotone from one T to the next), so the
 check shrinks the budget (to 0.67 on the paper's path with 0.02 m of arcs: 1.656 s, 90 LPs, ~13 s of planning)
-and the result is neither near-optimal nor fast. Not wired into [timing]; no lower bound yet.
+and the result is neither near-optimal nor fast; with the paper's 0.005 m of arcs: 2.404 s (budget 0.43,
+~25 s of planning), worse than the corner-stopping polyline plan's 1.760 s. Not wired into [timing]; no lower bound yet.
 """
 
 from __future__ import annotations
