@@ -63,6 +63,7 @@ def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_
             driver = CanDriver(AXES, cycle, channel=channel, node_ids=list(range(1, len(AXES) + 1)),
                                sensor_id=0x20, realtime=realtime, boot_timeout=20.0, sync_timeout=1.0,
                                physics_dt=physics_dt)
+            driver.configure()
             rack = None
         else:
             driver, rack = local_can_pair(len(AXES), ServoPlant(len(AXES), physics_dt=physics_dt), AXES, cycle,

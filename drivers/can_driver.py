@@ -349,6 +349,8 @@ class CanDriver(Driver):
         raise DriverError(f"controlword 0x{cw:04X} did not reach {expected.value}: {'; '.join(wrong)}")
 
     def enable(self) -> Feedback:
+        if self._net is None:
+            raise DriverError("enable: configure() first (the bus is not up)")
         if any(s is DriveState.FAULT for s in self._states):
             raise DriverError(f"cannot enable: drives in fault: {'; '.join(self._fb.faults)}")
         every = range(self.n_axes)

@@ -113,11 +113,12 @@ def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
     """--channel, --drives, --hardware, --inject, --eds apply to the CAN driver only: without it, exit 2."""
     if args.driver == "can":
         return
-    given = [flag for flag, v in (("--channel", args.channel), ("--drives", args.drives),
-                                  ("--hardware", args.hardware), ("--inject", args.inject), ("--eds", args.eds),
-                                  ("--recording-id", args.recording_id)) if v not in (None, False)]
+    given = [flag if v is True else f"{flag} {v}" for flag, v in (
+        ("--channel", args.channel), ("--drives", args.drives), ("--hardware", args.hardware),
+        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id)) if v not in (None, False)]
     if given:
-        raise CliError(f"{', '.join(given)}: need --driver can (the simulator driver has no bus)")
+        verb = "needs" if len(given) == 1 else "need"
+        raise CliError(f"{', '.join(given)}: {verb} --driver can (the simulator driver has no bus)")
 
 
 def _check_eds(args: argparse.Namespace) -> None:

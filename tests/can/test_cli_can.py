@@ -26,6 +26,7 @@ def test_drives_command_serves_a_master_then_exits_on_nmt_stop(tmp_path, capsys)
     t, result = drives_command_in_thread(channel, capsys)
     log = tmp_path / "bus.log"
     driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, log_path=log)
+    driver.configure()
     start = driver.enable().position
     for k in range(1, 26):
         driver.write(start + 1e-3 * k * np.array([1.0, 0.5]))

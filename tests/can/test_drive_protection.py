@@ -88,7 +88,7 @@ def test_bring_up_names_a_node_that_does_not_answer() -> None:
     rack = run_drive_rack(bus, [1, 2], ServoPlant(2, 1e-3))
     try:
         with pytest.raises(DriverError, match="node 9 .*no SDO answer"):
-            CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 9], heartbeat_ms=20, boot_timeout=0.2)
+            CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 9], heartbeat_ms=20, boot_timeout=0.2).configure()
     finally:
         rack.close()
         bus.shutdown()

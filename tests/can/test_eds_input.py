@@ -180,6 +180,7 @@ def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, 
     eds, channel = vendor_eds(tmp_path), fresh_channel()
     t, result = drives_command_in_thread(channel, capsys, "--eds", str(eds))
     driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, eds=eds)
+    driver.configure()
     try:
         _vendor_encoder_and_a_short_move(driver, 10, 1e-3)
     finally:

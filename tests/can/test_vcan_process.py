@@ -48,6 +48,7 @@ def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_p
     log = out_dir / "bus.log"
     driver = CanDriver(AXES, CYCLE, channel="vcan0", node_ids=[1, 2], sensor_id=0x20, realtime=True,
                        log_path=log, boot_timeout=10.0, sync_timeout=2.0, physics_dt=PHYSICS_DT)
+    driver.configure()
     start = driver.enable().position
     n = 40                                                        # 2 s move
     for k in range(1, n + 1):

@@ -27,7 +27,8 @@ def test_bench_run_with_an_injected_fault_ends_with_the_fault_named_and_its_outp
     fault = summary["fault"]
     assert fault["fault"].startswith("drop") and fault["latency_from_cause_cycles"] <= 3
     assert fault["after_detection"]["frames"] > 0
-    assert_run_folder(run_dir, {"summary.json", "bus.log", "bus.fault.json"})
+    assert_run_folder(run_dir, {"summary.json", "bus.log", "bus.dbc", "bus.layout.json"})
+    assert not (run_dir / "bus.fault.json").exists(), "the fault record is in summary.json, not a side file"
     frames = list(can.LogReader(str(run_dir / "bus.log")))
     stops = [k for k, m in enumerate(frames) if m.arbitration_id == 0x000 and m.data[0] == 0x02]
     assert len(frames) > 100 and stops, "NMT stop is on the bus"
