@@ -115,7 +115,8 @@ def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
         return
     given = [flag if v is True else f"{flag} {v}" for flag, v in (
         ("--channel", args.channel), ("--drives", args.drives), ("--hardware", args.hardware),
-        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id)) if v not in (None, False)]
+        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id))
+        if v not in (None, False)]
     if given:
         verb = "needs" if len(given) == 1 else "need"
         raise CliError(f"{', '.join(given)}: {verb} --driver can (the simulator driver has no bus)")
