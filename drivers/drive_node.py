@@ -20,6 +20,7 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
+from drivers.pdo_timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
@@ -42,6 +43,7 @@ class DriveNode:
         self.id = node_id
         self._period_check = period_check
         self.faults: list[str] = []
+        self._tpdo_clock = TpdoClock()
         self._reset_application()
         self.node.add_read_callback(self._on_read)
         self.node.add_write_callback(self._on_write)
@@ -62,6 +64,7 @@ class DriveNode:
         self._fe_time = 0.0
         self._error_code = 0
         self._sync_count = 0
+        self.clock = 0.0             # s: the drive's own clock, one interpolation period per SYNC (pdo_timing)
         self._hb_master: int | None = None
         self._hb_timeout = 0.0
         self._hb_last: float | None = None
@@ -86,6 +89,7 @@ class DriveNode:
         if cmd == 0x01:                    # start: take the PDO configuration written in PRE-OPERATIONAL
             self.node.rpdo.read()
             self.node.tpdo.read()
+            self._tpdo_clock.reset()
         elif cmd in (0x02, 0x80) and self.state in _MOVING:
             self.state = DriveState.SWITCH_ON_DISABLED   # the bus went away under a moving axis: stop there
         elif cmd in (0x81, 0x82):
@@ -169,6 +173,9 @@ class DriveNode:
                   {1: self._param(c.INTERPOLATION_PERIOD, 1), 2: value}
             if not self._period_check(c.interpolation_period(sub[1], sub[2])):
                 raise SdoAbortedError(ABORT_VALUE_RANGE)
+        elif subindex == 2 and (0x1400 <= index < 0x1600 or 0x1800 <= index < 0x1A00):
+            if value not in (RPDO_TYPES if index < 0x1600 else TPDO_TYPES):   # reserved, or RTR-only
+                raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif index == 0x1016 and subindex == 1:
             if self._hb_master is not None:
                 self.node.network.unsubscribe(0x700 + self._hb_master, self._on_master_heartbeat)
@@ -183,7 +190,9 @@ class DriveNode:
         self._hb_last = time.monotonic()
 
     def _on_rpdo(self, pdo_map: canopen.pdo.PdoMap) -> None:
-        """Synchronous RPDO: keep the values; they take effect at the next SYNC."""
+        """Keep the values; they take effect at the next SYNC. For a synchronous RPDO (type 0-240) that is CiA
+        301's rule; an asynchronous one (254/255) is passed to the application at once, and the application of
+        this CSP drive runs once per SYNC, so it too acts at the next SYNC."""
         if self.node.nmt.state != "OPERATIONAL":
             return
         for var in pdo_map.map:
@@ -220,6 +229,7 @@ class DriveNode:
         """Apply what the RPDOs brought since the last SYNC; the cycle's (start, end, velocity) in SI."""
         if self._dirty:
             self._refresh()
+        self.clock += cycle_time
         cpu = self.counts_per_unit
         if not self.operational:
             hold = actual_si if self._hold_si is None else self._hold_si
@@ -292,9 +302,9 @@ class DriveNode:
         self.transmit_tpdos()
 
     def transmit_tpdos(self) -> None:
-        for pdo_map in self.node.tpdo.map.values():
-            n = pdo_map.trans_type
-            if pdo_map.enabled and n is not None and 1 <= n <= 240 and self._sync_count % n == 0:
-                for var in pdo_map.map:
-                    var.raw = self._live(var.index, var.subindex)
-                pdo_map.transmit()
+        """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's clock."""
+        maps = [m for m in self.node.tpdo.map.values() if m.enabled]
+        for pdo_map in maps:
+            for var in pdo_map.map:
+                var.raw = self._live(var.index, var.subindex)
+        transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

@@ -72,7 +72,7 @@ class DriveRack:
         for k, d in enumerate(self.drives):
             d.end_cycle(float(q[k]), float(qd[k]), cycle)
         if self.sensor is not None:
-            self.sensor.on_sync()
+            self.sensor.on_sync(cycle)
         end_cycle = getattr(self.network.bus, "end_cycle", None)   # a FaultInjector releases the cycle's frames
         if end_cycle is not None:
             end_cycle()

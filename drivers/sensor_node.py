@@ -2,7 +2,8 @@
 
 Two analogue input channels, INTEGER32 process values in 0x9130 sub 1 and 2, physical unit m (0x6131, CiA 303-2
 code 0x00010000) with 6 decimal digits (0x6132): the integer is the level in um. TPDO1 (0x180 + id) maps both and
-is sent on every SYNC. The object dictionary is built here (both ends use it), not shipped as an EDS.
+is sent on every SYNC as the bench configures it (any CiA 301 transmission type: drivers/pdo_timing.py). The
+object dictionary is built here (both ends use it), not shipped as an EDS.
 """
 
 from __future__ import annotations
@@ -11,6 +12,9 @@ from typing import Protocol
 
 import canopen
 from canopen import objectdictionary as od
+from canopen.sdo import SdoAbortedError
+
+from drivers.pdo_timing import TPDO_TYPES, TpdoClock, transmit_due
 
 LEVEL_PV = 0x9130          # AI input process value, INTEGER32
 LEVEL_UNIT = 0x6131        # AI physical unit process value
@@ -53,10 +57,13 @@ def sensor_object_dictionary(node_id: int = SENSOR_NODE_ID) -> od.ObjectDictiona
     d.add_object(_record("Identity object", 0x1018, [
         _var("Highest sub-index supported", 0x1018, 0, od.UNSIGNED8, "ro", 1),
         _var("Vendor-ID", 0x1018, 1, od.UNSIGNED32, "ro", 0)]))
+    d.add_object(_var("Communication cycle period", 0x1006, 0, od.UNSIGNED32, "rw", 0))
     d.add_object(_record("TPDO communication parameter 1", 0x1800, [
-        _var("Highest sub-index supported", 0x1800, 0, od.UNSIGNED8, "ro", 2),
+        _var("Highest sub-index supported", 0x1800, 0, od.UNSIGNED8, "ro", 5),
         _var("COB-ID used by TPDO", 0x1800, 1, od.UNSIGNED32, "rw", 0x180 + node_id),
-        _var("Transmission type", 0x1800, 2, od.UNSIGNED8, "rw", 1)]))
+        _var("Transmission type", 0x1800, 2, od.UNSIGNED8, "rw", 1),
+        _var("Inhibit time", 0x1800, 3, od.UNSIGNED16, "rw", 0),
+        _var("Event timer", 0x1800, 5, od.UNSIGNED16, "rw", 0)]))
     d.add_object(_record("TPDO mapping parameter 1", 0x1A00, [
         _var("Number of mapped application objects in PDO", 0x1A00, 0, od.UNSIGNED8, "rw", 2),
         _var("Application object 1", 0x1A00, 1, od.UNSIGNED32, "rw", (LEVEL_PV << 16) | 0x0120),
@@ -89,7 +96,9 @@ def decode_level(value: int) -> float:
 
 
 class SensorNode:
-    """The sensor as a canopen `LocalNode`; `on_sync` samples the source and sends TPDO1 when OPERATIONAL."""
+    """The sensor as a canopen `LocalNode`; `on_sync` samples the source and sends TPDO1 when OPERATIONAL and
+    its transmission type says so (drivers/pdo_timing.py). Its clock: one cycle per SYNC, the communication
+    cycle period 0x1006 if a master wrote it, else the cycle the rack passes."""
 
     def __init__(self, source: LevelSource, node_id: int = SENSOR_NODE_ID) -> None:
         self.source = source
@@ -97,7 +106,11 @@ class SensorNode:
         self.node = canopen.LocalNode(node_id, sensor_object_dictionary(node_id))
         self._values = (0, 0)
         self.node.add_read_callback(self._on_read)
+        self.node.add_write_callback(self._on_write)
         self._sync_count = 0
+        self.clock = 0.0
+        self._period_us = 0
+        self._tpdo_clock = TpdoClock()
 
     def attach(self, network: canopen.Network) -> None:
         network.add_node(self.node)
@@ -108,6 +121,7 @@ class SensorNode:
     def _on_nmt(self, can_id: int, data: bytearray, timestamp: float) -> None:
         if data[1] in (0, self.id) and data[0] == 0x01:
             self.node.tpdo.read()
+            self._tpdo_clock.reset()
         elif data[1] in (0, self.id) and data[0] in (0x81, 0x82):
             self.node.nmt.send_command(0x81)
             self.node.nmt.send_command(0x80)
@@ -117,15 +131,22 @@ class SensorNode:
             return self._values[subindex - 1]
         return None
 
-    def on_sync(self) -> None:
+    def _on_write(self, index: int, subindex: int, od: object, data: bytes) -> None:
+        if index == 0x1800 and subindex == 2 and data[0] not in TPDO_TYPES:     # reserved, or RTR-only
+            raise SdoAbortedError(0x06090030)
+        if index == 0x1006:
+            self._period_us = int.from_bytes(data[:4], "little")
+
+    def on_sync(self, cycle_time: float = 0.0) -> None:
+        """One SYNC: advance the clock (0x1006, else `cycle_time`), sample, send what is due."""
+        self.clock += self._period_us * 1e-6 if self._period_us else cycle_time
         if self.node.nmt.state != "OPERATIONAL":
             return
         a, b = self.source.levels()
         self._values = (encode_level(a, 1), encode_level(b, 2))
         self._sync_count += 1
-        for pdo_map in self.node.tpdo.map.values():
-            n = pdo_map.trans_type
-            if pdo_map.enabled and n is not None and 1 <= n <= 240 and self._sync_count % n == 0:
-                for var in pdo_map.map:
-                    var.raw = self._on_read(var.index, var.subindex, None) or 0
-                pdo_map.transmit()
+        maps = [m for m in self.node.tpdo.map.values() if m.enabled]
+        for pdo_map in maps:
+            for var in pdo_map.map:
+                var.raw = self._on_read(var.index, var.subindex, None) or 0
+        transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)
