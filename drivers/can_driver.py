@@ -248,7 +248,7 @@ class CanDriver(Driver):
     def _quick_stop_others(self) -> None:
         """On a fault: quick stop (controlword 0x02) to every drive not in fault, all in one burst of RPDOs."""
         self._stopping = True
-        self._cw = [c.CW_DISABLE_VOLTAGE if s is DriveState.FAULT else c.CW_QUICK_STOP for s in self._states]
+        self._cw = [c.CW_DISABLE_VOLTAGE if s in c.FAULTED else c.CW_QUICK_STOP for s in self._states]
         self._send_rpdos()
 
     def read(self) -> Feedback:
@@ -303,7 +303,7 @@ class CanDriver(Driver):
         raise DriverError(f"controlword 0x{cw:04X} did not reach {expected.value}: {'; '.join(wrong)}")
 
     def enable(self) -> Feedback:
-        if any(s is DriveState.FAULT for s in self._states):
+        if any(s in c.FAULTED for s in self._states):
             raise DriverError(f"cannot enable: drives in fault: {'; '.join(self._fb.faults)}")
         every = range(self.n_axes)
         if any(s is not DriveState.SWITCH_ON_DISABLED for s in self._states):
@@ -326,11 +326,17 @@ class CanDriver(Driver):
 
     def fault_reset(self) -> None:
         """CiA 402 fault reset (rising edge of controlword bit 7): FAULT -> SWITCH_ON_DISABLED."""
-        faulted = [k for k, s in enumerate(self._states) if s is DriveState.FAULT]
+        faulted = [k for k, s in enumerate(self._states) if s in c.FAULTED]
         for k in faulted:
             self._cw[k] = c.CW_DISABLE_VOLTAGE
         self._send_rpdos()
         self.sync()
+        # a fault reaction (0x605E) still ramping ends in FAULT: at most a stop from max velocity at 0x6085
+        ramp = max(ax.max_velocity / ax.max_acceleration for ax in self.axes) / self.cycle_time
+        for _ in range(math.ceil(ramp) + 2):
+            if not any(self._states[k] is DriveState.FAULT_REACTION_ACTIVE for k in faulted):
+                break
+            self.sync()
         self._step_all(c.CW_FAULT_RESET, DriveState.SWITCH_ON_DISABLED, faulted)
         self._cw = [c.CW_DISABLE_VOLTAGE] * self.n_axes
         self._stopping = False
@@ -363,7 +369,7 @@ class CanDriver(Driver):
             self._ramp_to_rest()
             self._step_all(c.CW_DISABLE_OPERATION, DriveState.SWITCHED_ON, enabled)
         self._stopping = True
-        healthy = [k for k, s in enumerate(self._states) if s is not DriveState.FAULT]
+        healthy = [k for k, s in enumerate(self._states) if s not in c.FAULTED]
         if healthy:
             self._step_all(c.CW_DISABLE_VOLTAGE, DriveState.SWITCH_ON_DISABLED, healthy, strict=not faulted)
         self._running = False

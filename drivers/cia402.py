@@ -14,6 +14,7 @@ from drivers.base import DriveState
 CONTROLWORD = 0x6040
 STATUSWORD = 0x6041
 QUICK_STOP_OPTION = 0x605A
+FAULT_REACTION_OPTION = 0x605E     # what the drive does in FAULT REACTION ACTIVE (FAULT_REACTIONS)
 MODES_OF_OPERATION = 0x6060
 MODES_DISPLAY = 0x6061
 POSITION_DEMAND = 0x6062
@@ -24,12 +25,14 @@ VELOCITY_ACTUAL = 0x606C
 TARGET_POSITION = 0x607A
 SOFTWARE_POSITION_LIMIT = 0x607D   # sub 1 min, sub 2 max (counts)
 MAX_PROFILE_VELOCITY = 0x607F      # counts/s: the drive refuses faster CSP steps
+PROFILE_DECELERATION = 0x6084      # counts/s^2: the "slow down ramp" of fault reaction 1
 QUICK_STOP_DECELERATION = 0x6085   # counts/s^2
 ENCODER_RESOLUTION = 0x608F        # sub 1 encoder increments, sub 2 motor revolutions
 GEAR_RATIO = 0x6091                # sub 1 motor revolutions, sub 2 shaft revolutions
 FEED_CONSTANT = 0x6092             # sub 1 feed (um), sub 2 shaft revolutions: linear axes only
 SI_UNIT_POSITION = 0x60A8          # CiA 303-2 coding: rad 0x00100000, m 0x00010000
 INTERPOLATION_PERIOD = 0x60C2      # sub 1 value, sub 2 index: period = value * 10**index s
+MAX_DECELERATION = 0x60C6          # counts/s^2: fault reaction 3 (the drive's own limit, see FAULT_REACTIONS)
 FOLLOWING_ERROR_ACTUAL = 0x60F4
 SUPPORTED_DRIVE_MODES = 0x6502
 
@@ -37,6 +40,19 @@ MODE_CSP = 8
 SUPPORTED_CSP_BIT = 1 << 7          # 0x6502 bit 7: cyclic synchronous position
 
 SI_UNIT_CODES = {"rad": 0x00100000, "m": 0x00010000}
+
+#: 0x605E fault reaction option code (CiA 402 / IEC 61800-7-201; -32768..-1 manufacturer specific, 4 "slow down
+#: on voltage limit" and 5..32767 reserved): the value and the deceleration object the simulated drive ramps
+#: down at (None: no ramp). 0 switches the power stage off; the rack's plants are position servos with no
+#: free-running model, so the axis stays where it was sampled, as if a holding brake closed. 3, "slow down on
+#: the current limit", needs a torque model the plants lack: the drive ramps at its max deceleration 0x60C6,
+#: the deceleration its current limit allows.
+FAULT_REACTIONS: dict[int, tuple[str, int | None]] = {
+    0: ("disable drive function (power stage off)", None),
+    1: ("slow down on slow down ramp", PROFILE_DECELERATION),
+    2: ("slow down on quick stop ramp", QUICK_STOP_DECELERATION),
+    3: ("slow down on the current limit", MAX_DECELERATION),
+}
 
 # --- EMCY error codes (CiA 301 / CiA 402) ---------------------------------------------------------------------------
 EMCY_FOLLOWING_ERROR = 0x8611
@@ -90,6 +106,10 @@ _SW_OF_STATE: dict[DriveState, int] = {
     DriveState.FAULT_REACTION_ACTIVE: 0x1F,
     DriveState.FAULT: 0x08,
 }
+
+
+#: the states of a drive in fault: the reaction (0x605E) still running, then FAULT (only a fault reset leaves it)
+FAULTED = frozenset({DriveState.FAULT_REACTION_ACTIVE, DriveState.FAULT})
 
 
 class StatuswordError(ValueError):

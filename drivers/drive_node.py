@@ -26,7 +26,8 @@ EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
 _PARAMS = {c.SI_UNIT_POSITION, c.ENCODER_RESOLUTION, c.GEAR_RATIO, c.FEED_CONSTANT, c.FOLLOWING_ERROR_WINDOW,
            c.FOLLOWING_ERROR_TIMEOUT, c.SOFTWARE_POSITION_LIMIT, c.MAX_PROFILE_VELOCITY, c.QUICK_STOP_DECELERATION,
-           c.QUICK_STOP_OPTION}
+           c.QUICK_STOP_OPTION, c.FAULT_REACTION_OPTION, c.PROFILE_DECELERATION, c.MAX_DECELERATION}
+_DECELERATIONS = (c.PROFILE_DECELERATION, c.QUICK_STOP_DECELERATION, c.MAX_DECELERATION)
 _MOVING = (DriveState.OPERATION_ENABLED, DriveState.QUICK_STOP_ACTIVE)
 
 
@@ -63,6 +64,7 @@ class DriveNode:
         self._fe = 0
         self._fe_time = 0.0
         self._error_code = 0
+        self._fault_shown_at = 0
         self._sync_count = 0
         self.clock = 0.0             # s: the drive's own clock, one interpolation period per SYNC (pdo_timing)
         self._hb_master: int | None = None
@@ -122,6 +124,8 @@ class DriveNode:
         self._max_v = self._param(c.MAX_PROFILE_VELOCITY)
         self._qs_decel = self._param(c.QUICK_STOP_DECELERATION)
         self._qs_stays = self._param(c.QUICK_STOP_OPTION) in (5, 6, 7, 8)
+        decel_index = c.FAULT_REACTIONS[self._param(c.FAULT_REACTION_OPTION)][1]
+        self._fault_decel = None if decel_index is None else float(self._param(decel_index))
         self._dirty = False
 
     def interpolation_period(self) -> float:
@@ -168,6 +172,10 @@ class DriveNode:
             self._mode = value
         elif index == c.SI_UNIT_POSITION and value not in c.SI_UNIT_CODES.values():
             raise SdoAbortedError(ABORT_VALUE_RANGE)
+        elif index == c.FAULT_REACTION_OPTION and value not in c.FAULT_REACTIONS:
+            raise SdoAbortedError(ABORT_VALUE_RANGE)       # manufacturer specific, voltage limit (4), reserved
+        elif index in _DECELERATIONS and value == 0:
+            raise SdoAbortedError(ABORT_VALUE_RANGE)       # a ramp at 0 counts/s^2 never stops
         elif index == c.INTERPOLATION_PERIOD and self._period_check is not None:
             sub = {1: value, 2: self._param(c.INTERPOLATION_PERIOD, 2)} if subindex == 1 else \
                   {1: self._param(c.INTERPOLATION_PERIOD, 1), 2: value}
@@ -212,18 +220,43 @@ class DriveNode:
         """Where the axis is held while not moving (SI); the rack sets it to the plant's start."""
         self._hold_si = self._actual_si = position
 
-    def _fault(self, code: int, text: str, actual_si: float, data: bytes = b"") -> None:
-        self.state = DriveState.FAULT
+    def _fault(self, code: int, text: str, actual_si: float, data: bytes = b"", *, shown_at: int | None = None
+               ) -> None:
+        """Enter FAULT REACTION ACTIVE (CiA 402 transition 13) and send the EMCY. The reaction (0x605E) runs from
+        the next cycle on, or from this one for a fault found at its start; FAULT follows once the axis is at rest,
+        never before the TPDO of SYNC `shown_at` (default this one) has reported the reaction."""
+        if self.state not in _MOVING or self._fault_decel is None:
+            self._demand, self._v = actual_si * self.counts_per_unit, 0.0   # at rest, or power off: it stays
+            self._hold_si = actual_si
+        self.state = DriveState.FAULT_REACTION_ACTIVE
+        self._fault_shown_at = self._sync_count if shown_at is None else shown_at
         self._error_code = code
-        self._hold_si = actual_si
-        self._v = 0.0
         self.faults.append(f"node {self.id}: {text}")
         self.node.emcy.send(code, 0x21, data)
 
     def inject_fault(self, code: int = 0x2310) -> None:
         """Fault injection: fault as on an internal drive error (default EMCY 0x2310, over-current), wherever
-        the drive is; the EMCY goes out at once, the statusword says FAULT from the next TPDO on."""
-        self._fault(code, f"injected fault, EMCY 0x{code:04X}", self._actual_si)
+        the drive is; the EMCY goes out at once, the statusword says FAULT REACTION ACTIVE from the next TPDO on,
+        then FAULT when the reaction is over."""
+        self._fault(code, f"injected fault, EMCY 0x{code:04X}", self._actual_si, shown_at=self._sync_count + 1)
+
+    def _ramp(self, decel: float, cycle_time: float) -> tuple[float, float]:
+        """One cycle of a stop ramp at `decel` counts/s^2 from the demand velocity: (start, end) in counts."""
+        v_new = max(abs(self._v) - decel * cycle_time, 0.0) * (1.0 if self._v >= 0 else -1.0)
+        start = self._demand
+        self._demand += 0.5 * (self._v + v_new) * cycle_time
+        self._v = v_new
+        return start, self._demand
+
+    def _react(self, cycle_time: float) -> tuple[float, float, float]:
+        """One cycle of FAULT REACTION ACTIVE: the 0x605E ramp (or none); FAULT at rest (CiA 402 transition 14)."""
+        cpu = self.counts_per_unit
+        start, end = self._ramp(self._fault_decel, cycle_time) if self._fault_decel is not None else \
+            (self._demand, self._demand)
+        if self._v == 0.0 and self._sync_count > self._fault_shown_at:
+            self.state = DriveState.FAULT
+        self._hold_si = end / cpu
+        return start / cpu, end / cpu, self._v / cpu
 
     def begin_cycle(self, actual_si: float, cycle_time: float) -> tuple[float, float, float]:
         """Apply what the RPDOs brought since the last SYNC; the cycle's (start, end, velocity) in SI."""
@@ -232,11 +265,16 @@ class DriveNode:
         self.clock += cycle_time
         cpu = self.counts_per_unit
         if not self.operational:
+            if self.state is DriveState.FAULT_REACTION_ACTIVE:   # no bus to report it on: the reaction ends
+                self.state = DriveState.FAULT
             hold = actual_si if self._hold_si is None else self._hold_si
             return hold, hold, 0.0
         self._sync_count += 1
         self._cw, self._target = self._rx_cw, self._rx_target
         prev = self.state
+        if prev is DriveState.FAULT_REACTION_ACTIVE:          # automatic transitions only: the controlword waits
+            self._prev_cw = self._cw
+            return self._react(cycle_time)
         new = c.next_state(prev, self._cw, self._prev_cw, quick_stop_stays=self._qs_stays)
         if new is DriveState.OPERATION_ENABLED and prev is not new and self._mode != c.MODE_CSP:
             new = prev                                 # enabling needs cyclic synchronous position (0x6060 = 8)
@@ -253,24 +291,22 @@ class DriveNode:
             if not lo <= target <= hi:
                 self._fault(c.EMCY_POSITION_LIMIT, f"target {target} counts outside [{lo}, {hi}] counts", actual_si,
                             struct.pack("<i", target))
-            elif abs(target - self._demand) > 1.02 * self._max_v * cycle_time + 2:
+                return self._react(cycle_time)
+            if abs(target - self._demand) > 1.02 * self._max_v * cycle_time + 2:
                 self._fault(c.EMCY_VELOCITY_LIMIT, f"target step {target - self._demand:+.0f} counts in one cycle "
                             f"> {self._max_v} counts/s", actual_si, struct.pack("<i", target))
+                return self._react(cycle_time)
             else:
                 start = self._demand
                 self._v = (target - start) / cycle_time
                 self._demand = float(target)
                 return start / cpu, target / cpu, self._v / cpu
         elif new is DriveState.QUICK_STOP_ACTIVE:
-            dv = self._qs_decel * cycle_time
-            v_new = max(abs(self._v) - dv, 0.0) * (1.0 if self._v >= 0 else -1.0)
-            start = self._demand
-            self._demand += 0.5 * (self._v + v_new) * cycle_time
-            self._v = v_new
-            if v_new == 0.0 and not self._qs_stays:
+            start, end = self._ramp(self._qs_decel, cycle_time)
+            if self._v == 0.0 and not self._qs_stays:
                 self.state = DriveState.SWITCH_ON_DISABLED       # quick stop option 1..4: ramp, then disabled
-                self._hold_si = self._demand / cpu
-            return start / cpu, self._demand / cpu, v_new / cpu
+                self._hold_si = end / cpu
+            return start / cpu, end / cpu, self._v / cpu
         if prev in _MOVING and new not in _MOVING:             # just stopped: hold where it stands
             self._hold_si = self._demand / cpu if prev is DriveState.QUICK_STOP_ACTIVE else actual_si
         if self._hold_si is None:

@@ -8,7 +8,8 @@ and access; anything else the file gets wrong (not an INI file, a bad number, a 
 whatever canopen or configparser raise on it, is one `EdsError` naming the file, the object and the fault.
 
 For a simulated drive (`simulated=True`) the defaults matter too: they are the drive's parameters until the
-master writes them (its encoder resolution, its device type), so they must be present and in range.
+master writes them (its encoder resolution, its device type, its fault reaction 0x605E and the ramps 0x6084,
+0x6085, 0x60C6 it may stop on), so they must be present and in range.
 """
 
 from __future__ import annotations
@@ -83,6 +84,12 @@ def _needs() -> tuple[Need, ...]:
 
 
 NEEDS = _needs()
+#: what only a simulated drive reads from its own dictionary: its fault reaction and the ramps it may use
+SIMULATED_NEEDS = (
+    Need(c.FAULT_REACTION_OPTION, 0, I16, "rw", "fault reaction option code"),
+    Need(c.PROFILE_DECELERATION, 0, U32, "rw", "profile deceleration"),
+    Need(c.MAX_DECELERATION, 0, U32, "rw", "max deceleration"),
+)
 _eds_log = logging.getLogger("canopen")
 
 
@@ -189,6 +196,18 @@ def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
     for need in NEEDS:
         if not need.pdo:
             default(need.index, need.subindex, need.what)
+    for need in SIMULATED_NEEDS:
+        var = _variable(od, path, need.index, need.subindex, need.what)
+        _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access)
+    reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
+    if reaction not in c.FAULT_REACTIONS:
+        raise EdsError(f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the simulated "
+                       "drive has " + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items()))
+    for index, what in ((c.PROFILE_DECELERATION, "profile deceleration"),
+                        (c.QUICK_STOP_DECELERATION, "quick stop deceleration"),
+                        (c.MAX_DECELERATION, "max deceleration")):
+        if default(index, 0, what) < 1:
+            raise EdsError(f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 counts/s^2")
     device = default(0x1000, 0, "device type")
     if device & 0xFFFF != 402:
         raise EdsError(f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word must be 402")

@@ -139,22 +139,32 @@ def test_following_error_fault_sends_emcy_then_quick_stops_the_others(capture_ch
     start = driver.enable().position
     fb = None
     for k in range(1, 100):
-        driver.write(start + np.array([0.004 * k, 0.0]))                 # only axis rot moves
+        driver.write(start + np.array([0.004 * k, 0.0]))                 # only axis rot moves, at 1 rad/s
         fb = driver.sync()
         if fb.faults:
             break
-    assert fb is not None and fb.states[0].value == "fault" and "axis rot" in fb.faults[0]
+    assert fb is not None and fb.states[0].value == "fault_reaction_active" and "axis rot" in fb.faults[0]
     assert "EMCY 0x8611" in fb.faults[0]
-    driver.sync()
+    for _ in range(15):
+        driver.sync()
     fr = F.texts(cap.drain())
     cyc = F.cycles(fr)
     faulted = next(i for i, c in enumerate(cyc) if any(f.startswith("081#") for f in c))
     emcy = next(f for f in cyc[faulted] if f.startswith("081#"))
     assert emcy.startswith("081#118621")                                 # code 0x8611 LE, error register 0x21
     assert cyc[faulted].index(emcy) < cyc[faulted].index(next(f for f in cyc[faulted] if f.startswith("181#")))
-    assert _statuswords(cyc[faulted], 1) == [0x0208]                     # fault
     assert any(f.startswith("202#0200") for f in cyc[faulted])           # quick stop to the healthy drive
     assert _statuswords(cyc[faulted + 1], 2) == [0x0217]
+    # node 1 reacts by 0x605E = 2 (the EDS default): its quick-stop ramp 0x6085 = 30 rad/s^2 from 1 rad/s takes
+    # 1 / (30 * 0.004) = 8.3 cycles, so 9 ramp cycles after the fault's own: FAULT REACTION ACTIVE (0x021F) in
+    # the TPDOs of 9 cycles, FAULT (0x0208) from the 10th on
+    sw = [_statuswords(c, 1)[0] for c in cyc[faulted:faulted + 15]]
+    assert sw == [0x021F] * 9 + [0x0208] * 6
+    pos = [int.from_bytes(bytes.fromhex(f[8:16]), "little", signed=True) / 166886.05
+           for c in cyc[faulted:faulted + 15] for f in c if f.startswith("181#")]
+    steps = np.diff(pos)
+    assert np.all(np.diff(steps[1:9]) < 0) and np.all(steps[:9] > 0)  # forward, slower each ramp cycle
+    assert pos[-1] - pos[0] > 0.9 * 1.0**2 / (2 * 30.0)                  # at least the ramp's v^2 / 2a
     driver.close()
 
 

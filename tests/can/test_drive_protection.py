@@ -32,8 +32,11 @@ def test_drive_faults_on_target_beyond_its_software_limit_and_resets() -> None:
         q[1] = AXES[1].upper + 0.001                     # past the master's check: what the drive does with it
         driver._write(q)
         fb = driver.sync()
-        assert fb.states[1] is DriveState.FAULT and "EMCY 0x8612" in fb.faults[0] and "axis lin" in fb.faults[0]
-        assert driver.sync().states[0] is DriveState.QUICK_STOP_ACTIVE      # the others: quick stop, next SYNC
+        assert fb.states[1] is DriveState.FAULT_REACTION_ACTIVE and "EMCY 0x8612" in fb.faults[0]
+        assert "axis lin" in fb.faults[0]
+        fb = driver.sync()
+        assert fb.states[0] is DriveState.QUICK_STOP_ACTIVE              # the others: quick stop, next SYNC
+        assert fb.states[1] is DriveState.FAULT                           # standing: the reaction took one cycle
         driver.fault_reset()
         assert driver.read().states[1] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
         assert driver.enable().enabled
@@ -48,7 +51,8 @@ def test_drive_faults_on_a_step_faster_than_its_max_profile_velocity() -> None:
         q[0] += 2.0 * AXES[0].max_velocity * CYCLE
         driver._write(q)
         fb = driver.sync()
-        assert fb.states[0] is DriveState.FAULT and "EMCY 0x8400" in fb.faults[0]
+        assert fb.states[0] is DriveState.FAULT_REACTION_ACTIVE and "EMCY 0x8400" in fb.faults[0]
+        assert driver.sync().states[0] is DriveState.FAULT
     finally:
         driver.close()
 
@@ -60,8 +64,9 @@ def test_drive_faults_when_the_master_heartbeat_stops() -> None:
         driver._hb_task.stop()
         time.sleep(0.3)
         fb = driver.sync()
-        assert all(s is DriveState.FAULT for s in fb.states)
+        assert all(s is DriveState.FAULT_REACTION_ACTIVE for s in fb.states)
         assert all("EMCY 0x8130" in f for f in fb.faults)
+        assert all(s is DriveState.FAULT for s in driver.sync().states)
     finally:
         driver.close()
 

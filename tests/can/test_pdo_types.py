@@ -5,56 +5,18 @@ time and event timer on the drive's clock (one interpolation period per SYNC), a
 from __future__ import annotations
 
 import time
-from contextlib import contextmanager
 
 import canopen
 import numpy as np
 import pytest
-from canopen.profiles.p402 import BaseNode402
 from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
 from drivers.can.bringup import configure_pdos
-from drivers.can.channel import open_bus
 from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS
-from drivers.drive_rack import run_drive_rack
-from drivers.eds_check import load_eds
 from drivers.sensor_node import SENSOR_NODE_ID, sensor_object_dictionary
-from drivers.servo_plant import ServoPlant
-from tests.can.conftest import Capture, Levels, fresh_channel
-
-PERIOD = 0.010          # s: SYNC period, and the drive's interpolation period 0x60C2 = 10 * 10^-3 s
-SW = {s: c.encode_statusword(s) for s in DriveState}
-
-
-@contextmanager
-def drive_and_master():
-    """One simulated drive (node 1, plant at 0) and a BaseNode402 master built from the shipped EDS."""
-    channel = fresh_channel()
-    cap = Capture(channel)
-    rack_bus = open_bus(channel)
-    rack = run_drive_rack(rack_bus, [1], ServoPlant(1, 1e-3, initial=np.zeros(1)), level_source=Levels())
-    net = canopen.Network(open_bus(channel))
-    net.connect()
-    node = BaseNode402(1, load_eds(None, 1))
-    net.add_node(node)
-    try:
-        node.nmt.state = "PRE-OPERATIONAL"
-        node.sdo[c.MODES_OF_OPERATION].raw = c.MODE_CSP
-        node.sdo[c.INTERPOLATION_PERIOD][1].raw = round(PERIOD * 1e3)
-        node.sdo[c.INTERPOLATION_PERIOD][2].raw = -3
-        yield net, node, rack, cap
-    finally:
-        net.sync.stop()
-        net.disconnect()
-        rack.close()
-        rack_bus.shutdown()
-        cap.close()
-
-
-def _statuswords(frames, cob: int = 0x181) -> list[int]:
-    return [int.from_bytes(m.data[:2], "little") for m in frames if m.arbitration_id == cob]
+from tests.can.master402 import PERIOD, SW, drive_and_master, statuswords, step, sync_index
 
 
 def test_base_node_402_enables_a_drive_on_the_eds_defaults() -> None:
@@ -72,7 +34,7 @@ def test_base_node_402_enables_a_drive_on_the_eds_defaults() -> None:
         frames = cap.drain()
     syncs = sum(m.arbitration_id == 0x80 for m in frames)
     # event-driven: one TPDO1 per change of the statusword (the axis stands at 0: nothing else changes)
-    assert _statuswords(frames) == [SW[s] for s in (DriveState.SWITCH_ON_DISABLED, DriveState.READY_TO_SWITCH_ON,
+    assert statuswords(frames) == [SW[s] for s in (DriveState.SWITCH_ON_DISABLED, DriveState.READY_TO_SWITCH_ON,
                                                    DriveState.SWITCHED_ON, DriveState.OPERATION_ENABLED)]
     assert sum(m.arbitration_id == 0x281 for m in frames) == 1 and syncs >= 13
     assert rack.errors == []
@@ -97,30 +59,7 @@ def test_base_node_402_enables_a_drive_on_the_bench_configuration() -> None:
     # cyclic synchronous, n = 1: after every SYNC exactly one TPDO1 and one TPDO2
     cycles = [texts[i + 1:i + 3] for i, cob in enumerate(texts) if cob == 0x80]
     assert len(cycles) >= 3 and all(sorted(cyc) == [0x181, 0x281] for cyc in cycles[:-1])
-    assert _statuswords(frames)[-1] == SW[DriveState.OPERATION_ENABLED]
-
-
-def _step(net, node, rack, cw: int, target: int, k: int, t0: float | None) -> None:
-    """One cycle by hand: RPDO1, SYNC k, wait until the rack handled it; paced to t0 + k * PERIOD if t0."""
-    if t0 is not None:
-        while (left := t0 + k * PERIOD - time.perf_counter()) > 0:
-            time.sleep(min(left, 2e-3))
-    node.rpdo[1][c.CONTROLWORD].raw = cw
-    node.rpdo[1][c.TARGET_POSITION].raw = target
-    node.rpdo[1].transmit()
-    net.sync.transmit()
-    assert rack.wait_syncs(k, 2.0)
-
-
-def _sync_index(frames, cob: int) -> list[int]:
-    """For each frame `cob`, the number of the SYNC it answers (SYNCs counted from 1 in `frames`)."""
-    k, out = 0, []
-    for m in frames:
-        if m.arbitration_id == 0x80:
-            k += 1
-        elif m.arbitration_id == cob:
-            out.append(k)
-    return out
+    assert statuswords(frames)[-1] == SW[DriveState.OPERATION_ENABLED]
 
 
 @pytest.mark.parametrize("paced", [True, False], ids=["real-time", "as-fast-as-possible"])
@@ -138,19 +77,19 @@ def test_inhibit_time_and_event_timer_count_on_the_drive_clock(paced: bool) -> N
         k = 0
         for _ in range(30):                                   # standing, not enabled: nothing changes
             k += 1
-            _step(net, node, rack, 0, 0, k, t0)
+            step(net, node, rack, 0, 0, k, t0)
         standing = cap.drain()
         for cw in (c.CW_SHUTDOWN, c.CW_SWITCH_ON, c.CW_ENABLE_OPERATION):
             k += 1
-            _step(net, node, rack, cw, 0, k, t0)
+            step(net, node, rack, cw, 0, k, t0)
         for j in range(1, 31):                                # moving at 0.5 rad/s: position changes each cycle
             k += 1
-            _step(net, node, rack, c.CW_ENABLE_OPERATION, round(j * 0.5 * PERIOD * 166886.05), k, t0)
+            step(net, node, rack, c.CW_ENABLE_OPERATION, round(j * 0.5 * PERIOD * 166886.05), k, t0)
         moving = cap.drain()
-    ks1, ks2 = _sync_index(standing, 0x181), _sync_index(standing, 0x281)
+    ks1, ks2 = sync_index(standing, 0x181), sync_index(standing, 0x281)
     assert ks1 == [1]                                         # sent once (the first), then no change: silent
     assert ks2 == list(range(1, 31, 5))                       # 45 ms event timer: every 5th 10 ms cycle
-    kmove = _sync_index(moving, 0x181)[4:]                    # from the first cycles of motion on
+    kmove = sync_index(moving, 0x181)[4:]                    # from the first cycles of motion on
     assert len(kmove) >= 6 and set(np.diff(kmove)) == {3}     # change every cycle, inhibit 25 ms: every 3rd
     assert np.all(np.diff(kmove) * PERIOD >= inhibit) and 5 * PERIOD >= timer
     if paced:                                                 # ... and so on the frames' own timestamps
@@ -172,10 +111,10 @@ def test_acyclic_synchronous_sends_at_the_sync_after_a_change_only() -> None:
         cap.drain()
         cws = [0, 0, 0, c.CW_SHUTDOWN, c.CW_SHUTDOWN, c.CW_SWITCH_ON, c.CW_SWITCH_ON, c.CW_SWITCH_ON]
         for k, cw in enumerate(cws, 1):
-            _step(net, node, rack, cw, 0, k, None)
+            step(net, node, rack, cw, 0, k, None)
         frames = cap.drain()
-    assert _sync_index(frames, 0x181) == [1, 4, 6]            # first, then each change of the statusword
-    assert _statuswords(frames) == [SW[DriveState.SWITCH_ON_DISABLED], SW[DriveState.READY_TO_SWITCH_ON],
+    assert sync_index(frames, 0x181) == [1, 4, 6]            # first, then each change of the statusword
+    assert statuswords(frames) == [SW[DriveState.SWITCH_ON_DISABLED], SW[DriveState.READY_TO_SWITCH_ON],
                                     SW[DriveState.SWITCHED_ON]]
 
 
@@ -203,6 +142,6 @@ def test_sensor_event_driven_with_inhibit_time_on_its_clock() -> None:
         time.sleep(0.05)
         cap.drain()
         for k in range(1, 21):                      # the levels change at every sample; inhibit 30 ms
-            _step(net, node, rack, 0, 0, k, None)
-        ks = _sync_index(cap.drain(), 0x180 + SENSOR_NODE_ID)
+            step(net, node, rack, 0, 0, k, None)
+        ks = sync_index(cap.drain(), 0x180 + SENSOR_NODE_ID)
     assert ks == list(range(1, 21, 3)) and abs(rack.sensor.clock - 20 * PERIOD) < 1e-9

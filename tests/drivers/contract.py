@@ -157,7 +157,7 @@ class DriverContract:
                     faulted = fb
                     break
             assert faulted is not None, "a 1e-5 window must be exceeded by a fast move"
-            assert DriveState.FAULT in faulted.states
+            assert {DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE} & set(faulted.states)
             assert any(ax.name in f for f in faulted.faults for ax in d.axes)
             with pytest.raises(DriverError):
                 d.write(faulted.position)
