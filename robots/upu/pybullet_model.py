@@ -1,7 +1,8 @@
 """Closed-loop PyBullet model of the 4-UPU with its ladle: the URDF tree plus three rigid loop closures.
 
 Every leg joint is a real joint of the tree (U = two revolutes, P = prismatic), so the closures of legs 2-4 are
-JOINT_FIXED constraints between leg{i}_l5 and the platform, and the platform's mobility comes from the joints.
+JOINT_FIXED constraints between leg{i}_l5 and the platform, read from the MJCF welds beside the URDF
+(robots/upu/loops.py), and the platform's mobility comes from the joints.
 The actuators (leg1_p, leg2_p, leg3_p, leg4_r1) are position-controlled; every passive joint's default motor
 is switched off. Constraint frames are given relative to each link's centre of mass, as PyBullet requires.
 """
@@ -16,6 +17,7 @@ import pybullet as pb
 from robots.errors import KinematicsError
 from robots.upu.geometry import ACTUATORS, GEOMETRY
 from robots.upu.kinematics import as_pose, leg_joints
+from robots.upu.loops import LOOPS_PATH, read_loops
 from robots.upu.urdf import LEG_JOINTS, URDF_PATH
 
 PHYSICS_HZ = 1000.0
@@ -150,14 +152,15 @@ def load(pose: np.ndarray, *, gravity: bool = True, solver_iterations: int = 100
     joints = {n: j for n, j in joints.items() if n.startswith("leg")}
     sim = UpuSim(client, body, joints, links)
     sim.reset(q)
-    plat = links["platform"]
-    plat_com = _inertial_offset(client, body, plat)
-    for i in (2, 3, 4):
-        leg = links[f"leg{i}_l5"]
-        cid = pb.createConstraint(body, leg, body, plat, pb.JOINT_FIXED, [0, 0, 0],
-                                  parentFramePosition=list(-_inertial_offset(client, body, leg)),
-                                  childFramePosition=list(GEOMETRY.platform_points[i - 1] - plat_com),
-                                  physicsClientId=client)
+    for cl in read_loops(LOOPS_PATH, set(links)):
+        # body2's frame (its origin, unrotated) on body1's frame at relpose; PyBullet wants both relative to
+        # the links' centres of mass, whose frames are unrotated (_inertial_offset checks it)
+        first, second = links[cl.body1], links[cl.body2]
+        w, x, y, z = cl.quat_wxyz
+        cid = pb.createConstraint(body, second, body, first, pb.JOINT_FIXED, [0, 0, 0],
+                                  parentFramePosition=list(-_inertial_offset(client, body, second)),
+                                  childFramePosition=list(cl.pos - _inertial_offset(client, body, first)),
+                                  childFrameOrientation=[x, y, z, w], physicsClientId=client)
         pb.changeConstraint(cid, maxForce=1e7, physicsClientId=client)
         sim.constraints.append(cid)
     return sim
