@@ -2,7 +2,9 @@
 
 The drive keeps its own 402 state machine, checks the target against its software position limits (0x607D) and
 its max profile velocity (0x607F), monitors the following error window (0x6065), ramps down on quick stop (0x6085)
-and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs. Bus quantities
+and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs and runs the fault
+reaction 0x605E in FAULT REACTION ACTIVE before FAULT. TPDOs go out by their CiA 301 transmission type on the
+drive's own clock (drivers/pdo_timing.py). Bus quantities
 are encoder counts; the drive converts them once, with its own scaling (0x608F, 0x6091, 0x6092, 0x60A8), to the
 SI units of the plant. The plant itself is stepped by the `DriveRack`, which calls `begin_cycle` and `end_cycle`
 of every drive on each SYNC.
