@@ -16,7 +16,7 @@ from drivers.can_setup import local_can_pair
 from drivers.drive_rack import run_drive_rack
 from drivers.sensor_node import SensorError, encode_level
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
 
 
 def _pair(**kw):
@@ -119,3 +119,22 @@ def test_sync_without_tpdos_names_the_missing_nodes() -> None:
     finally:
         driver.close()
     assert np.isfinite(driver.read().position).all()
+
+
+def test_fault_reset_during_the_fault_reaction_waits_for_fault_then_resets() -> None:
+    driver, _ = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), axes_with_window(1e-5), CYCLE,
+                               channel=fresh_channel(), heartbeat_ms=20)
+    try:
+        start = driver.enable().position
+        fb = None
+        for k in range(1, 100):
+            driver.write(start + np.array([0.004 * k, 0.0]))          # axis rot at 1 rad/s: a ramp of 9 cycles
+            fb = driver.sync()
+            if fb.faults:
+                break
+        assert fb is not None and fb.states[0] is DriveState.FAULT_REACTION_ACTIVE
+        driver.fault_reset()
+        assert driver.read().states[0] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
+        assert ("fault_reaction_active", "fault") in {(a, b) for _, node, a, b in driver.transitions if node == 1}
+    finally:
+        driver.close()
