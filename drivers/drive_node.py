@@ -2,7 +2,9 @@
 
 The drive keeps its own 402 state machine, checks the target against its software position limits (0x607D) and
 its max profile velocity (0x607F), monitors the following error window (0x6065), ramps down on quick stop (0x6085)
-and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs. Bus quantities
+and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs and runs the fault
+reaction 0x605E in FAULT REACTION ACTIVE before FAULT. TPDOs go out by their CiA 301 transmission type on the
+drive's own clock (drivers/pdo_timing.py). Bus quantities
 are encoder counts; the drive converts them once, with its own scaling (0x608F, 0x6091, 0x6092, 0x60A8), to the
 SI units of the plant. The plant itself is stepped by the `DriveRack`, which calls `begin_cycle` and `end_cycle`
 of every drive on each SYNC.
@@ -20,12 +22,14 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
+from drivers.pdo_timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
 _PARAMS = {c.SI_UNIT_POSITION, c.ENCODER_RESOLUTION, c.GEAR_RATIO, c.FEED_CONSTANT, c.FOLLOWING_ERROR_WINDOW,
            c.FOLLOWING_ERROR_TIMEOUT, c.SOFTWARE_POSITION_LIMIT, c.MAX_PROFILE_VELOCITY, c.QUICK_STOP_DECELERATION,
-           c.QUICK_STOP_OPTION}
+           c.QUICK_STOP_OPTION, c.FAULT_REACTION_OPTION, c.PROFILE_DECELERATION, c.MAX_DECELERATION}
+_DECELERATIONS = (c.PROFILE_DECELERATION, c.QUICK_STOP_DECELERATION, c.MAX_DECELERATION)
 _MOVING = (DriveState.OPERATION_ENABLED, DriveState.QUICK_STOP_ACTIVE)
 
 
@@ -42,6 +46,7 @@ class DriveNode:
         self.id = node_id
         self._period_check = period_check
         self.faults: list[str] = []
+        self._tpdo_clock = TpdoClock()
         self._reset_application()
         self.node.add_read_callback(self._on_read)
         self.node.add_write_callback(self._on_write)
@@ -61,7 +66,9 @@ class DriveNode:
         self._fe = 0
         self._fe_time = 0.0
         self._error_code = 0
+        self._fault_shown_at = 0
         self._sync_count = 0
+        self.clock = 0.0             # s: the drive's own clock, one interpolation period per SYNC (pdo_timing)
         self._hb_master: int | None = None
         self._hb_timeout = 0.0
         self._hb_last: float | None = None
@@ -86,6 +93,7 @@ class DriveNode:
         if cmd == 0x01:                    # start: take the PDO configuration written in PRE-OPERATIONAL
             self.node.rpdo.read()
             self.node.tpdo.read()
+            self._tpdo_clock.reset()
         elif cmd in (0x02, 0x80) and self.state in _MOVING:
             self.state = DriveState.SWITCH_ON_DISABLED   # the bus went away under a moving axis: stop there
         elif cmd in (0x81, 0x82):
@@ -118,6 +126,8 @@ class DriveNode:
         self._max_v = self._param(c.MAX_PROFILE_VELOCITY)
         self._qs_decel = self._param(c.QUICK_STOP_DECELERATION)
         self._qs_stays = self._param(c.QUICK_STOP_OPTION) in (5, 6, 7, 8)
+        decel_index = c.FAULT_REACTIONS[self._param(c.FAULT_REACTION_OPTION)][1]
+        self._fault_decel = None if decel_index is None else float(self._param(decel_index))
         self._dirty = False
 
     def interpolation_period(self) -> float:
@@ -164,10 +174,17 @@ class DriveNode:
             self._mode = value
         elif index == c.SI_UNIT_POSITION and value not in c.SI_UNIT_CODES.values():
             raise SdoAbortedError(ABORT_VALUE_RANGE)
+        elif index == c.FAULT_REACTION_OPTION and value not in c.FAULT_REACTIONS:
+            raise SdoAbortedError(ABORT_VALUE_RANGE)       # manufacturer specific, voltage limit (4), reserved
+        elif index in _DECELERATIONS and value == 0:
+            raise SdoAbortedError(ABORT_VALUE_RANGE)       # a ramp at 0 counts/s^2 never stops
         elif index == c.INTERPOLATION_PERIOD and self._period_check is not None:
             sub = {1: value, 2: self._param(c.INTERPOLATION_PERIOD, 2)} if subindex == 1 else \
                   {1: self._param(c.INTERPOLATION_PERIOD, 1), 2: value}
             if not self._period_check(c.interpolation_period(sub[1], sub[2])):
+                raise SdoAbortedError(ABORT_VALUE_RANGE)
+        elif subindex == 2 and (0x1400 <= index < 0x1600 or 0x1800 <= index < 0x1A00):
+            if value not in (RPDO_TYPES if index < 0x1600 else TPDO_TYPES):   # reserved, or RTR-only
                 raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif index == 0x1016 and subindex == 1:
             if self._hb_master is not None:
@@ -183,7 +200,9 @@ class DriveNode:
         self._hb_last = time.monotonic()
 
     def _on_rpdo(self, pdo_map: canopen.pdo.PdoMap) -> None:
-        """Synchronous RPDO: keep the values; they take effect at the next SYNC."""
+        """Keep the values; they take effect at the next SYNC. For a synchronous RPDO (type 0-240) that is CiA
+        301's rule; an asynchronous one (254/255) is passed to the application at once, and the application of
+        this CSP drive runs once per SYNC, so it too acts at the next SYNC."""
         if self.node.nmt.state != "OPERATIONAL":
             return
         for var in pdo_map.map:
@@ -203,30 +222,61 @@ class DriveNode:
         """Where the axis is held while not moving (SI); the rack sets it to the plant's start."""
         self._hold_si = self._actual_si = position
 
-    def _fault(self, code: int, text: str, actual_si: float, data: bytes = b"") -> None:
-        self.state = DriveState.FAULT
+    def _fault(self, code: int, text: str, actual_si: float, data: bytes = b"", *, shown_at: int | None = None
+               ) -> None:
+        """Enter FAULT REACTION ACTIVE (CiA 402 transition 13) and send the EMCY. The reaction (0x605E) runs from
+        the next cycle on, or from this one for a fault found at its start; FAULT follows once the axis is at rest,
+        never before the TPDO of SYNC `shown_at` (default this one) has reported the reaction."""
+        if self.state not in _MOVING or self._fault_decel is None:
+            self._demand, self._v = actual_si * self.counts_per_unit, 0.0   # at rest, or power off: it stays
+            self._hold_si = actual_si
+        self.state = DriveState.FAULT_REACTION_ACTIVE
+        self._fault_shown_at = self._sync_count if shown_at is None else shown_at
         self._error_code = code
-        self._hold_si = actual_si
-        self._v = 0.0
         self.faults.append(f"node {self.id}: {text}")
         self.node.emcy.send(code, 0x21, data)
 
     def inject_fault(self, code: int = 0x2310) -> None:
         """Fault injection: fault as on an internal drive error (default EMCY 0x2310, over-current), wherever
-        the drive is; the EMCY goes out at once, the statusword says FAULT from the next TPDO on."""
-        self._fault(code, f"injected fault, EMCY 0x{code:04X}", self._actual_si)
+        the drive is; the EMCY goes out at once, the statusword says FAULT REACTION ACTIVE from the next TPDO on,
+        then FAULT when the reaction is over."""
+        self._fault(code, f"injected fault, EMCY 0x{code:04X}", self._actual_si, shown_at=self._sync_count + 1)
+
+    def _ramp(self, decel: float, cycle_time: float) -> tuple[float, float]:
+        """One cycle of a stop ramp at `decel` counts/s^2 from the demand velocity: (start, end) in counts."""
+        v_new = max(abs(self._v) - decel * cycle_time, 0.0) * (1.0 if self._v >= 0 else -1.0)
+        start = self._demand
+        self._demand += 0.5 * (self._v + v_new) * cycle_time
+        self._v = v_new
+        return start, self._demand
+
+    def _react(self, cycle_time: float) -> tuple[float, float, float]:
+        """One cycle of FAULT REACTION ACTIVE: the 0x605E ramp (or none); FAULT at rest (CiA 402 transition 14)."""
+        cpu = self.counts_per_unit
+        start, end = self._ramp(self._fault_decel, cycle_time) if self._fault_decel is not None else \
+            (self._demand, self._demand)
+        if self._v == 0.0 and self._sync_count > self._fault_shown_at:
+            self.state = DriveState.FAULT
+        self._hold_si = end / cpu
+        return start / cpu, end / cpu, self._v / cpu
 
     def begin_cycle(self, actual_si: float, cycle_time: float) -> tuple[float, float, float]:
         """Apply what the RPDOs brought since the last SYNC; the cycle's (start, end, velocity) in SI."""
         if self._dirty:
             self._refresh()
+        self.clock += cycle_time
         cpu = self.counts_per_unit
         if not self.operational:
+            if self.state is DriveState.FAULT_REACTION_ACTIVE:   # no bus to report it on: the reaction ends
+                self.state = DriveState.FAULT
             hold = actual_si if self._hold_si is None else self._hold_si
             return hold, hold, 0.0
         self._sync_count += 1
         self._cw, self._target = self._rx_cw, self._rx_target
         prev = self.state
+        if prev is DriveState.FAULT_REACTION_ACTIVE:          # automatic transitions only: the controlword waits
+            self._prev_cw = self._cw
+            return self._react(cycle_time)
         new = c.next_state(prev, self._cw, self._prev_cw, quick_stop_stays=self._qs_stays)
         if new is DriveState.OPERATION_ENABLED and prev is not new and self._mode != c.MODE_CSP:
             new = prev                                 # enabling needs cyclic synchronous position (0x6060 = 8)
@@ -243,24 +293,22 @@ class DriveNode:
             if not lo <= target <= hi:
                 self._fault(c.EMCY_POSITION_LIMIT, f"target {target} counts outside [{lo}, {hi}] counts", actual_si,
                             struct.pack("<i", target))
-            elif abs(target - self._demand) > 1.02 * self._max_v * cycle_time + 2:
+                return self._react(cycle_time)
+            if abs(target - self._demand) > 1.02 * self._max_v * cycle_time + 2:
                 self._fault(c.EMCY_VELOCITY_LIMIT, f"target step {target - self._demand:+.0f} counts in one cycle "
                             f"> {self._max_v} counts/s", actual_si, struct.pack("<i", target))
+                return self._react(cycle_time)
             else:
                 start = self._demand
                 self._v = (target - start) / cycle_time
                 self._demand = float(target)
                 return start / cpu, target / cpu, self._v / cpu
         elif new is DriveState.QUICK_STOP_ACTIVE:
-            dv = self._qs_decel * cycle_time
-            v_new = max(abs(self._v) - dv, 0.0) * (1.0 if self._v >= 0 else -1.0)
-            start = self._demand
-            self._demand += 0.5 * (self._v + v_new) * cycle_time
-            self._v = v_new
-            if v_new == 0.0 and not self._qs_stays:
+            start, end = self._ramp(self._qs_decel, cycle_time)
+            if self._v == 0.0 and not self._qs_stays:
                 self.state = DriveState.SWITCH_ON_DISABLED       # quick stop option 1..4: ramp, then disabled
-                self._hold_si = self._demand / cpu
-            return start / cpu, self._demand / cpu, v_new / cpu
+                self._hold_si = end / cpu
+            return start / cpu, end / cpu, self._v / cpu
         if prev in _MOVING and new not in _MOVING:             # just stopped: hold where it stands
             self._hold_si = self._demand / cpu if prev is DriveState.QUICK_STOP_ACTIVE else actual_si
         if self._hold_si is None:
@@ -292,9 +340,9 @@ class DriveNode:
         self.transmit_tpdos()
 
     def transmit_tpdos(self) -> None:
-        for pdo_map in self.node.tpdo.map.values():
-            n = pdo_map.trans_type
-            if pdo_map.enabled and n is not None and 1 <= n <= 240 and self._sync_count % n == 0:
-                for var in pdo_map.map:
-                    var.raw = self._live(var.index, var.subindex)
-                pdo_map.transmit()
+        """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's clock."""
+        maps = [m for m in self.node.tpdo.map.values() if m.enabled]
+        for pdo_map in maps:
+            for var in pdo_map.map:
+                var.raw = self._live(var.index, var.subindex)
+        transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

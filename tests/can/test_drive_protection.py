@@ -16,7 +16,7 @@ from drivers.can_setup import local_can_pair
 from drivers.drive_rack import run_drive_rack
 from drivers.sensor_node import SensorError, encode_level
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
 
 
 def _pair(**kw):
@@ -32,8 +32,11 @@ def test_drive_faults_on_target_beyond_its_software_limit_and_resets() -> None:
         q[1] = AXES[1].upper + 0.001                     # past the master's check: what the drive does with it
         driver._write(q)
         fb = driver.sync()
-        assert fb.states[1] is DriveState.FAULT and "EMCY 0x8612" in fb.faults[0] and "axis lin" in fb.faults[0]
-        assert driver.sync().states[0] is DriveState.QUICK_STOP_ACTIVE      # the others: quick stop, next SYNC
+        assert fb.states[1] is DriveState.FAULT_REACTION_ACTIVE and "EMCY 0x8612" in fb.faults[0]
+        assert "axis lin" in fb.faults[0]
+        fb = driver.sync()
+        assert fb.states[0] is DriveState.QUICK_STOP_ACTIVE              # the others: quick stop, next SYNC
+        assert fb.states[1] is DriveState.FAULT                           # standing: the reaction took one cycle
         driver.fault_reset()
         assert driver.read().states[1] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
         assert driver.enable().enabled
@@ -48,7 +51,8 @@ def test_drive_faults_on_a_step_faster_than_its_max_profile_velocity() -> None:
         q[0] += 2.0 * AXES[0].max_velocity * CYCLE
         driver._write(q)
         fb = driver.sync()
-        assert fb.states[0] is DriveState.FAULT and "EMCY 0x8400" in fb.faults[0]
+        assert fb.states[0] is DriveState.FAULT_REACTION_ACTIVE and "EMCY 0x8400" in fb.faults[0]
+        assert driver.sync().states[0] is DriveState.FAULT
     finally:
         driver.close()
 
@@ -60,8 +64,9 @@ def test_drive_faults_when_the_master_heartbeat_stops() -> None:
         driver._hb_task.stop()
         time.sleep(0.3)
         fb = driver.sync()
-        assert all(s is DriveState.FAULT for s in fb.states)
+        assert all(s is DriveState.FAULT_REACTION_ACTIVE for s in fb.states)
         assert all("EMCY 0x8130" in f for f in fb.faults)
+        assert all(s is DriveState.FAULT for s in driver.sync().states)
     finally:
         driver.close()
 
@@ -114,3 +119,22 @@ def test_sync_without_tpdos_names_the_missing_nodes() -> None:
     finally:
         driver.close()
     assert np.isfinite(driver.read().position).all()
+
+
+def test_fault_reset_during_the_fault_reaction_waits_for_fault_then_resets() -> None:
+    driver, _ = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), axes_with_window(1e-5), CYCLE,
+                               channel=fresh_channel(), heartbeat_ms=20)
+    try:
+        start = driver.enable().position
+        fb = None
+        for k in range(1, 100):
+            driver.write(start + np.array([0.004 * k, 0.0]))          # axis rot at 1 rad/s: a ramp of 9 cycles
+            fb = driver.sync()
+            if fb.faults:
+                break
+        assert fb is not None and fb.states[0] is DriveState.FAULT_REACTION_ACTIVE
+        driver.fault_reset()
+        assert driver.read().states[0] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
+        assert ("fault_reaction_active", "fault") in {(a, b) for _, node, a, b in driver.transitions if node == 1}
+    finally:
+        driver.close()

@@ -159,7 +159,7 @@ class DriverContract:
                     faulted = fb
                     break
             assert faulted is not None, f"a {self.tight_window} window must be exceeded by a fast move"
-            assert DriveState.FAULT in faulted.states
+            assert {DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE} & set(faulted.states)
             assert any(ax.name in f for f in faulted.faults for ax in d.axes)
             with pytest.raises(DriverError):
                 d.write(faulted.position)
@@ -172,7 +172,7 @@ class DriverContract:
             start = d.enable().position
             delta = self._small_delta(d, start, fraction=0.2)
             faulted = next((fb for fb in self._move(d, start, delta, 0.5) if fb.faults), None)
-            assert faulted is not None and DriveState.FAULT in faulted.states
+            assert faulted is not None and {DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE} & set(faulted.states)
             assert all(f.code is FaultCode.FOLLOWING_ERROR for f in faulted.faults), faulted.faults
             with pytest.raises(DriverError):
                 d.enable()                              # a drive in FAULT does not enable
