@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from bench.replication import Entry, compare
+from bench.replication import Entry, compare, exact
 from robots.container import DEFAULT_CONTAINER, XI_11
 
 PAPER_L_F = 0.04  # m, sec. 5.1 (with L_f = 0.1 m and L_f / l_f = 2.5)
@@ -18,12 +18,12 @@ def entries() -> list[Entry]:
                 f"first antisymmetric mode w^2 = g (xi/R) tanh(xi h/R), xi = {XI_11:.4f} (Ibrahim 2005; NASA SP-106)")
     return [
         compare("sec5.1.pendulum_frequency", "first sloshing mode of the bench container vs the paper's w_n",
-                math.sqrt(PAPER_G / PAPER_L_F), w, "rad/s", rel_tol=0.005,
+                math.sqrt(PAPER_G / PAPER_L_F), w, "rad/s", rel_tol=0.005, pin=exact(),
                 note=f"the paper prints l_f, not w_n: paper_value is w_n = sqrt(g/l_f) (eq. 20) with g = 9.81, "
                 f"l_f = 0.04 m; computed is the {geometry}, g = 9.80665. The container was sized so that its "
                 "water sloshes at the paper's pendulum frequency (the paper does not give its container)"),
         compare("sec5.1.equivalent_pendulum_length", "equivalent pendulum length g/w^2 of the bench container",
-                PAPER_L_F, c.equivalent_pendulum_length(), "m", rel_tol=0.01,
+                PAPER_L_F, c.equivalent_pendulum_length(), "m", rel_tol=0.01, pin=exact(),
                 note=f"g/w^2 = R / (xi tanh(xi h/R)) does not depend on g; {geometry}; tolerance 1 % "
                 "(twice the frequency tolerance, as l ~ 1/w^2)"),
     ]
