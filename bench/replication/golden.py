@@ -33,7 +33,11 @@ def write(entries: list[Entry], path: Path = GOLDEN) -> None:
 
 
 def load(path: Path = GOLDEN) -> dict[str, dict[str, Any]]:
-    return json.loads(Path(path).read_text())
+    return load_text(Path(path).read_text())
+
+
+def load_text(text: str) -> dict[str, dict[str, Any]]:
+    return json.loads(text)
 
 
 def _rule(pin: dict[str, Any]) -> tuple:

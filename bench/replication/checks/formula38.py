@@ -89,7 +89,8 @@ def entries() -> list[Entry]:
                 note="Paper's eq. 37 profile on segment 1, 3 modes; the true centre slope peaks at "
                      f"{peak:.4f} (a 10-mode plant gives ~7 % more: the centre slope carries short-wave content)."),
         compare("eq38.segment1_higher_mode_share", "max|two-point - mode-1 part| / max|two-point|, segment 1",
-                None, float(np.max(np.abs(run["two_point"] - run["mode1"])) / np.max(np.abs(run["two_point"]))), "", pin=ZOH,
+                None, float(np.max(np.abs(run["two_point"] - run["mode1"])) / np.max(np.abs(run["two_point"]))), "",
+                pin=ZOH,
                 note="What the sensors see beyond mode 1 (modes 2-3 and the quasi-static rest) at r = 0.06 m."),
         compare("eq38.bottom_pressure_mode1_gain", "bottom-pressure reading / surface elevation, free mode 1",
                 None, float(sech), "", pin=exact(),

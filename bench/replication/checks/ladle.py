@@ -26,6 +26,7 @@ def entries() -> list[Entry]:
                 f"{w_paper:.3f} rad/s; l_f = 0.04 m is {l_ladle / PAPER_LF:.2f}x too short for the ladle "
                 "(it fits the bench's 0.146 m water tank, 15.63 rad/s)"),
         compare("sec5.2.1.w_n_vs_ladle_mode", "first-mode frequency of the ladle-sized cylinder", w_paper, w_ladle,
-                "rad/s", rel_tol=0.05, pin=exact(), note="the paper's w_n = sqrt(g / l_f), l_f = 0.04 m; a tilted ladle "
-                "(gamma = 20 deg) lowers the cylinder's mode further by sqrt(cos gamma) = 0.969"),
+                "rad/s", rel_tol=0.05, pin=exact(),
+                note="the paper's w_n = sqrt(g / l_f), l_f = 0.04 m; a tilted ladle (gamma = 20 deg) lowers "
+                "the cylinder's mode further by sqrt(cos gamma) = 0.969"),
     ]

@@ -35,7 +35,8 @@ def entries() -> list[Entry]:
         compare("eq20.omega_n", "w_n = sqrt(g / l_f), l_f = 0.04 m", None, p.omega_n, "rad/s", pin=exact(),
                 note=f"{p.omega_n / (2 * math.pi):.3f} Hz, period {p.period:.4f} s"),
         compare("eq20.damping_per_mass", "c_f / m_f = 2 zeta w_n (eq. 20 solved; eq. 19's damping term)", None,
-                p.damping_per_mass, "1/s", pin=exact(), note="eq. 20 is consistent with eq. 18/19 if c_f is a force per "
+                p.damping_per_mass, "1/s", pin=exact(),
+                note="eq. 20 is consistent with eq. 18/19 if c_f is a force per "
                                                 "velocity (N s/m): c_f/(2 m) sqrt(l/g) is then dimensionless"),
         given("eq22.lf_ratio", "L_f / l_f taken as 2.5 (sec. 5.2.1), with L_f = 0.1 m, l_f = 0.04 m", 2.5,
               0.1 / PAPER_LF, "1", pin=exact(),
@@ -49,7 +50,8 @@ def entries() -> list[Entry]:
         compare("sec5_3.df_cos_thetag_over_lf", "|D_f cos(theta_g)| / l_f (the reading that gives 0.725)", 0.725,
                 abs(lever_cos), "1", rel_tol=1e-3, pin=exact()),
         compare("sec5_3.cos_thetaa_over_lf_min", "min over segments of |cos(theta_a)| / l_f", 8.565, cos_min, "1/m",
-                rel_tol=1e-3, pin=exact(), note="at theta_a = 1.221 rad; the signed minimum is -9.347 (theta_a = 1.954). "
+                rel_tol=1e-3, pin=exact(),
+                note="at theta_a = 1.221 rad; the signed minimum is -9.347 (theta_a = 1.954). "
                                    "Its unit is 1/m, the tilt lever's is 1: comparing them says nothing without "
                                    "the sizes of a_f and eta''"),
         compare("sec5_1.cylinder_zeta", "water tank's Stokes-layer damping 0.83 sqrt(nu / (g^1/2 R^3/2))", None,
@@ -66,5 +68,6 @@ def entries() -> list[Entry]:
               "Fig. 11 (lost) may define eta the other way, so only the magnitude is certain", pin=READING),
         Entry("eq18.damping_on", "what eq. 18's damping acts on", "absolute rate d(eta + varphi)/dt, times cos",
               "rate relative to the wall, d varphi/dt", "", False,
-              "wall friction resists the liquid's motion relative to the container; equal when the tilt is 0", pin=READING),
+              "wall friction resists the liquid's motion relative to the container; equal when the tilt is 0",
+              pin=READING),
     ]
