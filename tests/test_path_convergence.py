@@ -54,10 +54,16 @@ def test_every_gaipso_best_improvement_is_a_reduction_step(runs) -> None:
 
 
 def test_ipso_gains_alone_end_worse_than_standard_pso(runs) -> None:
+    """IPSO's adaptive gains without the GA and the reduction, stopped by the same rule as standard PSO (the best
+    improves < 1 over 50 iterations), end at a worse best G on every seed: both run to their own stop."""
     ipso = Variant(gains=True, ga=False, reduce=False)
-    for seed, p in zip(SEEDS, runs[0], strict=True):
-        r = full_run(PAPER_CASE, ipso, seed, PlannerParams(max_iter=60))
-        assert r.history[stop_window(r.history, 50) - 1] > p.swarm.best_cost
+    p = PlannerParams(max_iter=400)
+    for seed, ps in zip(SEEDS, runs[0], strict=True):
+        assert stop_window(ps.swarm.history, p.stall_window, p.stall_tol) == ps.swarm.iterations  # PSO: the rule
+        r = full_run(PAPER_CASE, ipso, seed, p)
+        k = stop_window(r.history, p.stall_window, p.stall_tol)
+        assert k < len(r.history), (seed, k)               # IPSO stopped by the rule, not by max_iter
+        assert r.history[k - 1] > ps.swarm.best_cost, (seed, k, r.history[k - 1], ps.swarm.best_cost)
 
 
 def test_ablation_without_components_is_standard_pso_bit_for_bit() -> None:

@@ -43,11 +43,19 @@ def test_ends_are_exact_and_the_record_is_consistent(result):
 
 
 def test_crossing_case_exercises_the_angle_observer(result):
+    """The observer tilts exactly where holding gamma0 would be singular: not before the first such point, and
+    away from gamma0 wherever gamma0 is singular. The crossing case needs it (its band meets the path at
+    gamma0), the paper's case does not (the model's set is never met, so no tilt at all)."""
     case, res = result
-    if case.band is None:
-        assert res.path.tilt_steps == 0                                     # the model's set is never met here
-    else:
-        assert res.path.tilt_steps > 0 and not res.path.crossing.any()
+    p = res.path
+    need = np.asarray(case_predicate(case)(p.xz[:, 0], p.xz[:, 1], np.full(len(p.tilt), case.gamma0)), dtype=bool)
+    tilted = p.tilt != case.gamma0
+    first = int(np.argmax(need)) if need.any() else len(need)
+    assert not tilted[:first].any()                                         # no tilt before it is needed
+    assert np.all(tilted[need])                                             # tilted wherever gamma0 is singular
+    assert (p.tilt_steps > 0) == bool(need.any())
+    assert bool(need.any()) == (case.band is not None)                      # only the crossing case needs it
+    assert not p.crossing.any()
 
 
 def test_same_seed_same_path_bit_for_bit():

@@ -34,13 +34,26 @@ SPHERE = Sphere(np.linspace(-1, 1, 16).reshape(8, 2))
 FAST = PlannerParams(particles=30, n_initial=8, n_min=8, max_iter=300, stall_window=300, stall_tol=0.0)
 
 
-@pytest.mark.parametrize("method", [pso, gaipso])
-def test_swarms_minimise_a_convex_function(method):
-    f0 = float(np.min(SPHERE.evaluate(SPHERE.initial(np.random.default_rng(0), 30, 8))[1]))
-    res = method(SPHERE, FAST, seed=0)
+# Every control point has the same target, so deleting points (eq. 16) leaves a sub-problem of the same sphere
+# and the minimum stays 0; GA-IPSO starts at 16 points and reduces to 8, so its reduction step runs.
+FLAT = Sphere(np.tile([0.3, -0.2], (16, 1)))
+REDUCING = PlannerParams(particles=30, n_initial=16, n_min=8, max_iter=300, stall_window=300, stall_tol=0.0)
+
+
+@pytest.mark.parametrize(("method", "problem", "params"), [(pso, SPHERE, FAST), (gaipso, FLAT, REDUCING)],
+                         ids=["pso", "gaipso"])
+def test_swarms_minimise_a_convex_function(method, problem, params):
+    f0 = float(np.min(problem.evaluate(problem.initial(np.random.default_rng(0), 30, params.n_initial))[1]))
+    res = method(problem, params, seed=0)
+    n = params.n_min
+    if method is gaipso:                                          # the reduction ran, down to n_min
+        assert res.n_history[0] == params.n_initial > n == res.n_history[-1]
+    assert res.best.shape[0] == n
+    # The reported best is the best's true cost: after a reduction the best is re-evaluated on fewer points
+    assert res.best_cost == pytest.approx(float(problem.evaluate(res.best[None])[1][0]), rel=1e-12, abs=1e-15)
     assert res.best_cost < 1e-3 * f0 and res.best_cost < 1e-2
     assert np.all(np.diff(res.history) <= 0)                      # eq. 10: the global best never worsens
-    np.testing.assert_allclose(res.best, SPHERE.target, atol=0.05)
+    np.testing.assert_allclose(res.best, problem.ideal(n), atol=0.05)
 
 
 @pytest.mark.parametrize("method", [pso, gaipso])

@@ -8,6 +8,7 @@ golden file and the commit message says why.
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -29,30 +30,27 @@ def test_no_entry_moved_from_the_golden_file(entries) -> None:
 def test_bench_replicate_prints_one_screen_and_writes_the_whole_report(entries, tmp_path, monkeypatch,
                                                                         capsys) -> None:
     monkeypatch.setattr(cmd_replicate, "collect", lambda: entries)
-    out = tmp_path / "rep"
-    assert main(["replicate", "--out", str(out)]) == 0
+    out, path = tmp_path / "rep", tmp_path / "golden.json"
+    args = ["replicate", "--out", str(out), "--golden", str(path)]
+    assert main(args) == 0
+    assert "missing" in capsys.readouterr().out
+    assert main([*args, "--update"]) == 0
+    assert "rewritten" in capsys.readouterr().out
+    assert list(golden.load(path)) == [e.id for e in entries] and golden.moved(entries, golden.load(path)) == []
+    assert main(args) == 0
+    screen = capsys.readouterr().out
     data = json.loads((out / "report.json").read_text())
     assert [d["id"] for d in data] == [e.id for e in entries]
     assert set(data[0]) == {"id", "quantity", "paper_value", "computed_value", "unit", "agrees", "input", "note",
                             "pin"}
     md = (out / "report.md").read_text()
     assert all(f"`{d['id']}`" in md for d in data)
-    screen = capsys.readouterr().out
     assert len(screen.splitlines()) <= 40 and len(screen) < 4000, screen
     c = cmd_replicate.counts(entries)
     assert c["reproduced"] + c["flagged"] + c["reference-only"] == len(entries)
     for key in ("reproduced", "flagged", "reference-only"):
-        assert f"{key} {c[key]:5d}".replace("  ", " ") in " ".join(screen.split()) or str(c[key]) in screen
+        assert re.search(rf"^  {key} +{c[key]}\b", screen, re.M), (key, screen)
     flagged = [e.id for e in entries if e.agrees is False]
-    assert all(i in screen for i in flagged) and f"flagged ({len(flagged)})" in screen
-    assert "every entry within its pin" in screen and " s\n" in screen.splitlines()[0] + "\n"
-
-
-def test_update_rewrites_the_golden_file_from_this_run(entries, tmp_path, monkeypatch, capsys) -> None:
-    monkeypatch.setattr(cmd_replicate, "collect", lambda: entries)
-    path = tmp_path / "golden.json"
-    assert main(["replicate", "--out", str(tmp_path / "rep"), "--golden", str(path)]) == 0
-    assert "missing" in capsys.readouterr().out
-    assert main(["replicate", "--out", str(tmp_path / "rep"), "--golden", str(path), "--update"]) == 0
-    assert "rewritten" in capsys.readouterr().out
-    assert list(golden.load(path)) == [e.id for e in entries] and golden.moved(entries, golden.load(path)) == []
+    assert f"flagged ({len(flagged)}):" in screen and all(i in screen for i in flagged)
+    assert "every entry within its pin" in screen
+    assert re.match(rf"bench replicate: {len(entries)} entries in [0-9.]+ s$", screen.splitlines()[0])

@@ -95,12 +95,22 @@ def test_free_decay_frequency_and_damping() -> None:
 
 
 def test_paper_parameters() -> None:
+    """The pendulum every paper entry uses swings and decays as the printed numbers say: period of l_f = 0.04 m
+    at g = 9.81 and eq. 21's zeta = 6.06e-4, both measured on a simulated free decay, not read off the fields."""
     assert eq21_zeta(0.37, 1.0067e-6, 0.486) == pytest.approx(6.06e-4, rel=1e-3)
     p = paper_params()
-    assert p.omega_n == pytest.approx(math.sqrt(9.81 / 0.04))
-    assert p.damping_per_mass == pytest.approx(2 * p.zeta * p.omega_n)
+    dt = 1e-3
+    t = np.arange(40001) * dt                                   # 40 s: ~100 periods, amplitude falls ~4 %
+    r = simulate_linear(p, Excitation.translation(t, np.zeros_like(t)), (0.05, 0.0))
+    up = np.flatnonzero((r.phi[:-1] < 0) & (r.phi[1:] >= 0))
+    tz = t[up] - r.phi[up] * dt / (r.phi[up + 1] - r.phi[up])
+    w_printed = math.sqrt(9.81 / 0.04)
+    assert 2 * math.pi / np.mean(np.diff(tz)) == pytest.approx(w_printed * math.sqrt(1 - 6.06e-4**2), rel=1e-5)
+    peaks = np.array([np.max(np.abs(r.phi[a:b])) for a, b in zip(up[:-1], up[1:], strict=True)])
+    rate = -np.polyfit(tz[:-1], np.log(peaks), 1)[0]           # envelope decay rate zeta w_n, 1/s
+    assert rate == pytest.approx(6.06e-4 * w_printed, rel=2e-3)
     # The water tank's first mode is within 0.3 % of the paper's l_f = 0.04 m pendulum
-    assert cylinder_omega(0.073, 0.1) == pytest.approx(p.omega_n, rel=3e-3)
+    assert cylinder_omega(0.073, 0.1) == pytest.approx(w_printed, rel=3e-3)
     assert container_params(0.073, 0.1).length == pytest.approx(0.04, rel=6e-3)
 
 

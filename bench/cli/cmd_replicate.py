@@ -89,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
     (out / "report.json").write_text(json.dumps([e.as_dict() for e in entries], indent=2) + "\n")
     (out / "report.md").write_text(render_markdown(entries))
     path = Path(args.golden)
+    if path.is_absolute() and path.is_relative_to(Path.cwd()):
+        path = path.relative_to(Path.cwd())
     before = golden.moved(entries, golden.load(path)) if path.exists() else None
     if args.update:
         golden.write(entries, path)
