@@ -56,7 +56,8 @@ def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: f
     if layout is None:
         lp = layout_path(log)
         if not lp.exists():
-            raise ReplayError(f"{log}: no layout file {lp} beside it (written by CanDriver with a log_path)")
+            raise ReplayError(f"{log}: no layout file {lp.name} beside it (a bench CAN run writes one beside its "
+                              "bus.log); give --layout FILE or --dbc FILE")
         layout = BusLayout.load(lp)
     cycles = decode_cycles(read_log(log), layout)
     first = next((i for i, cy in enumerate(cycles) if i > 0 and _enabled(cy)), None)

@@ -13,7 +13,8 @@ from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
-import pybullet as pb
+
+from robots.pybullet_quiet import pb
 
 #: m/s^2 along -z of every bench world (the arm's, the 4-UPU's) and of the liquid plants riding on them. The
 #: planner's pendulum uses the paper's g (`planner.slosh.params.G`), an input of the paper with the same value.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import tomllib
+from collections.abc import Sequence
 from pathlib import Path
 
 from scenarios.errors import ScenarioError
@@ -21,6 +22,8 @@ def shipped_names() -> list[str]:
 def resolve(name_or_path: str | Path) -> Path:
     """A shipped scenario by name (`water_tank`) or any .toml file by path."""
     p = Path(name_or_path)
+    if p.is_dir():
+        raise ScenarioError(f"{p}: is a folder; give a scenario name ({', '.join(shipped_names())}) or a .toml file")
     if p.suffix == ".toml":
         if not p.is_file():
             raise ScenarioError(f"{p}: no such scenario file")
@@ -31,12 +34,16 @@ def resolve(name_or_path: str | Path) -> Path:
     raise ScenarioError(f"{name_or_path}: no such scenario; shipped ones are {', '.join(shipped_names())}")
 
 
-def loads(text: str, file: str = "<string>") -> Scenario:
-    """Validate TOML text. Errors name the file, the key, the value and the allowed range."""
+def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> Scenario:
+    """Validate TOML text with `overrides` (`section.key=VALUE`) applied. Errors name the file, the key, the value
+    and the allowed range."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{file}: not valid TOML: {exc}") from None
+    from scenarios.overrides import apply_overrides
+
+    data = apply_overrides(data, overrides)
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise ScenarioError(f"{file}: [{unknown[0]}]: unknown section; allowed sections are "
@@ -45,10 +52,11 @@ def loads(text: str, file: str = "<string>") -> Scenario:
     for table, (cls, required) in SECTIONS.items():
         if table in data:
             built[table] = build_section(cls, data[table], Where(file, table))
-        elif required or table in ("bench", "liquid", "sensors"):
+        elif required or table in ("bench", "liquid", "sensors", "accept"):
             built[table] = build_section(cls, {}, Where(file, table))
     meta = built.pop("scenario")
-    sc = Scenario(meta=meta, file=file, sha256=hashlib.sha256(text.encode()).hexdigest(), **built)
+    digest = hashlib.sha256("\n".join([text, *overrides]).encode()).hexdigest()
+    sc = Scenario(meta=meta, file=file, sha256=digest, overrides=tuple(overrides), **built)
     _check_whole(sc)
     return sc
 
@@ -67,10 +75,10 @@ def _check_whole(sc: Scenario) -> None:
                 f"must have one entry per path segment ({n})")
 
 
-def load(name_or_path: str | Path) -> Scenario:
+def load(name_or_path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     path = resolve(name_or_path)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{path.name}: cannot read: {exc}") from None
-    return loads(text, file=path.name)
+    return loads(text, file=path.name, overrides=overrides)

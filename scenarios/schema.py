@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from scenarios.sections.accept import Accept
 from scenarios.sections.arm import Arm
 from scenarios.sections.clock import Clock
 from scenarios.sections.container import Container
@@ -27,6 +28,7 @@ SECTIONS: dict[str, tuple[type, bool]] = {
     "liquid": (Liquid, False),
     "sensors": (Sensors, False),
     "ladle": (LadleMotion, False),
+    "accept": (Accept, False),
 }
 
 
@@ -44,6 +46,8 @@ class Scenario:
     liquid: Liquid | None = None
     sensors: Sensors | None = None
     ladle: LadleMotion | None = None
+    accept: Accept | None = None
+    overrides: tuple[str, ...] = ()   # `--set section.key=VALUE` applied on top of the file
 
     @property
     def name(self) -> str:

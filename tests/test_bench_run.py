@@ -21,7 +21,7 @@ from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verif
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("runs")
     assert main(["run", "water_tank", "--out", str(out)]) == 0
-    return out / "water_tank"
+    return out / "water_tank" / "latest"
 
 
 def test_run_folder_holds_recording_csv_plot_summary(run_dir: Path) -> None:

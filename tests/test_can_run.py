@@ -70,7 +70,7 @@ def test_the_pouring_run_over_can_tracks_and_sloshes_as_over_the_simulator(pouri
 def test_can_run_folder_has_the_bus_log_its_dbc_and_a_clean_dry_run(tmp_path: Path, scenario: str,
                                                                     nodes: int) -> None:
     assert main(["run", scenario, "--driver", "can", "--channel", "virtual", "--out", str(tmp_path)]) == 0
-    run = tmp_path / scenario
+    run = tmp_path / scenario / "latest"
     s = json.loads((run / "summary.json").read_text())
     assert s["driver"] == "can" and s["bus_log"] == "bus.log" and s["drives"] == "local"
     dry = s["dry_run"]
@@ -93,7 +93,7 @@ def test_a_dropped_frame_quick_stops_all_four_drives_of_the_pouring_mechanism(
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 1
     assert len(err) == 1 and "injected drop:0.1" in err[0] and "drives quick-stopped" in err[0]
-    s = json.loads((tmp_path / "pouring" / "summary.json").read_text())
+    s = json.loads((tmp_path / "pouring" / "latest" / "summary.json").read_text())
     after = s["fault"]["after_detection"]["rpdo_controlwords_by_node"]
     assert sorted(after) == ["1", "2", "3", "4"]
     assert all("0x0002" in cws for cws in after.values()), after    # quick stop to every drive

@@ -23,7 +23,7 @@ from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verif
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("runs")
     assert main(["run", "pouring", "--out", str(out)]) == 0
-    return out / "pouring"
+    return out / "pouring" / "latest"
 
 
 @pytest.fixture(scope="module")

@@ -33,7 +33,7 @@ def test_master_and_plant_in_separate_roles_agree(tmp_path: Path, capsys: pytest
                  "--out", str(master_out), "--recording-id", "shared-1"]) == 0
     drives.join(60)
     assert codes == [0]
-    s = json.loads((master_out / "water_tank" / "summary.json").read_text())
+    s = json.loads((master_out / "water_tank" / "latest" / "summary.json").read_text())
     assert s["drives"] == "remote" and s["faults"] == [] and s["cycles"] == 1250
     assert s["final_carried_frame_error_m"] < 1e-4        # FK of the positions the drives reported
     # formula 38 from the levels that came off the bus: the slosh the plant made, twice its slope (0.24 rad)
@@ -41,12 +41,12 @@ def test_master_and_plant_in_separate_roles_agree(tmp_path: Path, capsys: pytest
     assert s["dry_run"]["incomplete_cycles"] == 0
     # two senders stamp their own frames (drives' thread, master): arrival order may differ by less than a cycle
     assert s["dry_run"]["timestamps"]["max_backward_s"] < 0.004
-    plant_rrd = list((plant_out / "water_tank").glob("*-plant.rrd"))
-    master_rrd = list((master_out / "water_tank").glob("*-master.rrd"))
+    plant_rrd = list((plant_out / "water_tank").glob("plant-*/*-plant.rrd"))
+    master_rrd = list((master_out / "water_tank" / "latest").glob("*-master.rrd"))
     assert len(plant_rrd) == 1 and len(master_rrd) == 1
     ids = {e.recording_id for p in (plant_rrd[0], master_rrd[0]) for e in RrdReader(p).recordings()}
     assert ids == {"shared-1"}
-    data = np.loadtxt(master_out / "water_tank" / "joint_trajectory.csv", delimiter=",", skiprows=1)
+    data = np.loadtxt(master_out / "water_tank" / "latest" / "joint_trajectory.csv", delimiter=",", skiprows=1)
     assert np.all(np.abs(data[:, 19:21] - 0.1) < 0.02)     # both levels near the 0.1 m fill, as decoded
 
 
@@ -72,8 +72,8 @@ def test_the_pouring_mechanism_runs_against_its_plant_in_the_drives_role(tmp_pat
                  "--out", str(master_out), "--recording-id", "shared-upu"]) == 0
     drives.join(60)
     assert codes == [0]
-    s = json.loads((master_out / "pouring" / "summary.json").read_text())
+    s = json.loads((master_out / "pouring" / "latest" / "summary.json").read_text())
     assert s["drives"] == "remote" and s["faults"] == [] and s["cycles"] == 1500
     assert s["final_carried_frame_error_m"] < 2e-4 and s["slosh_from_bus_rad"] is None
     assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0
-    assert len(list((plant_out / "pouring").glob("*-plant.rrd"))) == 1
+    assert len(list((plant_out / "pouring").glob("plant-*/*-plant.rrd"))) == 1

@@ -30,7 +30,7 @@ def test_a_signal_mid_run_stops_the_drives_and_keeps_every_file(tmp_path: Path, 
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
     assert f"stopped by {signal.Signals(sig).name}" in err and "Traceback" not in err
-    run = tmp_path / "water_tank"
+    run = tmp_path / "water_tank" / "latest"
     summary = json.loads((run / "summary.json").read_text())
     assert summary["interrupted_by"] == signal.Signals(sig).name
     assert 0.0 < summary["duration_s"] < 20.0, "the signal must have arrived during the run"

@@ -19,7 +19,7 @@ from bench.review.checks import review_run
 def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("runs")
     assert main(["run", "water_tank", "--out", str(out)]) == 0
-    return out / "water_tank"
+    return out / "water_tank" / "latest"
 
 
 def _pixels(path: Path) -> np.ndarray:

@@ -17,6 +17,9 @@ SUBCOMMANDS = [
     "bench.cli.cmd_report",
     "bench.cli.cmd_replicate",
     "bench.cli.cmd_view",
+    "bench.cli.cmd_scenario",
+    "bench.cli.cmd_runs",
+    "bench.cli.cmd_clean",
 ]
 
 
@@ -39,15 +42,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the console script; returns the process exit code."""
+    """Entry point of the console script; returns the process exit code: a named error is one line and 2, Ctrl-C
+    anywhere is one line and 130 (a run's own handlers stop the drives first), never a traceback."""
     from scenarios import ScenarioError  # the scenario layer's one named error
 
-    args = build_parser().parse_args(argv)
+    command = "run"
     try:
+        args = build_parser().parse_args(argv)
+        command = args.command
         return int(args._run(args))
     except (CliError, ScenarioError) as exc:
-        print(f"bench {args.command}: {exc}", file=sys.stderr)
+        print(f"bench {command}: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:     # Ctrl-C outside a run's own handling (start-up, a subcommand without one)
+        print(f"bench {command}: interrupted (SIGINT)", file=sys.stderr)
+        return 130
+    except BrokenPipeError:       # `bench ... | head`: the reader left; nothing more to say
+        sys.stderr.close()
+        return 0
 
 
 def not_built(command: str, issue: str) -> int:

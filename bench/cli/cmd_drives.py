@@ -130,7 +130,8 @@ def run(args: argparse.Namespace) -> int:
         rack.close()
         bus.shutdown()
         if host is not None:
-            truth = host.write_truth(Path(args.out) / host.scenario.name, args.recording_id)
+            stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())   # the plant's own folder beside the runs
+            truth = host.write_truth(Path(args.out) / host.scenario.name / f"plant-{stamp}", args.recording_id)
             host.close()
             if truth is not None:
                 print(f"bench drives: plant ground truth in {truth}", flush=True)

@@ -13,7 +13,8 @@ HELP = "replay a recorded CAN setpoint stream in the simulator and report the di
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("log", help="bus log (candump .log, .asc or .blf)")
+    p.add_argument("log", help="bus log (candump .log, .asc or .blf), or a CAN run's folder (its bus.log), "
+                               "runs/<scenario> or latest")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)")
     src.add_argument("--dbc", metavar="FILE", default=None,
@@ -22,20 +23,43 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", default=None, help="also write the report as JSON here")
 
 
+def _log_path(arg: str) -> Path:
+    """A log file, or the bus.log of a run folder (a run folder, runs/<scenario>, latest)."""
+    p = Path(arg)
+    if p.is_file():
+        return p
+    if p.is_dir() or arg == "latest":
+        from bench.run.folder import RunFolderError, resolve_run
+
+        try:
+            run = resolve_run(arg)
+        except RunFolderError as exc:
+            raise CliError(f"{arg}: a folder, and not a run folder; give a bus log or a CAN run's folder") from exc
+        if not (run / "bus.log").is_file():
+            raise CliError(f"{arg}: run {run.name} has no bus.log (a --driver sim run); replay needs a CAN run")
+        return run / "bus.log"
+    raise CliError(f"{arg}: no such log")
+
+
 def run(args: argparse.Namespace) -> int:
     from drivers.can.layout import BusLayout
     from drivers.dbc_import import layout_from_dbc
     from drivers.replay import ReplayError, replay_log
 
-    if not Path(args.log).exists():
-        raise CliError(f"{args.log}: no such log")
+    log = _log_path(args.log)
     try:
         layout = BusLayout.load(args.layout) if args.layout else layout_from_dbc(args.dbc) if args.dbc else None
-        report = replay_log(args.log, layout, args.bandwidth_hz)
+    except (OSError, ValueError, KeyError) as exc:
+        what = args.layout or args.dbc
+        raise CliError(f"{what}: not a bus layout ({'JSON' if args.layout else 'DBC'}) this bench wrote: "
+                       f"{type(exc).__name__}: {exc}") from None
+    try:
+        report = replay_log(log, layout, args.bandwidth_hz)
     except ReplayError as exc:
         raise CliError(str(exc)) from exc
-    except (OSError, ValueError, KeyError) as exc:
-        raise CliError(f"{args.log}: {exc}") from exc
+    except (OSError, ValueError, KeyError, EOFError) as exc:
+        raise CliError(f"{log}: not a CAN log python-can reads (candump .log, .asc, .blf, .trc), or not this "
+                       f"layout's bus: {type(exc).__name__}: {exc}") from exc
     print(report.table())
     if args.json:
         Path(args.json).write_text(json.dumps(report.as_dict(), indent=2) + "\n")

@@ -1,8 +1,15 @@
-"""`bench run [SCENARIO]`: run one scenario through the bench (planner -> IK -> driver -> plant -> recorder)."""
+"""`bench run [SCENARIO]`: run one scenario through the bench (planner -> IK -> driver -> plant -> recorder) into
+its own run folder `runs/<scenario>/<run id>/`, and end with the verdict of its [accept] gates.
+
+Exit codes: 0 every gate passed; 1 a gate failed or a fault stopped the run; 2 bad input (nothing is run or
+written); 130 / 143 interrupted by SIGINT / SIGTERM (the drives quick-stopped; outputs complete if the motion
+had started, nothing written if not).
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 import signal
 import sys
 import time
@@ -12,12 +19,15 @@ import scenarios
 from bench.cli import CliError
 
 NAME = "run"
-HELP = "run a scenario headless and write the recording, plots and summary under runs/<scenario>/"
+HELP = "run a scenario headless into runs/<scenario>/<run id>/ and judge its [accept] gates"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", nargs="?", default="water_tank",
                    help="scenario name shipped in scenarios/ (e.g. water_tank) or a path to a .toml file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                   help="override a scenario key, validated as the file is (e.g. container.fill_depth=60mm, "
+                        "timing.method=min_time); `bench scenario keys` lists them")
     p.add_argument("--driver", choices=["sim", "can"], default="sim", help="drive layer (default sim)")
     p.add_argument("--channel", default=None, help="CAN channel for --driver can (vcan0, or virtual: the default)")
     p.add_argument("--drives", choices=["local", "remote"], default=None,
@@ -25,9 +35,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "drives whatever answers on --channel (bench drives --scenario in another process, or "
                         "real drives) and records only what crosses the bus (default local)")
     p.add_argument("--recording-id", default=None,
-                   help="rerun recording id, shared with `bench drives --scenario` so both sides merge")
+                   help="--driver can: rerun recording id, shared with `bench drives --scenario` so both sides merge")
     p.add_argument("--hardware", action="store_true",
-                   help="allow a CAN channel that is neither vcan* nor virtual (real drives may move)")
+                   help="--driver can: allow a CAN channel that is neither vcan* nor virtual (real drives may move)")
     p.add_argument("--inject", metavar="FAULT[:PARAM]", default=None,
                    help="--driver can: inject a bus fault between the drives and the master (drop:0.01, delay:5, "
                         "duplicate:0.1, reorder, heartbeat:NODE, emcy:NODE, error:N, busoff); see docs/faults.md")
@@ -35,12 +45,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="--driver can: the drives' EDS (a vendor's); the master's object dictionaries, and with "
                         "--drives local the simulated drives', come from it (default drivers/cia402_csp_drive.eds)")
     p.add_argument("--realtime", action="store_true", help="pace the bench clock to the wall clock")
-    p.add_argument("--spawn", action="store_true", help="open the rerun viewer where there is a display")
+    p.add_argument("--spawn", action="store_true", help="open the rerun viewer (needs a display)")
     p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
+    out = p.add_mutually_exclusive_group()
+    out.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    out.add_argument("--json", action="store_true", help="print the verdict as one JSON object on stdout")
 
 
 def run(args: argparse.Namespace) -> int:
-    from bench.run.folder import staged_run_folder
+    from bench.run.folder import run_id, staged_run_folder
     from bench.run.options import RunOptions
     from bench.run.outputs import write_outputs
     from bench.run.pipeline import run_scenario
@@ -49,6 +62,9 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     _refuse_bus_options_without_can(args)
+    if args.spawn:
+        _check_display()
+    out_root = _check_out(args.out)
     try:
         spec = parse_fault(args.inject) if args.inject is not None else None
     except FaultSpecError as exc:
@@ -56,34 +72,74 @@ def run(args: argparse.Namespace) -> int:
     if spec is not None and args.drives == "remote":
         raise CliError(f"--inject {args.inject}: needs --drives local (the injector sits in front of the drives)")
     _check_eds(args)
-    sc = scenarios.load(args.scenario)
+    sc = scenarios.load(args.scenario, args.overrides)
     opts = RunOptions(driver=args.driver, channel=args.channel, drives=args.drives, hardware=args.hardware,
                       inject=spec, eds=Path(args.eds) if args.eds else None, realtime=args.realtime,
                       recording_id=args.recording_id)
+    rid = run_id({"scenario": sc.sha256, "options": opts.as_dict()})
     received: list[int] = []
+    say = _Say(args)
     try:
-        with staged_run_folder(Path(args.out), sc.name) as (stage, stamp):
+        with staged_run_folder(out_root, sc.name, rid) as (stage, rid):
+            say.stage(f"{sc.name}: planning and running ({opts.driver} driver) into {out_root}/{sc.name}/{rid}/")
             result, code = _guarded(sc, lambda: run_scenario(sc, opts, stage, held_signals=received))
             if result is None:
                 raise _NothingToKeep(code)
             with hold_signals(received):          # the outputs are written whole, whatever arrives now
-                s = write_outputs(result, stage, stamp, time.perf_counter() - t0)
+                say.stage(f"{sc.name}: writing the recording, plots and summary")
+                s = write_outputs(result, stage, rid, time.perf_counter() - t0)
     except _NothingToKeep as stop:
         return stop.code
-    run_dir = Path(args.out) / sc.name
-    _print_summary(sc, s)
-    print(f"wrote {run_dir}/")
-    code = _signal_exit(sc, result.log, received, s["duration_s"])
+    run_dir = out_root / sc.name / rid
+    code = _exit_code(sc, s, result.log, received)
+    say.done(sc, s, run_dir, code)
+    if args.spawn and code in (0, 1):
+        _spawn_viewer(run_dir, s["recording"])
+    return code
+
+
+class _Say:
+    """What the run prints: a summary line and the verdict table; --quiet nothing; --json one object."""
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        self.quiet, self.json = args.quiet, args.json
+
+    def stage(self, line: str) -> None:
+        if not (self.quiet or self.json):
+            print(line, file=sys.stderr, flush=True)
+
+    def done(self, sc, s: dict, run_dir: Path, code: int) -> None:
+        from bench.run.verdict import GateRow, table
+
+        if self.json:
+            print(json.dumps({"scenario": sc.name, "run": str(run_dir), "exit_code": code,
+                              "verdict": s["verdict"], "faults": s["faults"],
+                              "interrupted_by": s.get("interrupted_by")}))
+            return
+        if self.quiet:
+            return
+        _print_summary(sc, s)
+        rows = [GateRow(**{k: v for k, v in g.items() if k != "margin"}) for g in s["verdict"]["gates"]]
+        print(table(rows))
+        print(f"wrote {run_dir}/")
+
+
+def _exit_code(sc, s: dict, log, received: list[int]) -> int:
+    """130/143 for a signal, 1 for a fault or a failed gate, else 0; the reason goes to stderr in one line."""
+    code = _signal_exit(sc, log, received, s["duration_s"])
     if code is not None:
         return code
-    if args.spawn:
-        _spawn_viewer(run_dir, s["recording"])
     if s["faults"]:
-        print(f"faults: {'; '.join(s['faults'])}")
         f = s.get("fault")
         if f and f.get("detected"):
             print(f"bench run: {sc.name}: injected {f['fault']} at SYNC {f['injected']['sync']}, detected at SYNC "
                   f"{f['detected']['sync']}: {f['detected']['reason']}; drives quick-stopped", file=sys.stderr)
+        else:
+            print(f"bench run: {sc.name}: fault: {s['faults'][0]}; drives quick-stopped", file=sys.stderr)
+        return 1
+    if not s["verdict"]["passed"]:
+        failed = [g["gate"] for g in s["verdict"]["gates"] if not g["passed"]]
+        print(f"bench run: {sc.name}: gates failed: {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0
 
@@ -104,13 +160,15 @@ def _print_summary(sc, s: dict) -> None:
         what = f"final {s['review']['carried_frame']} error {s['final_carried_frame_error_m'] * 1e3:.3f} mm"
         if s.get("slosh_from_bus_rad"):
             what += f"; formula 38 from the bus peaks at {s['slosh_from_bus_rad']['formula38_peak']:.3f} rad"
-    rtf = f" (x{s['real_time_factor']:.3g} real time)" if s.get("real_time_factor") else ""
+    paced = s.get("options", {}).get("realtime")
+    rtf = f" (x{s['real_time_factor']:.3g} real time)" if s.get("real_time_factor") and not paced else ""
     print(f"{sc.name}: {s['cycles']} cycles{where}, {s['duration_s']:.2f} s simulated in "
           f"{s['loop_wall_time_s']:.2f} s{rtf}; {what}")
 
 
 def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
-    """--channel, --drives, --hardware, --inject, --eds apply to the CAN driver only: without it, exit 2."""
+    """--channel, --drives, --hardware, --inject, --eds, --recording-id apply to the CAN driver only: without
+    it, exit 2 naming them."""
     if args.driver == "can":
         return
     given = [flag if v is True else f"{flag} {v}" for flag, v in (
@@ -120,6 +178,22 @@ def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
     if given:
         verb = "needs" if len(given) == 1 else "need"
         raise CliError(f"{', '.join(given)}: {verb} --driver can (the simulator driver has no bus)")
+
+
+def _check_out(out: str) -> Path:
+    """--out must be a folder (or not exist yet): checked before anything runs."""
+    p = Path(out)
+    if p.exists() and not p.is_dir():
+        raise CliError(f"--out {out}: is a file; give a folder for the run folders (default runs/)")
+    return p
+
+
+def _check_display() -> None:
+    import os
+
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise CliError("--spawn: no display (DISPLAY / WAYLAND_DISPLAY unset); open the .rrd elsewhere, or render "
+                       "pictures headless with `bench view`")
 
 
 def _check_eds(args: argparse.Namespace) -> None:

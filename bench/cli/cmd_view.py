@@ -11,7 +11,9 @@ HELP = "render a run's recording in the headless rerun viewer into RUN_DIR/views
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("run_dir", help="a run folder, e.g. runs/water_tank")
+    p.add_argument("run_dir", nargs="?", default="latest",
+                   help="a run folder, a file inside one, runs/<scenario> (its latest run) or latest (default)")
+    p.add_argument("--root", default="runs", help="where 'latest' is looked up (default runs/)")
     p.add_argument("--at", type=float, nargs="+", default=None, metavar="T",
                    help="simulated times in s (default: start, peak slosh, arrival, end)")
     p.add_argument("--views", nargs="+", default=None, help="names of the views to picture (default: all)")
@@ -20,12 +22,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from bench.review.checks import ReviewError, review_run
     from bench.review.viewer import ViewerError
+    from bench.run.folder import RunFolderError, resolve_run
 
     try:
-        rev = review_run(args.run_dir, args.at, args.views)
-    except (ReviewError, ViewerError, KeyError) as exc:
+        run_dir = resolve_run(args.run_dir, args.root)
+        rev = review_run(run_dir, args.at, args.views)
+    except (RunFolderError, ReviewError, ViewerError, KeyError) as exc:
         raise CliError(str(exc)) from None
-    print(f"{len(rev.pictures)} pictures at t = {', '.join(f'{t:g}' for t in rev.times)} s in {args.run_dir}/views/ "
+    print(f"{len(rev.pictures)} pictures at t = {', '.join(f'{t:g}' for t in rev.times)} s in {run_dir}/views/ "
           f"({rev.seconds:.1f} s)")
     if rev.end_pose_error is not None:
         print(f"carried frame at the end: {rev.end_pose_error * 1e3:.3f} mm from the planned end")

@@ -39,7 +39,7 @@ class LadleSlosh:
     def peaks(self, arrival: float) -> dict[str, dict[str, float]]:
         moving = self.t <= arrival
         return {n: {"peak": float(np.max(np.abs(v[moving]))) if moving.any() else 0.0,
-                    "residual": float(np.max(np.abs(v[~moving]))) if (~moving).any() else 0.0}
+                    "residual": float(np.max(np.abs(v[~moving]))) if (~moving).any() else None}
                 for n, v in self.series().items()}
 
 

@@ -34,7 +34,7 @@ class SloshEstimates:
         out = {}
         for name, v in self.series().items():
             out[name] = {"peak": float(np.max(np.abs(v[moving]))) if moving.any() else 0.0,
-                         "residual": float(np.max(np.abs(v[~moving]))) if (~moving).any() else 0.0}
+                         "residual": float(np.max(np.abs(v[~moving]))) if (~moving).any() else None}
         return out
 
 

@@ -15,7 +15,8 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
+
+from robots.pybullet_quiet import pb
 
 
 @dataclass

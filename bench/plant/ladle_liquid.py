@@ -12,6 +12,7 @@ from bench.plant.container_motion import ContainerMotion
 from bench.plant.liquid.base import container_inputs
 from bench.plant.liquid.multimode import MultiModeSlosh
 from bench.plant.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid
+from bench.plant.spill_margin import Vessel, vessel_margin
 from robots.stepping import GRAVITY
 from robots.upu.ladle import LADLE
 from robots.upu.world import LADLE_LINK, UpuWorld
@@ -46,6 +47,8 @@ class LadleLiquidRecord:
     surface_points: np.ndarray  # (P, 2) m, ladle frame
     surface_height: np.ndarray  # (S, P) m above the still level
     bottom_offset: np.ndarray   # (3,) m: cylinder bottom centre in the ladle frame
+    spill_margin: np.ndarray | None = None   # (K,) m: lowest freeboard along the wall to the rim
+    spill_azimuth: np.ndarray | None = None  # (K,) rad: where on the wall (0: +x of the ladle, the pouring lip)
 
 
 class LadleLiquid:
@@ -64,7 +67,9 @@ class LadleLiquid:
         rot = self.motion.state.rotation
         f0 = rot.T @ np.array([0.0, 0.0, GRAVITY])
         self.plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
-                                    density=lm.density, g_ref=float(f0[2]), g_rtol=G_RTOL)
+                                    density=lm.density, g_ref=float(f0[2]), g_rtol=G_RTOL, damping=sc.liquid.damping)
+        self.vessel = Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth)
+        self._wall_az, self._wall_pts = self.vessel.wall_points()
         eq = -np.outer(f0[:2], self.plant.modes.c) / f0[2]   # static tilted plane: A = -c f / g_eff per family
         self.plant.set_modal_state(eq, np.zeros_like(eq))
         self._grid = surface_grid(lm.inner_radius_equivalent)
@@ -86,7 +91,9 @@ class LadleLiquid:
         if self._steps % self._record_every == 0:
             plane = float(self._fit_w @ self.plant.elevation(self._fit_pts))
             tilt = float(np.arctan2(kin.rotation[0, 2], kin.rotation[0, 0]))
-            self._rows.append((t, plane, self.plant.surface_slope()[0], tilt, kin.acceleration.copy(), f[2]))
+            margin, i = vessel_margin(self.vessel, self.plant, self._wall_pts)
+            self._rows.append((t, plane, self.plant.surface_slope()[0], tilt, kin.acceleration.copy(), f[2], margin,
+                               float(self._wall_az[i])))
         if self._steps % self._surface_every == 0:
             self._surf_t.append(t)
             self._surf.append(self.plant.elevation(self._grid))
@@ -94,7 +101,8 @@ class LadleLiquid:
     def record(self) -> LadleLiquidRecord:
         if not self._rows:
             raise RuntimeError("the ladle's liquid recorded nothing: was it stepped?")
-        t, pl, cs, tilt, acc, g = (np.array(c) for c in zip(*self._rows, strict=True))
+        t, pl, cs, tilt, acc, g, margin, az = (np.array(c) for c in zip(*self._rows, strict=True))
         return LadleLiquidRecord(t=t, plane_slope=pl, centre_slope=cs, tilt=tilt, accel_world=acc, g_eff=g,
                                  surface_t=np.array(self._surf_t), surface_points=self._grid,
-                                 surface_height=np.array(self._surf), bottom_offset=self.offset.copy())
+                                 surface_height=np.array(self._surf), bottom_offset=self.offset.copy(),
+                                 spill_margin=margin, spill_azimuth=az)

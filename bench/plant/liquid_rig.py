@@ -21,6 +21,7 @@ import numpy as np
 from bench.plant.container_motion import CycleMotion
 from bench.plant.level_sensors import LevelSensorPair, LevelSensorSpec
 from bench.plant.liquid.multimode import MultiModeSlosh
+from bench.plant.spill_margin import Vessel, vessel_margin
 from robots.arm.container import ContainerGeometry
 from robots.stepping import GRAVITY
 
@@ -47,6 +48,8 @@ class LiquidRecord:
     surface_points: np.ndarray  # (P, 2) m: container-frame grid points of the snapshots
     surface_height: np.ndarray  # (S, P) m: elevation above the still level
     invalid_reason: str = ""    # non-empty when the motion left the linear model's range (the plant froze)
+    spill_margin: np.ndarray | None = None   # (K,) m: lowest freeboard along the wall (bench/plant/spill_margin)
+    spill_azimuth: np.ndarray | None = None  # (K,) rad: where on the wall it is
 
 
 def plane_fit_nodes(radius: float, n_r: int = 12, n_theta: int = 8) -> tuple[np.ndarray, np.ndarray]:
@@ -100,6 +103,8 @@ class LiquidRig:
         self._rows: list[tuple] = []
         self._surf_t: list[float] = []
         self._surf: list[np.ndarray] = []
+        self.vessel = Vessel.of_container(container)
+        self._wall_az, self._wall_pts = self.vessel.wall_points()
 
     def levels(self) -> tuple[float, float]:
         """The level source of a sensor node or driver: the sensors' latest reading, held between samples."""
@@ -142,7 +147,9 @@ class LiquidRig:
             self.last_levels = (float(sample.levels[0]), float(sample.levels[1]))
             sx, sy = self.plant.surface_slope()
             plane = float(self._fit_w @ self.plant.elevation(self._fit_pts))
-            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel, g_eff))
+            margin, i = vessel_margin(self.vessel, self.plant, self._wall_pts)
+            self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel, g_eff, margin,
+                               float(self._wall_az[i])))
         if surface:
             self._surf_t.append(t)
             self._surf.append(self.plant.elevation(self._grid))
@@ -150,9 +157,10 @@ class LiquidRig:
     def record(self) -> LiquidRecord:
         if not self._rows:
             raise RuntimeError("the liquid rig recorded nothing: was it stepped?")
-        t, lv, tl, sl, pl, acc, g = zip(*self._rows, strict=True)
+        t, lv, tl, sl, pl, acc, g, margin, az = zip(*self._rows, strict=True)
         return LiquidRecord(t=np.array(t), levels=np.array(lv), true_levels=np.array(tl), slope=np.array(sl),
                             plane_slope=np.array(pl),
                             accel_world=np.array(acc), g_eff=np.array(g), surface_t=np.array(self._surf_t),
                             surface_points=self._grid, surface_height=np.array(self._surf),
-                            invalid_reason=self.invalid_reason)
+                            invalid_reason=self.invalid_reason, spill_margin=np.array(margin),
+                            spill_azimuth=np.array(az))

@@ -21,6 +21,19 @@ def write_joint_csv(path: Path, run: ArmRun) -> None:
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
+def slosh_labels(sc) -> dict[str, str]:
+    """What each slosh series of the summary is: its model, equation and source (bench report's row names)."""
+    from planner.timing_methods import slosh_params
+
+    p = slosh_params(sc)
+    which = "the container's first mode" if sc.timing.slosh_params == "container" else "the paper's"
+    return {"model": f"pendulum eq. 19 (linearised, angle to the wall), planned motion, l_f = {p.length * 1e3:.1f} "
+                     f"mm ({which})",
+            "formula38": "formula 38 as printed (level sensors)", "two_point": "two-point slope (level sensors)",
+            "true": "plant truth: mean surface tilt (least-squares plane)",
+            "centre": "plant: surface slope at the centre"}
+
+
 def summary(run: ArmRun, wall_time: float) -> dict:
     sc, log = run.scenario, run.log
     slosh = run.slosh.peaks(run.plan.trajectory.arrival)
@@ -33,6 +46,7 @@ def summary(run: ArmRun, wall_time: float) -> dict:
         "peak_setpoint_velocity_rad_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
         "peak_setpoint_acceleration_rad_s2": [float(v) for v in run.setpoint_peaks["peak_acceleration"]],
         "slosh_rad": slosh,
+        "slosh_labels": slosh_labels(sc),
         "peak_phi_model_rad": slosh["model"]["peak"],
         "peak_phi_formula38_rad": slosh["formula38"]["peak"],
         "peak_phi_true_rad": slosh["true"]["peak"],

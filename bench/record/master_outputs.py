@@ -20,6 +20,9 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
     urdf = robot.write_urdf(stage / f"{sc.name}.urdf")
     names, joints = robot.urdf_joints(log.position)
     carried = robot.carried_pose(log.position)[:, :3, 3]
+    offset = float(log.t[0] - plan.control_t[1]) if len(log.t) else 0.0   # the bring-up's cycles before the stream
+    planned = np.column_stack([np.interp(log.t - offset, plan.trajectory.t, plan.trajectory.position[:, k])
+                               for k in range(3)])
     rec = RerunRecorder(stage / f"{stamp}-master.rrd", "pourbench", recording_id=result.options.recording_id)
     rec.log_urdf(urdf, robot.name)
     rec.log_joint_columns(robot.name, log.t, names, joints)
@@ -48,6 +51,7 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
         "recording": f"{stamp}-master.rrd", "arrival_s": plan.trajectory.arrival,
         "peak_following_error": [float(v) for v in np.abs(log.following_error).max(axis=0)],
         "final_carried_frame_error_m": float(np.linalg.norm(carried[-1] - plan.trajectory.position[-1])),
+        "peak_carried_frame_error_m": float(np.max(np.linalg.norm(carried - planned, axis=1))),
         "slosh_from_bus_rad": slosh,
         "review": {"root_frame": robot.root_frame, "carried_frame": robot.carried_link,
                    "planned_end_position_m": [float(v) for v in plan.trajectory.position[-1]], "views": []},

@@ -75,6 +75,11 @@ def summary(run: UpuRun, wall_time: float) -> dict:
         "peak_setpoint_velocity": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
         "peak_setpoint_acceleration": [float(v) for v in run.setpoint_peaks["peak_acceleration"]],
         "slosh_rad": slosh,
+        "slosh_labels": {"model": "pendulum eq. 19, planned motion, the paper's l_f = 40 mm",
+                         "ladle_mode": f"pendulum eq. 19, planned motion, the ladle's first mode (l_f = "
+                                       f"{own.length * 1e3:.0f} mm)",
+                         "true": "plant truth: mean surface tilt to the horizontal",
+                         "centre": "plant: surface slope at the centre, to the horizontal"},
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
         "review": {"root_frame": "base", "carried_frame": "ladle",
                    "planned_end_position_m": [float(v) for v in traj.position[-1]],

@@ -48,9 +48,15 @@ def review_run(run_dir: Path, times: list[float] | None = None, views: list[str]
     run_dir = Path(run_dir)
     try:
         summary = json.loads((run_dir / "summary.json").read_text())
-        rrd = sorted(run_dir.glob("*.rrd"))[-1]
-    except (FileNotFoundError, IndexError, json.JSONDecodeError) as exc:
-        raise ReviewError(f"{run_dir}: not a run folder with summary.json and an .rrd ({exc})") from None
+        rrd = run_dir / summary["recording"]
+        if not rrd.is_file():
+            raise FileNotFoundError(f"no recording {summary['recording']}")
+    except (FileNotFoundError, KeyError, json.JSONDecodeError) as exc:
+        raise ReviewError(f"{run_dir}: not a run folder with summary.json and its .rrd ({exc})") from None
+    duration = float(summary.get("duration_s", 0.0))
+    outside = [t for t in (times or []) if not 0.0 <= t <= duration]
+    if outside:
+        raise ReviewError(f"--at {' '.join(f'{t:g}' for t in outside)}: outside the run (0 to {duration:g} s)")
     expect = summary.get("review", {})
     rev = Review(run_dir, times if times else default_times(summary))
     out = run_dir / "views"
@@ -65,6 +71,10 @@ def review_run(run_dir: Path, times: list[float] | None = None, views: list[str]
             for r in v.reports:
                 rev.failures.append(f"view {v.name!r} reports {r.severity}: {r.summary}")
         _check_timeline(state, summary, rev)
+        unknown = [n for n in views or [] if n not in by_name]
+        if unknown:
+            raise ReviewError(f"--views {' '.join(unknown)}: no such view; the recording has "
+                              f"{', '.join(repr(n) for n in sorted(by_name))}")
         wanted = [by_name[n] for n in views] if views else list(state.views)
         for t in rev.times:
             client.set_time(TIMELINE, duration=float(t), play_state="paused")

@@ -6,19 +6,20 @@ import json
 from pathlib import Path
 from typing import Any
 
-# (label, summary key, scale, unit): the rows, in reading order; a run without a key shows a dash.
-ROWS: tuple[tuple[str, str, float, str], ...] = (
+# (label, summary key, scale, unit): the fixed rows, in reading order; a run without a key shows a dash. The slosh
+# rows come from each run's "slosh_rad" with the labels its summary gives them (model and equation named).
+HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
+    ("robot", "robot", 1.0, ""),
     ("driver", "driver", 1.0, ""),
+    ("--set", "overrides", 1.0, ""),
     ("cycles", "cycles", 1.0, ""),
     ("simulated", "duration_s", 1.0, "s"),
-    ("arrival", "arrival_s", 1.0, "s"),
-    ("peak tracking error", "peak_container_error_m", 1e3, "mm"),
-    ("final tracking error", "final_container_error_m", 1e3, "mm"),
-    ("peak phi, pendulum model", "peak_phi_model_rad", 1.0, "rad"),
-    ("peak phi, formula 38", "peak_phi_formula38_rad", 1.0, "rad"),
-    ("peak phi, true slope", "peak_phi_true_rad", 1.0, "rad"),
-    ("residual phi, true slope", "residual_phi_true_rad", 1.0, "rad"),
-    ("real-time factor", "real_time_factor", 1.0, "x"),
+    ("planned arrival", "arrival_s", 1.0, "s"),
+    ("peak tracking error, carried frame (PyBullet)", "peak_container_error_m", 1e3, "mm"),
+    ("final tracking error, carried frame (PyBullet)", "final_container_error_m", 1e3, "mm"),
+)
+TAIL_ROWS: tuple[tuple[str, str, float, str], ...] = (
+    ("real-time factor (unpaced loop)", "real_time_factor", 1.0, "x"),
     ("faults", "faults", 1.0, ""),
 )
 
@@ -47,21 +48,52 @@ def _cell(value: Any, scale: float) -> str:
     return str(value)
 
 
+def _slosh_rows(summaries: list[tuple[str, dict[str, Any]]]) -> list[tuple[str, list[str]]]:
+    names: list[str] = []
+    for _, s in summaries:
+        names += [n for n in (s.get("slosh_rad") or {}) if n not in names]
+    rows = []
+    for n in names:
+        label = next((s.get("slosh_labels", {}).get(n) for _, s in summaries if s.get("slosh_labels", {}).get(n)), n)
+        for what in ("peak", "residual"):
+            cells = [_cell(((s.get("slosh_rad") or {}).get(n) or {}).get(what), 1.0) for _, s in summaries]
+            rows.append((f"{what} phi, {label} [rad]", cells))
+    return rows
+
+
+def _verdict(s: dict[str, Any]) -> str:
+    v = s.get("verdict")
+    if v is None:
+        return "—"
+    failed = [g["gate"] for g in v.get("gates", []) if not g.get("passed")]
+    return "PASS" if not failed else "FAIL: " + ", ".join(failed)
+
+
+def _special(key: str, s: dict[str, Any]) -> Any:
+    if key == "overrides":
+        return " ".join(s.get("overrides") or []) or None
+    if key == "real_time_factor" and s.get("options", {}).get("realtime"):
+        return "paced"
+    return s.get(key)
+
+
 def render(summaries: list[tuple[str, dict[str, Any]]]) -> str:
     """A markdown table: rows are figures, columns are runs (named by folder)."""
     header = "| | " + " | ".join(name for name, _ in summaries) + " |"
     lines = [header, "|---" * (len(summaries) + 1) + "|"]
-    for label, key, scale, unit in ROWS:
-        if not any(key in s for _, s in summaries):
-            continue
-        name = f"{label} [{unit}]" if unit else label
-        lines.append(f"| {name} | " + " | ".join(_cell(s.get(key), scale) for _, s in summaries) + " |")
+
+    def add(label: str, unit: str, cells: list[str]) -> None:
+        if all(c == "—" for c in cells):
+            return
+        lines.append(f"| {label}{f' [{unit}]' if unit else ''} | " + " | ".join(cells) + " |")
+
+    for label, key, scale, unit in HEAD_ROWS:
+        add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
+    for label, cells in _slosh_rows(summaries):
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    add("min spill margin, plant at the wall", "mm",
+        [_cell((s.get("spill") or {}).get("min_margin_m"), 1e3) for _, s in summaries])
+    for label, key, scale, unit in TAIL_ROWS:
+        add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
+    add("verdict ([accept] gates)", "", [_verdict(s) for _, s in summaries])
     return "\n".join(lines)
-
-
-def newest_run(root: Path) -> Path:
-    runs = sorted((p.parent for p in Path(root).glob("*/summary.json")), key=lambda p: (p / "summary.json")
-                  .stat().st_mtime)
-    if not runs:
-        raise ReportError(f"{root}: no run folders with a summary.json")
-    return runs[-1]

@@ -94,7 +94,7 @@ class ArmPlant:
         keep = rec.t >= 0.0
         rec = dataclasses.replace(rec, **{f: getattr(rec, f)[keep] for f in
                                           ("t", "levels", "true_levels", "slope", "plane_slope", "accel_world",
-                                           "g_eff")})
+                                           "g_eff", "spill_margin", "spill_azimuth")})
         return ArmRun(scenario=sc, plan=plan, log=log, container_actual=poses, container_planned=planned,
                       urdf_text=urdf_text, setpoint_peaks=peaks, liquid=rec, slosh=estimate(sc, plan.trajectory, rec),
                       driver=driver, master_levels=levels)
@@ -131,6 +131,16 @@ class ArmRig:
 
     def plan(self) -> ArmPlan:
         return plan_arm(self.scenario, self.robot)
+
+    def check_spill(self, plan: ArmPlan):
+        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the plan would spill."""
+        from bench.plant.liquid import MultiModeSlosh
+        from bench.plant.spill_margin import Vessel, check_plan
+
+        sc, c = self.scenario, plan.container
+        plant = MultiModeSlosh(c.inner_radius, c.fill_depth, sc.liquid.n_modes, nu=sc.liquid.kinematic_viscosity,
+                               density=sc.liquid.density, damping=sc.liquid.damping)
+        return check_plan(plan.trajectory, Vessel.of_container(c), plant, limit=0.0, every=10)
 
     def open_plant(self, plan: ArmPlan, rows: int) -> ArmPlant:
         return ArmPlant(self.scenario, self.robot, plan, rows)

@@ -54,6 +54,11 @@ class Rig(Protocol):
 
     def plan(self) -> Plan: ...
 
+    def check_spill(self, plan: Plan) -> Any:
+        """The liquid's model on the planned motion, before anything starts: a `SpillMargin`, or
+        `bench.plant.spill_margin.SpillRefused` naming the time, the margin and the limit."""
+        ...
+
     def open_plant(self, plan: Plan, rows: int) -> Plant:
         """The plant at the plan's start, with room for `rows` per-cycle samples."""
         ...

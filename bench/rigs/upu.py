@@ -87,7 +87,8 @@ class UpuPlant:
             rec = dataclasses.replace(rec, t=rec.t - offset, surface_t=rec.surface_t - offset)
             keep = rec.t >= 0.0
             rec = dataclasses.replace(rec, **{f: getattr(rec, f)[keep] for f in
-                                              ("t", "plane_slope", "centre_slope", "tilt", "accel_world", "g_eff")})
+                                              ("t", "plane_slope", "centre_slope", "tilt", "accel_world", "g_eff",
+                                               "spill_margin", "spill_azimuth")})
         return UpuRun(scenario=sc, plan=plan, log=log, pose_actual=self.pose[:m], off_axis=self.off[:m],
                       loop_closure=self.loop[:m], ladle_frames=self.frames[:m], joint_values=self.joints[:m],
                       joint_names=self.names, setpoint_peaks=peaks, liquid=rec,
@@ -123,6 +124,18 @@ class UpuRig:
 
     def plan(self) -> UpuPlan:
         return plan_upu(self.scenario, self.robot)
+
+    def check_spill(self, plan: UpuPlan):
+        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit) if it would spill."""
+        from bench.plant.liquid import MultiModeSlosh
+        from bench.plant.spill_margin import Vessel, check_plan
+        from robots.upu.ladle import LADLE
+
+        sc, lm = self.scenario, self.scenario.ladle
+        plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
+                               density=lm.density, damping=sc.liquid.damping)
+        return check_plan(plan.trajectory, Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant,
+                          limit=0.0, offset=LADLE.cavity_bottom, every=10)
 
     def open_plant(self, plan: UpuPlan, rows: int) -> UpuPlant:
         return UpuPlant(self.scenario, self.robot, plan, rows)

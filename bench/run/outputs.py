@@ -12,6 +12,7 @@ from pathlib import Path
 
 from bench.rigs.base import rig_module
 from bench.run.pipeline import RunResult
+from bench.run.verdict import verdict
 
 
 def versions() -> dict[str, str]:
@@ -22,6 +23,21 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[dist] = "not installed"
     return out
+
+
+def _spill(result: RunResult) -> dict | None:
+    """The freeboard: measured in the plant on the actual motion (local runs), and in the model on the plan."""
+    from bench.plant.spill_margin import SpillMargin
+
+    planned = result.planned_spill
+    out = {"planned_min_margin_m": None if planned is None else planned.minimum,
+           "planned_time_s": None if planned is None else planned.time_of_minimum}
+    liquid = getattr(result.record, "liquid", None)
+    if liquid is None or liquid.spill_margin is None or not len(liquid.t):
+        return out | {"min_margin_m": None, "model": "not measured (no plant in this process)"}
+    limit = result.scenario.accept.spill_margin if result.scenario.accept else None
+    measured = SpillMargin(liquid.t, liquid.spill_margin, liquid.spill_azimuth, 0.0 if limit is None else limit)
+    return measured.as_dict() | out | {"model": "plant: all modes plus static part, actual tilt, along the wall"}
 
 
 def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) -> dict:
@@ -39,6 +55,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
     sim_time = float(log.t[-1]) if len(log.t) else 0.0
     head = {
         "scenario": sc.name, "scenario_file": sc.file, "scenario_sha256": sc.sha256, "robot": sc.meta.robot,
+        "overrides": list(sc.overrides),
         "driver": opts.driver, "drives": (opts.drives or "local") if opts.driver == "can" else None,
         "channel": (opts.channel or "virtual") if opts.driver == "can" else None, "options": opts.as_dict(),
         "axes": [a.name for a in result.robot.axes],
@@ -59,6 +76,15 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
 
         doc["bus_log"] = diag.bus_log.name
         doc["dry_run"] = dry_run_report(diag.bus_log)
+        if not diag.paced:      # an as-fast-as-possible run: its stamps are no cycle, so no period or jitter
+            sync = doc["dry_run"]["sync"]
+            doc["dry_run"]["sync"] = {"count": sync["count"], "nominal_period": sync["nominal_period"],
+                                      "paced": False, "note": "unpaced run: frame stamps are the host's wall "
+                                      "clock of an as-fast-as-possible loop; period, jitter and missed cycles "
+                                      "are reported for --realtime runs only"}
         doc["fault"] = fault_report(diag)
+    doc["spill"] = _spill(result)
+    rows = verdict(result, doc)
+    doc["verdict"] = {"passed": all(r.passed for r in rows), "gates": [r.as_dict() for r in rows]}
     (stage / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
     return doc

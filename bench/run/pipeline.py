@@ -2,6 +2,7 @@
 
     scenario -> rig.plan() (planner: path, tilt, timing; robot: IK per sample, named errors)
              -> check_setpoint_stream (the whole stream against the robot's axes, before anything starts)
+             -> rig.check_spill() (the liquid's model on the planned motion: a plan that spills is refused)
              -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the level sensors)
              -> open_driver(options.driver, DriveRequest) (sim | can: local drives on this plant, or remote)
              -> run_setpoints (enable, one setpoint per cycle, the robot's interlock on every write, quick stop)
@@ -42,6 +43,7 @@ class RunResult:
     stream_peaks: dict[str, np.ndarray]
     record: Any | None             # the robot's record with plant truth (ArmRun, UpuRun); None: remote drives
     diagnostics: Diagnostics
+    planned_spill: Any = None      # bench.plant.spill_margin.SpillMargin of the plan in the liquid's model
 
     @property
     def bus_log(self) -> Path | None:
@@ -58,6 +60,7 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
     plan = rig.plan()
     robot = rig.robot
     peaks = check_setpoint_stream(plan.control_t, plan.q, robot.axes)
+    planned_spill = rig.check_spill(plan)      # refuses a plan whose liquid would go over the rim
     stream = plan.q[1:]          # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
     plant = None if options.remote else rig.open_plant(plan, rows)
@@ -89,4 +92,4 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
     with hold_signals(held_signals if held_signals is not None else []):
         record = None if plant is None else plant.finish(log, robot.urdf_text(), peaks, options.driver, got)
     return RunResult(scenario=sc, options=options, robot=robot, plan=plan, log=log, levels=got, stream_peaks=peaks,
-                     record=record, diagnostics=diagnostics)
+                     record=record, diagnostics=diagnostics, planned_spill=planned_spill)

@@ -1,4 +1,5 @@
-"""A one-line progress bar on stderr for runs that take longer than a second of wall time."""
+"""A one-line progress bar on stderr for runs that take longer than a second of wall time, on a terminal only:
+into a file or a CI log it would be a wall of carriage returns, so there the CLI prints a plain line per stage."""
 
 from __future__ import annotations
 
@@ -17,8 +18,12 @@ class Progress:
         self._t0 = time.perf_counter()
         self._last = -1.0
         self.drawn = False
+        isatty = getattr(self.stream, "isatty", None)
+        self.enabled = bool(isatty and isatty())
 
     def __call__(self, sim_time: float) -> None:
+        if not self.enabled:
+            return
         now = time.perf_counter()
         if now - self._t0 < self.delay or now - self._last < 0.2:
             return

@@ -15,10 +15,10 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 
 from robots.arm.ur5e import UR5E, ArmSpec
 from robots.arm.urdf import DEFAULT_URDF_PATH
+from robots.pybullet_quiet import pb
 from robots.stepping import GRAVITY
 
 PHYSICS_STEP = 1.0 / 1000.0  # s

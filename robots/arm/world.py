@@ -16,9 +16,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 
 from robots.arm.pybullet_arm import PyBulletArm
+from robots.pybullet_quiet import pb
 from robots.stepping import SteppedWorld
 
 

@@ -12,9 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
 
 from robots.errors import KinematicsError
+from robots.pybullet_quiet import pb
 from robots.stepping import GRAVITY
 from robots.upu.geometry import ACTUATORS, GEOMETRY
 from robots.upu.kinematics import as_pose, leg_joints

@@ -9,8 +9,8 @@ motion, not the plan.
 from __future__ import annotations
 
 import numpy as np
-import pybullet as pb
 
+from robots.pybullet_quiet import pb
 from robots.stepping import SteppedWorld
 from robots.upu.geometry import ACTUATORS
 from robots.upu.kinematics import inverse_kinematics

@@ -29,7 +29,7 @@ def test_sigint_mid_can_run_stops_every_drive_and_keeps_every_file(tmp_path: Pat
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "stopped by SIGINT" in err and "Traceback" not in err
-    run = tmp_path / "water_tank"
+    run = tmp_path / "water_tank" / "latest"
     summary = json.loads((run / "summary.json").read_text())
     assert summary["interrupted_by"] == "SIGINT" and 0.0 < summary["duration_s"] < 20.0
     assert RrdReader(run / summary["recording"]).recordings(), "the .rrd must open"

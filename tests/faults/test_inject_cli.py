@@ -22,7 +22,7 @@ def test_bench_run_with_an_injected_fault_ends_with_the_fault_named_and_its_outp
     err = [ln for ln in proc.stderr.splitlines() if ln.startswith("bench run:")]
     # the reason is whatever the master saw first: a dropped TPDO ("missing after SYNC"), normally
     assert len(err) == 1 and "injected drop:0.1" in err[0] and "quick-stopped" in err[0], proc.stderr[-2000:]
-    run_dir = out / "water_tank"
+    run_dir = out / "water_tank" / "latest"
     summary = json.loads((run_dir / "summary.json").read_text())
     fault = summary["fault"]
     assert fault["fault"].startswith("drop") and fault["latency_from_cause_cycles"] <= 3

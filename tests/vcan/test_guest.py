@@ -36,7 +36,7 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     from drivers.can.layout import BusLayout, layout_path
     from drivers.can.log_decode import decode_cycles
 
-    run = guest_run.results_dir / f"{scenario}_remote" / scenario
+    run = guest_run.results_dir / f"{scenario}_remote" / scenario / "latest"
     log = run / "bus.log"
     assert log.exists(), f"the guest left no {scenario} bus log in {run}"
     summary = json.loads((run / "summary.json").read_text())

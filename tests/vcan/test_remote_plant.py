@@ -54,9 +54,9 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
         if drives.poll() is None:
             drives.terminate()
             drives.wait(10)
-    s = json.loads((results / "water_tank" / "summary.json").read_text())
+    s = json.loads((results / "water_tank" / "latest" / "summary.json").read_text())
     assert s["cycles"] == 50 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
-    assert (results / "water_tank" / "bus.log").stat().st_size > 0
+    assert (results / "water_tank" / "latest" / "bus.log").stat().st_size > 0
 
 
 def short_pouring(path: Path) -> Path:
@@ -92,6 +92,6 @@ def test_pouring_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path
         if drives.poll() is None:
             drives.terminate()
             drives.wait(10)
-    s = json.loads((results / "pouring" / "summary.json").read_text())
+    s = json.loads((results / "pouring" / "latest" / "summary.json").read_text())
     assert s["cycles"] == 300 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
     assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0

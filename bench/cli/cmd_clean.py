@@ -1,0 +1,25 @@
+"""`bench clean --keep N [--root DIR]`: remove all but the newest N runs of each scenario."""
+
+from __future__ import annotations
+
+import argparse
+
+NAME = "clean"
+HELP = "remove all but the newest N runs of each scenario under runs/"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--keep", type=int, required=True, help="runs to keep per scenario (>= 0)")
+    p.add_argument("--root", default="runs", help="where the runs are (default runs/)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from bench.cli import CliError
+    from bench.run.folder import clean_runs
+
+    try:
+        gone = clean_runs(args.root, args.keep)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+    print(f"removed {len(gone)} folder(s) under {args.root}/")
+    return 0
