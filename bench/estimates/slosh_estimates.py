@@ -46,3 +46,16 @@ def estimate(sc, traj: Trajectory, rec: LiquidRecord) -> SloshEstimates:
     return SloshEstimates(t=rec.t, model=model, formula38=phi_formula38(dp1, dp2, bp),
                           two_point=phi_two_point(dp1, dp2, bp), true=np.arctan(rec.plane_slope),
                           centre=np.arctan(rec.slope[:, 0]))
+
+
+def slosh_labels(sc) -> dict[str, str]:
+    """What each slosh series of the summary is: its model, equation and source (bench report's row names)."""
+    from planner.timing_methods import slosh_params
+
+    p = slosh_params(sc)
+    which = "the container's first mode" if sc.timing.slosh_params == "container" else "the paper's"
+    return {"model": f"pendulum eq. 19 (linearised, angle to the wall), planned motion, l_f = {p.length * 1e3:.1f} "
+                     f"mm ({which})",
+            "formula38": "formula 38 as printed (level sensors)", "two_point": "two-point slope (level sensors)",
+            "true": "plant truth: mean surface tilt (least-squares plane)",
+            "centre": "plant: surface slope at the centre"}

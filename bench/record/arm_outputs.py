@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bench.estimates.slosh_estimates import slosh_labels
 from bench.record.arm_plots import plot_acceleration, plot_container_tracking, plot_slosh
 from bench.record.arm_recording import VIEW_NAMES, record_arm_run
 from bench.rigs.arm import ArmRun
@@ -19,19 +20,6 @@ def write_joint_csv(path: Path, run: ArmRun) -> None:
         ["container_x_m", "container_y_m", "container_z_m"]
     data = np.column_stack([run.log.t, run.log.demand, run.log.position, run.container_actual[:, :3, 3]])
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
-
-
-def slosh_labels(sc) -> dict[str, str]:
-    """What each slosh series of the summary is: its model, equation and source (bench report's row names)."""
-    from planner.timing_methods import slosh_params
-
-    p = slosh_params(sc)
-    which = "the container's first mode" if sc.timing.slosh_params == "container" else "the paper's"
-    return {"model": f"pendulum eq. 19 (linearised, angle to the wall), planned motion, l_f = {p.length * 1e3:.1f} "
-                     f"mm ({which})",
-            "formula38": "formula 38 as printed (level sensors)", "two_point": "two-point slope (level sensors)",
-            "true": "plant truth: mean surface tilt (least-squares plane)",
-            "centre": "plant: surface slope at the centre"}
 
 
 def summary(run: ArmRun, wall_time: float) -> dict:

@@ -78,7 +78,7 @@ class RerunRecorder:
     def log_urdf(self, urdf_path: Path, prefix: str) -> rru.UrdfTree:
         """Log the model's geometry and static transforms once; joints are animated by `log_joint_columns`."""
         tree = rru.UrdfTree.from_file_path(str(urdf_path), entity_path_prefix=prefix)
-        tree.log_urdf_to_recording(self.rec)
+        tree.log_to_recording(self.rec)
         self._trees[prefix] = tree
         return tree
 
@@ -112,12 +112,14 @@ class RerunRecorder:
                                         colors=np.tile(np.asarray(color, dtype=np.uint8), (n, 1)),
                                         radii=np.full(n, radius)))
 
-    def log_point_clouds_over_time(self, entity: str, t: np.ndarray, clouds: np.ndarray, colors: np.ndarray,
-                                   radius: float) -> None:
-        """A cloud of P points per time sample (e.g. the free surface): clouds (S, P, 3), colors (S, P, 3)."""
-        s, p = clouds.shape[:2]
-        cols = rr.Points3D.columns(positions=clouds.reshape(-1, 3), colors=colors.reshape(-1, 3).astype(np.uint8),
-                                   radii=np.full(s * p, radius)).partition([p] * s)
+    def log_mesh_over_time(self, entity: str, t: np.ndarray, vertices: np.ndarray, triangles: np.ndarray,
+                           colors: np.ndarray) -> None:
+        """A triangle mesh whose vertices move: vertices (S, P, 3) and colors (S, P, 3) per time sample, the
+        triangles (T, 3) fixed (logged once, static)."""
+        s, p = vertices.shape[:2]
+        self.rec.log(entity, rr.Mesh3D.from_fields(triangle_indices=triangles), static=True)
+        cols = rr.Mesh3D.columns(vertex_positions=vertices.reshape(-1, 3),
+                                 vertex_colors=colors.reshape(-1, 3).astype(np.uint8)).partition([p] * s)
         self.rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(t, dtype=float))],
                               columns=cols)
 

@@ -48,7 +48,7 @@ def record_upu(rrd_path: Path, duration: float = 10.0, path: Callable = demo_pat
     rec = rr.RecordingStream(application_id)
     rec.save(str(rrd_path))
     tree = rru.UrdfTree.from_file_path(str(URDF_PATH), entity_path_prefix=PREFIX)
-    tree.log_urdf_to_recording(rec)
+    tree.log_to_recording(rec)
     index = [rr.TimeColumn(TIMELINE, duration=t)]
     for name in joints[0]:
         joint = tree.get_joint_by_name(name)

@@ -11,7 +11,7 @@ import numpy as np
 
 from bench.estimates.ladle_slosh import ladle_mode_params
 from bench.record.upu_plots import plot_acceleration, plot_path_xz, plot_slosh, plot_tilt
-from bench.record.upu_recording import record_upu_run
+from bench.record.upu_recording import VIEW_NAMES, record_upu_run
 from bench.rigs.upu import UpuRun
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.stepping import GRAVITY
@@ -83,7 +83,7 @@ def summary(run: UpuRun, wall_time: float) -> dict:
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
         "review": {"root_frame": "base", "carried_frame": "ladle",
                    "planned_end_position_m": [float(v) for v in traj.position[-1]],
-                   "views": ["3D scene", "slosh angle", "acceleration", "ladle tilt", "following errors"]},
+                   "views": list(VIEW_NAMES)},
         "peak_phi_model_rad": slosh["model"]["peak"],
         "peak_phi_true_rad": slosh["true"]["peak"],
         "residual_phi_true_rad": slosh["true"]["residual"],

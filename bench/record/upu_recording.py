@@ -11,6 +11,8 @@ import numpy as np
 import rerun.blueprint as rrb
 
 from bench.record.recorder import RerunRecorder
+from bench.record.surface import log_surface_mesh
+from bench.record.views import scene_view, series_view
 from bench.rigs.upu import UpuRun
 from robots.upu.geometry import ACTUATORS
 from robots.upu.urdf import URDF_PATH
@@ -21,17 +23,34 @@ WORLD_ENTITIES = ("world/planned_path", "world/platform_actual", "world/cup", "w
                   "world/liquid_surface")
 
 
-def default_blueprint() -> rrb.Blueprint:
+VIEW_NAMES = ("3D scene", "slosh angle [rad]", "acceleration [m/s^2]", "ladle tilt [deg]",
+              "following errors, legs 1-3 [mm]", "following error, leg-4 base [deg]", "platform position [mm]",
+              "platform rotation [deg]", "spill margin [mm]")
+
+
+def default_blueprint(run: UpuRun) -> rrb.Blueprint:
+    """The whole mechanism in view (base, legs, platform, ladle and cup, from the front and above); one unit per
+    panel, the legend above the data."""
+    eye = rrb.EyeControls3D(position=[1.9, -2.6, 0.4], look_target=[0.0, 0.0, -0.45], eye_up=[0.0, 0.0, 1.0])
+    fe = run.log.following_error
+    traj, liq = run.plan.trajectory, run.liquid
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Spatial3DView(name="3D scene", origin="/"),
+            scene_view(eye, spacing=0.1),
             rrb.Vertical(
-                rrb.TimeSeriesView(name="slosh angle", origin="/plots/slosh"),
-                rrb.TimeSeriesView(name="acceleration", origin="/plots/acceleration"),
-                rrb.TimeSeriesView(name="ladle tilt", origin="/plots/tilt"),
-                rrb.TimeSeriesView(name="following errors", origin="/plots/following_error"),
-                rrb.TimeSeriesView(name="platform vs IK pose", origin="/plots/tracking_error"),
-                rrb.TimeSeriesView(name="loop closure", origin="/plots/loop_closure"),
+                series_view(VIEW_NAMES[1], "/plots/slosh", list(run.slosh.series().values())),
+                series_view(VIEW_NAMES[2], "/plots/acceleration", [traj.acceleration[:, [0, 2]],
+                                                                   liq.accel_world[:, [0, 2]]]),
+                series_view(VIEW_NAMES[3], "/plots/tilt", [np.degrees(traj.tilt), np.degrees(run.pose_actual[:, 3])]),
+                series_view(VIEW_NAMES[4], "/plots/following_error_mm", [fe[:, :3] * 1e3], floor_span=1e-6),
+                series_view(VIEW_NAMES[5], "/plots/following_error_deg", [np.degrees(fe[:, 3])], floor_span=1e-6),
+                series_view(VIEW_NAMES[6], "/plots/position_mm", [run.position_error * 1e3,
+                                                                  run.loop_closure[:, 0] * 1e3], floor_span=1e-6),
+                series_view(VIEW_NAMES[7], "/plots/rotation_deg", [np.degrees(run.tilt_error),
+                                                                   np.degrees(run.off_axis),
+                                                                   np.degrees(run.loop_closure[:, 1])],
+                            floor_span=1e-6),
+                series_view(VIEW_NAMES[8], "/plots/spill", [liq.spill_margin * 1e3]),
             ),
             column_shares=[3, 2],
         ),
@@ -59,26 +78,18 @@ def log_scene(rec: RerunRecorder, run: UpuRun) -> None:
 
 
 def log_surface(rec: RerunRecorder, run: UpuRun) -> None:
-    """The equivalent cylinder's free surface in the world, on the ladle's actual pose, coloured by height (blue
-    below the still level, red above; full scale +-20 mm)."""
+    """The equivalent cylinder's free surface as a mesh on the ladle's actual pose, coloured by height (full
+    scale +-20 mm)."""
     liq = run.liquid
-    fill = run.scenario.ladle.fill_depth
     idx = np.clip(np.searchsorted(run.log.t, liq.surface_t), 0, len(run.log.t) - 1)
-    frames = run.ladle_frames[idx]
-    n = liq.surface_points.shape[0]
-    local = np.concatenate([np.broadcast_to(liq.surface_points, (len(idx), n, 2)),
-                            (fill + liq.surface_height)[..., None]], axis=2) + liq.bottom_offset
-    world = np.einsum("sij,spj->spi", frames[:, :3, :3], local) + frames[:, None, :3, 3]
-    u = np.clip(liq.surface_height / 0.02, -1.0, 1.0)[..., None]
-    colors = np.where(u > 0, (1 - u) * np.array([90, 170, 255]) + u * np.array([255, 60, 40]),
-                      (1 + u) * np.array([90, 170, 255]) - u * np.array([20, 40, 160]))
-    rec.log_point_clouds_over_time("world/liquid_surface", liq.surface_t, world, colors, radius=0.005)
+    log_surface_mesh(rec, "world/liquid_surface", liq.surface_t, liq.surface_points, liq.surface_height,
+                     run.scenario.ladle.fill_depth, run.ladle_frames[idx], offset=liq.bottom_offset, full_scale=0.02)
 
 
 def log_series(rec: RerunRecorder, run: UpuRun) -> None:
     t, traj, liq = run.log.t, run.plan.trajectory, run.liquid
-    labels = {"model": "pendulum, paper l_f = 0.04 m", "ladle_mode": "pendulum at the ladle's first mode",
-              "true": "plant: mean surface tilt", "centre": "plant: slope at centre"}
+    labels = {"model": "eq. 19, paper l_f 40 mm (plan)", "ladle_mode": "eq. 19, ladle mode (plan)",
+              "true": "plant: mean tilt", "centre": "plant: centre slope"}
     for name, values in run.slosh.series().items():
         rec.log_scalars(f"plots/slosh/{name}", run.slosh.t, values, name=f"{labels[name]} [rad]")
     for axis, col in (("x", 0), ("z", 2)):
@@ -91,18 +102,22 @@ def log_series(rec: RerunRecorder, run: UpuRun) -> None:
     for k, name in enumerate(ACTUATORS):
         prismatic = name.endswith("_p")
         scale, unit = (1e3, "mm") if prismatic else (np.degrees(1.0), "deg")
-        rec.log_scalars(f"plots/following_error/{name}", t, run.log.following_error[:, k] * scale,
+        rec.log_scalars(f"plots/following_error_{unit}/{name}", t, run.log.following_error[:, k] * scale,
                         name=f"{name} [{unit}]")
-    rec.log_scalars("plots/tracking_error/position", t, run.position_error * 1e3, name="|position| [mm]")
-    rec.log_scalars("plots/tracking_error/tilt", t, np.degrees(run.tilt_error), name="|tilt| [deg]")
-    rec.log_scalars("plots/tracking_error/off_axis", t, np.degrees(run.off_axis), name="off-axis rotation [deg]")
-    rec.log_scalars("plots/loop_closure/position", t, run.loop_closure[:, 0] * 1e3, name="position [mm]")
-    rec.log_scalars("plots/loop_closure/rotation", t, np.degrees(run.loop_closure[:, 1]), name="rotation [deg]")
+    rec.log_scalars("plots/position_mm/ik_pose", t, run.position_error * 1e3, name="|platform - IK pose| [mm]")
+    rec.log_scalars("plots/position_mm/loop_closure", t, run.loop_closure[:, 0] * 1e3,
+                    name="worst loop closure [mm]")
+    rec.log_scalars("plots/rotation_deg/tilt", t, np.degrees(run.tilt_error), name="|tilt - IK tilt| [deg]")
+    rec.log_scalars("plots/rotation_deg/off_axis", t, np.degrees(run.off_axis), name="off-axis rotation [deg]")
+    rec.log_scalars("plots/rotation_deg/loop_closure", t, np.degrees(run.loop_closure[:, 1]),
+                    name="worst loop closure [deg]")
+    rec.log_scalars("plots/spill/margin", liq.t, liq.spill_margin * 1e3,
+                    name="lowest freeboard along the wall to the rim (plant) [mm]")
 
 
 def record_upu_run(run: UpuRun, rrd_path: Path) -> Path:
     rec = RerunRecorder(rrd_path, application_id="pourbench")
-    rec.log_blueprint(default_blueprint())
+    rec.log_blueprint(default_blueprint(run))
     rec.log_urdf(URDF_PATH, UPU_PREFIX)
     rec.log_joint_columns(UPU_PREFIX, run.log.t, run.joint_names, run.joint_values)
     log_scene(rec, run)

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rerun.experimental import ViewerClient
+from rerun import Viewer as ViewerClient  # rerun >= 0.46: the scripted viewer (was experimental.ViewerClient)
 
 WINDOW = "1600x1000"
 TIMELINE = "sim_time"
