@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from bench.record.plot_common import plot_planned_vs_actual_acceleration  # noqa: E402
+from bench.record.plot_common import legend_below, plot_planned_vs_actual_acceleration  # noqa: E402
 from bench.rigs.arm import ArmRun  # noqa: E402
 
 
@@ -24,15 +24,15 @@ def plot_container_tracking(run: ArmRun, path: Path) -> None:
     ax1.set_ylabel("z [mm]")
     ax1.set_aspect("equal")
     ax1.set_title("container frame, world XZ plane")
-    ax1.legend()
+    legend_below(ax1)
     ax2.plot(run.log.t, run.container_error * 1e3, color="C3")
-    ax2.axvline(traj.arrival, color="0.5", ls="--", lw=1)
+    ax2.axvline(traj.arrival, color="0.5", ls="--", lw=1, label="arrival (plan)")
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel("|actual - planned| [mm]")
     ax2.set_title(f"tracking error (peak {run.container_error.max() * 1e3:.3f} mm)")
     fig.suptitle(f"{run.scenario.name}: {run.scenario.meta.description}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -44,15 +44,15 @@ def plot_slosh(run: ArmRun, path: Path) -> None:
     ax.plot(s.t, s.formula38, color="C3", lw=1, label="formula 38 as printed: arctan((dp2-dp1)/(Bp/2))")
     ax.plot(s.t, s.two_point, color="C0", lw=1, label="two-point: arctan((dp2-dp1)/Bp)")
     ax.plot(s.t, s.true, color="C2", lw=1.2, ls="--", label="plant: mean surface tilt (truth)")
-    ax.axvline(run.plan.trajectory.arrival, color="0.5", ls=":", lw=1)
+    ax.axvline(run.plan.trajectory.arrival, color="0.5", ls=":", lw=1, label="arrival (plan)")
     ax.text(run.plan.trajectory.arrival, ax.get_ylim()[1] * 0.9, " arrival", color="0.4", fontsize=8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("slosh angle [rad]")
     ax.set_title(f"{run.scenario.name}: slosh angle (cf. the paper's Fig. 16)")
-    ax.legend(fontsize=8, loc="upper right")
+    legend_below(ax)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 

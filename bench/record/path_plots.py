@@ -9,9 +9,10 @@ from pathlib import Path as FsPath
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 import numpy as np  # noqa: E402
 
+from bench.record.plot_common import legend_below  # noqa: E402
 from planner.path.curve import Path  # noqa: E402
 from planner.path.layout import DEG, MM, PathCase  # noqa: E402
 
@@ -37,9 +38,9 @@ def plot_paths(case: PathCase, paths: Sequence[tuple[str, Path]], out: FsPath,
     ax.set_xlabel("ox (mm)")
     ax.set_ylabel("oz (mm)")
     ax.set_title(f"Planned paths, case '{case.name}'")
-    ax.legend(fontsize=7, loc="upper left")
+    legend_below(ax)
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return out
 
@@ -56,8 +57,8 @@ def plot_tilt(case: PathCase, paths: Sequence[tuple[str, Path]], out: FsPath, ax
     ax.set_xlabel(f"o{axis} (mm)")
     ax.set_ylabel("tilt gamma (deg)")
     ax.set_title(f"Tilt against {axis}, case '{case.name}'")
-    ax.legend(fontsize=7)
+    legend_below(ax)
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return out

@@ -13,6 +13,11 @@ from bench.plant.liquid_rig import LiquidRecord  # noqa: E402
 from planner.trajectory import Trajectory  # noqa: E402
 
 
+def legend_below(ax, ncol: int = 2) -> None:
+    """The legend under the axes, outside the data (the figure is saved with bbox_inches="tight")."""
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=ncol, fontsize=8, frameon=False)
+
+
 def plot_planned_vs_actual_acceleration(traj: Trajectory, liq: LiquidRecord, title: str, planned: str, actual: str,
                                         path: Path) -> None:
     """Planned acceleration (wide, pale) against what PyBullet did (thin), x and z, like the paper's Fig. 13."""
@@ -23,8 +28,8 @@ def plot_planned_vs_actual_acceleration(traj: Trajectory, liq: LiquidRecord, tit
     ax.set_xlabel("t [s]")
     ax.set_ylabel("acceleration [m/s^2]")
     ax.set_title(title)
-    ax.legend(fontsize=8, ncol=2)
+    legend_below(ax)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)

@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from bench.record.plot_common import legend_below  # noqa: E402
 from planner.corrected_profiles import corrected_piecewise_unit, water_tank_global_unit  # noqa: E402
 from planner.paper_profiles import paper_global_unit, paper_piecewise_unit  # noqa: E402
 from planner.timing_study import Row  # noqa: E402
@@ -28,13 +29,13 @@ def fig12(path: Path) -> None:
         axes[0, col].set_title(f"{title}: unit acceleration")
         axes[1, col].plot(TAU, poly(TAU), label="s")
         axes[1, col].plot(TAU, poly(TAU, 1), label="v")
-        axes[1, col].legend()
+        legend_below(axes[1, col])
         axes[1, col].set_xlabel("unit time tau")
         for ax in axes[:, col]:
             ax.grid(alpha=0.3)
     fig.suptitle("Fig. 12: global acceleration planning (degree 15 in s, 13 in a)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -46,15 +47,15 @@ def fig13(path: Path) -> None:
                                strict=True):
             ax.plot(TAU, poly(TAU, k), label=label)
             ax.set_title(name)
-    axes[2].axhline(1.0, color="k", lw=0.6, ls="--")
-    axes[1].axhline(0.0, color="k", lw=0.6)
+    axes[2].axhline(1.0, color="k", lw=0.6, ls="--", label="1")
+    axes[1].axhline(0.0, color="k", lw=0.6, label="0")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.set_xlabel("unit time tau")
-    axes[0].legend()
+    legend_below(axes[0])
     fig.suptitle("Fig. 13: piecewise acceleration planning (A_max 14.11 paper, 13.07 corrected)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -64,16 +65,16 @@ def phi_plot(path: Path, rows: Sequence[Row], phi_max: float, names: Sequence[st
     fig, axes = plt.subplots(len(keep), 1, figsize=(10, 1.9 * len(keep) + 0.6), sharex=True, squeeze=False)
     for ax, r in zip(axes[:, 0], keep, strict=True):
         ax.plot(r.run.t, r.run.phi, lw=1.0)
-        ax.axhline(phi_max, color="r", lw=0.7, ls="--")
+        ax.axhline(phi_max, color="r", lw=0.7, ls="--", label="+-phi_max")
         ax.axhline(-phi_max, color="r", lw=0.7, ls="--")
-        ax.axvline(r.run.arrival, color="k", lw=0.7, ls=":")
+        ax.axvline(r.run.arrival, color="k", lw=0.7, ls=":", label="arrival")
         ax.set_ylabel("phi (rad)")
         ax.set_title(f"{r.name}: motion {r.duration:.2f} s, peak {r.peak_motion:.3f}, residual {r.residual:.3f} rad",
                      fontsize=9)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t from motion start (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 

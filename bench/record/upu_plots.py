@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from bench.record.plot_common import plot_planned_vs_actual_acceleration  # noqa: E402
+from bench.record.plot_common import legend_below, plot_planned_vs_actual_acceleration  # noqa: E402
 from bench.rigs.upu import UpuRun  # noqa: E402
 
 MM = 1e3  # mm per m, for axis labels
@@ -41,20 +41,20 @@ def plot_path_xz(run: UpuRun, path: Path) -> None:
     ax1.set_xlabel("ox [mm]")
     ax1.set_ylabel("oz [mm]")
     ax1.set_title("tilt centre o_r, fixed frame O-XZ")
-    ax1.legend(fontsize=7, loc="lower right")
+    legend_below(ax1)
     t = run.log.t
     ax2.plot(t, run.position_error * MM, color="C3", label="|position - IK pose| [mm]")
     ax2.plot(t, np.degrees(run.tilt_error), color="C1", label="|tilt - IK tilt| [deg]")
     ax2.plot(t, run.loop_closure[:, 0] * MM, color="C2", label="loop closure [mm]")
-    ax2.axvline(traj.arrival, color="0.5", ls="--", lw=1)
+    ax2.axvline(traj.arrival, color="0.5", ls="--", lw=1, label="arrival (plan)")
     ax2.set_xlabel("t [s]")
     ax2.set_title(f"tracking (peak {run.position_error.max() * MM:.3f} mm, "
                   f"{np.degrees(run.tilt_error.max()):.4f} deg)")
-    ax2.legend(fontsize=7)
+    legend_below(ax2)
     ax2.grid(alpha=0.3)
     fig.suptitle(f"{run.scenario.name}: {run.scenario.meta.description}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -67,15 +67,15 @@ def plot_slosh(run: UpuRun, path: Path) -> None:
     ax.plot(s.t, s.ladle_mode, color="C1", lw=1.2, label="pendulum at the ladle cylinder's first mode")
     ax.plot(s.t, s.true, color="C2", lw=1.2, ls="--", label="plant: mean surface tilt (actual motion)")
     arrival = run.plan.trajectory.arrival
-    ax.axvline(arrival, color="0.5", ls=":", lw=1)
+    ax.axvline(arrival, color="0.5", ls=":", lw=1, label="arrival (plan)")
     ax.text(arrival, ax.get_ylim()[1] * 0.9, " arrival", color="0.4", fontsize=8)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("slosh angle phi [rad]")
     ax.set_title(f"{run.scenario.name}: slosh angle to the horizontal")
-    ax.legend(fontsize=8, loc="upper right")
+    legend_below(ax)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -86,17 +86,17 @@ def plot_tilt(run: UpuRun, path: Path) -> None:
     ax1.plot(p.s * MM, np.degrees(p.tilt), ".", ms=2, color="0.5", label="planner (0.1 deg levels)")
     ax1.set_xlabel("path length s [mm]")
     ax1.set_ylabel("tilt gamma [deg]")
-    ax1.legend(fontsize=8)
+    legend_below(ax1)
     ax1.grid(alpha=0.3)
     ax2.plot(traj.t, np.degrees(traj.tilt), lw=2.5, color="0.7", label="planned gamma(s(t))")
     ax2.plot(run.log.t, np.degrees(run.pose_actual[:, 3]), lw=1, color="C0", label="actual (PyBullet)")
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel("tilt gamma [deg]")
-    ax2.legend(fontsize=8)
+    legend_below(ax2)
     ax2.grid(alpha=0.3)
     fig.suptitle(f"{run.scenario.name}: ladle tilt (paper sec. 5.2.2)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
