@@ -43,3 +43,24 @@ def test_a_signal_mid_run_stops_the_drives_and_keeps_every_file(tmp_path: Path, 
     assert verify.returncode == 0, verify.stderr
     # drives stopped first: after the signal the joints stop moving (quick stop holds the actual position)
     assert np.max(np.abs(data[-1, 7:13] - data[-2, 7:13])) < np.radians(0.05)
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.5, 0.8, 1.2, 1.8, 2.6])
+def test_ctrl_c_at_any_instant_is_one_line_and_never_half_a_run(tmp_path: Path, delay: float) -> None:
+    """SIGINT at instants spread over the imports, planning, the loop and the writing: exit 130 (or 0 if the run
+    was already done), no traceback, and either no run folder at all or a complete one. (The interpreter's own
+    start-up, before any bench code runs, is Python's: a signal there prints Python's own message.)"""
+    cmd = [sys.executable, "-m", "bench", "run", "water_tank", "--out", str(tmp_path)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _out, err = proc.communicate(timeout=120)
+    assert proc.returncode in (130, 0), err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    if proc.returncode == 130:
+        assert any("SIGINT" in line for line in err.splitlines()), err
+    runs = [p for p in (tmp_path / "water_tank").glob("*") if not p.is_symlink()]
+    assert not [p for p in runs if p.name.startswith(".staging")], "a staging folder was left"
+    for run in runs:                          # whatever was kept is whole
+        summary = json.loads((run / "summary.json").read_text())
+        assert (run / summary["recording"]).is_file() and (run / "joint_trajectory.csv").is_file()

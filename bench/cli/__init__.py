@@ -43,23 +43,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code: a named error is one line and 2, Ctrl-C
-    anywhere is one line and 130 (a run's own handlers stop the drives first), never a traceback."""
-    from scenarios import ScenarioError  # the scenario layer's one named error
-
-    command = "run"
+    anywhere (imports included) is one line and 130 (a run's own handlers stop the drives first), never a
+    traceback."""
     try:
-        args = build_parser().parse_args(argv)
-        command = args.command
-        return int(args._run(args))
-    except (CliError, ScenarioError) as exc:
-        print(f"bench {command}: {exc}", file=sys.stderr)
-        return 2
+        return _dispatch(argv)
     except KeyboardInterrupt:     # Ctrl-C outside a run's own handling (start-up, a subcommand without one)
-        print(f"bench {command}: interrupted (SIGINT)", file=sys.stderr)
+        print("bench: interrupted (SIGINT)", file=sys.stderr)
         return 130
     except BrokenPipeError:       # `bench ... | head`: the reader left; nothing more to say
         sys.stderr.close()
         return 0
+
+
+def _dispatch(argv: Sequence[str] | None) -> int:
+    from scenarios import ScenarioError  # the scenario layer's one named error
+
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args._run(args))
+    except (CliError, ScenarioError) as exc:
+        print(f"bench {args.command}: {exc}", file=sys.stderr)
+        return 2
 
 
 def not_built(command: str, issue: str) -> int:
