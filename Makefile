@@ -21,7 +21,7 @@ viewer-deps:
 
 run: $(STAMP) viewer-deps
 	$(BIN)/bench run $(SCENARIO)
-	$(BIN)/bench view runs/$(SCENARIO)
+	$(BIN)/bench view runs/$(SCENARIO)/latest
 
 # Real SocketCAN for the `vcan` tests (tests/vcan/README.md): without a native vcan0, the suite
 # boots a small qemu guest (Debian kernel + busybox initramfs, cached in .cache/vcan-guest/).
@@ -33,6 +33,12 @@ vcan-guest:
 
 vcan-test: $(STAMP) vcan-guest
 	$(BIN)/python -m pytest -q tests/vcan
+
+# The two-process CAN runs (plant in `bench drives --scenario`, master in `bench run --drives remote`) over the
+# guest's real vcan0, for a machine whose kernel has no CAN; the run folders stay in the printed results folder.
+.PHONY: vcan-demo
+vcan-demo: $(STAMP) vcan-guest
+	$(BIN)/python $(VCAN_GUEST) run tests/vcan/test_remote_plant.py
 
 test: $(STAMP) viewer-deps vcan-guest
 	$(BIN)/ruff check .
