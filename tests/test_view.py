@@ -27,11 +27,11 @@ def _pixels(path: Path) -> np.ndarray:
 
 
 def test_viewer_renders_the_run_and_every_check_passes(run_dir: Path) -> None:
-    rev = review_run(run_dir, times=[0.5, 2.7], views=["3D scene", "slosh angle"])
+    rev = review_run(run_dir, times=[0.5, 2.7], views=["3D scene", "slosh angle [rad]"])
     assert rev.failures == []
     assert rev.end_pose_error is not None and rev.end_pose_error < 1e-3
     shots = {p.name: p for p in rev.pictures}
-    assert set(shots) == {f"{v}_t{t}.png" for v in ("window", "3d_scene", "slosh_angle")
+    assert set(shots) == {f"{v}_t{t}.png" for v in ("window", "3d_scene", "slosh_angle_rad")
                           for t in ("000.50s", "002.70s")}
     for p in rev.pictures:
         px = _pixels(p)

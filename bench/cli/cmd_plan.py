@@ -8,6 +8,8 @@ import math
 import time
 from pathlib import Path
 
+from bench.cli import CliError
+
 NAME = "plan"
 HELP = "run the path planner (GA-IPSO) or the timing planner on a scenario and write its plots"
 
@@ -39,11 +41,10 @@ def run_timing(args: argparse.Namespace) -> int:
 
     sc = scenarios.load(args.scenario)
     if sc.path is None or sc.timing is None:
-        print(f"bench plan timing: scenario {sc.name!r} has no [path] or [timing] section")
-        return 2
+        raise CliError(f"scenario {sc.name!r} has no [path] or [timing] section (`plan timing` times the arm's "
+                       "segment path, e.g. water_tank)")
     if not (0.0 < args.phi_max <= 1.0):
-        print(f"bench plan timing: --phi-max = {args.phi_max}: must be in (0, 1] rad")
-        return 2
+        raise CliError(f"--phi-max = {args.phi_max}: must be in (0, 1] rad")
     out = Path(args.out or f"runs/{sc.name}/plan-timing")
     cfg = StudyConfig.from_scenario(sc, args.phi_max, args.phi_res)
     t0 = time.perf_counter()

@@ -25,13 +25,18 @@ BUILTIN = {"paper": PAPER_CASE, "crossing": CROSSING_CASE}
 
 
 class ProgressBar:
-    """One stderr line redrawn in place: iteration out of the cap, and the best fitness so far."""
+    """One stderr line redrawn in place: iteration out of the cap, and the best fitness so far; on a terminal only
+    (into a file or a CI log nothing is drawn)."""
 
     def __init__(self, total: int, label: str = "GA-IPSO", width: int = 30, stream: Any = None) -> None:
         # sys.stderr looked up now, not at import: a redirected stderr (pytest's capsys, a wrapper) is honoured
         self.total, self.label, self.width, self.stream = total, label, width, stream or sys.stderr
+        isatty = getattr(self.stream, "isatty", None)
+        self.enabled = bool(isatty and isatty())
 
     def __call__(self, k: int, best: float) -> None:
+        if not self.enabled:
+            return
         if k % 5 and k != self.total:
             return
         n = int(self.width * k / self.total)
@@ -39,8 +44,9 @@ class ProgressBar:
         self.stream.flush()
 
     def close(self) -> None:
-        self.stream.write("\n")
-        self.stream.flush()
+        if self.enabled:
+            self.stream.write("\n")
+            self.stream.flush()
 
 
 def case_and_params(section: Any) -> tuple[PathCase, PlannerParams, str, int, Any]:
@@ -65,7 +71,13 @@ def run_path(args: Any) -> int:
         import scenarios
 
         sc = scenarios.load(name)
-        case, params, method, seed, predicate = case_and_params(getattr(sc, "path_plan", None))
+        if sc.path_plan is None:
+            from bench.cli import CliError
+
+            raise CliError(f"scenario {sc.name!r} has no [path_plan] (robot {sc.meta.robot!r}): `plan path` plans "
+                           f"the 4-UPU ladle's path; give a scenario with one (e.g. pouring) or a built-in case "
+                           f"({', '.join(sorted(BUILTIN))})")
+        case, params, method, seed, predicate = case_and_params(sc.path_plan)
         name = sc.name
     out = FsPath(args.out) if args.out else FsPath("runs") / name / "plan-path"
     out.mkdir(parents=True, exist_ok=True)

@@ -29,13 +29,13 @@ def main() -> int:
     runs = Path("runs")
     if bench(["run", "water_tank", "--out", str(runs)]) != 0:
         return 1
-    wt = runs / "water_tank"
+    wt = runs / "water_tank" / "latest"
     s = json.loads((wt / "summary.json").read_text())
     _render(wt, s["peak_slosh_time_s"], "water_tank")
     for png in ("slosh_phi.png", "acceleration.png", "container_tracking.png"):
         shutil.copy(wt / png, IMAGES / f"water_tank_{png}")
     if bench(["run", "pouring", "--out", str(runs)]) == 0:
-        po = runs / "pouring"
+        po = runs / "pouring" / "latest"
         s = json.loads((po / "summary.json").read_text())
         _render(po, 0.5 * (s.get("motion_start_s", 0.0) + s["arrival_s"]), "pouring")
     print(f"wrote {sorted(p.name for p in IMAGES.iterdir())}")
