@@ -29,7 +29,7 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
     columns = [log.t, log.demand, log.position, carried]
     header = (["t_s"] + [f"{a.name}_cmd_{a.unit}" for a in robot.axes] + [f"{a.name}_act_{a.unit}" for a in robot.axes]
               + [f"{robot.carried_link}_x_m", f"{robot.carried_link}_y_m", f"{robot.carried_link}_z_m"])
-    slosh = None
+    slosh, per = None, {}
     if result.levels is not None:
         bp = sc.container.sensor_spacing
         phi38 = phi_formula38(result.levels[:, 0], result.levels[:, 1], bp)
@@ -39,9 +39,13 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
         for k in range(2):
             rec.log_scalars(f"plots/levels/bus_dp{k + 1}", log.t, result.levels[:, k] * 1e3,
                             name=f"dp{k + 1} bus [mm]")
-        moving = log.t <= plan.trajectory.arrival
+        moving = (log.t - offset) <= plan.trajectory.arrival
         slosh = {"formula38_peak": float(np.max(np.abs(phi38[moving]))),
                  "two_point_peak": float(np.max(np.abs(phi2[moving])))}
+        after = ~moving
+        per = {name: {"peak": float(np.max(np.abs(v[moving]))),
+                      "residual": float(np.max(np.abs(v[after]))) if after.any() else None}
+               for name, v in (("formula38", phi38), ("two_point", phi2))}
         columns.append(result.levels)
         header += ["dp1_m", "dp2_m"]
     rec.close()
@@ -53,6 +57,9 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
         "final_carried_frame_error_m": float(np.linalg.norm(carried[-1] - plan.trajectory.position[-1])),
         "peak_carried_frame_error_m": float(np.max(np.linalg.norm(carried - planned, axis=1))),
         "slosh_from_bus_rad": slosh,
+        "slosh_rad": per,
+        "slosh_labels": {"formula38": "formula 38 as printed, levels from the bus",
+                         "two_point": "two-point slope, levels from the bus"},
         "review": {"root_frame": robot.root_frame, "carried_frame": robot.carried_link,
                    "planned_end_position_m": [float(v) for v in plan.trajectory.position[-1]], "views": []},
     }
