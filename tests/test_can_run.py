@@ -78,8 +78,8 @@ def test_can_run_folder_has_the_bus_log_its_dbc_and_a_clean_dry_run(tmp_path: Pa
     assert len(dry["axes"]) == nodes and sorted(a["node"] for a in dry["axes"].values()) == list(range(1, nodes + 1))
     assert all(a["speed_ok"] for a in dry["axes"].values())
     db = cantools.database.load_file(str(run / "bus.dbc"))
-    pdo_ids = {f.frame_id for f in db.messages if 0x180 <= f.frame_id < 0x600}
-    frames = [m for m in read_log(run / "bus.log") if 0x180 <= m.arbitration_id < 0x600]
+    pdo_ids = {f.frame_id for f in db.messages if 0x180 <= f.frame_id < 0x580}
+    frames = [m for m in read_log(run / "bus.log") if 0x180 <= m.arbitration_id < 0x580]   # TPDOs, RPDOs
     assert frames and {m.arbitration_id for m in frames} <= pdo_ids, "every PDO on the bus is in the DBC"
     for m in frames:   # cantools decodes every PDO frame of the log with the exported DBC
         assert db.decode_message(m.arbitration_id, bytes(m.data))

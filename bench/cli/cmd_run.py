@@ -105,8 +105,9 @@ class _Say:
         self.quiet, self.json = args.quiet, args.json
 
     def stage(self, line: str) -> None:
+        """A plain line per stage on stdout (stderr carries only what went wrong)."""
         if not (self.quiet or self.json):
-            print(line, file=sys.stderr, flush=True)
+            print(line, flush=True)
 
     def done(self, sc, s: dict, run_dir: Path, code: int) -> None:
         from bench.run.verdict import GateRow, table

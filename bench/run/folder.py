@@ -61,6 +61,8 @@ def staged_run_folder(out_root: Path, name: str, rid: str) -> Iterator[tuple[Pat
     finally:
         if stage.exists():
             shutil.rmtree(stage, ignore_errors=True)
+        if scenario_dir.is_dir() and not any(scenario_dir.iterdir()):
+            scenario_dir.rmdir()             # a first run that failed leaves no empty folder behind
 
 
 def resolve_run(arg: str | Path, root: str | Path = "runs") -> Path:
