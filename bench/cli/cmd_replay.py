@@ -43,16 +43,16 @@ def _log_path(arg: str) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     from drivers.can.layout import BusLayout
-    from drivers.dbc_import import layout_from_dbc
+    from drivers.dbc_import import DbcLayoutError, layout_from_dbc
     from drivers.replay import ReplayError, replay_log
 
     log = _log_path(args.log)
     try:
         layout = BusLayout.load(args.layout) if args.layout else layout_from_dbc(args.dbc) if args.dbc else None
+    except DbcLayoutError as exc:          # names the file and what is missing already
+        raise CliError(str(exc)) from None
     except (OSError, ValueError, KeyError) as exc:
-        what = args.layout or args.dbc
-        raise CliError(f"{what}: not a bus layout ({'JSON' if args.layout else 'DBC'}) this bench wrote: "
-                       f"{type(exc).__name__}: {exc}") from None
+        raise CliError(f"{args.layout or args.dbc}: {exc}") from None
     try:
         report = replay_log(log, layout, args.bandwidth_hz)
     except ReplayError as exc:
