@@ -14,7 +14,7 @@ def test_help_lists_every_subcommand() -> None:
     text = build_parser().format_help()
     for name in ("run", "plan", "singular", "drives", "replay", "report", "replicate", "view"):
         assert name in text
-    assert len(SUBCOMMANDS) == 8
+    assert len(SUBCOMMANDS) == 11
 
 
 def test_console_script_entry_point_runs() -> None:

@@ -81,4 +81,22 @@ def test_plan_path_stage_writes_path_json_and_plots(tmp_path, capsys):
     assert np.allclose(xz[0], PAPER_CASE.start_xz) and np.allclose(xz[-1], PAPER_CASE.goal_xz)
     assert min(doc["path"]["clearance"]) >= 0 and doc["optimum_certified"]
     assert all((tmp_path / f).stat().st_size > 0 for f in ("path_xz.png", "tilt_z.png", "tilt_x.png"))
-    assert "GA-IPSO [" in capsys.readouterr().err
+    assert "GA-IPSO [" not in capsys.readouterr().err, "no progress bar off a terminal"
+
+
+def test_the_swarms_progress_bar_draws_on_a_terminal_only() -> None:
+    import io
+
+    from bench.planning.path_case import ProgressBar
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    tty, log = Tty(), io.StringIO()
+    for stream in (tty, log):
+        bar = ProgressBar(10, stream=stream)
+        for k in range(1, 11):
+            bar(k, 100.0 - k)
+        bar.close()
+    assert "GA-IPSO [" in tty.getvalue() and "10/10" in tty.getvalue() and log.getvalue() == ""

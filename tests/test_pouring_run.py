@@ -82,8 +82,8 @@ def test_recording_verifies_and_has_the_mechanism_and_the_scene(run_dir: Path) -
     assert "visual_geometries/ladle" in schema and "visual_geometries/melt" in schema
     for entity in WORLD_ENTITIES:   # each placed in the URDF's root frame: the viewer finds a transform path
         assert f"/{entity}:CoordinateFrame:frame" in schema
-    for series in ("slosh/model", "slosh/true", "acceleration/actual_x", "tilt/actual", "following_error/leg4_r1",
-                   "loop_closure/position", "tracking_error/position"):
+    for series in ("slosh/model", "slosh/true", "acceleration/actual_x", "tilt/actual", "following_error_deg/leg4_r1",
+                   "following_error_mm/leg1_p", "position_mm/loop_closure", "position_mm/ik_pose", "spill/margin"):
         assert f"/plots/{series}:Scalars:scalars" in schema
 
 

@@ -24,14 +24,19 @@ def test_compares_runs_column_by_column(tmp_path: Path, capsys: pytest.CaptureFi
     assert main(["report", str(a), str(b)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "| | a | b |"
-    row = next(line for line in out if line.startswith("| peak tracking error [mm]"))
-    assert row == "| peak tracking error [mm] | 0.002 | 0.35 |"
+    row = next(line for line in out if line.startswith("| peak tracking error"))
+    assert row == "| peak tracking error, carried frame (PyBullet) [mm] | 0.002 | 0.35 |"
 
 
-def test_newest_run_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    _run(tmp_path, "only", 1e-6)
+def test_the_latest_run_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from bench.run.folder import staged_run_folder
+
+    for err in (1e-6, 2e-6):
+        with staged_run_folder(tmp_path, "only", f"run-{err}") as (stage, _rid):
+            (stage / "summary.json").write_text(json.dumps({"scenario": "only", "peak_container_error_m": err}))
     assert main(["report", "--root", str(tmp_path)]) == 0
-    assert capsys.readouterr().out.startswith("| | only |")
+    out = capsys.readouterr().out
+    assert out.startswith("| | only |") and "| 0.002 |" in out    # the newer of the two
 
 
 @pytest.mark.parametrize("content", [None, "{not json"])

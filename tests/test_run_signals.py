@@ -25,7 +25,9 @@ def test_a_signal_mid_run_stops_the_drives_and_keeps_every_file(tmp_path: Path, 
     scenario.write_text((SHIPPED / "water_tank.toml").read_text().replace("duration = 5.0", "duration = 20.0"))
     cmd = [sys.executable, "-m", "bench", "run", str(scenario), "--realtime", "--out", str(tmp_path)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(5.0)
+    first = proc.stdout.readline()           # printed once the imports are done, before planning
+    assert "planning and running" in first, first
+    time.sleep(4.0)                          # planning and the plan's checks take ~1-2 s; the loop runs 20 s
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err

@@ -22,10 +22,11 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         dirs = [resolve_run(d, args.root) for d in (args.run_dirs or ["latest"])]
-        names = [d.parent.name for d in dirs]
+        docs = [load_summary(d) for d in dirs]
+        names = [s.get("scenario") or d.name for d, s in zip(dirs, docs, strict=True)]
         if len(set(names)) < len(names):   # the same scenario twice: name the columns by run id too
-            names = [f"{d.parent.name}/{d.name}" for d in dirs]
-        summaries = [(n, load_summary(d)) for n, d in zip(names, dirs, strict=True)]
+            names = [f"{n}/{d.name}" for n, d in zip(names, dirs, strict=True)]
+        summaries = list(zip(names, docs, strict=True))
     except (ReportError, RunFolderError) as exc:
         raise CliError(str(exc)) from None
     print(render(summaries))

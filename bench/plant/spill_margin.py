@@ -153,9 +153,12 @@ def evaluate_plan(traj: Trajectory, vessel: Vessel, plant: MultiModeSlosh, *, of
     prev = 0
     for k in idx:
         if k > prev:
-            for j in range(prev, k):   # one held step per sample interval
-                f, w, a = container_inputs(acc[j], rot[j], omega[j], alpha[j], g=G0)
-                plant.step(float(traj.t[j + 1] - traj.t[j]), f, w, a)
+            # one held step per sampling interval, on the interval's mean inputs (the exact ZOH of the means: the
+            # bench's rig holds a cycle's mean the same way); `every` samples of 1 ms are far below a slosh period
+            fs, ws, als = zip(*(container_inputs(acc[j], rot[j], omega[j], alpha[j], g=G0) for j in range(prev, k)),
+                              strict=True)
+            plant.step(float(traj.t[k] - traj.t[prev]), np.mean(fs, axis=0), np.mean(ws, axis=0),
+                       np.mean(als, axis=0))
             prev = k
         m, i = vessel_margin(vessel, plant, pts)
         ts.append(float(traj.t[k]))

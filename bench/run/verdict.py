@@ -102,10 +102,14 @@ def verdict(result: RunResult, summary: dict) -> list[GateRow]:
         rows.append(GateRow("following_error", "largest |demand - actual| / window 0x6065 over the axes",
                             acc.following_error, frac, "1", frac <= acc.following_error))
     if acc.spill_margin is not None:
-        got = summary.get("spill", {}).get("min_margin_m") if summary.get("spill") else None
-        rows.append(GateRow("spill_margin", "smallest freeboard along the wall (plant, all modes, actual tilt)",
-                            acc.spill_margin, got, "m", got is not None and got >= acc.spill_margin,
-                            "" if got is not None else "not measured in this run"))
+        spill = summary.get("spill") or {}
+        got, model = spill.get("min_margin_m"), "smallest freeboard along the wall (plant, all modes, actual tilt)"
+        if got is None and spill.get("planned_min_margin_m") is not None:   # remote drives: no plant here
+            got, model = spill["planned_min_margin_m"], ("smallest freeboard along the wall on the PLAN, in the "
+                                                         "plant's model (no plant in this process)")
+        rows.append(GateRow("spill_margin", model, acc.spill_margin, got, "m",
+                            got is not None and got >= acc.spill_margin, "" if got is not None else
+                            "not measured in this run"))
     if acc.motion_time is not None:
         traj = result.plan.trajectory
         got = float(traj.arrival - traj.motion_start)
