@@ -151,14 +151,15 @@ def evaluate_plan(traj: Trajectory, vessel: Vessel, plant: MultiModeSlosh, *, of
     idx = np.arange(0, traj.t.size, every)
     ts, ms, zs = [], [], []
     prev = 0
+    # every sample's inputs at once (container_inputs, vectorised: row v @ rot = rot.T @ v)
+    acc_g = acc + np.array([0.0, 0.0, G0])
+    f_all, w_all, a_all = (np.einsum("ni,nij->nj", v, rot) for v in (acc_g, omega, alpha))
     for k in idx:
         if k > prev:
             # one held step per sampling interval, on the interval's mean inputs (the exact ZOH of the means: the
             # bench's rig holds a cycle's mean the same way); `every` samples of 1 ms are far below a slosh period
-            fs, ws, als = zip(*(container_inputs(acc[j], rot[j], omega[j], alpha[j], g=G0) for j in range(prev, k)),
-                              strict=True)
-            plant.step(float(traj.t[k] - traj.t[prev]), np.mean(fs, axis=0), np.mean(ws, axis=0),
-                       np.mean(als, axis=0))
+            plant.step(float(traj.t[k] - traj.t[prev]), f_all[prev:k].mean(axis=0), w_all[prev:k].mean(axis=0),
+                       a_all[prev:k].mean(axis=0))
             prev = k
         m, i = vessel_margin(vessel, plant, pts)
         ts.append(float(traj.t[k]))
