@@ -27,7 +27,7 @@ def test_a_signal_mid_run_stops_the_drives_and_keeps_every_file(tmp_path: Path, 
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = proc.stdout.readline()           # printed once the imports are done, before planning
     assert "planning and running" in first, first
-    time.sleep(4.0)                          # planning and the plan's checks take ~1-2 s; the loop runs 20 s
+    time.sleep(8.0)                          # imports, planning, the plan's checks: 2-5 s; the loop runs 20 s
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
