@@ -128,3 +128,18 @@ def test_tilt_lever_sign_differs_between_readings() -> None:
 def test_bad_parameters_name_themselves(kw: dict, name: str) -> None:
     with pytest.raises(ValueError, match=name):
         SloshParams(**kw)
+
+
+@pytest.mark.parametrize("lam", [np.exp(-3.6e-5 + 0.0156j), np.exp(-0.15 + 0.3j), 0.5 + 0.1j, np.exp(-1e-9 + 0.01j)])
+def test_the_vectorised_first_order_recursion_is_the_plain_loop(lam: complex) -> None:
+    """z_{k+1} = lam z_k + f_k, blocked and vectorised, against the loop it replaces (to 1e-12 relative)."""
+    from planner.slosh.linear import first_order_recursion
+
+    rng = np.random.default_rng(1)
+    f = rng.normal(size=3000) + 1j * rng.normal(size=3000)
+    z, ref = 0.3 - 0.2j, np.empty(3000, dtype=complex)
+    for k in range(3000):
+        z = lam * z + f[k]
+        ref[k] = z
+    got = first_order_recursion(lam, f, 0.3 - 0.2j)
+    assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref))

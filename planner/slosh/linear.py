@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import lfilter
 
 from planner.slosh.excitation import Excitation
 from planner.slosh.params import SloshParams
@@ -69,6 +68,24 @@ class SloshResponse:
         return self.phi - self.eta
 
 
+def first_order_recursion(lam: complex, f: np.ndarray, z0: complex) -> np.ndarray:
+    """z_{k+1} = lam z_k + f_k for k = 0..N-1, returned as z_1..z_N, vectorised without scipy.signal (whose import
+    costs seconds): in blocks of m steps, z_{s+k} = lam^k (z_s + sum_{j<k} lam^-(j+1) f_{s+j}); m keeps
+    |lam|^-m <= e^4, so the block's cumulative sum loses at most ~2 digits to the spread of its terms."""
+    n = f.shape[0]
+    out = np.empty(n, dtype=complex)
+    decay = -np.log(max(abs(lam), 1e-300))
+    m = n if decay <= 4.0 / max(n, 1) else max(1, int(4.0 / decay))
+    z = complex(z0)
+    for s in range(0, n, m):
+        blk = f[s:s + m]
+        k = np.arange(1, blk.shape[0] + 1)
+        powers = lam ** k                                  # lam^1 .. lam^m
+        out[s:s + blk.shape[0]] = powers * (z + np.cumsum(blk / powers))
+        z = out[s + blk.shape[0] - 1]
+    return out
+
+
 def propagate(phi_m: np.ndarray, forcing: np.ndarray, x0: np.ndarray) -> np.ndarray:
     """x_{k+1} = Phi x_k + forcing_k for all k at once, in Phi's eigenbasis (two first-order complex filters)."""
     lam, vec = np.linalg.eig(phi_m)
@@ -84,8 +101,7 @@ def propagate(phi_m: np.ndarray, forcing: np.ndarray, x0: np.ndarray) -> np.ndar
     z = np.empty((forcing.shape[0] + 1, 2), dtype=complex)
     z[0] = z0
     for i in range(2):
-        zi, _ = lfilter([1.0], [1.0, -lam[i]], fz[:, i], zi=[lam[i] * z0[i]])
-        z[1:, i] = zi
+        z[1:, i] = first_order_recursion(lam[i], fz[:, i], z0[i])
     return np.real(z @ vec.T)
 
 
