@@ -80,3 +80,42 @@ def test_a_bad_inject_is_refused_before_the_scenario_is_even_planned(tmp_path: P
         code = main(["run", "water_tank", "--driver", "can", "--inject", inject, "--out", str(tmp_path / "o")])
     assert code == 2 and err.getvalue().startswith(f"bench run: --inject {inject!r}: ")
     assert not (tmp_path / "o").exists()
+
+
+def check_path_argv(root: Path, argv: list[str]) -> None:
+    """A path argument that is not what the command wants: one named line and exit 2, never a traceback."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    lines = err.getvalue().strip().split("\n")       # a user's \x1e is no line break on a terminal
+    assert code == 2 and "Traceback" not in err.getvalue(), (argv, err.getvalue())
+    assert len(lines) == 1 or lines[0].startswith("usage:"), (argv, lines)
+
+
+@pytest.fixture(scope="module")
+def junk(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A folder of things a user might point a command at by mistake: empty and odd files, a folder, a link."""
+    root = tmp_path_factory.mktemp("junk")
+    (root / "empty.log").write_bytes(b"")
+    (root / "binary.rrd").write_bytes(bytes(range(256)) * 4)
+    (root / "summary.json").write_text("{not json")
+    (root / "a_folder").mkdir()
+    (root / "dangling").symlink_to(root / "nowhere")
+    return root
+
+
+paths = st.one_of(text, st.sampled_from(["empty.log", "binary.rrd", "summary.json", "a_folder", "dangling",
+                                         "latest", ".", ""]))
+
+
+@settings(max_examples=CASES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(command=st.sampled_from(["report", "view", "replay"]), name=paths)
+def test_path_arguments_that_are_not_runs_or_logs_are_one_named_line(junk: Path, command: str, name: str) -> None:
+    target = str(junk / name) if name and not name.startswith("-") else name
+    argv = [command, target] if target else [command, str(junk / "a_folder")]
+    if command in ("report", "view"):
+        argv += ["--root", str(junk)]
+    check_path_argv(junk, argv)

@@ -62,8 +62,14 @@ def _dispatch(argv: Sequence[str] | None) -> int:
     try:
         return int(args._run(args))
     except (CliError, ScenarioError) as exc:
-        print(f"bench {args.command}: {exc}", file=sys.stderr)
+        print(f"bench {args.command}: {one_line(str(exc))}", file=sys.stderr)
         return 2
+
+
+def one_line(text: str) -> str:
+    """A message that stays one line on a terminal: control characters a user's argument may carry (a newline
+    in a file name) are shown escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def not_built(command: str, issue: str) -> int:
