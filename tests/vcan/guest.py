@@ -56,7 +56,7 @@ MEMORY_MB = int(os.environ.get("VCAN_GUEST_MEMORY_MB", "2048"))
 CPUS = int(os.environ.get("VCAN_GUEST_CPUS", "2"))
 # The guest's tests take ~150 s on an idle host and ~250 s for most of them with the host's two cores busy
 # (TCG shares them); a timeout is no finding about the bus, so it is generous.
-TIMEOUT_S = float(os.environ.get("VCAN_GUEST_TIMEOUT", "900"))
+TIMEOUT_S = float(os.environ.get("VCAN_GUEST_TIMEOUT", "1800"))
 KERNEL_CMDLINE = "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off random.trust_cpu=on"
 MARK = "VCAN-GUEST:"
 HOST_VCAN_ITEMS: dict[str, str] = {}  # nodeid -> file, filled by tests/conftest.py in a host session

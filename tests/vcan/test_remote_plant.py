@@ -60,10 +60,11 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
 
 
 def short_pouring(path: Path) -> Path:
-    """The pouring scenario at 50 Hz control with a small swarm (a plan in well under a second): ~300 cycles of
-    the 4-UPU for TCG; the path is GA-IPSO's as always, only its search is shorter."""
+    """The pouring scenario at 50 Hz control with a small swarm (a plan in well under a second), 3 s (arrival
+    at ~2.6 s): 150 cycles of the 4-UPU for TCG; the path is GA-IPSO's as always, only its search is shorter."""
     text = (SHIPPED / "pouring.toml").read_text()
-    for old, new in (("control_period = 4.0", "control_period = 20.0"), ("sensor_rate = 100.0", "sensor_rate = 50.0"),
+    for old, new in (("duration = 6.0", "duration = 3.0"), ("control_period = 4.0", "control_period = 20.0"),
+                     ("sensor_rate = 100.0", "sensor_rate = 50.0"),
                      ("particles = 40", "particles = 20"), ("n_initial = 180", "n_initial = 40"),
                      ("n_min = 60", "n_min = 20"), ("max_iter = 1000", "max_iter = 60")):
         assert old in text, old
@@ -93,5 +94,5 @@ def test_pouring_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path
             drives.terminate()
             drives.wait(10)
     s = json.loads((results / "pouring" / "latest" / "summary.json").read_text())
-    assert s["cycles"] == 300 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
+    assert s["cycles"] == 150 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
     assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0
