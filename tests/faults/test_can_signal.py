@@ -24,7 +24,9 @@ def test_sigint_mid_can_run_stops_every_drive_and_keeps_every_file(tmp_path: Pat
     cmd = [sys.executable, "-m", "bench", "run", str(scenario), "--driver", "can", "--channel", "virtual",
            "--realtime", "--out", str(tmp_path)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(8.0)                       # imports, plan, PyBullet, CAN bring-up: then well inside the 20 s run
+    first = proc.stdout.readline()        # printed once the imports are done, before planning
+    assert "planning and running" in first, first
+    time.sleep(8.0)                       # plan, its checks, PyBullet, CAN bring-up: then well inside the 20 s run
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
