@@ -29,7 +29,7 @@ def test_candump_log_from_the_guest_reads_back_on_the_host(guest_run):
 
 @pytest.mark.parametrize(("scenario", "cycles"), [("water_tank", 50)])
 def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, scenario: str, cycles: int):
-    """The short water_tank and pouring runs over vcan0 (master here, plant in a second process) left their
+    """The short water_tank run over vcan0 (master here, plant in a second process) left its
     candump logs and summaries in the results share: every SYNC of a log has its RPDOs before and its TPDOs
     after."""
     from drivers.bus_log import read_log
