@@ -130,7 +130,9 @@ def open_master(axes: Sequence[AxisLimits], cycle_time: float, channel: str, *, 
     bounds (not pacing), since drives in another process, or an emulated kernel, answer late."""
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     check_channel(channel, ids, hardware)
-    kwargs = {"boot_timeout": 10.0, "sync_timeout": 2.0} | driver_kwargs
+    # a plant in another process under an emulated CPU (the qemu guest) stalls for seconds now and then (seen: a
+    # TPDO more than 2 s late near the end of a 50-cycle run); a frame that never comes is still named, later
+    kwargs = {"boot_timeout": 10.0, "sync_timeout": 10.0} | driver_kwargs
     driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids,
                        sensor_id=SENSOR_NODE_ID if sensor else None, **kwargs)
     if configure:
