@@ -41,8 +41,8 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     assert log.exists(), f"the guest left no {scenario} bus log in {run}"
     summary = json.loads((run / "summary.json").read_text())
     layout = BusLayout.load(layout_path(log))
-    cycles = decode_cycles(read_log(log), layout)
+    decoded = decode_cycles(read_log(log), layout)
     # every cycle of the motion has its RPDOs before and TPDOs after the SYNC (bring-up and the NMT stop at the
     # end may leave a SYNC whose answers were cut off)
-    assert sum(cy.complete(layout) for cy in cycles) >= summary["cycles"]
-    assert summary["faults"] == [] and summary["cycles"] == cycles
+    assert summary["faults"] == [] and summary["cycles"] == cycles, (summary["faults"], summary["cycles"])
+    assert sum(cy.complete(layout) for cy in decoded) >= cycles
