@@ -10,7 +10,6 @@ Here: w^2(t) on a grid (`stiffness`), the LTV model integrated exactly per step 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -135,47 +134,17 @@ def nonlinear_path_response(p: SloshParams, profiles: Sequence[SegmentProfile], 
                    float(residual_amplitude(p, *arrival_state)))
 
 
-def _rk4_eq18(p: SloshParams, h: float, a: list[float], cos_th: float, sin_th: float, x0: tuple[float, float]
-              ) -> tuple[list[float], float, float]:
-    """Eq. 18 (consistent, translation only) by classical RK4 on the sample grid itself, a(t) linear between
-    samples (mid-step input = the mean of the ends): [phi at each sample], end phi, end phi'."""
-    c, g, inv_l = p.damping_per_mass, p.g, 1.0 / p.length
-    sin, cos = math.sin, math.cos
-    hh = 0.5 * h
-    y, z = float(x0[0]), float(x0[1])
-    phis = [y]
-    a0 = a[0]
-    for a1 in a[1:]:
-        am = 0.5 * (a0 + a1)
-        gz0, gx0 = g + sin_th * a0, cos_th * a0
-        gzm, gxm = g + sin_th * am, cos_th * am
-        gz1, gx1 = g + sin_th * a1, cos_th * a1
-        k1y, k1z = z, -c * z - (gz0 * sin(y) + gx0 * cos(y)) * inv_l
-        y2, z2 = y + hh * k1y, z + hh * k1z
-        k2y, k2z = z2, -c * z2 - (gzm * sin(y2) + gxm * cos(y2)) * inv_l
-        y3, z3 = y + hh * k2y, z + hh * k2z
-        k3y, k3z = z3, -c * z3 - (gzm * sin(y3) + gxm * cos(y3)) * inv_l
-        y4, z4 = y + h * k3y, z + h * k3z
-        k4y, k4z = z4, -c * z4 - (gz1 * sin(y4) + gx1 * cos(y4)) * inv_l
-        y += h / 6.0 * (k1y + 2.0 * (k2y + k3y) + k4y)
-        z += h / 6.0 * (k1z + 2.0 * (k2z + k3z) + k4z)
-        phis.append(y)
-        a0 = a1
-    return phis, y, z
-
-
 def nonlinear_check(p: SloshParams, profiles: Sequence[SegmentProfile], angles: Sequence[float],
                     dt: float = 5e-4) -> tuple[float, float]:
     """(peak |phi| while moving, residual amplitude at arrival) in eq. 18 on the same per-segment grids as
-    `nonlinear_path_response` (tail 0), by fixed-step RK4 instead of DOP853: ~100x faster; at w h ~ 0.01 its
-    error (~(w h)^4 per period) is far below the planner's SAFETY room."""
+    `nonlinear_path_response` (tail 0), by `simulate_nonlinear`'s fixed-step RK4: its error (~(w h)^4, ~1e-9
+    rad) is far below the planner's SAFETY room."""
     if len(profiles) != len(angles):
         raise ValueError(f"profiles ({len(profiles)}) and angles ({len(angles)}): must have the same length")
     peak, state = 0.0, (0.0, 0.0)
     for prof, th in zip(profiles, angles, strict=True):
         t = segment_grid(prof.duration, dt)
-        acc = prof.evaluate(t)[2].tolist()
-        phis, y, z = _rk4_eq18(p, float(t[1] - t[0]), acc, math.cos(th), math.sin(th), state)
-        peak = max(peak, max(phis), -min(phis))
-        state = (y, z)
+        r = simulate_nonlinear(p, Excitation.along_path(t, prof.evaluate(t)[2], th), state)
+        peak = max(peak, float(np.max(np.abs(r.phi))))
+        state = (float(r.phi[-1]), float(r.phi_dot[-1]))
     return peak, float(residual_amplitude(p, *state))

@@ -48,6 +48,37 @@ def test_exact_foh_equals_dop853(variant: str) -> None:
     assert np.max(np.abs(got.phi_dot - ref.y[1])) < 1e-9
 
 
+@pytest.mark.parametrize("variant", ["consistent", "paper"])
+def test_nonlinear_rk4_agrees_with_dop853(variant: str) -> None:
+    """The default fixed-step RK4 and adaptive DOP853 (rtol 1e-12) integrate the same eq. 18 with the same linear
+    inputs: from a displaced start, through translation and tilt, they agree to 1e-9 rad."""
+    p = paper_params()
+    exc = _excitation()
+    ref = simulate_nonlinear(p, exc, (0.05, -0.1), variant=variant, method="dop853", rtol=1e-12, atol=1e-14)
+    got = simulate_nonlinear(p, exc, (0.05, -0.1), variant=variant)
+    assert np.max(np.abs(got.phi - ref.phi)) < 1e-9
+    assert np.max(np.abs(got.phi_dot - ref.phi_dot)) < 1e-8
+
+
+def test_nonlinear_rk4_converges_at_fourth_order() -> None:
+    """Halving the substep (w h 0.08 -> 0.04 -> 0.02) divides the error against DOP853 by ~16 each time."""
+    p = paper_params()
+    exc = _excitation(n=1001, dt=4e-3)
+    ref = simulate_nonlinear(p, exc, (0.05, 0.0), method="dop853", rtol=1e-13, atol=1e-15)
+    errs = [np.max(np.abs(simulate_nonlinear(p, exc, (0.05, 0.0), rk4_wh=wh).phi - ref.phi))
+            for wh in (0.08, 0.04, 0.02)]
+    ratios = [errs[0] / errs[1], errs[1] / errs[2]]
+    assert all(12.0 < r < 20.0 for r in ratios), (errs, ratios)
+
+
+def test_nonlinear_method_and_substep_are_checked() -> None:
+    exc = _excitation(n=11)
+    with pytest.raises(ValueError, match="method = 'euler'"):
+        simulate_nonlinear(paper_params(), exc, method="euler")
+    with pytest.raises(ValueError, match="rk4_wh = 0"):
+        simulate_nonlinear(paper_params(), exc, rk4_wh=0.0)
+
+
 def test_zoh_is_exact_for_steps() -> None:
     """A constant acceleration a gives phi -> -a/g (the pendulum hangs back); zoh and foh agree for it."""
     p = SloshParams(omega_n=10.0, zeta=0.3)

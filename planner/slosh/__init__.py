@@ -1,5 +1,5 @@
 """Pendulum slosh model of the paper's section 5.1: parameters (eqs. 20-22), linear (eq. 19) and nonlinear
-(eq. 18) dynamics, exact and DOP853 integration, slosh metrics."""
+(eq. 18) dynamics, exact and RK4 integration (DOP853 as the reference), slosh metrics."""
 
 from planner.slosh.excitation import Excitation
 from planner.slosh.linear import SloshResponse, discretize, simulate_linear, state_space

@@ -29,7 +29,7 @@ ARC_LENGTH = 0.005  # m: "the arc line of the path is only 0.005 m ... for strai
 RATIONAL = exact("exact rational solution (fractions), then one rounding to float")
 ROOTS = solver(1e-9, "extrema of an exact polynomial by numpy root finding")
 LINEAR = solver(1e-9, "eq. 19 by exact discretisation (expm) on a 1 ms grid: rounding only")
-NONLINEAR = solver(1e-6, "eq. 18 by DOP853, rtol 1e-9, peaks on the 1 ms grid")
+NONLINEAR = solver(1e-6, "eq. 18 by fixed-step RK4 (w h <= 0.005, ~1e-9 rad), peaks on the 1 ms grid")
 SEARCHED = solver(1e-3, "bisection on a_max to rel 1e-3 (segment_search)")
 MIN_TIME = solver(2e-3, "min-time bisection on each segment's duration, rel_tol 2e-3 (HiGHS LPs inside)")
 
