@@ -5,9 +5,14 @@
 - No native vcan0 and no `-m` given: vcan tests are deselected (as `-m "not vcan"`);
   tests/vcan/test_guest.py then runs all of them in one qemu guest (tests/vcan/guest.py).
 - No native vcan0 and vcan tests selected explicitly (`-m vcan`): they skip, or fail when CI is set.
+
+The guest boots as soon as collection is done, in a background thread, when the session will use its result
+(tests/vcan/test_guest.py selected): it runs on its own while the host tests run, and test_guest.py, collected
+last, waits for it. `VCAN_GUEST_BACKGROUND=0` boots it only when test_guest.py gets there.
 """
 
 import importlib.util
+import os
 import sys
 from pathlib import Path
 
@@ -38,3 +43,16 @@ def pytest_runtest_setup(item):
         if vcan_guest.in_ci():
             pytest.fail(why, pytrace=False)
         pytest.skip(why)
+
+
+def pytest_collection_finish(session):
+    if NATIVE_VCAN or session.config.option.collectonly or os.environ.get("VCAN_GUEST_BACKGROUND", "1") == "0":
+        return
+    if any("guest_run" in getattr(item, "fixturenames", ()) for item in session.items):
+        live = session.config.getoption("capture") == "no"
+        echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
+        vcan_guest.start_background(sorted(set(vcan_guest.HOST_VCAN_ITEMS.values())), echo)
+
+
+def pytest_unconfigure(config):
+    vcan_guest.stop_running()         # a session that ended before it waited for its background guest

@@ -22,13 +22,14 @@ def guest_run(pytestconfig) -> vcan_guest.GuestResult:
     if vcan_guest.native_vcan():
         pytest.skip("native vcan0: the vcan tests run directly on this host")
     try:
-        image = vcan_guest.ensure()
+        if vcan_guest.BACKGROUND is not None:          # booted at the end of collection (tests/conftest.py)
+            result = vcan_guest.BACKGROUND.result()
+        else:
+            live = pytestconfig.getoption("capture") == "no"
+            echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
+            result = vcan_guest.run_suite(sorted(set(vcan_guest.HOST_VCAN_ITEMS.values())), echo)
     except vcan_guest.GuestUnavailable as e:
         _unavailable(f"vcan guest unavailable: {e}")
-    live = pytestconfig.getoption("capture") == "no"
-    files = vcan_guest.vcan_test_files(sorted(set(vcan_guest.HOST_VCAN_ITEMS.values())))
-    echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
-    result = vcan_guest.run(files, image=image, echo=echo)
     _runs.append(result)
     if not result.came_up or result.exit_code is None:
         _unavailable(vcan_guest.describe_failure(result))

@@ -17,6 +17,7 @@ Standard library only (it runs before the venv exists, from the Makefile).
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import contextlib
 import fcntl
 import gzip
@@ -420,6 +421,9 @@ def pytest_command(args: list[str], results: Path) -> list[str]:
     return cmd + args
 
 
+_RUNNING: set[subprocess.Popen] = set()
+
+
 def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None,
         image: GuestImage | None = None, echo=None, timeout: float = TIMEOUT_S) -> GuestResult:
     """Boot the guest and run ``pytest -m vcan PYTEST_ARGS`` (or the shell command `cmd`) in the
@@ -455,6 +459,7 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
                          release=image.release)
     with open(results / "console.log", "w") as console_log:
         proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        _RUNNING.add(proc)
         # The `timeout` wrapper is the hard stop; this watchdog also covers a stuck `timeout`.
         watchdog = threading.Timer(timeout + 30, proc.kill)
         watchdog.start()
@@ -472,6 +477,7 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
             rc = proc.wait()
         finally:
             watchdog.cancel()
+            _RUNNING.discard(proc)
             if proc.poll() is None:
                 proc.kill()
                 proc.wait()
@@ -481,6 +487,47 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
     if code.exists() and code.read_text().strip().lstrip("-").isdigit():
         result.exit_code = int(code.read_text())
     return result
+
+
+def run_suite(also: list[str], echo=None) -> GuestResult:
+    """The host session's guest run: every vcan test file (plus `also`) in one boot."""
+    image = ensure()
+    return run(vcan_test_files(also), image=image, echo=echo)
+
+
+def stop_running(grace: float = 10.0) -> int:
+    """Stop every guest still booted by this process (a session that ends before it waited for its guest):
+    SIGTERM to `timeout`, which passes it to qemu, then SIGKILL. Returns how many were stopped."""
+    procs = list(_RUNNING)
+    for proc in procs:
+        with contextlib.suppress(ProcessLookupError):
+            proc.terminate()
+    for proc in procs:
+        try:
+            proc.wait(grace)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+    return len(procs)
+
+
+#: the guest run a host session started in the background (tests/conftest.py), or None
+BACKGROUND: concurrent.futures.Future | None = None
+
+
+def start_background(also: list[str], echo=None) -> concurrent.futures.Future:
+    """Start `run_suite` in a daemon thread; its Future is `BACKGROUND` (an exception comes out of .result())."""
+    global BACKGROUND
+    future: concurrent.futures.Future = concurrent.futures.Future()
+
+    def work() -> None:
+        try:
+            future.set_result(run_suite(also, echo))
+        except BaseException as e:      # noqa: BLE001 - handed to whoever waits on the future
+            future.set_exception(e)
+
+    threading.Thread(target=work, name="vcan-guest", daemon=True).start()
+    BACKGROUND = future
+    return future
 
 
 def describe_failure(result: GuestResult, tail: int = 40) -> str:
