@@ -88,6 +88,7 @@ class Diagnostics:
     bus: dict | None = None                      # CAN: monitor counts (late TPDOs, tolerated misses, cause SYNC)
     injected: dict | None = None                 # a fault injector's record (what, when injected, frames touched)
     bus_log: Path | None = None                  # CAN: candump log of the whole bus (layout and DBC beside it)
+    survey: dict | None = None                   # CAN with --hardware: the drive survey before enable
 
 
 class Driver(ABC):

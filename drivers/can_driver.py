@@ -27,11 +27,12 @@ from canopen.profiles.p402 import BaseNode402
 from drivers import cia402 as c
 from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveState, Feedback
 from drivers.bus_log import BusLog
-from drivers.can.bringup import configure_drive, configure_sensor
+from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.channel import open_bus
 from drivers.can.faults import BusMonitor, fault_lines
 from drivers.can.layout import MASTER_ID, RPDO_CONTROL, AxisBus, BusLayout, dbc_path, layout_path
 from drivers.can.pacing import SyncPacer
+from drivers.can.survey import Survey, check_kinds, require_accepted, survey_nodes
 from drivers.dbc_export import export_dbc
 from drivers.eds_check import load_eds
 from drivers.sensor_node import decode_level, sensor_object_dictionary
@@ -54,7 +55,8 @@ class CanDriver(Driver):
                  sync_timeout: float = 0.5, boot_timeout: float = 2.0, physics_dt: float | None = None,
                  log_path: str | Path | None = None, bus_log: BusLog | None = None,
                  sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None,
-                 guard: SetpointGuard | None = None, owned: Sequence[Closeable] = (), injector=None) -> None:
+                 guard: SetpointGuard | None = None, owned: Sequence[Closeable] = (), injector=None,
+                 survey: Sequence[str] | None = None) -> None:
         super().__init__(axes, cycle_time, guard)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if len(ids) != self.n_axes or len(set(ids)) != len(ids) or not all(1 <= i <= 127 for i in ids):
@@ -67,6 +69,9 @@ class CanDriver(Driver):
         self.transitions: list[tuple[float, int, str, str]] = []  # (bench time, node, from, to)
         self._owned = list(owned)
         self.injector = injector
+        # a drive survey before the bring-up writes anything (drivers.can.survey): None, or the accepted kinds
+        self._survey_accept = None if survey is None else check_kinds(survey)
+        self.survey: Survey | None = None
         self._closed = False
         self._configured = False
         self._stopping = False
@@ -146,6 +151,11 @@ class CanDriver(Driver):
                   physics_dt: float | None) -> None:
         for node in self._all_nodes:
             node.nmt.state = "PRE-OPERATIONAL"
+        if self._survey_accept is not None:      # read only; refuse before the first SDO write
+            for node in self._nodes:
+                wait_for_node(node, boot_timeout, f"node {node.id}")
+            self.survey = survey_nodes(self._nodes, self.axes)
+            require_accepted(self.survey, self._survey_accept)
         axes = tuple(configure_drive(node, ax, self.cycle_time, master_id, heartbeat_ms, consumer_ms, boot_timeout)
                      for node, ax in zip(self._nodes, self.axes, strict=True))
         if self._sensor is not None:
@@ -309,7 +319,8 @@ class CanDriver(Driver):
         return Diagnostics(driver=self.name, detected=self.detected, transitions=tuple(self.transitions),
                            paced=self.realtime, missed_cycles=self.missed_cycles if self.realtime else None,
                            bus=bus, injected=None if self.injector is None else self.injector.record(),
-                           bus_log=None if self.bus_log is None else self.bus_log.path)
+                           bus_log=None if self.bus_log is None else self.bus_log.path,
+                           survey=None if self.survey is None else self.survey.as_dict())
 
     def _write(self, setpoints: np.ndarray) -> None:
         if self._stopping or not all(s is DriveState.OPERATION_ENABLED for s in self._states):

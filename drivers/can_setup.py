@@ -151,7 +151,7 @@ def can_from_request(req) -> CanDriver:
                               "the simulated drives)")
         return open_master(req.axes, req.cycle_time, channel, sensor=req.sensor_node, hardware=req.hardware,
                            physics_dt=req.physics_dt, log_path=log_path, realtime=req.realtime, eds=req.eds,
-                           guard=req.guard, configure=False)
+                           guard=req.guard, configure=False, survey=req.survey)
     if drives != "local":
         raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
     if req.plant is None:
@@ -159,4 +159,5 @@ def can_from_request(req) -> CanDriver:
     check_channel(channel, list(range(1, len(req.axes) + 1)), req.hardware)
     return open_local_pair(req.plant, req.axes, req.cycle_time, req.levels,
                            channel=None if channel == "virtual" else channel, log_path=log_path, eds=req.eds,
-                           inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False)
+                           inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False,
+                           survey=req.survey)

@@ -45,6 +45,7 @@ class DriveRequest:
     inject: object | None = None       # drivers.fault_injector.FaultSpec
     eds: Path | None = None
     log_dir: Path | None = None        # where the bus files go (bus.log, bus.dbc, bus.layout.json)
+    survey: tuple[str, ...] | None = None  # survey the drives before bring-up, accepting these kinds (None: no)
 
     def given_bus_options(self) -> list[str]:
         return [flag for name, flag in BUS_OPTIONS.items() if getattr(self, name) not in (None, False)]

@@ -72,11 +72,5 @@ def one_line(text: str) -> str:
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
-def not_built(command: str, issue: str) -> int:
-    """What a subcommand that is not built yet does: say so in one line and exit 2."""
-    print(f"bench {command}: not built yet ({issue})", file=sys.stderr)
-    return 2
-
-
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from bench.cli import CliError
+from bench.cli import CliError, scenario_args
 
 NAME = "drives"
 HELP = "run simulated CiA 402 drives (and the plant behind them) on a CAN channel"
@@ -65,6 +65,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "any) instead of ideal servos")
     p.add_argument("--eds", metavar="FILE", default=None,
                    help="build the simulated drives from this EDS (a vendor's) instead of drivers/cia402_csp_drive.eds")
+    scenario_args.add_arguments(p)        # --scenario: the same overrides as the master's `bench run`
+    p.add_argument("--survey", action="store_true",
+                   help="instead of hosting drives: read the drives on --channel (--nodes) by SDO, write nothing, "
+                        "and compare them with --scenario's robot axes and the expected EDS (--eds, default the "
+                        "shipped one); exit 1 on a mismatch")
+    p.add_argument("--json", default=None, metavar="FILE", help="--survey: also write the survey as JSON here")
     p.add_argument("--out", default="runs", help="--scenario: where the plant's ground-truth recording goes")
     p.add_argument("--recording-id", default=None, help="--scenario: rerun recording id shared with the master")
 
@@ -73,6 +79,12 @@ def run(args: argparse.Namespace) -> int:
     from drivers.can.channel import ChannelError, open_bus
     from drivers.drive_rack import run_drive_rack
 
+    if args.survey:
+        return _survey(args)
+    if args.json:
+        raise CliError("--json: applies to --survey only")
+    if scenario_args.given(args) and not args.scenario:
+        raise CliError("--set / --speed-scale: need --scenario (they change the scenario whose plant is hosted)")
     nodes = parse_nodes(args.nodes or "1-6")
     if not 0 <= args.sensor_id <= 127 or args.sensor_id in nodes:
         raise CliError(f"--sensor-id {args.sensor_id}: must be 0 (none) or an ID in 1..127 not in --nodes")
@@ -99,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
         from bench.plant.host import scenario_plant
 
         try:
-            host, n_axes = scenario_plant(scenarios.load(args.scenario))
+            host, n_axes = scenario_plant(scenarios.load(args.scenario, scenario_args.overrides(args)))
         except (scenarios.ScenarioError, ValueError) as exc:
             bus.shutdown()
             raise CliError(str(exc)) from None
@@ -138,3 +150,37 @@ def run(args: argparse.Namespace) -> int:
     print(f"bench drives: {rack.sync_count} SYNCs handled" + (f"; errors: {rack.errors}" if rack.errors else ""),
           flush=True)
     return 1 if rack.errors else 0
+
+
+def _survey(args: argparse.Namespace) -> int:
+    """`bench drives --survey`: the table, the JSON, exit 0 (all match) or 1 (a mismatch)."""
+    import json
+
+    import scenarios
+    from bench.rigs.base import rig_for
+    from drivers.can.channel import ChannelError
+    from drivers.can.survey import KINDS, survey_channel
+
+    if not args.scenario:
+        raise CliError("--survey: needs --scenario (the robot whose axes the drives must match)")
+    axes = rig_for(scenarios.load(args.scenario, scenario_args.overrides(args))).robot.axes
+    nodes = parse_nodes(args.nodes) if args.nodes else list(range(1, len(axes) + 1))
+    if len(nodes) != len(axes):
+        raise CliError(f"--nodes {args.nodes}: scenario {args.scenario!r} has {len(axes)} axes, give {len(axes)} "
+                       "node IDs")
+    try:
+        survey = survey_channel(args.channel, nodes, axes, eds=args.eds)
+    except (ChannelError, ValueError) as exc:
+        raise CliError(str(exc)) from None
+    print(survey.table())
+    for m in survey.mismatches:
+        print(f"node {m.node} ({m.axis}) {m.kind}: {m.text}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(survey.as_dict(), indent=2) + "\n")
+    kinds = sorted({m.kind for m in survey.mismatches})
+    if kinds:
+        print(f"{len(survey.mismatches)} mismatch(es) of kinds {', '.join(kinds)} "
+              f"({'; '.join(KINDS[k] for k in kinds)})")
+        return 1
+    print(f"all {len(nodes)} drives match the robot's axes and the expected dictionary")
+    return 0

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import scenarios
-from bench.cli import CliError
+from bench.cli import CliError, scenario_args
 
 NAME = "run"
 HELP = "run a scenario headless into runs/<scenario>/<run id>/ and judge its [accept] gates"
@@ -25,9 +25,7 @@ HELP = "run a scenario headless into runs/<scenario>/<run id>/ and judge its [ac
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", nargs="?", default="water_tank",
                    help="scenario name shipped in scenarios/ (e.g. water_tank) or a path to a .toml file")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                   help="override a scenario key, validated as the file is (e.g. container.fill_depth=60mm, "
-                        "timing.method=min_time); `bench scenario keys` lists them")
+    scenario_args.add_arguments(p)
     p.add_argument("--driver", choices=["sim", "can"], default="sim", help="drive layer (default sim)")
     p.add_argument("--channel", default=None, help="CAN channel for --driver can (vcan0, or virtual: the default)")
     p.add_argument("--drives", choices=["local", "remote"], default=None,
@@ -44,7 +42,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--eds", metavar="FILE", default=None,
                    help="--driver can: the drives' EDS (a vendor's); the master's object dictionaries, and with "
                         "--drives local the simulated drives', come from it (default drivers/cia402_csp_drive.eds)")
+    p.add_argument("--accept-survey", default=None, metavar="KIND[,KIND...]",
+                   help="--hardware: drive-survey mismatches to accept (e.g. software_limits), or 'all'; the "
+                        "survey runs before bring-up and refuses to enable otherwise (bench drives --survey)")
     p.add_argument("--realtime", action="store_true", help="pace the bench clock to the wall clock")
+    p.add_argument("--hold", type=float, default=None, metavar="S",
+                   help="after enable, hold the actual position S seconds (0..60) before the motion, checking "
+                        "every axis stays at the stream's start (default 1 s with --hardware, else 0)")
+    p.add_argument("--max-travel", action="append", default=[], metavar="[AXIS=]VALUE[unit]",
+                   help="refuse a plan that moves an axis further than this from its start (e.g. 10deg for every "
+                        "revolute axis, j1=5deg, leg1=20mm); repeatable")
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer (needs a display)")
     p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
     out = p.add_mutually_exclusive_group()
@@ -59,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
     from bench.run.pipeline import run_scenario
     from bench.run.signals import hold_signals
     from drivers.fault_injector import FaultSpecError, parse_fault
+    from drivers.registry import DriverOptionError
 
     t0 = time.perf_counter()
     _refuse_bus_options_without_can(args)
@@ -72,10 +80,14 @@ def run(args: argparse.Namespace) -> int:
     if spec is not None and args.drives == "remote":
         raise CliError(f"--inject {args.inject}: needs --drives local (the injector sits in front of the drives)")
     _check_eds(args)
-    sc = scenarios.load(args.scenario, args.overrides)
-    opts = RunOptions(driver=args.driver, channel=args.channel, drives=args.drives, hardware=args.hardware,
-                      inject=spec, eds=Path(args.eds) if args.eds else None, realtime=args.realtime,
-                      recording_id=args.recording_id)
+    sc = scenarios.load(args.scenario, scenario_args.overrides(args))
+    try:
+        opts = RunOptions(driver=args.driver, channel=args.channel, drives=args.drives, hardware=args.hardware,
+                          inject=spec, eds=Path(args.eds) if args.eds else None, realtime=args.realtime,
+                          recording_id=args.recording_id, hold=args.hold, max_travel=tuple(args.max_travel),
+                          accept_survey=tuple(k.strip() for k in (args.accept_survey or "").split(",") if k.strip()))
+    except DriverOptionError as exc:
+        raise CliError(f"--{exc}") from None
     rid = run_id({"scenario": sc.sha256, "options": opts.as_dict()})
     received: list[int] = []
     say = _Say(args)
@@ -163,7 +175,9 @@ def _print_summary(sc, s: dict) -> None:
             what += f"; formula 38 from the bus peaks at {s['slosh_from_bus_rad']['formula38_peak']:.3f} rad"
     paced = s.get("options", {}).get("realtime")
     rtf = f" (x{s['real_time_factor']:.3g} real time)" if s.get("real_time_factor") and not paced else ""
-    print(f"{sc.name}: {s['cycles']} cycles{where}, {s['duration_s']:.2f} s simulated in "
+    scaled = (f" at speed scale {s['speed_scale']:g} (motion {s['planned_motion_s']:.2f} s)"
+              if s.get("speed_scale", 1.0) != 1.0 else "")
+    print(f"{sc.name}: {s['cycles']} cycles{where}{scaled}, {s['duration_s']:.2f} s simulated in "
           f"{s['loop_wall_time_s']:.2f} s{rtf}; {what}")
 
 
@@ -174,7 +188,8 @@ def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
         return
     given = [flag if v is True else f"{flag} {v}" for flag, v in (
         ("--channel", args.channel), ("--drives", args.drives), ("--hardware", args.hardware),
-        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id))
+        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id),
+        ("--accept-survey", args.accept_survey))
         if v not in (None, False)]
     if given:
         verb = "needs" if len(given) == 1 else "need"

@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
+from bench.cli import scenario_args
+
 NAME = "scenario"
 HELP = "print a scenario resolved with every default (show), or the schema of every key (keys)"
 
@@ -13,8 +15,7 @@ HELP = "print a scenario resolved with every default (show), or the schema of ev
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("what", choices=["show", "keys"], help="show: one scenario resolved; keys: the schema")
     p.add_argument("name", nargs="?", default=None, help="show: a shipped scenario name or a .toml path")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                   help="show: apply an override as `bench run --set` does")
+    scenario_args.add_arguments(p)         # show: the overrides as `bench run` applies them
 
 
 def _toml(v) -> str:
@@ -81,11 +82,11 @@ def run(args: argparse.Namespace) -> int:
     from bench.cli import CliError
 
     if args.what == "keys":
-        if args.name or args.overrides:
-            raise CliError("scenario keys: takes no scenario and no --set (it prints the schema)")
+        if args.name or scenario_args.given(args):
+            raise CliError("scenario keys: takes no scenario, no --set and no --speed-scale (it prints the schema)")
         print(keys())
         return 0
     if not args.name:
         raise CliError("scenario show: give a scenario name or a .toml path, e.g. bench scenario show water_tank")
-    print(show(args.name, args.overrides))
+    print(show(args.name, scenario_args.overrides(args)))
     return 0

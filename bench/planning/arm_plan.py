@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planner.time_scale import time_scaled
 from planner.timing_methods import plan_timing
 from planner.trajectory import Trajectory
 from robots.arm.container import ContainerGeometry
@@ -34,9 +35,10 @@ class ArmPlan:
 
 
 def plan_arm(sc: Scenario, robot: ArmRobot | None = None) -> ArmPlan:
-    """Plan the container motion ([timing]) and turn it into joint setpoints, one per control cycle."""
+    """Plan the container motion ([timing]), at [bench] speed_scale of its speed, and turn it into joint
+    setpoints, one per control cycle."""
     robot = robot or arm_robot(sc)
-    traj = plan_timing(sc)
+    traj = time_scaled(plan_timing(sc), sc.bench.speed_scale)
     idx = np.arange(0, len(traj.t), sc.bench.steps_per_control)
     q = robot.joint_stream(traj.t[idx], traj.position[idx], traj.tilt[idx])
     return ArmPlan(trajectory=traj, control_t=traj.t[idx], q=q, container=robot.container)

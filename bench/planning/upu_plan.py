@@ -11,6 +11,7 @@ from planner.path.curve import Path
 from planner.path.layout import PathCase
 from planner.path.plan import plan
 from planner.path_timing import PathCurve, time_path
+from planner.time_scale import time_scaled
 from planner.trajectory import Trajectory
 from robots.upu.robot import UpuRobot
 from scenarios import Scenario
@@ -30,7 +31,8 @@ class UpuPlan:
 
 
 def plan_upu(sc: Scenario, robot: UpuRobot | None = None) -> UpuPlan:
-    """Plan the path (the scenario's [path_plan]), time it ([ladle]) and take the IK at every control cycle
+    """Plan the path (the scenario's [path_plan]), time it ([ladle], at [bench] speed_scale of its speed) and take
+    the IK at every control cycle
     (the robot seam: the whole stream checked against the strokes and the singular band)."""
     if sc.path_plan is None or sc.ladle is None:
         raise ValueError(f"{sc.file}: scenario.robot = 'upu' needs [path_plan] and [ladle]")
@@ -41,6 +43,7 @@ def plan_upu(sc: Scenario, robot: UpuRobot | None = None) -> UpuPlan:
     traj = time_path(res.path, peak_acceleration=lm.peak_path_acceleration, dt=sc.bench.physics_dt,
                      duration=sc.meta.duration, start_delay=lm.start_delay, method=lm.timing,
                      tilt_degree=lm.tilt_degree)
+    traj = time_scaled(traj, sc.bench.speed_scale)
     idx = np.arange(0, len(traj.t), sc.bench.steps_per_control)
     pose = np.column_stack([traj.position[idx], traj.tilt[idx]])
     return UpuPlan(case=case, path=res.path, path_cpu_s=res.cpu_time, path_iterations=res.swarm.iterations,

@@ -14,6 +14,7 @@ import numpy as np
 from bench.run.progress import Progress
 from bench.run.signals import RunInterrupted
 from drivers.base import Driver, Feedback, quick_stop_cycles
+from drivers.start_check import StartCheck, StartCheckError, check_start
 
 
 @dataclass(frozen=True)
@@ -43,12 +44,43 @@ def stream_rows(axes, cycle_time: float, n_setpoints: int) -> int:
     return n_setpoints + quick_stop_cycles(axes, cycle_time)
 
 
+def _hold_start(driver: Driver, start_pose: np.ndarray, start: StartCheck, realtime: bool) -> None:
+    """At enable and through the hold: the axes stand at the stream's start (`StartCheckError` otherwise, or on a
+    fault in the hold: the drives quick-stop and disable). The hold's cycles are not logged; the bench clock runs
+    on (the rigs take the offset out as for a bus's bring-up)."""
+    tol = start.tolerances(driver.axes)
+    fb = driver.read()
+    try:
+        check_start(driver.axes, start_pose, fb.position, tol, "at enable")
+        held = fb.position.copy()
+        t0 = time.perf_counter()
+        for k in range(start.hold_cycles(driver.cycle_time)):
+            if realtime:
+                time.sleep(max(0.0, t0 + k * driver.cycle_time - time.perf_counter()))
+            driver.write(held)
+            fb = driver.sync()
+            if fb.faults:
+                raise StartCheckError(f"fault in the start hold at t = {fb.time:.3f} s: {fb.faults[0]}; "
+                                      "nothing moved")
+            check_start(driver.axes, start_pose, fb.position, tol, f"in the start hold at t = {fb.time:.3f} s")
+    except BaseException:            # a failed check, a fault, a signal: stop the drives before anything moves
+        driver.quick_stop()
+        for _ in driver.ramp_down():
+            pass
+        driver.disable()
+        raise
+
+
 def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = False,
-                  on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run") -> CycleLog:
-    """Enable, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
+                  on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run",
+                  start_pose: np.ndarray | None = None, start: StartCheck | None = None) -> CycleLog:
+    """Enable, (with `start_pose`) check the axes stand at the stream's start and hold them there for
+    `start.hold_s`, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
     (inside `bench.run.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
     and end the run."""
     driver.enable()
+    if start_pose is not None:
+        _hold_start(driver, start_pose, start or StartCheck(), realtime)
     n_cycles = len(setpoints)
     size = log_rows(driver, n_cycles)
     t = np.empty(size)

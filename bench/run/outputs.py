@@ -61,6 +61,9 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
         "axes": [a.name for a in result.robot.axes],
         "duration_s": sim_time, "cycles": int(len(log.t)), "control_period_s": sc.bench.control_period,
         "physics_dt_s": sc.bench.physics_dt,
+        # the plan as streamed: [bench] speed_scale stretches the motion (path unchanged), the checks saw this one
+        "speed_scale": sc.bench.speed_scale,
+        "planned_motion_s": float(result.plan.trajectory.arrival - result.plan.trajectory.motion_start),
     }
     tail = {
         "faults": list(log.faults), "fault_codes": [getattr(f, "code", None) for f in log.faults],
@@ -83,6 +86,8 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
                                       "clock of an as-fast-as-possible loop; period, jitter and missed cycles "
                                       "are reported for --realtime runs only"}
         doc["fault"] = fault_report(diag)
+    if diag.survey is not None:
+        doc["survey"] = diag.survey       # --hardware: what the drives said before the bench wrote anything
     doc["spill"] = _spill(result)
     rows = verdict(result, doc)
     doc["verdict"] = {"passed": all(r.passed for r in rows), "gates": [r.as_dict() for r in rows]}

@@ -1,11 +1,13 @@
 """One run pipeline for every robot and every driver, stage by stage:
 
     scenario -> rig.plan() (planner: path, tilt, timing; robot: IK per sample, named errors)
-             -> check_setpoint_stream (the whole stream against the robot's axes, before anything starts)
+             -> check_setpoint_stream (the whole stream against the robot's axes, before anything starts;
+                with --max-travel, each axis's travel from the start against its cap)
              -> rig.check_spill() (the liquid's model on the planned motion: a plan that spills is refused)
              -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the level sensors)
              -> open_driver(options.driver, DriveRequest) (sim | can: local drives on this plant, or remote)
-             -> run_setpoints (enable, one setpoint per cycle, the robot's interlock on every write, quick stop)
+             -> run_setpoints (enable, the axes at the stream's start and held there (--hold), one setpoint per
+                cycle, the robot's interlock on every write, quick stop)
              -> plant.finish() (plant truth on the plan's clock: the robot's record)
              -> RunResult (record, feedback levels, the driver's diagnostics and bus files)
 
@@ -27,6 +29,7 @@ from bench.run.options import RunOptions
 from bench.run.signals import hold_signals
 from drivers.base import Diagnostics
 from drivers.registry import DriveRequest, open_driver
+from drivers.start_check import StartCheck, check_travel, parse_max_travel
 from drivers.trajectory_check import check_setpoint_stream
 from robots.seam import Robot
 from scenarios import Scenario
@@ -60,6 +63,8 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
     plan = rig.plan()
     robot = rig.robot
     peaks = check_setpoint_stream(plan.control_t, plan.q, robot.axes)
+    if options.max_travel:
+        check_travel(plan.control_t, plan.q, robot.axes, parse_max_travel(options.max_travel, robot.axes))
     planned_spill = rig.check_spill(plan)      # refuses a plan whose liquid would go over the rim
     stream = plan.q[1:]          # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
@@ -71,7 +76,7 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
                                levels=None if plant is None else plant.levels, sensor_node=rig.has_level_sensors,
                                guard=robot.setpoint_guard(plan.q[0]), realtime=options.realtime,
                                channel=options.channel, drives=options.drives, hardware=options.hardware,
-                               inject=options.inject, eds=options.eds, log_dir=work_dir)
+                               inject=options.inject, eds=options.eds, log_dir=work_dir, survey=options.survey)
         driver = open_driver(options.driver, request)
 
         def on_cycle(k: int, fb) -> None:
@@ -81,7 +86,8 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
                 levels[k] = fb.levels
 
         try:
-            log = run_setpoints(driver, stream, realtime=options.realtime, on_cycle=on_cycle, label=sc.name)
+            log = run_setpoints(driver, stream, realtime=options.realtime, on_cycle=on_cycle, label=sc.name,
+                                start_pose=plan.q[0], start=StartCheck(hold_s=options.hold_s))
         finally:
             driver.close()
         diagnostics = driver.diagnostics()

@@ -1,4 +1,5 @@
-"""[bench]: the bench clock. Physics, control and sensors each have their own rate on one fixed-step clock."""
+"""[bench]: the bench clock. Physics, control and sensors each have their own rate on one fixed-step clock; the
+planned motion may run on it at a fraction of its speed (`speed_scale`, `planner.time_scale`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,9 @@ class Clock:
     physics_rate: float = spec(1000.0, unit="Hz", lo=100.0, hi=10000.0, doc="physics step rate")
     control_period: float = spec(4.0, unit="ms", lo=0.1, hi=100.0, doc="control cycle (drive setpoint period)")
     sensor_rate: float = spec(100.0, unit="Hz", lo=1.0, hi=10000.0, doc="level sensor sample rate")
+    speed_scale: float = spec(1.0, lo=0.01, hi=1.0,
+                              doc="the planned motion time-scaled, path unchanged (a first run on real drives: "
+                                  "velocities x s, accelerations x s^2); 1 = as planned")
 
     def check(self, where: Where) -> None:
         steps = self.control_period * self.physics_rate

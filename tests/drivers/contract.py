@@ -190,3 +190,32 @@ class DriverContract:
         d.enable()
         d.close()
         d.close()
+
+    # --- limits at the edge (drivers.start_check through bench.run.loop, the same for every driver) -----------
+    def test_axes_off_the_streams_start_are_refused_and_left_disabled(self, driver: Driver) -> None:
+        from bench.run.loop import run_setpoints
+        from drivers.start_check import StartCheck, StartCheckError
+
+        actual = driver.enable().position
+        driver.disable()
+        believed = actual.copy()
+        believed[0] += 2.0 * driver.axes[0].following_error_window   # the plan thinks axis 0 is elsewhere
+        with pytest.raises(StartCheckError, match=rf"axis {driver.axes[0].name}: at enable .* nothing moved"):
+            run_setpoints(driver, np.tile(believed, (5, 1)), start_pose=believed, start=StartCheck())
+        assert not driver.read().enabled
+
+    def test_the_start_hold_keeps_the_axes_still_then_the_stream_runs(self, driver: Driver) -> None:
+        from bench.run.loop import run_setpoints
+        from drivers.start_check import StartCheck
+
+        actual = driver.enable().position
+        driver.disable()
+        before = driver.read().time
+        hold, n = 0.2, 25
+        delta = self._small_delta(driver, actual, 0.01)
+        u = np.linspace(0.0, 1.0, n)[:, None]
+        stream = actual + u**3 * (10 - 15 * u + 6 * u * u) * delta
+        log = run_setpoints(driver, stream[1:], start_pose=actual, start=StartCheck(hold_s=hold))
+        assert len(log.t) == n - 1 and not log.faults
+        assert log.t[0] - before >= hold + driver.cycle_time - 1e-9      # the hold's cycles came first
+        assert np.max(np.abs(log.position[0] - actual)) <= max(10 * self.position_tolerance, 1e-3)

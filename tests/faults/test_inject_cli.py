@@ -32,6 +32,12 @@ def test_bench_run_with_an_injected_fault_ends_with_the_fault_named_and_its_outp
     frames = list(can.LogReader(str(run_dir / "bus.log")))
     stops = [k for k, m in enumerate(frames) if m.arbitration_id == 0x000 and m.data[0] == 0x02]
     assert len(frames) > 100 and stops, "NMT stop is on the bus"
-    after = frames[stops[-1] + 1:]     # stopped nodes only send their heartbeat, in state 0x04 (stopped)
-    assert all(0x701 <= m.arbitration_id <= 0x77F and m.data[0] == 0x04 for m in after), after[:5]
+    # stopped nodes only send their heartbeat, in state 0x04 (stopped); a heartbeat a node's timer queued as the
+    # NMT stop went out may still carry the old state (seen on a loaded host: 0x705 just after the stop), so the
+    # state is judged from each node's heartbeats more than two heartbeat periods (0.2 s) after the stop
+    t_stop = frames[stops[-1]].timestamp
+    after = frames[stops[-1] + 1:]
+    assert all(0x701 <= m.arbitration_id <= 0x77F for m in after), after[:5]
+    settled = [m for m in after if m.timestamp > t_stop + 0.2]
+    assert all(m.data[0] == 0x04 for m in settled), [m for m in settled if m.data[0] != 0x04][:5]
     verify_rrd(run_dir / summary["recording"])
