@@ -16,7 +16,7 @@ from typing import Any
 
 from drivers.base import AxisLimits, DriverError
 from drivers.bus_log import BusLog
-from drivers.can.channel import open_bus
+from drivers.can.channel import is_virtual_channel, open_bus
 from drivers.can_driver import CanDriver
 from drivers.drive_rack import DriveRack, run_drive_rack
 from drivers.eds_check import check_eds
@@ -28,10 +28,6 @@ _pairs = itertools.count(1)
 
 class ChannelRefused(DriverError):
     """A CAN channel that may reach real motors, without --hardware."""
-
-
-def is_virtual_channel(channel: str) -> bool:
-    return channel.startswith("vcan") or channel == "virtual" or channel.startswith("virtual:")
 
 
 def check_channel(channel: str, node_ids: Sequence[int], hardware: bool) -> None:
@@ -157,6 +153,9 @@ def can_from_request(req) -> CanDriver:
     if req.plant is None:
         raise DriverError("--drives local: needs the run's plant (this process hosts the simulated drives)")
     check_channel(channel, list(range(1, len(req.axes) + 1)), req.hardware)
+    if not is_virtual_channel(channel):
+        raise DriverError(f"--channel {channel} with --drives local: the simulated drives would answer on a bus "
+                          "that may reach real ones (node IDs would collide); use --drives remote for real drives")
     return open_local_pair(req.plant, req.axes, req.cycle_time, req.levels,
                            channel=None if channel == "virtual" else channel, log_path=log_path, eds=req.eds,
                            inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False,

@@ -83,3 +83,14 @@ def test_bench_run_holds_then_moves_as_without_the_hold(tmp_path: Path) -> None:
 def test_bad_hold_is_exit_2(tmp_path: Path, capsys) -> None:
     assert main(["run", "water_tank", "--hold", "90", "--out", str(tmp_path)]) == 2
     assert "hold = 90" in capsys.readouterr().err
+
+
+def test_a_real_channel_is_always_paced_and_never_hosts_simulated_drives(tmp_path: Path, capsys) -> None:
+    from bench.run.options import RunOptions
+
+    assert RunOptions(driver="can", channel="can0", hardware=True, drives="remote").realtime is True
+    assert RunOptions(driver="can", channel="vcan0", hardware=True).realtime is False
+    assert RunOptions(driver="can", channel="can0", hardware=True).hold_s == 1.0
+    assert main(["run", "water_tank", "--driver", "can", "--channel", "can0", "--hardware", "--out",
+                 str(tmp_path)]) == 2
+    assert "with --drives local: the simulated drives would answer" in capsys.readouterr().err

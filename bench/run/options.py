@@ -17,7 +17,7 @@ class RunOptions:
     hardware: bool = False              # CAN: allow a channel that may reach real drives
     inject: object | None = None        # CAN, local drives: a drivers.fault_injector.FaultSpec
     eds: Path | None = None             # CAN: the drives' EDS (a vendor's)
-    realtime: bool = False              # pace the bench clock to the wall clock
+    realtime: bool = False              # pace the bench clock to the wall clock (always, on a real channel)
     recording_id: str | None = None     # rerun recording id shared with a remote plant's recording
     hold: float | None = None           # s holding the enabled position before the motion (None: 1 s with hardware)
     max_travel: tuple[str, ...] = ()    # caps on each axis's travel from the start (drivers.start_check)
@@ -28,6 +28,11 @@ class RunOptions:
             raise DriverOptionError(f"driver = {self.driver!r}: must be one of {sorted(BACKENDS)}")
         if self.drives not in (None, "local", "remote"):
             raise DriverOptionError(f"drives = {self.drives!r}: must be 'local' or 'remote'")
+        if self.hardware and self.channel is not None and not self.realtime:
+            from drivers.can.channel import is_virtual_channel
+
+            if not is_virtual_channel(self.channel):   # real drives interpolate on their own clock: pace SYNC
+                object.__setattr__(self, "realtime", True)
         if self.accept_survey and not self.hardware:
             raise DriverOptionError(f"accept-survey {','.join(self.accept_survey)}: needs --hardware (the survey runs "
                                     "before enabling hardware)")

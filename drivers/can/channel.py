@@ -14,6 +14,11 @@ class ChannelError(DriverError):
     """The channel cannot be opened (no such interface, no SocketCAN on this kernel)."""
 
 
+def is_virtual_channel(channel: str) -> bool:
+    """vcan* (SocketCAN's virtual interface) or python-can's in-process 'virtual': no real drive can hear it."""
+    return channel.startswith("vcan") or channel == "virtual" or channel.startswith("virtual:")
+
+
 def bus_kwargs(channel: str) -> dict[str, Any]:
     """python-can arguments for a channel name; 'virtual:NAME' keeps separate in-process buses apart."""
     if not channel:

@@ -138,3 +138,28 @@ def test_bench_run_on_hardware_refuses_unsurveyed_mismatches_and_runs_once_accep
     assert {m["kind"] for n in s["survey"]["nodes"] for m in n["mismatches"]} == {"software_limits", "max_velocity",
                                                                                   "following_window"}
     assert main(["run", "water_tank", "--accept-survey", "all", "--out", str(tmp_path)]) == 2   # sim driver
+
+
+@pytest.mark.vcan
+def test_survey_over_vcan0_of_drives_in_another_process(tmp_path: Path) -> None:
+    """Real SocketCAN: `bench drives` in a second process (the shipped EDS), surveyed from this one by
+    `bench drives --survey`: the factory-default kinds on both nodes, exit 1, and the drives still running."""
+    import subprocess
+    import sys
+
+    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--nodes", "1-6",
+                               "--sensor-id", "0", "--duration", "120"], stdout=subprocess.PIPE, text=True)
+    try:
+        line = drives.stdout.readline()
+        assert "ready" in line, line
+        out = tmp_path / "survey.json"
+        code = main(["drives", "--survey", "--channel", "vcan0", "--nodes", "1-6", "--scenario", "water_tank",
+                     "--json", str(out)])
+        assert code == 1
+        doc = json.loads(out.read_text())
+        kinds = {(n["node"], m["kind"]) for n in doc["nodes"] for m in n["mismatches"]}
+        assert kinds == {(n, k) for n in range(1, 7) for k in ("software_limits", "max_velocity", "following_window")}
+        assert drives.poll() is None, "a survey stops nothing"
+    finally:
+        drives.terminate()
+        drives.wait(20)

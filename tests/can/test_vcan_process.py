@@ -72,10 +72,15 @@ def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_p
     # emulated guest (a sender descheduled between stamping and queueing); never by a sizeable part of a cycle, which
     # is what would confuse the per-SYNC decode checked above
     assert report["timestamps"]["max_backward_s"] <= CYCLE / 4, report["timestamps"]
-    # the master's own count (perf_counter deadlines on a fixed grid) and the log's (each SYNC gap rounded to whole
-    # periods, kernel timestamps) tell the same story; they differ by up to one per cluster of late cycles, which
-    # under TCG was 3 of 35 missed: within 2 or a tenth of the count
-    missed_log, missed_master = report["sync"]["missed_cycles"], driver.missed_cycles
-    assert abs(missed_log - missed_master) <= max(2, 0.1 * missed_master), (report["sync"], missed_master)
+    # the master's own count and the log's tell the same story. The pacer (drivers/can/pacing.py) sends SYNC k at
+    # its grid deadline plus a lateness in [0, one period) and moves the grid on by the periods it skipped, so
+    # the first-to-last SYNC span in the log is (SYNCs - 1 + missed) periods within one period (plus the kernel's
+    # stamping delay: 0.2 periods allowed). A per-gap rounding of the log's periods is no such invariant: it
+    # differed from the pacer's count by 3 of 35 and by 5 of 8 under TCG.
+    sync = report["sync"]
+    span_periods = sync["period_mean"] * (sync["count"] - 1) / CYCLE
+    expected = driver.sync_count - 1 + driver.missed_cycles
+    assert sync["count"] == driver.sync_count
+    assert abs(span_periods - expected) <= 1.2, (sync, driver.missed_cycles)
     replay = replay_log(log, bandwidth_hz=30.0)                   # bench drives' ServoPlant: 30 Hz, 1 ms
     assert np.all(replay.max_abs <= np.array([0.51 / a.counts_per_unit for a in layout.axes]))

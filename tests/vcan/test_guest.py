@@ -6,6 +6,7 @@ import json
 
 import pytest
 import vcan_guest
+from test_remote_plant import scaled_cycles, short_water_tank  # the half-speed scenario the guest ran
 from test_socketcan_basics import check_candump_log
 
 
@@ -27,8 +28,8 @@ def test_candump_log_from_the_guest_reads_back_on_the_host(guest_run):
     check_candump_log(log, json.loads(expected.read_text()))
 
 
-@pytest.mark.parametrize(("scenario", "cycles"), [("water_tank", 50)])
-def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, scenario: str, cycles: int):
+@pytest.mark.parametrize("scenario", ["water_tank"])
+def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, scenario: str, tmp_path):
     """The short water_tank run over vcan0 (master here, plant in a second process) left its
     candump logs and summaries in the results share: every SYNC of a log has its RPDOs before and its TPDOs
     after."""
@@ -42,6 +43,7 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     summary = json.loads((run / "summary.json").read_text())
     layout = BusLayout.load(layout_path(log))
     decoded = decode_cycles(read_log(log), layout)
+    cycles = scaled_cycles(short_water_tank(tmp_path / "water_tank.toml"))
     # every cycle of the motion has its RPDOs before and TPDOs after the SYNC (bring-up and the NMT stop at the
     # end may leave a SYNC whose answers were cut off)
     assert summary["faults"] == [] and summary["cycles"] == cycles, (summary["faults"], summary["cycles"])

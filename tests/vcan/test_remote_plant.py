@@ -1,5 +1,6 @@
 """On a real SocketCAN vcan0 (the qemu guest, or a laptop): a short water_tank run through CanDriver with the
-simulated drives and the plant in a second process (`bench drives --scenario`), the master in this one. Its
+simulated drives and the plant in a second process (`bench drives --scenario`), the master in this one, as a
+first motion on hardware would go: at half speed (`--speed-scale 0.5` on both sides) with a start hold. Its
 run folder (bus log, summary) goes to the results share, and the host checks the log afterwards."""
 
 from __future__ import annotations
@@ -34,12 +35,23 @@ def short_water_tank(path: Path) -> Path:
     return path
 
 
+SCALE = ["--speed-scale", "0.5"]
+
+
+def scaled_cycles(path: Path) -> int:
+    """The cycles of the short scenario at half speed, from its plan (setpoint k+1 ends cycle k)."""
+    import scenarios
+    from bench.planning.arm_plan import plan_arm
+
+    return len(plan_arm(scenarios.load(str(path), ["bench.speed_scale=0.5"])).q) - 1
+
+
 def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
     results = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "water_tank_remote"
     scenario = short_water_tank(tmp_path / "water_tank.toml")
     drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--scenario",
                                str(scenario), "--exit-on-stop", "--duration", "170", "--out", str(results / "plant"),
-                               "--recording-id", "vcan-water-tank"], stdout=subprocess.PIPE, text=True)
+                               "--recording-id", "vcan-water-tank", *SCALE], stdout=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 90
         line = drives.stdout.readline()
@@ -47,7 +59,7 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
             line = drives.stdout.readline()
         assert "ready" in line, f"bench drives --scenario did not come up: {line!r}"
         code = main(["run", str(scenario), "--driver", "can", "--drives", "remote", "--channel", "vcan0",
-                     "--out", str(results), "--recording-id", "vcan-water-tank"])
+                     "--out", str(results), "--recording-id", "vcan-water-tank", *SCALE, "--hold", "0.2"])
         assert code == 0
         assert drives.wait(60) == 0
     finally:
@@ -55,5 +67,7 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
             drives.terminate()
             drives.wait(10)
     s = json.loads((results / "water_tank" / "latest" / "summary.json").read_text())
-    assert s["cycles"] == 50 and s["faults"] == [] and s["final_carried_frame_error_m"] < 1e-3
+    assert s["cycles"] == scaled_cycles(scenario) > 50 and s["faults"] == []
+    assert s["final_carried_frame_error_m"] < 1e-3
+    assert s["speed_scale"] == 0.5 and s["options"]["hold_s"] == 0.2
     assert (results / "water_tank" / "latest" / "bus.log").stat().st_size > 0
