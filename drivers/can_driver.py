@@ -226,7 +226,7 @@ class CanDriver(Driver):
             self._received = set()
             self._rx_frames = 0
         if self.monitor is not None:
-            self.monitor.new_window()
+            self.monitor.new_window(time.time())     # the frames' clock: virtual and SocketCAN stamp time.time()
         self._net.sync.transmit()
         self.sync_times.append(time.perf_counter())
         ok, missing = self._wait_tpdos(tolerant=self._running or self._stopping)

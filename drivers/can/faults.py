@@ -78,6 +78,8 @@ class BusMonitor:
         self._pending: dict[int, int] = {}      # strict: COB-ID -> the SYNC after which it was missing
         self._lost: list[tuple[int, int]] = []  # strict: (COB-ID, SYNC) still missing when the next SYNC went out
         self.late_tpdos = 0                     # strict: TPDOs that came after their cycle was judged
+        self._closing: tuple[dict, dict, dict] | None = None   # (counts, checked, pending) of the window before
+        self._window_start: float | None = None                # its SYNC's send time (time.time())
         self._hb_nodes = {0x700 + node: node for node in set(tpdo_nodes.values())}
         self.heartbeats: dict[int, float] = {}  # node ID -> receive timestamp (s) of its newest heartbeat
         self.bus_time: float | None = None      # receive timestamp of the newest frame taken in
@@ -89,30 +91,47 @@ class BusMonitor:
             if msg.is_error_frame:
                 self.errors.append(msg.arbitration_id)
             else:
-                self.counts[msg.arbitration_id] = self.counts.get(msg.arbitration_id, 0) + 1
+                cob = msg.arbitration_id
+                # a frame stamped before this window's SYNC went out belongs to the window before, whenever this
+                # process got to read it (a starved notifier thread is the host's delay, not the bus's)
+                into = (self._closing[0] if self._closing is not None and self._window_start is not None
+                        and msg.timestamp < self._window_start and cob in self.tpdo_nodes else self.counts)
+                into[cob] = into.get(cob, 0) + 1
                 if (node := self._hb_nodes.get(msg.arbitration_id)) is not None:
                     self.heartbeats[node] = msg.timestamp
             self.bus_time = msg.timestamp if self.bus_time is None else max(self.bus_time, msg.timestamp)
             if self._first is None:
                 self._first = msg.timestamp
 
-    def new_window(self) -> None:
-        """Called just before a SYNC goes out: a TPDO that came again after its cycle was checked was late
-        (duplicated or late, a fault); one missing at the check and here now was late; one still missing, lost."""
+    def new_window(self, sync_time: float | None = None) -> None:
+        """Called just before a SYNC goes out (`sync_time`: its send time on the frames' clock, time.time()). The
+        window it closes is judged at the next `check()`, with every frame stamped before `sync_time` that is read
+        by then: a TPDO that came again after its cycle was checked was late (duplicated or late, a fault); one
+        missing at the check and there by the next SYNC was late; one still missing, lost."""
         with self._lock:
-            for cob, n in self.counts.items():
-                if n > 1 and self._checked.get(cob, 0) <= 1 and cob in self.tpdo_nodes:
-                    self._late.append((cob, n))
-            for cob, sync in self._pending.items():
-                if self.counts.get(cob, 0) == 1:
-                    self.late_tpdos += 1
-                elif self.counts.get(cob, 0) == 0:
-                    self._lost.append((cob, sync))
+            self._judge_closing()                  # a window before, if no check() came in between
+            self._closing = (self.counts, self._checked, self._pending)
             self.counts, self._checked, self._pending = {}, {}, {}
+            self._window_start = sync_time
+
+    def _judge_closing(self) -> None:
+        if self._closing is None:
+            return
+        counts, checked, pending = self._closing
+        self._closing = None
+        for cob, n in counts.items():
+            if n > 1 and checked.get(cob, 0) <= 1 and cob in self.tpdo_nodes:
+                self._late.append((cob, n))
+        for cob, sync in pending.items():
+            if counts.get(cob, 0) == 1:
+                self.late_tpdos += 1
+            elif counts.get(cob, 0) == 0:
+                self._lost.append((cob, sync))
 
     def check(self, sync: int) -> list[Fault]:
         """Fault lines of the cycle just closed (SYNC number `sync`); empty when the bus is healthy."""
         with self._lock:
+            self._judge_closing()
             counts, errors, late, gone = dict(self.counts), self.errors, self._late, self._lost
             now, heard = self.bus_time, {n: self.heartbeats.get(n, self._first) for n in self._hb_nodes.values()}
             self.errors, self._late, self._lost, self._checked = [], [], [], counts

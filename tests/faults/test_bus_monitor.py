@@ -47,6 +47,27 @@ def test_a_late_tpdo_that_arrives_after_the_next_sync_shows_as_duplicated_or_lat
     assert out[0] == "node 2: TPDO 0x182 received 2 times after SYNC 2: duplicated or late"
 
 
+def _stamped(mon: BusMonitor, cob: int, t: float) -> None:
+    mon.on_frame(can.Message(arbitration_id=cob, data=bytes(8), is_extended_id=False, timestamp=t))
+
+
+def test_answers_read_late_by_this_process_belong_to_the_sync_before_their_stamp() -> None:
+    """A starved notifier thread reads cycle 1's answers (stamped 1.0x s) only after SYNC 2 went out at 2.0 s:
+    they are cycle 1's, on time, not cycle 2's duplicates; a frame stamped after SYNC 2 is cycle 2's."""
+    mon = BusMonitor(TPDOS, consumer_s=10.0)
+    mon.new_window(1.0)
+    _stamped(mon, 0x181, 1.001)
+    assert mon.check(1) == []                        # 0x182 pending: not read yet
+    mon.new_window(2.0)
+    for cob, t in ((0x182, 1.002), (0x181, 2.001), (0x182, 2.002)):    # read in this order, after SYNC 2
+        _stamped(mon, cob, t)
+    assert mon.check(2) == [] and mon.late_tpdos == 1
+    mon.new_window(3.0)
+    for cob, t in ((0x181, 3.001), (0x182, 3.002), (0x182, 3.003)):    # a real duplicate, after SYNC 3
+        _stamped(mon, cob, t)
+    assert mon.check(3) == ["node 2: TPDO 0x182 received 2 times after SYNC 3: duplicated or late"]
+
+
 def test_tolerant_monitor_holds_two_misses_and_faults_on_the_third() -> None:
     mon = BusMonitor(TPDOS, consumer_s=0.1, miss_limit=3, loss_window=20, loss_limit=0.5)
     assert _cycle(mon, 1, (0x182,)) == [] and _cycle(mon, 2, (0x182,)) == []
