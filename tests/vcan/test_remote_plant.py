@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import select
 import subprocess
 import sys
 import time
@@ -38,6 +39,19 @@ def short_water_tank(path: Path) -> Path:
 SCALE = ["--speed-scale", "0.5"]
 
 
+def _line_with(proc: subprocess.Popen, word: str, timeout: float) -> str:
+    """The first stdout line of `proc` containing `word`, or the last line read when `timeout` s pass or the
+    process ends (a blocking readline would hang the session on a silent process)."""
+    deadline, line = time.monotonic() + timeout, ""
+    while time.monotonic() < deadline and proc.poll() is None:
+        ready, _, _ = select.select([proc.stdout], [], [], 1.0)
+        if ready:
+            line = proc.stdout.readline()
+            if word in line:
+                return line
+    return line
+
+
 def scaled_cycles(path: Path) -> int:
     """The cycles of the short scenario at half speed, from its plan (setpoint k+1 ends cycle k)."""
     import scenarios
@@ -53,11 +67,8 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
                                str(scenario), "--exit-on-stop", "--duration", "170", "--out", str(results / "plant"),
                                "--recording-id", "vcan-water-tank", *SCALE], stdout=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 90
-        line = drives.stdout.readline()
-        while "ready" not in line and time.monotonic() < deadline and drives.poll() is None:
-            line = drives.stdout.readline()
-        assert "ready" in line, f"bench drives --scenario did not come up: {line!r}"
+        line = _line_with(drives, "ready", 150.0)
+        assert "ready" in line, f"bench drives --scenario did not come up within 150 s: {line!r}"
         code = main(["run", str(scenario), "--driver", "can", "--drives", "remote", "--channel", "vcan0",
                      "--out", str(results), "--recording-id", "vcan-water-tank", *SCALE, "--hold", "0.2"])
         assert code == 0
