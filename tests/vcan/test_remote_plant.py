@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import json
 import os
-import select
+import queue
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -41,14 +42,25 @@ SCALE = ["--speed-scale", "0.5"]
 
 def _line_with(proc: subprocess.Popen, word: str, timeout: float) -> str:
     """The first stdout line of `proc` containing `word`, or the last line read when `timeout` s pass or the
-    process ends (a blocking readline would hang the session on a silent process)."""
+    process ends (a blocking readline in the test would hang the whole session on a silent process)."""
+    lines: queue.Queue[str] = queue.Queue()
+
+    def pump() -> None:
+        for text in proc.stdout:
+            lines.put(text)
+            if word in text:
+                return
+        lines.put("")
+
+    threading.Thread(target=pump, daemon=True).start()
     deadline, line = time.monotonic() + timeout, ""
-    while time.monotonic() < deadline and proc.poll() is None:
-        ready, _, _ = select.select([proc.stdout], [], [], 1.0)
-        if ready:
-            line = proc.stdout.readline()
-            if word in line:
-                return line
+    while (left := deadline - time.monotonic()) > 0:
+        try:
+            line = lines.get(timeout=left)
+        except queue.Empty:
+            break
+        if word in line or line == "":
+            return line
     return line
 
 
