@@ -180,8 +180,12 @@ def require_accepted(survey: Survey, accepted: Sequence[str]) -> None:
     """SurveyError naming every unaccepted mismatch (node, axis, kind, what was read)."""
     bad = survey.unaccepted(accepted)
     if bad:
-        listed = "; ".join(f"node {m.node} ({m.axis}) {m.kind}: {m.text}" for m in bad)
-        kinds = ",".join(sorted({m.kind for m in bad}))
+        by_kind: dict[str, list[Mismatch]] = {}
+        for m in bad:
+            by_kind.setdefault(m.kind, []).append(m)
+        listed = "; ".join(f"{kind} on node{'s' * (len(ms) > 1)} {','.join(str(m.node) for m in ms)} (node "
+                           f"{ms[0].node}, {ms[0].axis}: {ms[0].text})" for kind, ms in by_kind.items())
+        kinds = ",".join(sorted(by_kind))
         raise SurveyError(f"drive survey: {len(bad)} mismatch(es), not enabling: {listed} (resolve them on the "
                           f"drives, or accept with --accept-survey {kinds})")
 
