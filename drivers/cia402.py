@@ -36,6 +36,11 @@ MAX_DECELERATION = 0x60C6          # counts/s^2: fault reaction 3 (the drive's o
 FOLLOWING_ERROR_ACTUAL = 0x60F4
 SUPPORTED_DRIVE_MODES = 0x6502
 
+#: the position scaling objects (index, sub), in `counts_per_unit`'s argument order: encoder increments, motor
+#: revolutions (0x608F), gear motor / shaft revolutions (0x6091), feed and its shaft revolutions (0x6092)
+POSITION_SCALING = ((ENCODER_RESOLUTION, 1), (ENCODER_RESOLUTION, 2), (GEAR_RATIO, 1), (GEAR_RATIO, 2),
+                    (FEED_CONSTANT, 1), (FEED_CONSTANT, 2))
+
 MODE_CSP = 8
 SUPPORTED_CSP_BIT = 1 << 7          # 0x6502 bit 7: cyclic synchronous position
 

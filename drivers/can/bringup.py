@@ -101,9 +101,7 @@ def configure_drive(node: canopen.RemoteNode, axis: AxisLimits, cycle_time: floa
     if not node.sdo[c.SUPPORTED_DRIVE_MODES].raw & c.SUPPORTED_CSP_BIT:
         raise DriverError(f"{who}: 0x6502 supported drive modes lack cyclic synchronous position (bit 7)")
     _write_verified(node, who, {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]})
-    cpu = c.counts_per_unit(axis.unit, *(node.sdo[i][s].raw for i, s in (
-        (c.ENCODER_RESOLUTION, 1), (c.ENCODER_RESOLUTION, 2), (c.GEAR_RATIO, 1), (c.GEAR_RATIO, 2),
-        (c.FEED_CONSTANT, 1), (c.FEED_CONSTANT, 2))))
+    cpu = c.counts_per_unit(axis.unit, *(node.sdo[i][s].raw for i, s in c.POSITION_SCALING))
     value, index = c.interpolation_period_code(cycle_time)
     params = {
         (c.MODES_OF_OPERATION, None): c.MODE_CSP,

@@ -37,8 +37,6 @@ KINDS: dict[str, str] = {
     "quick_stop": "0x605A is not a ramp to rest (1, 2, 5 or 6): a quick stop would coast",
 }
 RAMP_QUICK_STOPS = (1, 2, 5, 6)
-SCALE = ((c.ENCODER_RESOLUTION, 1), (c.ENCODER_RESOLUTION, 2), (c.GEAR_RATIO, 1), (c.GEAR_RATIO, 2),
-         (c.FEED_CONSTANT, 1), (c.FEED_CONSTANT, 2))
 
 
 class SurveyError(DriverError):
@@ -101,7 +99,7 @@ def _read(node: canopen.RemoteNode, index: int, sub: int | None):
 
 def expected_counts_per_unit(od_node: canopen.RemoteNode, unit: str) -> float:
     """Counts per unit from the expected dictionary's defaults (what the bench was told the drives are)."""
-    values = [od_node.object_dictionary[i][s].default for i, s in SCALE]
+    values = [od_node.object_dictionary[i][s].default for i, s in c.POSITION_SCALING]
     return c.counts_per_unit(unit, *values)
 
 
@@ -131,7 +129,7 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
     modes = get("supported_modes", c.SUPPORTED_DRIVE_MODES, None)
     if modes is not None and not modes & c.SUPPORTED_CSP_BIT:
         out.add("no_csp", f"0x6502 = 0x{modes:08X}")
-    scale = [get(f"0x{i:04X}:{s}", i, s) for i, s in SCALE]
+    scale = [get(f"0x{i:04X}:{s}", i, s) for i, s in c.POSITION_SCALING]
     cpu = None
     if None not in scale:
         try:
