@@ -116,10 +116,7 @@ class DriveNode:
         """Re-read the drive parameters after any of them was written (cheap enough: only when dirty)."""
         code = self._param(c.SI_UNIT_POSITION)
         self.unit = next(u for u, v in c.SI_UNIT_CODES.items() if v == code)
-        self.counts_per_unit = c.counts_per_unit(
-            self.unit, self._param(c.ENCODER_RESOLUTION, 1), self._param(c.ENCODER_RESOLUTION, 2),
-            self._param(c.GEAR_RATIO, 1), self._param(c.GEAR_RATIO, 2), self._param(c.FEED_CONSTANT, 1),
-            self._param(c.FEED_CONSTANT, 2))
+        self.counts_per_unit = c.counts_per_unit(self.unit, *(self._param(i, s) for i, s in c.POSITION_SCALING))
         self._window = self._param(c.FOLLOWING_ERROR_WINDOW)
         self._fe_timeout = self._param(c.FOLLOWING_ERROR_TIMEOUT) * 1e-3
         self._limits = (self._param(c.SOFTWARE_POSITION_LIMIT, 1), self._param(c.SOFTWARE_POSITION_LIMIT, 2))
