@@ -44,19 +44,29 @@ def stream_rows(axes, cycle_time: float, n_setpoints: int) -> int:
     return n_setpoints + quick_stop_cycles(axes, cycle_time)
 
 
-def _hold_start(driver: Driver, start_pose: np.ndarray, start: StartCheck, realtime: bool) -> None:
+def _pace(start: float, k: int, cycle_time: float) -> bool:
+    """Sleep until cycle k's deadline on the wall-clock grid from `start`; True if it was passed by over a cycle."""
+    deadline = start + k * cycle_time
+    now = time.perf_counter()
+    if now < deadline:
+        time.sleep(deadline - now)
+        return False
+    return now - deadline > cycle_time
+
+
+def _hold_start(driver: Driver, enabled: Feedback, start_pose: np.ndarray, start: StartCheck,
+                realtime: bool) -> None:
     """At enable and through the hold: the axes stand at the stream's start (`StartCheckError` otherwise, or on a
     fault in the hold: the drives quick-stop and disable). The hold's cycles are not logged; the bench clock runs
     on (the rigs take the offset out as for a bus's bring-up)."""
     tol = start.tolerances(driver.axes)
-    fb = driver.read()
     try:
-        check_start(driver.axes, start_pose, fb.position, tol, "at enable")
-        held = fb.position.copy()
+        check_start(driver.axes, start_pose, enabled.position, tol, "at enable")
+        held = enabled.position.copy()
         t0 = time.perf_counter()
         for k in range(start.hold_cycles(driver.cycle_time)):
             if realtime:
-                time.sleep(max(0.0, t0 + k * driver.cycle_time - time.perf_counter()))
+                _pace(t0, k, driver.cycle_time)
             driver.write(held)
             fb = driver.sync()
             if fb.faults:
@@ -78,9 +88,9 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
     `start.hold_s`, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
     (inside `bench.run.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
     and end the run."""
-    driver.enable()
+    enabled = driver.enable()
     if start_pose is not None:
-        _hold_start(driver, start_pose, start or StartCheck(), realtime)
+        _hold_start(driver, enabled, start_pose, start or StartCheck(), realtime)
     n_cycles = len(setpoints)
     size = log_rows(driver, n_cycles)
     t = np.empty(size)
@@ -95,13 +105,8 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
     interrupted = None
     try:
         for k in range(n_cycles):
-            if realtime:
-                deadline = start + k * driver.cycle_time
-                now = time.perf_counter()
-                if now < deadline:
-                    time.sleep(deadline - now)
-                elif now - deadline > driver.cycle_time:
-                    late += 1
+            if realtime and _pace(start, k, driver.cycle_time):
+                late += 1
             driver.write(setpoints[k])
             fb = driver.sync()
             t[k], dem[k], pos[k], vel[k] = fb.time, fb.demand, fb.position, fb.velocity
