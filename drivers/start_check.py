@@ -6,12 +6,12 @@ before any motion, and a cap on how far a first run may move.
   that is not where the plan believes). Checked at enable and on every cycle of the hold.
 - Hold (`--hold S`, default 1 s with `--hardware`): after enable, the actual position is commanded for S, so a
   brake that does not release, an axis that sags or a drive that faults on enable shows before the motion.
-- Max travel (`--max-travel`): the planned stream may move no axis further than its cap from the start pose.
+- Max travel (`--max-travel`, parsed by `bench.run.options.max_travel_caps`): the planned stream may move no
+  axis further than its cap from the start pose.
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -60,39 +60,6 @@ def check_start(axes: Sequence[AxisLimits], start: np.ndarray, actual: np.ndarra
         raise StartCheckError(f"axis {ax.name}: {when} the actual position {actual[j]:.6g} {ax.unit} is "
                               f"{off[j]:.3g} {ax.unit} from the stream's start {start[j]:.6g} {ax.unit} "
                               f"(tolerance {tolerance[j]:.3g} {ax.unit}); nothing moved")
-
-
-_ONE = re.compile(r"^\s*(?:(?P<axis>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*)?(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)"
-                  r"(?:[eE][-+]?\d+)?)\s*(?P<unit>deg|rad|mm|m)?\s*$")
-_UNIT = {"deg": ("rad", np.pi / 180.0), "rad": ("rad", 1.0), "mm": ("m", 1e-3), "m": ("m", 1.0)}
-
-
-def parse_max_travel(texts: Sequence[str], axes: Sequence[AxisLimits]) -> np.ndarray:
-    """`--max-travel` values -> a cap per axis (inf where none). `AXIS=VALUE[unit]` caps one axis; a bare
-    `VALUE[unit]` caps every axis of that unit (deg/rad: revolute, mm/m: linear; no unit: the axis's own)."""
-    caps = np.full(len(axes), np.inf)
-    names = [a.name for a in axes]
-    for text in texts:
-        m = _ONE.match(text)
-        if m is None:
-            raise ValueError(f"--max-travel {text!r}: must be VALUE[deg|rad|mm|m] or AXIS=VALUE[unit], "
-                             f"axes {', '.join(names)}")
-        value, unit, axis = float(m["value"]), m["unit"], m["axis"]
-        if not value > 0:
-            raise ValueError(f"--max-travel {text!r}: must be > 0")
-        targets = [names.index(axis)] if axis in names else None
-        if axis is not None and targets is None:
-            raise ValueError(f"--max-travel {text!r}: unknown axis {axis!r}; axes are {', '.join(names)}")
-        if targets is None:
-            targets = [j for j, a in enumerate(axes) if unit is None or _UNIT[unit][0] == a.unit]
-            if not targets:
-                raise ValueError(f"--max-travel {text!r}: no axis in {unit} (the axes are in "
-                                 f"{sorted({a.unit for a in axes})[0]})")
-        for j in targets:
-            if unit is not None and _UNIT[unit][0] != axes[j].unit:
-                raise ValueError(f"--max-travel {text!r}: axis {names[j]} is in {axes[j].unit}, not {unit}")
-            caps[j] = value * (_UNIT[unit][1] if unit else 1.0)
-    return caps
 
 
 def check_travel(t: np.ndarray, q: np.ndarray, axes: Sequence[AxisLimits], caps: np.ndarray) -> None:

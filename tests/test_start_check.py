@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from bench.cli import main
-from drivers.start_check import StartCheck, StartCheckError, check_start, check_travel, parse_max_travel
+from bench.run.options import max_travel_caps
+from drivers.start_check import StartCheck, StartCheckError, check_start, check_travel
 from drivers.trajectory_check import TrajectoryLimitError
 from robots.axes import AxisLimits
 
@@ -38,16 +39,16 @@ def test_tolerance_defaults_to_each_axis_following_window() -> None:
 
 
 def test_max_travel_caps_axes_by_name_or_by_unit() -> None:
-    caps = parse_max_travel(["10deg"], ARM)
+    caps = max_travel_caps(["10deg"], ARM)
     assert caps == pytest.approx([math.radians(10)] * 3)
-    caps = parse_max_travel(["10deg", "j2=0.05"], ARM)
+    caps = max_travel_caps(["10deg", "j2=0.05"], ARM)
     assert caps == pytest.approx([math.radians(10), 0.05, math.radians(10)])
-    assert parse_max_travel(["leg1=20mm"], LEGS).tolist() == pytest.approx([0.02, np.inf])
+    assert max_travel_caps(["leg1=20mm"], LEGS).tolist() == pytest.approx([0.02, np.inf])
     for bad, why in (("20mm", "no axis in mm"), ("j9=1deg", "unknown axis 'j9'"), ("leg1=5deg", "is in m, not deg"),
                      ("-1deg", "must be > 0"), ("0deg", "must be > 0"), ("ten", "must be VALUE")):
         axes = LEGS if bad.startswith("leg") else ARM
         with pytest.raises(ValueError, match=why):
-            parse_max_travel([bad], axes)
+            max_travel_caps([bad], axes)
 
 
 def test_a_plan_beyond_its_travel_cap_is_refused_with_time_and_amount() -> None:

@@ -3,10 +3,17 @@ Parameters of the call (`bench.run.pipeline.run_scenario`), validated here once,
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
+from drivers.base import AxisLimits
 from drivers.registry import BACKENDS, DriverOptionError
+from drivers.start_check import HARDWARE_HOLD_S, StartCheck
+from scenarios.fields import UNIT_TO_SI
 
 
 @dataclass(frozen=True)
@@ -22,6 +29,7 @@ class RunOptions:
     hold: float | None = None           # s holding the enabled position before the motion (None: 1 s with hardware)
     max_travel: tuple[str, ...] = ()    # caps on each axis's travel from the start (drivers.start_check)
     accept_survey: tuple[str, ...] = ()  # CAN with hardware: drive-survey mismatch kinds accepted (drivers.can.survey)
+    start_check: StartCheck = field(init=False, repr=False, compare=False)  # the loop's, with this run's hold
 
     def __post_init__(self) -> None:
         if self.driver not in BACKENDS:
@@ -43,13 +51,13 @@ class RunOptions:
                 check_kinds(self.accept_survey)
             except ValueError as exc:
                 raise DriverOptionError(str(exc).lstrip("-")) from None
-        if self.hold is not None and not (0.0 <= self.hold <= 60.0):
-            raise DriverOptionError(f"hold = {self.hold} s: must be in [0, 60] s")
+        try:                        # the hold's range is StartCheck's own
+            object.__setattr__(self, "start_check", StartCheck(hold_s=self.hold_s))
+        except ValueError as exc:
+            raise DriverOptionError(str(exc)) from None
 
     @property
     def hold_s(self) -> float:
-        from drivers.start_check import HARDWARE_HOLD_S
-
         return self.hold if self.hold is not None else (HARDWARE_HOLD_S if self.hardware else 0.0)
 
     @property
@@ -67,3 +75,37 @@ class RunOptions:
                 "inject": getattr(self.inject, "label", None), "eds": None if self.eds is None else str(self.eds),
                 "realtime": self.realtime, "recording_id": self.recording_id, "hold_s": self.hold_s,
                 "max_travel": list(self.max_travel), "accept_survey": list(self.accept_survey)}
+
+
+_ONE = re.compile(r"^\s*(?:(?P<axis>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*)?(?P<value>[-+]?(?:\d+\.?\d*|\.\d+)"
+                  r"(?:[eE][-+]?\d+)?)\s*(?P<unit>[A-Za-z]+)?\s*$")
+#: the units a travel cap may be written in: those of `scenarios.fields.UNIT_TO_SI` measuring an axis (rad, m)
+_UNIT = {u: si for u, si in UNIT_TO_SI.items() if si[0] in ("rad", "m")}
+
+
+def max_travel_caps(texts: Sequence[str], axes: Sequence[AxisLimits]) -> np.ndarray:
+    """`--max-travel` values -> a cap per axis (inf where none). `AXIS=VALUE[unit]` caps one axis; a bare
+    `VALUE[unit]` caps every axis of that unit (deg/rad: revolute, mm/m: linear; no unit: the axis's own)."""
+    caps = np.full(len(axes), np.inf)
+    names = [a.name for a in axes]
+    for text in texts:
+        m = _ONE.match(text)
+        if m is None or (m["unit"] is not None and m["unit"] not in _UNIT):
+            raise ValueError(f"--max-travel {text!r}: must be VALUE[{'|'.join(_UNIT)}] or AXIS=VALUE[unit], "
+                             f"axes {', '.join(names)}")
+        value, unit, axis = float(m["value"]), m["unit"], m["axis"]
+        if not value > 0:
+            raise ValueError(f"--max-travel {text!r}: must be > 0")
+        targets = [names.index(axis)] if axis in names else None
+        if axis is not None and targets is None:
+            raise ValueError(f"--max-travel {text!r}: unknown axis {axis!r}; axes are {', '.join(names)}")
+        if targets is None:
+            targets = [j for j, a in enumerate(axes) if unit is None or _UNIT[unit][0] == a.unit]
+            if not targets:
+                raise ValueError(f"--max-travel {text!r}: no axis in {unit} (the axes are in "
+                                 f"{sorted({a.unit for a in axes})[0]})")
+        for j in targets:
+            if unit is not None and _UNIT[unit][0] != axes[j].unit:
+                raise ValueError(f"--max-travel {text!r}: axis {names[j]} is in {axes[j].unit}, not {unit}")
+            caps[j] = value * (_UNIT[unit][1] if unit else 1.0)
+    return caps

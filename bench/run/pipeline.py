@@ -25,11 +25,11 @@ import numpy as np
 
 from bench.rigs.base import Plan, rig_for
 from bench.run.loop import CycleLog, run_setpoints, stream_rows
-from bench.run.options import RunOptions
+from bench.run.options import RunOptions, max_travel_caps
 from bench.run.signals import hold_signals
 from drivers.base import Diagnostics
 from drivers.registry import DriveRequest, open_driver
-from drivers.start_check import StartCheck, check_travel, parse_max_travel
+from drivers.start_check import check_travel
 from drivers.trajectory_check import check_setpoint_stream
 from robots.seam import Robot
 from scenarios import Scenario
@@ -64,7 +64,7 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
     robot = rig.robot
     peaks = check_setpoint_stream(plan.control_t, plan.q, robot.axes)
     if options.max_travel:
-        check_travel(plan.control_t, plan.q, robot.axes, parse_max_travel(options.max_travel, robot.axes))
+        check_travel(plan.control_t, plan.q, robot.axes, max_travel_caps(options.max_travel, robot.axes))
     planned_spill = rig.check_spill(plan)      # refuses a plan whose liquid would go over the rim
     stream = plan.q[1:]          # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
@@ -87,7 +87,7 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
 
         try:
             log = run_setpoints(driver, stream, realtime=options.realtime, on_cycle=on_cycle, label=sc.name,
-                                start_pose=plan.q[0], start=StartCheck(hold_s=options.hold_s))
+                                start_pose=plan.q[0], start=options.start_check)
         finally:
             driver.close()
         diagnostics = driver.diagnostics()
