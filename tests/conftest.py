@@ -49,9 +49,7 @@ def pytest_collection_finish(session):
     if NATIVE_VCAN or session.config.option.collectonly or os.environ.get("VCAN_GUEST_BACKGROUND", "1") == "0":
         return
     if any("guest_run" in getattr(item, "fixturenames", ()) for item in session.items):
-        live = session.config.getoption("capture") == "no"
-        echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
-        vcan_guest.start_background(sorted(set(vcan_guest.HOST_VCAN_ITEMS.values())), echo)
+        vcan_guest.session_guest(live=session.config.getoption("capture") == "no")
 
 
 def pytest_unconfigure(config):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 import pytest
 import vcan_guest  # loaded by tests/conftest.py from tests/vcan/guest.py
 
@@ -22,12 +20,8 @@ def guest_run(pytestconfig) -> vcan_guest.GuestResult:
     if vcan_guest.native_vcan():
         pytest.skip("native vcan0: the vcan tests run directly on this host")
     try:
-        if vcan_guest.BACKGROUND is not None:          # booted at the end of collection (tests/conftest.py)
-            result = vcan_guest.BACKGROUND.result()
-        else:
-            live = pytestconfig.getoption("capture") == "no"
-            echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
-            result = vcan_guest.run_suite(sorted(set(vcan_guest.HOST_VCAN_ITEMS.values())), echo)
+        # booted at the end of collection (tests/conftest.py), or now with VCAN_GUEST_BACKGROUND=0
+        result = vcan_guest.session_guest(live=pytestconfig.getoption("capture") == "no").result()
     except vcan_guest.GuestUnavailable as e:
         _unavailable(f"vcan guest unavailable: {e}")
     _runs.append(result)

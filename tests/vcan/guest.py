@@ -489,12 +489,6 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
     return result
 
 
-def run_suite(also: list[str], echo=None) -> GuestResult:
-    """The host session's guest run: every vcan test file (plus `also`) in one boot."""
-    image = ensure()
-    return run(vcan_test_files(also), image=image, echo=echo)
-
-
 def stop_running(grace: float = 10.0) -> int:
     """Stop every guest still booted by this process (a session that ends before it waited for its guest):
     SIGTERM to `timeout`, which passes it to qemu, then SIGKILL. Returns how many were stopped."""
@@ -514,14 +508,20 @@ def stop_running(grace: float = 10.0) -> int:
 BACKGROUND: concurrent.futures.Future | None = None
 
 
-def start_background(also: list[str], echo=None) -> concurrent.futures.Future:
-    """Start `run_suite` in a daemon thread; its Future is `BACKGROUND` (an exception comes out of .result())."""
+def session_guest(live: bool) -> concurrent.futures.Future:
+    """The host session's one guest run (every vcan test file, plus those of the vcan items the session
+    collected), started in a daemon thread on first call; later calls return the same Future (`BACKGROUND`).
+    `live`: echo the guest's console (pytest -s). An exception comes out of .result()."""
     global BACKGROUND
+    if BACKGROUND is not None:
+        return BACKGROUND
     future: concurrent.futures.Future = concurrent.futures.Future()
+    also = sorted(set(HOST_VCAN_ITEMS.values()))
+    echo = (lambda line: print(line, file=sys.__stdout__, flush=True)) if live else None
 
     def work() -> None:
         try:
-            future.set_result(run_suite(also, echo))
+            future.set_result(run(vcan_test_files(also), image=ensure(), echo=echo))
         except BaseException as e:      # noqa: BLE001 - handed to whoever waits on the future
             future.set_exception(e)
 
