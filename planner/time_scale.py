@@ -24,20 +24,29 @@ def check_speed_scale(scale: float) -> float:
     return float(scale)
 
 
-def _hermite(t: np.ndarray, y: np.ndarray, dy: np.ndarray, x: np.ndarray,
-             derivative: bool = False) -> np.ndarray:
-    """Cubic Hermite interpolation of samples y (N, k) with slopes dy at query times x (uniform grid t), or its
-    time derivative (the acceleration from velocity and acceleration samples: consistent with the velocity)."""
-    h = float(t[1] - t[0])
-    i = np.clip(((x - t[0]) / h).astype(int), 0, len(t) - 2)
-    u = ((x - t[i]) / h)[:, None]
-    if derivative:
+class _Hermite:
+    """Cubic Hermite interpolation on a uniform grid `t` at query times `x`, the interval and its weights found
+    once for every quantity interpolated at the same times."""
+
+    def __init__(self, t: np.ndarray, x: np.ndarray) -> None:
+        self.h = h = float(t[1] - t[0])
+        self.i = np.clip(((x - t[0]) / h).astype(int), 0, len(t) - 2)
+        self.u = ((x - t[self.i]) / h)[:, None]
+
+    def value(self, y: np.ndarray, dy: np.ndarray) -> np.ndarray:
+        """Samples y (N, k) with slopes dy, at the query times."""
+        u, h, i = self.u, self.h, self.i
+        h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
+        h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
+        return h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
+
+    def derivative(self, y: np.ndarray, dy: np.ndarray) -> np.ndarray:
+        """The time derivative of `value` (the acceleration from velocity and acceleration samples: consistent
+        with the interpolated velocity)."""
+        u, h, i = self.u, self.h, self.i
         h00, h10 = (6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1
         h01, h11 = (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u
         return h00 * y[i] + h10 * dy[i] + h01 * y[i + 1] + h11 * dy[i + 1]
-    h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
-    h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
-    return h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
 
 
 def time_scaled(traj: Trajectory, scale: float) -> Trajectory:
@@ -53,13 +62,14 @@ def time_scaled(traj: Trajectory, scale: float) -> Trajectory:
     tau = np.where(t < t0, t, np.where(moving, t0 + s * (t - t0), t - (arrival - ta)))
     tau = np.clip(tau, traj.t[0], traj.t[-1])
     rate = np.where(moving, s, 1.0)[:, None]
-    pos = _hermite(traj.t, traj.position, traj.velocity, tau)
-    tilt = _hermite(traj.t, traj.tilt[:, None], traj.tilt_rate[:, None], tau)[:, 0]
-    vel = _hermite(traj.t, traj.velocity, traj.acceleration, tau) * rate
-    acc = _hermite(traj.t, traj.velocity, traj.acceleration, tau, derivative=True) * rate**2
-    tilt_rate = _hermite(traj.t, traj.tilt_rate[:, None], traj.tilt_acceleration[:, None], tau)[:, 0] * rate[:, 0]
-    tilt_acc = _hermite(traj.t, traj.tilt_rate[:, None], traj.tilt_acceleration[:, None], tau,
-                        derivative=True)[:, 0] * rate[:, 0] ** 2
+    at = _Hermite(traj.t, tau)
+    tilt3 = traj.tilt[:, None], traj.tilt_rate[:, None], traj.tilt_acceleration[:, None]
+    pos = at.value(traj.position, traj.velocity)
+    vel = at.value(traj.velocity, traj.acceleration) * rate
+    acc = at.derivative(traj.velocity, traj.acceleration) * rate**2
+    tilt = at.value(tilt3[0], tilt3[1])[:, 0]
+    tilt_rate = at.value(tilt3[1], tilt3[2])[:, 0] * rate[:, 0]
+    tilt_acc = at.derivative(tilt3[1], tilt3[2])[:, 0] * rate[:, 0] ** 2
     seg = traj.segment[np.clip(np.rint((tau - traj.t[0]) / dt).astype(int), 0, len(traj.t) - 1)]
     return Trajectory(t=t, position=pos, velocity=vel, acceleration=acc, tilt=tilt, tilt_rate=tilt_rate,
                       tilt_acceleration=tilt_acc, segment=seg, motion_start=t0, arrival=float(arrival))
