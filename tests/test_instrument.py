@@ -138,7 +138,8 @@ def test_path_arguments_take_what_a_user_would_pass(two_runs: Path, tmp_path: Pa
              (["replay", str(tmp_path)], "not a run folder"),
              (["replay", str(latest / "summary.json")], "no layout file summary.layout.json beside it"),
              (["replay", str(latest / "joint_trajectory.csv"), "--layout", str(latest / "summary.json")],
-              "bus layout: malformed")]
+              "bus layout: malformed"),
+             (["replay", str(tmp_path / "file"), "--layout", str(tmp_path / "file")], "bus layout: malformed (JSON")]
     for argv, named in cases:
         assert main(argv) == 2, argv
         err = capsys.readouterr().err.strip()

@@ -114,7 +114,7 @@ class BusLayout:
             d = json.loads(text)
             axes = tuple(AxisBus(a["node_id"], AxisLimits(**a["axis"]), a["counts_per_unit"]) for a in d["axes"])
             return cls(d["cycle_time"], axes, d.get("sensor_id"), d.get("master_id", MASTER_ID), d.get("physics_dt"))
-        except (KeyError, TypeError, AttributeError, IndexError) as exc:
+        except (json.JSONDecodeError, KeyError, TypeError, AttributeError, IndexError) as exc:
             raise ValueError(f"bus layout: malformed ({type(exc).__name__}: {exc})") from None
 
     def save(self, path: str | Path) -> None:
