@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import itertools
 import os
-import queue
-import subprocess
-import sys
 import threading
 import time
 
@@ -51,36 +48,6 @@ def drives_command_in_thread(channel: str, capsys, *extra: str) -> tuple[threadi
             break
         t.join(0.02)
     return t, result
-
-
-def start_bench_drives(args: list[str], timeout: float) -> subprocess.Popen:
-    """`bench drives ARGS` in a second process, returned once it printed its 'ready' line. Its stdout is read by a
-    thread up to that line, so a process that stays silent fails the test after `timeout` s (a blocking readline
-    would hang the whole session) and is killed."""
-    proc = subprocess.Popen([sys.executable, "-m", "bench", "drives", *args], stdout=subprocess.PIPE, text=True)
-    lines: queue.Queue[str] = queue.Queue()
-
-    def pump() -> None:
-        for text in proc.stdout:
-            lines.put(text)
-            if "ready" in text:
-                return
-        lines.put("")                    # the process ended
-
-    threading.Thread(target=pump, daemon=True).start()
-    deadline, line = time.monotonic() + timeout, ""
-    while (left := deadline - time.monotonic()) > 0 and "ready" not in line:
-        try:
-            line = lines.get(timeout=left)
-        except queue.Empty:
-            break
-        if line == "":
-            break
-    if "ready" not in line:
-        proc.kill()
-        proc.wait(10)
-        pytest.fail(f"bench drives {' '.join(args)} did not come up within {timeout:g} s (last line {line!r})")
-    return proc
 
 
 def fresh_channel() -> str:

@@ -20,7 +20,7 @@ from drivers.can_setup import open_local_pair
 from drivers.drive_rack import run_drive_rack
 from drivers.eds_check import SHIPPED_EDS
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import Capture, fresh_channel, start_bench_drives
+from tests.can.conftest import Capture, fresh_channel
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 AXES = rig_for(scenarios.load("water_tank")).robot.axes
@@ -144,9 +144,14 @@ def test_bench_run_on_hardware_refuses_unsurveyed_mismatches_and_runs_once_accep
 def test_survey_over_vcan0_of_drives_in_another_process(tmp_path: Path) -> None:
     """Real SocketCAN: `bench drives` in a second process (the shipped EDS), surveyed from this one by
     `bench drives --survey`: the factory-default kinds on both nodes, exit 1, and the drives still running."""
-    drives = start_bench_drives(["--channel", "vcan0", "--nodes", "1-6", "--sensor-id", "0", "--duration", "120"],
-                            timeout=60.0)
+    import subprocess
+    import sys
+
+    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--nodes", "1-6",
+                               "--sensor-id", "0", "--duration", "120"], stdout=subprocess.PIPE, text=True)
     try:
+        line = drives.stdout.readline()
+        assert "ready" in line, line
         out = tmp_path / "survey.json"
         code = main(["drives", "--survey", "--channel", "vcan0", "--nodes", "1-6", "--scenario", "water_tank",
                      "--json", str(out)])

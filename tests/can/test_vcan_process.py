@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +19,7 @@ from drivers.can.log_decode import decode_cycles
 from drivers.can_driver import CanDriver
 from drivers.dry_run import dry_run_report
 from drivers.replay import replay_log
-from tests.can.conftest import AXES, start_bench_drives
+from tests.can.conftest import AXES
 
 pytestmark = pytest.mark.vcan
 CYCLE = 0.05            # 20 Hz real time: the TCG guest runs Python ~50x slower than a host (see docs/can_bus.md)
@@ -25,8 +28,14 @@ PHYSICS_DT = 0.01       # of `bench drives`' ServoPlant: 5 steps per cycle
 
 @pytest.fixture
 def drives_process():
-    proc = start_bench_drives(["--channel", "vcan0", "--nodes", "1-2", "--physics-dt", str(PHYSICS_DT),
-                               "--exit-on-stop", "--duration", "120"], timeout=30.0)
+    cmd = [sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--nodes", "1-2",
+           "--physics-dt", str(PHYSICS_DT), "--exit-on-stop", "--duration", "120"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    line = proc.stdout.readline()
+    while "ready" not in line and time.monotonic() < deadline and proc.poll() is None:
+        line = proc.stdout.readline()
+    assert "ready" in line, f"bench drives did not come up: {line!r}"
     yield proc
     if proc.poll() is None:
         proc.terminate()

@@ -7,13 +7,17 @@ from __future__ import annotations
 
 import json
 import os
+import queue
+import subprocess
+import sys
+import threading
+import time
 from pathlib import Path
 
 import pytest
 
 from bench.cli import main
 from scenarios.loader import SHIPPED
-from tests.can.conftest import start_bench_drives
 
 pytestmark = pytest.mark.vcan
 
@@ -36,6 +40,30 @@ def short_water_tank(path: Path) -> Path:
 SCALE = ["--speed-scale", "0.5"]
 
 
+def _line_with(proc: subprocess.Popen, word: str, timeout: float) -> str:
+    """The first stdout line of `proc` containing `word`, or the last line read when `timeout` s pass or the
+    process ends (a blocking readline in the test would hang the whole session on a silent process)."""
+    lines: queue.Queue[str] = queue.Queue()
+
+    def pump() -> None:
+        for text in proc.stdout:
+            lines.put(text)
+            if word in text:
+                return
+        lines.put("")
+
+    threading.Thread(target=pump, daemon=True).start()
+    deadline, line = time.monotonic() + timeout, ""
+    while (left := deadline - time.monotonic()) > 0:
+        try:
+            line = lines.get(timeout=left)
+        except queue.Empty:
+            break
+        if word in line or line == "":
+            return line
+    return line
+
+
 def scaled_cycles(path: Path) -> int:
     """The cycles of the short scenario at half speed, from its plan (setpoint k+1 ends cycle k)."""
     import scenarios
@@ -47,10 +75,12 @@ def scaled_cycles(path: Path) -> int:
 def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
     results = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "water_tank_remote"
     scenario = short_water_tank(tmp_path / "water_tank.toml")
-    drives = start_bench_drives(["--channel", "vcan0", "--scenario", str(scenario), "--exit-on-stop",
-                                 "--duration", "170", "--out", str(results / "plant"), "--recording-id",
-                                 "vcan-water-tank", *SCALE], timeout=150.0)
+    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--scenario",
+                               str(scenario), "--exit-on-stop", "--duration", "170", "--out", str(results / "plant"),
+                               "--recording-id", "vcan-water-tank", *SCALE], stdout=subprocess.PIPE, text=True)
     try:
+        line = _line_with(drives, "ready", 150.0)
+        assert "ready" in line, f"bench drives --scenario did not come up within 150 s: {line!r}"
         code = main(["run", str(scenario), "--driver", "can", "--drives", "remote", "--channel", "vcan0",
                      "--out", str(results), "--recording-id", "vcan-water-tank", *SCALE, "--hold", "0.2"])
         assert code == 0
