@@ -14,6 +14,7 @@ SUBCOMMANDS = [
     "bench.cli.cmd_singular",
     "bench.cli.cmd_drives",
     "bench.cli.cmd_replay",
+    "bench.cli.cmd_review",
     "bench.cli.cmd_report",
     "bench.cli.cmd_replicate",
     "bench.cli.cmd_view",

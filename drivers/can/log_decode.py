@@ -1,7 +1,8 @@
 """A bus log cut into control cycles: what each SYNC closed (RPDOs before it) and what came back (TPDOs after it).
 
-Shared by the replay and the dry-run report; decoding uses the layout's `PdoSpec`s and counts per unit, so it
-reads exactly what the master configured.
+Shared by the replay, the dry-run report and the log review. Frames are decoded by object index through a
+`PdoMap` (the bench's layout by default, or a drive EDS's PDO defaults), positions scaled by the layout's counts
+per unit, so it reads exactly what the master configured wherever the mapping put each object.
 """
 
 from __future__ import annotations
@@ -12,8 +13,12 @@ from dataclasses import dataclass, field
 import can
 import numpy as np
 
-from drivers.can.layout import RPDO_CONTROL, SYNC_ID, TPDO_LEVELS, TPDO_MOTION, TPDO_STATUS, BusLayout
+from drivers import cia402 as c
+from drivers.can.layout import SYNC_ID, BusLayout
+from drivers.can.pdo_map import PdoMap
 from drivers.sensor_node import decode_level
+
+LEVEL_1, LEVEL_2 = 0x9130 * 256 + 1, 0x9130 * 256 + 2    # the sensor's process values (index*256+sub keys)
 
 
 @dataclass
@@ -26,6 +31,7 @@ class Cycle:
     statusword: np.ndarray          # after the SYNC (-1 where no TPDO came)
     actual: np.ndarray              # SI, NaN where no TPDO came
     velocity: np.ndarray
+    following_error: np.ndarray | None = None   # SI (0x60F4), NaN where no drive sent it
     levels: tuple[float, float] | None = None
     rpdo_nodes: set[int] = field(default_factory=set)   # nodes whose RPDO preceded this SYNC
     tpdo_nodes: set[int] = field(default_factory=set)   # nodes whose status TPDO followed it
@@ -35,41 +41,55 @@ class Cycle:
         return self.rpdo_nodes >= ids and self.tpdo_nodes >= ids
 
 
-def decode_cycles(frames: Iterable[can.Message], layout: BusLayout) -> list[Cycle]:
-    """Every SYNC of the log in order; frames before the first SYNC only set the latest RPDO values."""
+def decode_cycles(frames: Iterable[can.Message], layout: BusLayout, pdos: PdoMap | None = None) -> list[Cycle]:
+    """Every SYNC of the log in order; frames before the first SYNC only set the latest RPDO values. A node
+    "answered" a SYNC when a TPDO carrying its statusword followed it."""
+    pdos = pdos or PdoMap.from_layout(layout)
     k_of = {a.node_id: k for k, a in enumerate(layout.axes)}
     cpu = np.array([a.counts_per_unit for a in layout.axes])
     n = len(layout.axes)
-    rx = {RPDO_CONTROL.cob_id(nid): nid for nid in k_of}
-    st = {TPDO_STATUS.cob_id(nid): nid for nid in k_of}
-    mo = {TPDO_MOTION.cob_id(nid): nid for nid in k_of}
-    lv = TPDO_LEVELS.cob_id(layout.sensor_id) if layout.sensor_id is not None else None
     cw, target = np.zeros(n, dtype=int), np.full(n, np.nan)
     seen_rx: set[int] = set()
     cycles: list[Cycle] = []
     for msg in frames:
-        cob = msg.arbitration_id
         if msg.is_error_frame or msg.is_remote_frame:
             continue
-        data = bytes(msg.data)
+        cob = msg.arbitration_id
         if cob == SYNC_ID:
             cycles.append(Cycle(msg.timestamp, cw.copy(), target / cpu, np.full(n, -1), np.full(n, np.nan),
-                                np.full(n, np.nan), rpdo_nodes=seen_rx))
+                                np.full(n, np.nan), np.full(n, np.nan), rpdo_nodes=seen_rx))
             seen_rx = set()
-        elif cob in rx:
-            k = k_of[rx[cob]]
-            v = RPDO_CONTROL.decode(data)
-            cw[k], target[k] = v[0x6040], v[0x607A]
-            seen_rx.add(rx[cob])
-        elif cycles and cob in st:
-            k = k_of[st[cob]]
-            v = TPDO_STATUS.decode(data)
-            cycles[-1].statusword[k], cycles[-1].actual[k] = v[0x6041], v[0x6064] / cpu[k]
-            cycles[-1].tpdo_nodes.add(st[cob])
-        elif cycles and cob in mo:
-            k = k_of[mo[cob]]
-            cycles[-1].velocity[k] = TPDO_MOTION.decode(data)[0x606C] / cpu[k]
-        elif cycles and cob == lv:
-            v = list(TPDO_LEVELS.decode(data).values())
-            cycles[-1].levels = (decode_level(v[0]), decode_level(v[1]))
+            continue
+        frame = pdos.frames.get(cob)
+        if frame is None:
+            continue
+        v = frame.spec.decode(bytes(msg.data))
+        if frame.spec.direction == "rx":
+            k = k_of.get(frame.node_id)
+            if k is None:
+                continue
+            if c.CONTROLWORD in v:
+                cw[k] = v[c.CONTROLWORD]
+            if c.TARGET_POSITION in v:
+                target[k] = v[c.TARGET_POSITION]
+            seen_rx.add(frame.node_id)
+        elif cycles:
+            _take_tx(cycles[-1], frame.node_id, v, k_of, cpu)
     return cycles
+
+
+def _take_tx(cy: Cycle, node_id: int, v: dict[int, int], k_of: dict[int, int], cpu: np.ndarray) -> None:
+    if LEVEL_1 in v and LEVEL_2 in v:
+        cy.levels = (decode_level(v[LEVEL_1]), decode_level(v[LEVEL_2]))
+    k = k_of.get(node_id)
+    if k is None:
+        return
+    if c.STATUSWORD in v:
+        cy.statusword[k] = v[c.STATUSWORD]
+        cy.tpdo_nodes.add(node_id)
+    if c.POSITION_ACTUAL in v:
+        cy.actual[k] = v[c.POSITION_ACTUAL] / cpu[k]
+    if c.VELOCITY_ACTUAL in v:
+        cy.velocity[k] = v[c.VELOCITY_ACTUAL] / cpu[k]
+    if c.FOLLOWING_ERROR_ACTUAL in v and cy.following_error is not None:
+        cy.following_error[k] = v[c.FOLLOWING_ERROR_ACTUAL] / cpu[k]
