@@ -40,17 +40,26 @@ def read_frames(path: str | Path) -> LogFrames:
             frames.append(msg)
     except Exception as exc:  # noqa: BLE001 - every reader raises its own kinds (ValueError, struct.error, ...)
         stopped = f"{type(exc).__name__}: {exc}"
+    truncated = None
+    if frames and stopped is None and path.suffix.lower() != ".blf" and not _ends_with_newline(path):
+        frames.pop()      # a text record cut inside its line may still parse, with its data cut short
+        truncated = f"the last line has no end (the capture was cut): its frame is dropped, {len(frames)} read"
     if not frames:
         why = stopped or "the file holds no CAN frame"
         raise LogReadError(f"{path}: not a CAN log python-can reads as {path.suffix} ({why})")
-    truncated = None
     if stopped is not None:
         truncated = f"reading stopped at an unreadable record after {len(frames)} frames ({stopped})"
     elif path.suffix.lower() == ".blf":
         truncated = _blf_short(path, len(frames))
     elif path.suffix.lower() == ".asc":
-        truncated = _asc_short(path, len(frames))
+        truncated = truncated or _asc_short(path, len(frames))
     return LogFrames(path, frames, truncated)
+
+
+def _ends_with_newline(path: Path) -> bool:
+    with path.open("rb") as f:
+        f.seek(-1, 2)
+        return f.read(1) == b"\n"
 
 
 def _blf_short(path: Path, n: int) -> str | None:

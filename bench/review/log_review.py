@@ -103,7 +103,8 @@ def _take_csv(rev: ReviewedLog, csv: LevelsCsv, offset: float) -> None:
 def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: dict, sim: SimBeside | None,
             stamp: str) -> dict:
     arrival = sim.arrival if sim is not None else None
-    fe = np.nanmax(np.abs(rev.following_error), axis=0)
+    fe = np.abs(rev.following_error)
+    fe = np.where(np.isnan(fe), -np.inf, fe).max(axis=0, initial=-np.inf)     # -inf: a drive that never answered
     doc = {
         "kind": "review", "log": str(rev.log), "log_sha256": _sha256(rev.log), "frames": rev.frames,
         "scenario": sc.name, "robot": sc.meta.robot, "axes": [a.name for a in rev.axes],
