@@ -298,3 +298,14 @@ def test_residual_oscillation_recovers_a_damped_sine() -> None:
     assert got["frequency_hz"] == pytest.approx(f, rel=1e-3)
     assert got["zeta"] == pytest.approx(zeta, rel=0.05)
     assert residual_oscillation(t, phi, after=5.5)["zeta"] is None
+
+
+def test_bench_view_renders_a_reviewed_log_and_its_checks_hold(can_run, tmp_path) -> None:
+    """The real headless viewer on a review folder: every view there, none reports an error, the timeline spans
+    the log, and the carried frame in the 3D view stands where the actual positions end."""
+    from bench.review.checks import review_run
+
+    run_dir, doc = write_review(ReviewRequest(log=can_run / "bus.log"), tmp_path / "out")
+    rev = review_run(run_dir, times=[doc["peak_slosh_time_s"]], views=["3D scene"])
+    assert rev.failures == []
+    assert rev.end_pose_error is not None and rev.end_pose_error < 1e-3

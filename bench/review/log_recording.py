@@ -34,8 +34,13 @@ def view_names(rev: ReviewedLog, slosh: bool) -> list[str]:
 
 
 def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict | None) -> rrb.Blueprint:
-    target = carried.mean(axis=0)
-    eye = rrb.EyeControls3D(position=target + np.array([0.9, -1.2, 0.6]), look_target=target, eye_up=[0, 0, 1])
+    """The camera from the front and above, at a distance that scales with the robot's reach (the carried
+    frame's distance from the root), looking between the root and the carried frame."""
+    middle = carried.mean(axis=0)
+    reach = max(0.5, float(np.linalg.norm(middle)))
+    target = 0.5 * middle
+    eye = rrb.EyeControls3D(position=target + reach * np.array([1.6, -2.2, 0.7]), look_target=target,
+                            eye_up=[0, 0, 1])
     panels = []
     for u in sorted({a.unit for a in rev.axes}):
         k = [i for i, a in enumerate(rev.axes) if a.unit == u]

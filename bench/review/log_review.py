@@ -106,7 +106,7 @@ def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: d
     fe = np.abs(rev.following_error)
     fe = np.where(np.isnan(fe), -np.inf, fe).max(axis=0, initial=-np.inf)     # -inf: a drive that never answered
     doc = {
-        "kind": "review", "log": str(rev.log), "log_sha256": _sha256(rev.log), "frames": rev.frames,
+        "kind": "review", "driver": "log", "log": str(rev.log), "log_sha256": _sha256(rev.log), "frames": rev.frames,
         "scenario": sc.name, "robot": sc.meta.robot, "axes": [a.name for a in rev.axes],
         "node_ids": rev.node_ids, "pdo_layout": rev.pdo_source, "assumed": rev.assumed, "warnings": rev.warnings,
         "clock": rev.clock, "cycles": int(len(rev.t)), "duration_s": float(rev.t[-1]),

@@ -1,7 +1,8 @@
 """Regenerate the README's pictures from fresh runs, so the README never drifts from what the code draws.
 
 `python -m bench.review.readme_images` (or `make images`): runs water_tank (and pouring, when it runs), renders each
-in the headless viewer at its peak slosh / mid-path, and copies the pictures and plots into docs/images/.
+in the headless viewer at its peak slosh / mid-path, reviews the bus log of a water_tank CAN run beside its
+simulated run (`bench review`), and copies the pictures and plots into docs/images/.
 """
 
 from __future__ import annotations
@@ -38,6 +39,16 @@ def main() -> int:
         po = runs / "pouring" / "latest"
         s = json.loads((po / "summary.json").read_text())
         _render(po, 0.5 * (s.get("motion_start_s", 0.0) + s["arrival_s"]), "pouring")
+    if bench(["run", "water_tank", "--driver", "can", "--channel", "virtual", "--out", str(runs)]) != 0:
+        return 1
+    log = runs / "water_tank" / "latest" / "bus.log"
+    if bench(["review", str(log), "--scenario", "water_tank", "--out", str(runs)]) != 0:
+        return 1
+    rv = runs / "review_water_tank" / "latest"
+    s = json.loads((rv / "summary.json").read_text())
+    _render(rv, s["peak_slosh_time_s"], "review_water_tank")
+    for png in ("slosh_phi.png", "axes.png"):
+        shutil.copy(rv / png, IMAGES / f"review_water_tank_{png}")
     print(f"wrote {sorted(p.name for p in IMAGES.iterdir())}")
     return 0
 

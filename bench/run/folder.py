@@ -91,6 +91,8 @@ class RunEntry:
 
     @property
     def verdict(self) -> str:
+        if self.summary.get("kind") == "review":      # a reviewed log: whole, or incomplete (its warnings say why)
+            return "partial" if self.summary.get("warnings") else "whole"
         v = self.summary.get("verdict")
         if v is None:
             return "—"

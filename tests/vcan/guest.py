@@ -52,7 +52,8 @@ WANTED_MODULES = [
     "can_raw", "can_bcm", "can_dev", "vcan",  # can_bcm: python-can's send_periodic uses the kernel's BCM
 ]
 QEMU = "qemu-system-x86_64"
-APT_HOST_PACKAGES = ["qemu-system-x86"]
+APT_HOST_PACKAGES = ["qemu-system-x86", "can-utils"]   # can-utils: the guest's candump (host root is its root)
+HOST_TOOLS = (QEMU, "candump")
 MEMORY_MB = int(os.environ.get("VCAN_GUEST_MEMORY_MB", "2048"))
 CPUS = int(os.environ.get("VCAN_GUEST_CPUS", "2"))
 # The guest's tests take ~150 s on an idle host and ~250 s for most of them with the host's two cores busy
@@ -148,15 +149,17 @@ def _download_deb(package: str, into: Path) -> Path:
 
 
 def ensure_host_tools() -> str:
-    qemu = shutil.which(QEMU)
-    if qemu:
-        return qemu
+    """qemu, and can-utils for the guest (it runs the host's binaries: the host root is its root)."""
+    if all(shutil.which(t) for t in HOST_TOOLS):
+        return shutil.which(QEMU)
+    missing = [t for t in HOST_TOOLS if not shutil.which(t)]
     if os.geteuid() != 0:
-        raise GuestUnavailable(f"{QEMU} not found: `sudo apt-get install qemu-system-x86` (or use native vcan)")
-    log(f"{QEMU} not found: apt-get install " + " ".join(APT_HOST_PACKAGES))
+        raise GuestUnavailable(f"{', '.join(missing)} not found: `sudo apt-get install {' '.join(APT_HOST_PACKAGES)}` "
+                               "(or use native vcan)")
+    log(f"{', '.join(missing)} not found: apt-get install " + " ".join(APT_HOST_PACKAGES))
     r = _apt_retry("apt-get", "install", "-y", "-q", "--no-install-recommends", *APT_HOST_PACKAGES)
     qemu = shutil.which(QEMU)
-    if r.returncode != 0 or not qemu:
+    if r.returncode != 0 or not all(shutil.which(t) for t in HOST_TOOLS):
         raise GuestUnavailable(f"apt-get install {' '.join(APT_HOST_PACKAGES)} failed:\n{r.stderr[-2000:]}")
     return qemu
 

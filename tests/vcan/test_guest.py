@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 import vcan_guest
 from test_remote_plant import scaled_cycles, short_water_tank  # the half-speed scenario the guest ran
@@ -48,3 +49,27 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     # end may leave a SYNC whose answers were cut off)
     assert summary["faults"] == [] and summary["cycles"] == cycles, (summary["faults"], summary["cycles"])
     assert sum(cy.complete(layout) for cy in decoded) >= cycles
+
+
+def test_bench_review_of_the_guests_candump_capture_matches_the_benchs_bus_log(guest_run):
+    """can-utils' candump captured vcan0 in the guest during the two-process run: `bench review` of that capture
+    (with the run's layout file) gives the same cycles, actual positions, levels and drive states as the bench's
+    own bus log of the run."""
+    from bench.review.bus_review import review_log
+
+    base = guest_run.results_dir / "water_tank_remote"
+    run = base / "water_tank" / "latest"
+    capture = base / "candump.log"
+    assert capture.exists(), f"the guest left no candump capture in {base}"
+    ref = review_log(run / "bus.log")
+    got = review_log(capture, layout_file=run / "bus.layout.json")
+    assert ref.warnings == [] and got.warnings == []
+    n = len(ref.t)
+    assert len(got.t) >= n > 50
+    finite = np.isfinite(ref.actual)
+    assert np.array_equal(np.isfinite(got.actual[:n]), finite)
+    assert np.array_equal(got.actual[:n][finite], ref.actual[finite])
+    assert np.array_equal(got.levels[: len(ref.levels)], ref.levels)
+    for node in ref.node_ids:                         # each drive's state sequence (the capture may run longer)
+        seq = [s.after for s in ref.states if s.node_id == node]
+        assert [s.after for s in got.states if s.node_id == node][: len(seq)] == seq, node

@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import os
 import queue
+import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -75,6 +77,10 @@ def scaled_cycles(path: Path) -> int:
 def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
     results = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "water_tank_remote"
     scenario = short_water_tank(tmp_path / "water_tank.toml")
+    results.mkdir(parents=True, exist_ok=True)
+    # can-utils' own candump beside the bench's bus log: a capture no code of the bench wrote (bench review's data)
+    candump = subprocess.Popen(["candump", "-L", "vcan0"], stdout=(results / "candump.log").open("wb")) \
+        if shutil.which("candump") else None
     drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--scenario",
                                str(scenario), "--exit-on-stop", "--duration", "170", "--out", str(results / "plant"),
                                "--recording-id", "vcan-water-tank", *SCALE], stdout=subprocess.PIPE, text=True)
@@ -89,6 +95,11 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
         if drives.poll() is None:
             drives.terminate()
             drives.wait(10)
+        if candump is not None:
+            candump.send_signal(signal.SIGINT)      # candump flushes and exits on SIGINT
+            candump.wait(10)
+    assert candump is not None, "candump (can-utils) is not installed: tests/vcan/guest.py installs it on the host"
+    assert (results / "candump.log").stat().st_size > 0
     s = json.loads((results / "water_tank" / "latest" / "summary.json").read_text())
     assert s["cycles"] == scaled_cycles(scenario) > 50 and s["faults"] == []
     assert s["final_carried_frame_error_m"] < 1e-3
