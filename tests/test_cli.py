@@ -12,9 +12,9 @@ from bench.cli import SUBCOMMANDS, build_parser, main
 
 def test_help_lists_every_subcommand() -> None:
     text = build_parser().format_help()
-    for name in ("run", "plan", "singular", "drives", "replay", "report", "replicate", "view"):
+    for name in ("run", "plan", "singular", "drives", "replay", "review", "report", "replicate", "view"):
         assert name in text
-    assert len(SUBCOMMANDS) == 11
+    assert len(SUBCOMMANDS) == 12
 
 
 def test_console_script_entry_point_runs() -> None:

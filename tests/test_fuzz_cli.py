@@ -112,7 +112,7 @@ paths = st.one_of(text, st.sampled_from(["empty.log", "binary.rrd", "summary.jso
 
 
 @settings(max_examples=CASES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(command=st.sampled_from(["report", "view", "replay"]), name=paths)
+@given(command=st.sampled_from(["report", "view", "replay", "review"]), name=paths)
 def test_path_arguments_that_are_not_runs_or_logs_are_one_named_line(junk: Path, command: str, name: str) -> None:
     target = str(junk / name) if name and not name.startswith("-") else name
     argv = [command, target] if target else [command, str(junk / "a_folder")]
