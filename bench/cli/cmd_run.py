@@ -53,6 +53,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="refuse a plan that moves an axis further than this from its start (e.g. 10deg for every "
                         "revolute axis, j1=5deg, leg1=20mm); repeatable")
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer (needs a display)")
+    p.add_argument("--no-plots", action="store_true",
+                   help="no PNG plots (the .rrd, CSV and summary.json are written; saves matplotlib's ~1.5 s)")
     p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -60,6 +62,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    code, s, run_dir = execute(args, Say(args))
+    if args.spawn and code in (0, 1) and s is not None:
+        _spawn_viewer(run_dir, s["recording"])
+    return code
+
+
+def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path | None]:
+    """The run of `args` into its folder: (exit code, the summary, the run folder); no summary or folder when
+    the run stopped before its motion. A campaign's worker calls this with the parsed `bench run` arguments."""
     from bench.run.folder import run_id, staged_run_folder
     from bench.run.options import RunOptions
     from bench.run.outputs import write_outputs
@@ -90,7 +101,6 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--{exc}") from None
     rid = run_id({"scenario": sc.sha256, "options": opts.as_dict()})
     received: list[int] = []
-    say = _Say(args)
     try:
         with staged_run_folder(out_root, sc.name, rid) as (stage, rid):
             say.stage(f"{sc.name}: planning and running ({opts.driver} driver) into {out_root}/{sc.name}/{rid}/")
@@ -99,18 +109,16 @@ def run(args: argparse.Namespace) -> int:
                 raise _NothingToKeep(code)
             with hold_signals(received):          # the outputs are written whole, whatever arrives now
                 say.stage(f"{sc.name}: writing the recording, plots and summary")
-                s = write_outputs(result, stage, rid, time.perf_counter() - t0)
+                s = write_outputs(result, stage, rid, time.perf_counter() - t0, plots=not args.no_plots)
     except _NothingToKeep as stop:
-        return stop.code
+        return stop.code, None, None
     run_dir = out_root / sc.name / rid
     code = _exit_code(sc, s, result.log, received)
     say.done(sc, s, run_dir, code)
-    if args.spawn and code in (0, 1):
-        _spawn_viewer(run_dir, s["recording"])
-    return code
+    return code, s, run_dir
 
 
-class _Say:
+class Say:
     """What the run prints: a summary line and the verdict table; --quiet nothing; --json one object."""
 
     def __init__(self, args: argparse.Namespace) -> None:

@@ -8,7 +8,6 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.slosh_estimates import slosh_labels
-from bench.record.arm_plots import plot_acceleration, plot_container_tracking, plot_slosh
 from bench.record.arm_recording import VIEW_NAMES, record_arm_run
 from bench.rigs.arm import ArmRun
 from robots.arm.ur5e import UR5E
@@ -61,14 +60,18 @@ def _bus_slosh(run: ArmRun) -> dict[str, float] | None:
 
 
 class ArmOutputs:
-    def write(self, run: ArmRun, stage: Path, stamp: str, wall_time: float) -> dict:
-        """Recording, CSV and plots of `run` into `stage`; returns the arm's summary keys."""
+    def write(self, run: ArmRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
+        """Recording, CSV and (with `plots`: matplotlib is imported only then) plots of `run` into `stage`;
+        returns the arm's summary keys."""
         (stage / f"{run.scenario.name}.urdf").write_text(run.urdf_text)
         record_arm_run(run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf")
         write_joint_csv(stage / "joint_trajectory.csv", run)
-        plot_container_tracking(run, stage / "container_tracking.png")
-        plot_slosh(run, stage / "slosh_phi.png")
-        plot_acceleration(run, stage / "acceleration.png")
+        if plots:
+            from bench.record.arm_plots import plot_acceleration, plot_container_tracking, plot_slosh
+
+            plot_container_tracking(run, stage / "container_tracking.png")
+            plot_slosh(run, stage / "slosh_phi.png")
+            plot_acceleration(run, stage / "acceleration.png")
         return summary(run, wall_time)
 
 

@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.ladle_slosh import ladle_mode_params
-from bench.record.upu_plots import plot_acceleration, plot_path_xz, plot_slosh, plot_tilt
 from bench.record.upu_recording import VIEW_NAMES, record_upu_run
 from bench.rigs.upu import UpuRun
 from planner.slosh.params import cylinder_omega, paper_params
@@ -98,15 +97,18 @@ def summary(run: UpuRun, wall_time: float) -> dict:
 
 
 class UpuOutputs:
-    def write(self, run: UpuRun, stage: Path, stamp: str, wall_time: float) -> dict:
-        """Recording, CSV and plots of `run` into `stage`; returns the pouring run's summary keys."""
+    def write(self, run: UpuRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
+        """Recording, CSV and (with `plots`) plots of `run` into `stage`; returns the pouring run's summary keys."""
         shutil.copyfile(URDF_PATH, stage / URDF_PATH.name)
         record_upu_run(run, stage / f"{stamp}.rrd")
         write_actuator_csv(stage / "actuator_trajectory.csv", run)
-        plot_path_xz(run, stage / "path_xz.png")
-        plot_slosh(run, stage / "slosh_phi.png")
-        plot_tilt(run, stage / "tilt.png")
-        plot_acceleration(run, stage / "acceleration.png")
+        if plots:
+            from bench.record.upu_plots import plot_acceleration, plot_path_xz, plot_slosh, plot_tilt
+
+            plot_path_xz(run, stage / "path_xz.png")
+            plot_slosh(run, stage / "slosh_phi.png")
+            plot_tilt(run, stage / "tilt.png")
+            plot_acceleration(run, stage / "acceleration.png")
         return summary(run, wall_time)
 
 

@@ -65,8 +65,9 @@ class Rig(Protocol):
 
 
 class RunOutputs(Protocol):
-    def write(self, record: Any, stage: Path, stamp: str, wall_time: float) -> dict:
-        """Write the recording, CSV and plots of `record` into `stage`; return the summary (not yet written)."""
+    def write(self, record: Any, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
+        """Write the recording, CSV and (with `plots`) plots of `record` into `stage`; return the summary (not
+        yet written)."""
         ...
 
 

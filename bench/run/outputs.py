@@ -40,7 +40,7 @@ def _spill(result: RunResult) -> dict | None:
     return measured.as_dict() | out | {"model": "plant: all modes plus static part, actual tilt, along the wall"}
 
 
-def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) -> dict:
+def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
     """Everything of `result` into `stage` (its bus files are there already); summary.json last."""
     sc, opts, diag = result.scenario, result.options, result.diagnostics
     if result.record is None:
@@ -49,7 +49,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float) 
         doc = write_master_outputs(result, stage, stamp)
         log = result.log
     else:
-        doc = rig_module(sc.meta.robot).outputs().write(result.record, stage, stamp, wall_time)
+        doc = rig_module(sc.meta.robot).outputs().write(result.record, stage, stamp, wall_time, plots)
         doc["recording"] = f"{stamp}.rrd"
         log = result.record.log
     sim_time = float(log.t[-1]) if len(log.t) else 0.0

@@ -3,11 +3,16 @@
 While the loop runs, either signal raises `RunInterrupted` in the main thread (the loop catches it, quick-stops
 and disables the drives). While the outputs are written, signals are held and re-raised as the exit code
 afterwards, so the .rrd, the logs and summary.json are always complete files.
+
+Outside the main thread (a campaign's worker runs each run in a thread of its pool) Python cannot install
+handlers; there the process that owns the main thread (the campaign) handles the signals, so both blocks only
+run their body.
 """
 
 from __future__ import annotations
 
 import signal
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -28,6 +33,9 @@ def interrupt_on_signals() -> Iterator[None]:
     def handler(signum, _frame):
         raise RunInterrupted(signum)
 
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     old = {s: signal.signal(s, handler) for s in EXIT_CODES}
     try:
         yield
@@ -39,6 +47,9 @@ def interrupt_on_signals() -> Iterator[None]:
 @contextmanager
 def hold_signals(received: list[int]) -> Iterator[None]:
     """SIGINT / SIGTERM are recorded in `received` instead of interrupting the block."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     old = {s: signal.signal(s, lambda signum, _frame: received.append(signum)) for s in EXIT_CODES}
     try:
         yield

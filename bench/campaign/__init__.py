@@ -1,0 +1,1 @@
+"""Test campaigns: many ordinary runs across parameters, drivers and faults, on Dask distributed."""
