@@ -14,7 +14,7 @@ def test_help_lists_every_subcommand() -> None:
     text = build_parser().format_help()
     for name in ("run", "plan", "singular", "drives", "replay", "review", "report", "replicate", "view"):
         assert name in text
-    assert len(SUBCOMMANDS) == 12
+    assert len(SUBCOMMANDS) == 13
 
 
 def test_console_script_entry_point_runs() -> None:

@@ -105,6 +105,7 @@ class CampaignResult:
     interrupted: bool
     wall_s: float
     workers: int
+    addresses: dict[str, list[str]] = dataclasses.field(default_factory=dict)   # scheduler, workers: as used
 
 
 def local_cluster(workers: int):
@@ -134,11 +135,14 @@ def run_campaign(campaign: Campaign, folder: Path, *, workers: int = 2, schedule
     interrupted = False
     ran = 0
     cluster = None
+    addresses: dict[str, list[str]] = {}
     bar = _bar(len(tasks), cached, progress)
     try:
         if todo:
             cluster = None if scheduler else local_cluster(workers)
             with Client(scheduler or cluster) as client:
+                info = client.scheduler_info()
+                addresses = {"scheduler": [client.scheduler.address], "workers": sorted(info["workers"])}
                 futures = {client.submit(run_point, list(t.point.argv), out_root, campaign.plots, pure=False,
                                          key=f"run-{t.key}"): t for t in todo}
                 try:
@@ -164,7 +168,7 @@ def run_campaign(campaign: Campaign, folder: Path, *, workers: int = 2, schedule
             cluster.close()
     keys = [t.key for t in tasks]
     rows = [done[k] for k in keys if k in done]
-    return CampaignResult(folder, rows, ran, cached, interrupted, time.perf_counter() - t0, workers)
+    return CampaignResult(folder, rows, ran, cached, interrupted, time.perf_counter() - t0, workers, addresses)
 
 
 def _row(task: Task, fut, version: str) -> dict:

@@ -99,6 +99,17 @@ def _numbers(path: Path, key: str, spec: dict, rng: np.random.Generator) -> list
                 f"{{low, high, samples}} (a list gives the values themselves)")
 
 
+def _check_key(path: Path, key: str) -> None:
+    from scenarios import ScenarioError
+    from scenarios.overrides import field_meta
+
+    section, _, name = key.partition(".")
+    try:
+        field_meta(section, name)
+    except ScenarioError as exc:
+        raise _fail(path, f"axes.{key}", str(exc)) from None
+
+
 def _written(path: Path, key: str, v: Any) -> Any:
     """A list value as the key is written: "60mm" -> 60.0 for a key in mm; words and numbers as they are."""
     from scenarios import ScenarioError
@@ -173,6 +184,11 @@ def load_campaign(path: str | Path) -> Campaign:
     rng = np.random.default_rng(seed)
     axes: dict[str, list[Any]] = {}
     for key, spec in data.get("axes", {}).items():
+        if key not in OPTION_AXES and "." not in key:
+            raise _fail(path, f"axes.{key}", f"a scenario key is section.key; the run options are "
+                        f"{', '.join(OPTION_AXES)}")
+        if key not in OPTION_AXES:
+            _check_key(path, key)
         if isinstance(spec, list):
             if not spec:
                 raise _fail(path, f"axes.{key}", "an empty list: give at least one value")
@@ -181,9 +197,6 @@ def load_campaign(path: str | Path) -> Campaign:
             axes[key] = _numbers(path, key, spec, rng)
         else:
             raise _fail(path, f"axes.{key}", "a list of values, {start, stop, steps} or {low, high, samples}")
-        if key not in OPTION_AXES and "." not in key:
-            raise _fail(path, f"axes.{key}", f"a scenario key is section.key; the run options are "
-                        f"{', '.join(OPTION_AXES)}")
     gates = dict(data.get("gates", {}))
     names = list(axes)
     points = [Point(i, dict(zip(names, combo, strict=True)), {k: _si(k, v) for k, v in zip(names, combo, strict=True)},

@@ -15,6 +15,7 @@ SUBCOMMANDS = [
     "bench.cli.cmd_drives",
     "bench.cli.cmd_replay",
     "bench.cli.cmd_review",
+    "bench.cli.cmd_campaign",
     "bench.cli.cmd_report",
     "bench.cli.cmd_replicate",
     "bench.cli.cmd_view",

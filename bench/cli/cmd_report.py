@@ -17,6 +17,38 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from bench.campaign.engine import ROWS
+
+    if len(args.run_dirs) == 1 and (Path(args.run_dirs[0]) / ROWS).is_file():
+        return _campaign(Path(args.run_dirs[0]))
+    return _runs(args)
+
+
+def _campaign(folder) -> int:
+    """A campaign folder: pass/fail counts, the worst runs per gate, the table and the gates' plot redrawn."""
+    import tomllib
+
+    from bench.campaign.engine import read_rows
+    from bench.campaign.results import plot_gates, summarise, worst_text, write_tables
+    from bench.campaign.spec import CampaignError, load_campaign
+
+    rows = read_rows(folder)
+    if not rows:
+        raise CliError(f"{folder}: a campaign folder without a finished row")
+    try:
+        axes = load_campaign(folder / "campaign.toml").axes
+    except (CampaignError, tomllib.TOMLDecodeError):
+        axes = {k: [r["values"][k] for r in rows] for k in rows[0]["values"]}   # the rows' own values
+    print(worst_text(summarise(rows)))
+    csv, md = write_tables(rows, folder)
+    plot = plot_gates(rows, axes, folder / "gates.png")
+    print(f"wrote {csv}, {md}" + (f", {plot}" if plot else ""))
+    return 0
+
+
+def _runs(args: argparse.Namespace) -> int:
     from bench.review.report_table import ReportError, load_summary, render
     from bench.run.folder import RunFolderError, resolve_run
 
