@@ -16,7 +16,6 @@ from collections.abc import Sequence
 from functools import cache
 
 import numpy as np
-from scipy.optimize import minimize
 
 from planner.paper_profiles import ACCEL_SHARE, global_constraints, piecewise_constraints
 from planner.polynomial import Poly, con, solve
@@ -65,6 +64,8 @@ def optimise_corner_times(lengths: Sequence[float], start: Sequence[float] | Non
         if not (np.all(np.diff(x) > 1e-3) and 1e-3 < x[0] and x[-1] < 1 - 1e-3):
             return 1e12
         return _a_max_monotone(global_unit(lengths, x), grid)
+
+    from scipy.optimize import minimize  # 0.27 s to import: only this study needs it
 
     res = minimize(cost, np.asarray(start, dtype=float), method="Nelder-Mead",
                    options={"xatol": 1e-4, "fatol": 1e-3, "maxfev": 600})

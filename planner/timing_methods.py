@@ -7,7 +7,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from planner.min_time import min_time_trajectory
 from planner.paper_profiles import slosh_limited_profiles
 from planner.quintic import QuinticRestToRest
 from planner.slosh.params import SloshParams, container_params, paper_params
@@ -46,6 +45,8 @@ def paper_piecewise_corrected(sc) -> Trajectory:
 
 
 def min_time(sc) -> Trajectory:
+    from planner.min_time import min_time_trajectory  # scipy.optimize (0.25 s to import): only this method
+
     t = sc.timing
     traj = min_time_trajectory(sc, phi_max=t.phi_max, phi_res=t.phi_res, a_max=t.a_max, j_max=t.j_max,
                                params=slosh_params(sc))

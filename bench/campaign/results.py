@@ -1,6 +1,6 @@
-"""A campaign's rows as one table (CSV through pandas, and Markdown), its summary (pass/fail counts, the worst runs
-per gate) and the plots a reviewer wants (each gate's measured value against the first numeric axis, one line
-per value of the first word axis)."""
+"""A campaign's rows as one table (CSV through Python's `csv` module, and Markdown), its summary (pass/fail
+counts, the worst runs per gate) and the plots a reviewer wants (each gate's measured value against the first
+numeric axis, a line per combination of the other axes)."""
 
 from __future__ import annotations
 
@@ -10,10 +10,8 @@ from pathlib import Path
 GATE_WORST = {"spill_margin": min}          # smaller is worse; every other gate: larger is worse
 
 
-def table(rows: list[dict]):
+def table(rows: list[dict]) -> list[dict]:
     """One row per run: the varied values, every gate's measured value and verdict, status, times, folder."""
-    import pandas as pd
-
     flat = []
     for r in rows:
         d = {"index": r.get("index"), **{k: v for k, v in r.get("values", {}).items()},
@@ -24,7 +22,14 @@ def table(rows: list[dict]):
         d |= {"wall_s": r.get("wall_s"), "loop_s": r.get("loop_s"), "run": r.get("run"), "key": r.get("key")}
         d |= {k: v for k, v in (r.get("seeds") or {}).items()}
         flat.append(d)
-    return pd.DataFrame(flat)
+    return flat
+
+
+def columns(flat: list[dict]) -> list[str]:
+    out: list[str] = []
+    for d in flat:
+        out += [k for k in d if k not in out]
+    return out
 
 
 def gate_names(rows: list[dict]) -> list[str]:
@@ -57,20 +62,17 @@ def _num(v) -> bool:
 
 
 def markdown(rows: list[dict]) -> str:
-    df = table(rows)
-    if df.empty:
+    flat = table(rows)
+    if not flat:
         return "(no runs)\n"
-    cols = [c for c in df.columns if c not in ("key", "run") and not str(c).endswith("_passed")]
+    cols = [c for c in columns(flat) if c not in ("key", "run") and not str(c).endswith("_passed")]
     gates = gate_names(rows)
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, r in df.iterrows():
+    for r in flat:
         cells = []
         for c in cols:
-            v = r[c]
-            mark = ""
-            if c in gates and f"{c}_passed" in df.columns and r[f"{c}_passed"] is False:
-                mark = " FAIL"
-            cells.append(_cell(v) + mark)
+            mark = " FAIL" if c in gates and r.get(f"{c}_passed") is False else ""
+            cells.append(_cell(r.get(c)) + mark)
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -84,41 +86,58 @@ def _cell(v) -> str:
 
 
 def write_tables(rows: list[dict], folder: Path) -> tuple[Path, Path]:
+    import csv as csv_module
+
     csv, md = folder / "results.csv", folder / "results.md"
-    table(rows).to_csv(csv, index=False)
+    flat = table(rows)
+    with csv.open("w", newline="") as f:
+        w = csv_module.DictWriter(f, fieldnames=columns(flat), restval="")
+        w.writeheader()
+        w.writerows(flat)
     md.write_text(markdown(rows))
     return csv, md
 
 
 def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | None:
-    """Each gate's measured value (with its limit) against the first numeric axis, one line per value of the
-    first word axis (e.g. peak slosh and spill margin against fill depth, one line per timing method)."""
+    """Each measured gate (with its limit) against the first numeric axis; one line per combination of the other
+    axes, coloured by the first of them and dashed by the second (e.g. peak slosh and spill margin against fill
+    depth, a colour per timing method, a dash per damping law). Count gates (no_fault) are the table's."""
+    from itertools import product
+
     from bench.record.plot_common import plt
 
     numeric = [k for k, vs in axes.items() if all(_num(v) for v in vs) and len(vs) > 1]
-    words = [k for k, vs in axes.items() if k not in numeric]
-    gates = [g for g in gate_names(rows) if any(_num((r.get("gates") or {}).get(g, {}).get("value")) for r in rows)]
-    if not numeric or not gates:
+    if not numeric:
         return None
-    x_key, line_key = numeric[0], (words[0] if words else None)
-    fig, axs = plt.subplots(len(gates), 1, figsize=(8, 2.6 * len(gates)), squeeze=False, sharex=True)
-    groups = sorted({str(r["values"].get(line_key)) for r in rows}) if line_key else ["all"]
+    x_key, others = numeric[0], [k for k in axes if k != numeric[0]]
+    gates = [g for g in gate_names(rows) if any(_num((r.get("gates") or {}).get(g, {}).get("value")) for r in rows)
+             and next((r["gates"][g].get("unit") for r in rows if g in (r.get("gates") or {})), "") != "count"]
+    if not gates:
+        return None
+    levels = [sorted({str(r["values"].get(k)) for r in rows}) for k in others]
+    styles = ("-", "--", ":", "-.")
+    fig, axs = plt.subplots(len(gates), 1, figsize=(8, 2.8 * len(gates)), squeeze=False, sharex=True)
     for ax, g in zip(axs[:, 0], gates, strict=True):
-        for name in groups:
-            sel = [r for r in rows if (line_key is None or str(r["values"].get(line_key)) == name)
+        for combo in product(*levels) if others else [()]:
+            sel = [r for r in rows if all(str(r["values"].get(k)) == v for k, v in zip(others, combo, strict=True))
                    and _num((r.get("gates") or {}).get(g, {}).get("value"))]
+            if not sel:
+                continue
             sel.sort(key=lambda r: r["values"][x_key])
-            if sel:
-                ax.plot([r["values"][x_key] for r in sel], [r["gates"][g]["value"] for r in sel], "o-", ms=3,
-                        label=f"{line_key} = {name}" if line_key else None)
+            colour = f"C{levels[0].index(combo[0]) % 10}" if combo else "C0"
+            dash = styles[levels[1].index(combo[1]) % len(styles)] if len(combo) > 1 else "-"
+            ax.plot([r["values"][x_key] for r in sel], [r["gates"][g]["value"] for r in sel], marker="o", ms=3,
+                    color=colour, ls=dash, label=", ".join(f"{k.split('.')[-1]} = {v}"
+                                                           for k, v in zip(others, combo, strict=True)) or None)
         limit = next((r["gates"][g]["limit"] for r in rows if r.get("gates") and g in r["gates"]
                       and _num(r["gates"][g].get("limit"))), None)
         if limit is not None:
-            ax.axhline(limit, color="k", lw=0.8, ls="--", label="limit")
+            ax.axhline(limit, color="k", lw=0.8, ls="--")
+            ax.annotate("limit", (1.0, limit), xycoords=("axes fraction", "data"), ha="right", va="bottom", fontsize=7)
         unit = next((r["gates"][g].get("unit") for r in rows if r.get("gates") and g in r["gates"]), "")
         ax.set_ylabel(f"{g} [{unit}]")
         ax.grid(alpha=0.3)
-    axs[0, 0].legend(fontsize=7, loc="best")
+    axs[0, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.45), ncol=2, frameon=False)
     axs[-1, 0].set_xlabel(f"{x_key} (as written in the scenario)")
     fig.tight_layout()
     fig.savefig(path, dpi=120, bbox_inches="tight")

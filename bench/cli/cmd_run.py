@@ -76,7 +76,6 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     from bench.run.outputs import write_outputs
     from bench.run.pipeline import run_scenario
     from bench.run.signals import hold_signals
-    from drivers.fault_injector import FaultSpecError, parse_fault
     from drivers.registry import DriverOptionError
 
     t0 = time.perf_counter()
@@ -85,8 +84,8 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
         _check_display()
     out_root = _check_out(args.out)
     try:
-        spec = parse_fault(args.inject) if args.inject is not None else None
-    except FaultSpecError as exc:
+        spec = _fault(args.inject)
+    except ValueError as exc:      # drivers.fault_injector.FaultSpecError
         raise CliError(str(exc)) from None
     if spec is not None and args.drives == "remote":
         raise CliError(f"--inject {args.inject}: needs --drives local (the injector sits in front of the drives)")
@@ -116,6 +115,15 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     code = _exit_code(sc, s, result.log, received)
     say.done(sc, s, run_dir, code)
     return code, s, run_dir
+
+
+def _fault(text: str | None):
+    """The --inject spec; python-can (behind the injector) is imported only for a run that injects."""
+    if text is None:
+        return None
+    from drivers.fault_injector import parse_fault
+
+    return parse_fault(text)
 
 
 class Say:

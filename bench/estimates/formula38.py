@@ -16,7 +16,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.special import j1
 
 XI_11 = 1.8411837813406593  # first zero of J1'
 
@@ -44,6 +43,8 @@ def mode1_shape_factor(r: float, radius: float) -> float:
     if not (math.isfinite(r) and 0 < r <= radius):
         raise ValueError(f"r = {r!r}: must be in (0, radius = {radius}] m (sensors on the inner bottom)")
     x = XI_11 * r / radius
+    from scipy.special import j1  # 0.26 s to import: only the mode-1 correction needs it
+
     return float(2.0 * j1(x) / x)
 
 

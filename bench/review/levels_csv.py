@@ -1,12 +1,14 @@
 """A level-sensor CSV from a DAQ: a time column and two level columns, units in the header or given by flags.
 
-Read with pandas (the format's corner cases - quoting, BOMs, thousands of rows - are its job), then checked:
-every value finite, time strictly increasing, units known, gaps (a step over 3x the median) named. Header units
-are a suffix `_s`, `_ms`, `_m`, `_mm`, or a bracketed `[s]` / `(mm)`; SI inside from here on.
+Read with Python's `csv` module (quoting and dialects are its job; pandas is not used on purpose: installed, it
+is imported by pyarrow inside every rerun recording, 0.47 s a run), then checked: every value finite, time
+strictly increasing, units known, gaps (a step over 3x the median) named. Header units are a suffix `_s`, `_ms`,
+`_m`, `_mm`, or a bracketed `[s]` / `(mm)`; SI inside from here on. Lines starting with `#` are comments.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,31 +51,41 @@ def _unit(name: str, allowed: dict[str, float], given: str | None, what: str, pa
 
 
 def read_levels_csv(path: str | Path, time_unit: str | None = None, level_unit: str | None = None) -> LevelsCsv:
-    import pandas as pd
+    import csv
 
     path = Path(path)
     try:
-        df = pd.read_csv(path, comment="#", skipinitialspace=True)
+        with path.open(newline="", encoding="utf-8-sig") as f:
+            lines = [(n, r) for n, r in enumerate(csv.reader(f, skipinitialspace=True), start=1)
+                     if r and not r[0].lstrip().startswith("#")]
     except FileNotFoundError:
         raise LevelsCsvError(f"{path}: no such file") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise LevelsCsvError(f"{path}: not a CSV pandas reads ({type(exc).__name__}: {exc})") from None
-    if df.shape[1] != 3:
-        raise LevelsCsvError(f"{path}: {df.shape[1]} columns {list(df.columns)}; a level CSV has 3: time and the "
-                             "two sensors (dp1 at -Bp/2, dp2 at +Bp/2)")
-    cols = tuple(str(c) for c in df.columns)
+    except (csv.Error, UnicodeDecodeError) as exc:
+        raise LevelsCsvError(f"{path}: not a CSV ({type(exc).__name__}: {exc})") from None
+    if not lines:
+        raise LevelsCsvError(f"{path}: empty: a level CSV has a header and samples")
+    header = [c.strip() for c in lines[0][1]]
+    if len(header) != 3:
+        raise LevelsCsvError(f"{path}: {len(header)} columns {header}; a level CSV has 3: time and the two "
+                             "sensors (dp1 at -Bp/2, dp2 at +Bp/2)")
+    cols = (header[0], header[1], header[2])
     tu = _unit(cols[0], TIME_UNITS, time_unit, "time", path)
     lu = {_unit(c, LEVEL_UNITS, level_unit, "level", path) for c in cols[1:]}
     if len(lu) != 1:
         raise LevelsCsvError(f"{path}: the two level columns {cols[1:]} are in different units {sorted(lu)}")
     lu_name = lu.pop()
-    try:
-        data = df.to_numpy(dtype=float)
-    except ValueError as exc:
-        raise LevelsCsvError(f"{path}: a value is not a number ({exc})") from None
-    bad = np.flatnonzero(~np.isfinite(data).all(axis=1))
-    if len(bad):
-        raise LevelsCsvError(f"{path}: row {bad[0] + 2} (line of the file) has an empty or non-finite value")
+    rows = []
+    for n, r in lines[1:]:
+        if len(r) != 3:
+            raise LevelsCsvError(f"{path}: line {n} has {len(r)} values, the header has 3")
+        try:
+            v = [float(x) if x.strip() else math.nan for x in r]
+        except ValueError:
+            raise LevelsCsvError(f"{path}: line {n}: {r} is not three numbers") from None
+        if not all(math.isfinite(x) for x in v):
+            raise LevelsCsvError(f"{path}: line {n} has an empty or non-finite value")
+        rows.append(v)
+    data = np.array(rows, dtype=float).reshape(-1, 3)
     if len(data) < 2:
         raise LevelsCsvError(f"{path}: {len(data)} samples; a level CSV needs at least 2")
     t = data[:, 0] * TIME_UNITS[tu]
@@ -81,7 +93,7 @@ def read_levels_csv(path: str | Path, time_unit: str | None = None, level_unit: 
     back = np.flatnonzero(step <= 0)
     if len(back):
         i = back[0] + 1
-        raise LevelsCsvError(f"{path}: time goes back or repeats at line {i + 2} ({t[i - 1]:.6g} s then "
+        raise LevelsCsvError(f"{path}: time goes back or repeats at line {lines[i + 1][0]} ({t[i - 1]:.6g} s then "
                              f"{t[i]:.6g} s): time must increase strictly")
     med = float(np.median(step))
     gaps = [f"t = {t[i]:.6g} s: {step[i]:.6g} s without a sample (median step {med:.3g} s)"

@@ -4,6 +4,7 @@ has, and summary.json. Returns the summary, so nothing re-reads what was just wr
 
 from __future__ import annotations
 
+import functools
 import json
 import platform
 import signal
@@ -15,7 +16,17 @@ from bench.run.pipeline import RunResult
 from bench.run.verdict import verdict
 
 
+@functools.cache
+def _versions() -> tuple[tuple[str, str], ...]:
+    """Installed versions do not change within a process (a campaign's worker runs many): read once, 50 ms."""
+    return tuple(versions_now().items())
+
+
 def versions() -> dict[str, str]:
+    return dict(_versions())
+
+
+def versions_now() -> dict[str, str]:
     out = {"python": platform.python_version()}
     for dist in ("pourbench", "numpy", "scipy", "pybullet", "rerun-sdk", "python-can", "canopen", "matplotlib"):
         try:

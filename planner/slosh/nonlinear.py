@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from planner.slosh.excitation import Excitation
 from planner.slosh.linear import VARIANTS, SloshResponse
@@ -131,6 +130,8 @@ def simulate_nonlinear(p: SloshParams, exc: Excitation, x0: tuple[float, float] 
         if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(w))):
             raise RuntimeError("RK4: eq. 18 diverged (non-finite state)")
         return SloshResponse(exc.t, phi, w, exc.eta)
+    from scipy.integrate import solve_ivp  # only the DOP853 check needs it (0.3 s to import)
+
     sol = solve_ivp(_rhs(p, exc, variant), (float(exc.t[0]), float(exc.t[-1])), np.asarray(x0, dtype=float),
                     method="DOP853", t_eval=exc.t, rtol=rtol, atol=atol, max_step=exc.dt)
     if not sol.success:
