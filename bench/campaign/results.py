@@ -14,10 +14,10 @@ def table(rows: list[dict]) -> list[dict]:
     """One row per run: the varied values, every gate's measured value and verdict, status, times, folder."""
     flat = []
     for r in rows:
-        d = {"index": r.get("index"), **{k: v for k, v in r.get("values", {}).items()},
+        d = {"index": r.get("index"), **{axis_column(k, v): v for k, v in r.get("values", {}).items()},
              "status": r.get("status"), "reason": r.get("reason")}
         for g, v in (r.get("gates") or {}).items():
-            d[f"{g}"] = v.get("value")
+            d[gate_column(g, v.get("unit"))] = v.get("value")
             d[f"{g}_passed"] = v.get("passed")
         d |= {"wall_s": r.get("wall_s"), "loop_s": r.get("loop_s"), "run": r.get("run"), "key": r.get("key")}
         d |= {k: v for k, v in (r.get("seeds") or {}).items()}
@@ -30,6 +30,20 @@ def columns(flat: list[dict]) -> list[str]:
     for d in flat:
         out += [k for k in d if k not in out]
     return out
+
+
+def axis_column(key: str, value) -> str:
+    """A numeric scenario axis's column names the unit its values are written in."""
+    if not _num(value) or "." not in key:
+        return key
+    from scenarios.overrides import field_meta
+
+    unit = field_meta(*key.split(".", 1)).get("unit", "1")
+    return key if unit == "1" else f"{key} [{unit}]"
+
+
+def gate_column(gate: str, unit: str | None) -> str:
+    return f"{gate} [{unit}]" if unit else gate
 
 
 def gate_names(rows: list[dict]) -> list[str]:
@@ -71,7 +85,8 @@ def markdown(rows: list[dict]) -> str:
     for r in flat:
         cells = []
         for c in cols:
-            mark = " FAIL" if c in gates and r.get(f"{c}_passed") is False else ""
+            gate = c.split(" [")[0]
+            mark = " FAIL" if gate in gates and r.get(f"{gate}_passed") is False else ""
             cells.append(_cell(r.get(c)) + mark)
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

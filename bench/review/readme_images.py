@@ -2,7 +2,8 @@
 
 `python -m bench.review.readme_images` (or `make images`): runs water_tank (and pouring, when it runs), renders each
 in the headless viewer at its peak slosh / mid-path, reviews the bus log of a water_tank CAN run beside its
-simulated run (`bench review`), and copies the pictures and plots into docs/images/.
+simulated run (`bench review`), runs the shipped campaign (`bench campaign campaigns/water_tank_fill.toml`), and
+copies the pictures, plots and the campaign's table into docs/.
 """
 
 from __future__ import annotations
@@ -49,6 +50,11 @@ def main() -> int:
     _render(rv, s["peak_slosh_time_s"], "review_water_tank")
     for png in ("slosh_phi.png", "axes.png"):
         shutil.copy(rv / png, IMAGES / f"review_water_tank_{png}")
+    camp = runs / "campaigns"
+    if bench(["campaign", "campaigns/water_tank_fill.toml", "--out", str(camp), "--no-progress"]) != 0:
+        return 1
+    shutil.copy(camp / "water_tank_fill" / "gates.png", IMAGES / "campaign_water_tank_fill.png")
+    shutil.copy(camp / "water_tank_fill" / "results.md", Path("docs") / "campaign_water_tank_fill.md")
     print(f"wrote {sorted(p.name for p in IMAGES.iterdir())}")
     return 0
 
