@@ -51,10 +51,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _dispatch(argv)
     except KeyboardInterrupt:     # Ctrl-C outside a run's own handling (start-up, a subcommand without one)
         print("bench: interrupted (SIGINT)", file=sys.stderr)
+        if argv is None:          # the process's own entry: 130 whatever CPython recorded (see _exit_130)
+            _exit_130()
         return 130
     except BrokenPipeError:       # `bench ... | head`: the reader left; nothing more to say
         sys.stderr.close()
         return 0
+
+
+def _exit_130() -> None:
+    """Exit 130 now. A KeyboardInterrupt that lands inside a C extension's nested `PyRun_*` during an import
+    sets CPython's "unhandled keyboard interrupt" flag even though this handler caught it, and the interpreter
+    then ends by re-raising SIGINT (exit -2, measured 2 in 40 sweeps of the start-up) instead of our code."""
+    import os
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(130)
 
 
 def _dispatch(argv: Sequence[str] | None) -> int:

@@ -19,8 +19,10 @@ from contextlib import contextmanager
 EXIT_CODES = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 
-class RunInterrupted(Exception):
-    """A run stopped by a signal; `signum` says which."""
+class RunInterrupted(BaseException):
+    """A run stopped by a signal; `signum` says which. A BaseException, as KeyboardInterrupt is: raised wherever
+    the main thread is, it must not be swallowed by a library's `except Exception` (an optional import's guard,
+    now that a run imports lazily, lost a SIGINT that way: the run went on to exit 0)."""
 
     def __init__(self, signum: int) -> None:
         super().__init__(f"interrupted by {signal.Signals(signum).name}")
