@@ -55,10 +55,15 @@ def test_base_node_402_enables_a_drive_on_the_bench_configuration() -> None:
         net.sync.stop()
         time.sleep(3 * PERIOD)
         frames = cap.drain()
-    texts = [m.arbitration_id for m in frames if m.arbitration_id in (0x80, 0x181, 0x281)]
-    # cyclic synchronous, n = 1: after every SYNC exactly one TPDO1 and one TPDO2
-    cycles = [texts[i + 1:i + 3] for i, cob in enumerate(texts) if cob == 0x80]
-    assert len(cycles) >= 3 and all(sorted(cyc) == [0x181, 0x281] for cyc in cycles[:-1])
+    ids = [m.arbitration_id for m in frames]
+    syncs = ids.count(0x80)
+    # cyclic synchronous, n = 1: one TPDO1 and one TPDO2 per SYNC. Counted, not placed: the SYNC producer and
+    # the drive are two Python threads, and on a loaded host (the CI's qemu guest beside) the next SYNC can go
+    # out before the drive's answer to the last one (seen: 0x181, 0x080, 0x281); the answer to the final SYNC
+    # may still be on its way when the capture ends
+    assert syncs >= 3
+    assert syncs - 1 <= ids.count(0x181) <= syncs and syncs - 1 <= ids.count(0x281) <= syncs, (syncs, ids)
+    assert ids.index(0x181) > ids.index(0x80) and ids.index(0x281) > ids.index(0x80)     # none before a SYNC
     assert statuswords(frames)[-1] == SW[DriveState.OPERATION_ENABLED]
 
 
