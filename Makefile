@@ -42,7 +42,7 @@ vcan-demo: $(STAMP) vcan-guest
 
 test: $(STAMP) viewer-deps vcan-guest
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q --durations=15
 
 replicate: $(STAMP)
 	$(BIN)/bench replicate

@@ -68,7 +68,11 @@ def campaign(workers: int, folder: Path) -> dict:
     c = load_campaign(EXAMPLE)
     t0 = time.perf_counter()
     cluster = engine.local_cluster(workers)
+    t_cluster = time.perf_counter() - t0
     try:
+        with Client(cluster) as client:
+            warm = max(client.run(_warm_up).values())      # each worker's imports, in parallel
+        t_ready = time.perf_counter() - t0
         res = engine.run_campaign(c, folder, scheduler=cluster.scheduler_address, progress=False)
         with Client(cluster) as client:
             rss = client.run(_rss)
@@ -76,9 +80,27 @@ def campaign(workers: int, folder: Path) -> dict:
         cluster.close()
     wall = time.perf_counter() - t0
     loops = sum(r.get("loop_s") or 0.0 for r in res.rows)
+    ideal = loops / workers
     return {"workers": workers, "runs": len(res.rows), "ran": res.ran, "wall_s": wall, "sum_loop_s": loops,
-            "overhead": wall / (loops / workers), "statuses": sorted({r["status"] for r in res.rows}),
+            "overhead": wall / ideal, "statuses": sorted({r["status"] for r in res.rows}),
+            "cluster_start_s": t_cluster, "worker_imports_s": warm, "ready_s": t_ready,
+            "overhead_floor": (t_ready + ideal) / ideal, "overhead_after_start": (wall - t_ready) / ideal,
             "worker_rss_mb": sorted(rss.values())}
+
+
+def _warm_up() -> float:
+    """What a worker imports for its first water_tank run, timed in the worker."""
+    t0 = time.perf_counter()
+    import pybullet  # noqa: F401
+
+    import bench.cli.cmd_run  # noqa: F401
+    import bench.record.arm_outputs  # noqa: F401
+    import bench.rigs.arm  # noqa: F401
+    import bench.run.outputs  # noqa: F401
+    import bench.run.pipeline  # noqa: F401
+    import planner.min_time  # noqa: F401
+
+    return time.perf_counter() - t0
 
 
 def memory_soak(n: int, folder: Path) -> dict:

@@ -10,8 +10,7 @@ import numpy as np
 from bench.record.plot_common import legend_below, plt
 from bench.review.beside_plan import SimBeside
 from bench.review.bus_review import ReviewedLog
-
-_SCALE = {"rad": (np.degrees(1.0), "deg"), "m": (1e3, "mm")}
+from bench.review.log_recording import DISPLAY_UNITS as _SCALE
 
 
 def plot_axes(rev: ReviewedLog, sim: SimBeside | None, path: Path) -> None:

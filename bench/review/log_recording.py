@@ -19,7 +19,8 @@ from drivers.can.log_events import STATE_LEVELS
 from robots.seam import Robot
 
 ROBOT_PREFIX = "robot"
-_SCALE = {"rad": (np.degrees(1.0), "deg"), "m": (1e3, "mm")}
+DISPLAY_UNITS = {"rad": (np.degrees(1.0), "deg"), "m": (1e3, "mm")}   # SI unit -> (factor, the unit shown)
+_SCALE = DISPLAY_UNITS
 
 
 def view_names(rev: ReviewedLog, slosh: bool) -> list[str]:
