@@ -122,9 +122,9 @@ def test_the_fault_log_shows_the_emcy_and_the_state_change_at_their_cycles(fault
     assert any(s.node_id == 2 and s.before == "fault_reaction_active" and s.after == "fault" for s in rev.states)
 
 
-@pytest.mark.parametrize("suffix", [".asc", ".blf"])
+@pytest.mark.parametrize("suffix", [".asc", ".blf", ".trc"])
 def test_logs_rewritten_by_python_can_writers_review_alike(can_run, tmp_path, suffix) -> None:
-    """The same frames through python-can's ASC / BLF writer, decoded with the run's DBC (cantools)."""
+    """The same frames through python-can's ASC / BLF / PCAN-TRC writer, decoded with the run's DBC (cantools)."""
     out = tmp_path / f"bus{suffix}"
     with can.Logger(str(out)) as w:
         for m in read_log(can_run / "bus.log"):
