@@ -21,6 +21,7 @@ Ruckig's time-optimal durations (the slosh limit only adds time).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -207,6 +208,14 @@ def verify(p: SloshParams, plan: MinTimePlan, dt: float = 5e-4, tail: float = 2.
     return nonlinear_path_response(p, plan.profiles, plan.angles, dt=dt, tail=tail)
 
 
+@functools.lru_cache(maxsize=64)
+def _scenario_plan(p: SloshParams, lengths: tuple[float, ...], angles: tuple[float, ...], lim: Limits) -> MinTimePlan:
+    """`plan_min_time` of a scenario's path, remembered by its inputs (all frozen values): a campaign's worker runs
+    many points that share one plan (e.g. every damping law and fill depth under the paper's pendulum), and the
+    LPs are 0.7 s of each such run. `plan_min_time` itself is not cached, so what times it times the planning."""
+    return plan_min_time(p, lengths, angles, lim)
+
+
 def min_time_trajectory(scenario, phi_max: float = 0.08, phi_res: float | None = None, a_max: float | None = None,
                         j_max: float | None = None, params: SloshParams | None = None,
                         dt: float | None = None) -> Trajectory:
@@ -220,7 +229,7 @@ def min_time_trajectory(scenario, phi_max: float = 0.08, phi_res: float | None =
     path, timing = scenario.path, scenario.timing
     env_a, env_j = paper_envelope(path.segment_lengths, timing.segment_peak_acceleration)
     lim = Limits(a_max or env_a, j_max or env_j, phi_max, phi_max if phi_res is None else phi_res)
-    plan = plan_min_time(params or paper_params(), path.segment_lengths, path.segment_angles, lim)
+    plan = _scenario_plan(params or paper_params(), tuple(path.segment_lengths), tuple(path.segment_angles), lim)
     step = dt or scenario.bench.physics_dt
     delay = timing.start_delay
     return polyline_trajectory(path.start, path.segment_angles, plan.profiles, step,
