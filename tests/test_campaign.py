@@ -73,6 +73,8 @@ def test_a_point_out_of_range_is_refused_with_its_values(tmp_path) -> None:
     c = load_campaign(_write(tmp_path, extra='"container.sensor_spacing" = ["0.5m"]'))
     with pytest.raises(CampaignError, match=r"point 0 .*sensor_spacing"):
         plan_tasks(c, "v")
+    assert main(["campaign", str(c.file), "--out", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists(), "a campaign that cannot run wrote a folder"
 
 
 def test_a_local_cluster_on_loopback_runs_the_points_and_a_second_call_runs_none(tmp_path) -> None:

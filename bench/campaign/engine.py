@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import shutil
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -125,9 +126,11 @@ def run_campaign(campaign: Campaign, folder: Path, *, workers: int = 2, schedule
     from bench.campaign.worker import run_point
 
     t0 = time.perf_counter()
-    folder.mkdir(parents=True, exist_ok=True)
     version = code_version()
-    tasks = plan_tasks(campaign, version)
+    tasks = plan_tasks(campaign, version)         # a campaign that cannot run writes nothing
+    folder.mkdir(parents=True, exist_ok=True)
+    if campaign.file.resolve() != (folder / "campaign.toml").resolve():
+        shutil.copyfile(campaign.file, folder / "campaign.toml")
     done = {r["key"]: r for r in read_rows(folder) if r.get("status") in ("pass", "fail")}
     todo = [t for t in tasks if t.key not in done]
     cached = len(tasks) - len(todo)

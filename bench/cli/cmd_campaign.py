@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 from pathlib import Path
 
 from bench.cli import CliError
@@ -38,8 +37,6 @@ def run(args: argparse.Namespace) -> int:
     try:
         campaign = load_campaign(args.campaign)
         folder = Path(args.out) / campaign.name
-        folder.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(campaign.file, folder / "campaign.toml")
         result = run_campaign(campaign, folder, workers=args.workers, scheduler=args.scheduler,
                               progress=not args.no_progress)
     except CampaignError as exc:
