@@ -91,3 +91,19 @@ def test_bad_limits_name_themselves() -> None:
         Limits(a_max=1.0, j_max=10.0, phi_max=0.0, phi_res=0.1)
     with pytest.raises(ValueError, match="corner_residual"):
         plan_min_time(P, LENGTHS, ANGLES, LIM, corner_residual=0.5)
+
+
+def test_a_scenarios_min_time_plan_is_remembered_only_for_the_same_inputs() -> None:
+    """Campaign points that share a plan's inputs share the plan; a point whose pendulum differs (the container's
+    own mode at another fill depth) gets its own."""
+    import scenarios
+    from planner.min_time import _scenario_plan
+    from planner.timing_methods import plan_timing
+
+    base = ["timing.method=min_time", "timing.slosh_params=container"]
+    a = plan_timing(scenarios.load("water_tank", [*base, "container.fill_depth=0.1"]))
+    hits = _scenario_plan.cache_info().hits
+    b = plan_timing(scenarios.load("water_tank", [*base, "container.fill_depth=0.1", "liquid.damping=boundary_layer"]))
+    assert _scenario_plan.cache_info().hits == hits + 1 and np.array_equal(a.position, b.position)
+    c = plan_timing(scenarios.load("water_tank", [*base, "container.fill_depth=0.06"]))
+    assert _scenario_plan.cache_info().hits == hits + 1 and c.arrival != a.arrival
