@@ -68,12 +68,35 @@ class RerunRecorder:
 
     def __init__(self, rrd_path: Path, application_id: str, recording_id: str | None = None) -> None:
         self.rrd_path = Path(rrd_path)
+        self.application_id = application_id
         self.rec = rr.RecordingStream(application_id, recording_id=recording_id)
         self.rec.save(str(self.rrd_path))
         self._trees: dict[str, rru.UrdfTree] = {}
 
     def log_blueprint(self, blueprint: rrb.Blueprint) -> None:
-        self.rec.send_blueprint(blueprint)
+        """`send_blueprint`, with the blueprint's own stream disconnected once sent. rerun's `send_blueprint`
+        builds the blueprint in a memory-sink stream it never disconnects, and `flush_and_cleanup_orphaned_
+        recordings` does not free such a stream: 1.3 MB leaked per recording (measured), which a campaign's worker
+        piles up. Same calls as `rerun.blueprint.api.create_in_memory_blueprint` (rerun 0.46, pinned); if they
+        move, plain `send_blueprint`."""
+        import rerun_bindings
+        from rerun.recording_stream import RecordingStream
+
+        try:
+            stream = RecordingStream._from_native(rerun_bindings.new_blueprint(
+                application_id=self.application_id, make_default=False, make_thread_default=False,
+                default_enabled=True))
+            stream.set_time("blueprint", sequence=0)
+            blueprint.to_blueprint()._log_to_stream(stream)
+            memory = stream.memory_recording()
+        except (AttributeError, TypeError):
+            self.rec.send_blueprint(blueprint)
+            return
+        rerun_bindings.send_blueprint(memory.storage, make_active=True, make_default=True,
+                                      recording=self.rec.to_native())
+        del memory
+        stream.flush()
+        stream.disconnect()
 
     def log_urdf(self, urdf_path: Path, prefix: str) -> rru.UrdfTree:
         """Log the model's geometry and static transforms once; joints are animated by `log_joint_columns`."""
@@ -131,6 +154,14 @@ class RerunRecorder:
                               columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
 
     def close(self) -> None:
-        """Flush everything to the file and detach, so the .rrd is complete when this returns."""
-        self.rec.flush()
-        self.rec.disconnect()
+        """Flush everything to the file and detach, so the .rrd is complete when this returns; then free the
+        stream's native side. A dropped `RecordingStream` stays in rerun's orphan list until something cleans it
+        (`rr.init` does): a campaign's worker grew by 3 MB a run, 1.6 GB over 500 runs, until this."""
+        import rerun_bindings
+
+        rec, self.rec = self.rec, None
+        self._trees.clear()
+        rec.flush()
+        rec.disconnect()
+        del rec
+        rerun_bindings.flush_and_cleanup_orphaned_recordings()
