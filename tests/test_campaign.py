@@ -146,3 +146,16 @@ def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path) -> 
     gone = psutil.wait_procs(kids, timeout=20)[1]
     assert not gone, f"left running: {[p.pid for p in gone]}"
     assert main(["report", str(out / "small")]) == 0
+
+
+def test_a_campaign_folder_is_neither_listed_nor_cleaned_as_a_run(tmp_path) -> None:
+    from bench.run.folder import clean_runs, list_runs
+
+    camp = tmp_path / "campaigns" / "fill"
+    camp.mkdir(parents=True)
+    (camp / "summary.json").write_text(json.dumps({"campaign": "fill", "summary": {"runs": 3}}))
+    run = tmp_path / "water_tank" / "20261218T000000Z-00000000"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text(json.dumps({"scenario": "water_tank", "recording": "x.rrd"}))
+    assert [e.folder for e in list_runs(tmp_path)] == [run]
+    assert clean_runs(tmp_path, keep=0) == [run] and camp.is_dir()

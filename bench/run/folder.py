@@ -109,6 +109,8 @@ def list_runs(root: str | Path) -> list[RunEntry]:
                 summary = json.loads((run / "summary.json").read_text())
             except (OSError, ValueError):
                 continue
+            if summary.get("campaign") is not None and "recording" not in summary:
+                continue             # a campaign's folder (`bench report` reads it), not a run
             out.append(RunEntry(scenario_dir.name, run, summary))
     return out
 
