@@ -158,7 +158,9 @@ def main() -> None:
     for k in ("campaign_2_workers", "campaign_1_worker"):
         c = out[k]
         print(f"{c['runs']} runs on {c['workers']} worker(s): {c['wall_s']:.1f} s, sum of loops "
-              f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; worker RSS "
+              f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; cluster start "
+              f"{c['cluster_start_s']:.1f} s + worker imports {c['worker_imports_s']:.1f} s alone give "
+              f"{c['overhead_floor']:.2f}, after them {c['overhead_after_start']:.2f}; worker RSS "
               f"{', '.join(f'{m:.0f}' for m in c['worker_rss_mb'])} MB")
     print(f"scaling 2 vs 1 worker: {out['scaling']:.2f}x   [goal >= 1.7x]")
     if "soak" in out:
