@@ -13,11 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from drivers import cia402 as c
-from drivers.base import DriveState, SetpointError
+from drivers.base import SetpointError
 from drivers.bus_log import read_log
 from drivers.can.layout import BusLayout, layout_path
-from drivers.can.log_decode import Cycle, decode_cycles
+from drivers.can.log_decode import decode_cycles
 from drivers.servo_plant import ServoPlant
 from drivers.sim import SimDriver
 
@@ -46,11 +45,6 @@ class ReplayReport:
         return "\n".join(rows + [f"{self.cycles} cycles replayed"])
 
 
-def _enabled(cy: Cycle) -> bool:
-    return bool(np.all(cy.controlword == c.CW_ENABLE_OPERATION)) and all(
-        sw >= 0 and c.decode_statusword(int(sw)) is DriveState.OPERATION_ENABLED for sw in cy.statusword)
-
-
 def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: float = 30.0) -> ReplayReport:
     """Replay `log` (its layout from the .layout.json beside it unless given) through SimDriver on a ServoPlant."""
     if layout is None:
@@ -60,12 +54,12 @@ def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: f
                               "bus.log); give --layout FILE or --dbc FILE")
         layout = BusLayout.load(lp)
     cycles = decode_cycles(read_log(log), layout)
-    first = next((i for i, cy in enumerate(cycles) if i > 0 and _enabled(cy)), None)
+    first = next((i for i, cy in enumerate(cycles) if i > 0 and cy.enabled()), None)
     if first is None:
         raise ReplayError(f"{log}: no cycle with every drive commanded 0x0F and operation enabled")
     stream = []
     for cy in cycles[first:]:
-        if not _enabled(cy):
+        if not cy.enabled():
             break
         stream.append(cy)
     start = cycles[first - 1].actual

@@ -7,8 +7,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-GATE_WORST = {"spill_margin": min}          # smaller is worse; every other gate: larger is worse
-
 
 def table(rows: list[dict]) -> list[dict]:
     """One row per run: the varied values, every gate's measured value and verdict, status, times, folder."""
@@ -55,15 +53,21 @@ def gate_names(rows: list[dict]) -> list[str]:
     return names
 
 
+def gate_unit(rows: list[dict], gate: str) -> str | None:
+    """The unit the rows report `gate` in (the first row that has it)."""
+    return next((r["gates"][gate].get("unit") for r in rows if gate in (r.get("gates") or {})), None)
+
+
 def summarise(rows: list[dict], worst: int = 3) -> dict:
     counts = {s: sum(r.get("status") == s for r in rows) for s in ("pass", "fail", "error")}
     per_gate = {}
     for g in gate_names(rows):
-        have = [r for r in rows if r.get("gates") and g in r["gates"] and _num(r["gates"][g].get("value"))]
-        pick = GATE_WORST.get(g, max)
-        ordered = sorted(have, key=lambda r: r["gates"][g]["value"], reverse=pick is max)
+        # worst first: the smallest margin to the limit, in the verdict's own direction (GateRow.margin)
+        have = [r for r in rows if r.get("gates") and g in r["gates"] and _num(r["gates"][g].get("value"))
+                and _num(r["gates"][g].get("margin"))]
+        ordered = sorted(have, key=lambda r: r["gates"][g]["margin"])
         per_gate[g] = {"failed": sum(not r["gates"][g]["passed"] for r in rows if r.get("gates") and g in r["gates"]),
-                       "unit": next((r["gates"][g].get("unit") for r in have), None),
+                       "unit": gate_unit(rows, g),
                        "worst": [{"index": r["index"], "values": r["values"], "value": r["gates"][g]["value"],
                                   "run": r.get("run")} for r in ordered[:worst]]}
     errors = [{"index": r.get("index"), "values": r.get("values"), "reason": r.get("reason")}
@@ -126,7 +130,7 @@ def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | No
         return None
     x_key, others = numeric[0], [k for k in axes if k != numeric[0]]
     gates = [g for g in gate_names(rows) if any(_num((r.get("gates") or {}).get(g, {}).get("value")) for r in rows)
-             and next((r["gates"][g].get("unit") for r in rows if g in (r.get("gates") or {})), "") != "count"]
+             and gate_unit(rows, g) != "count"]
     if not gates:
         return None
     levels = [sorted({str(r["values"].get(k)) for r in rows}) for k in others]
@@ -149,8 +153,7 @@ def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | No
         if limit is not None:
             ax.axhline(limit, color="k", lw=0.8, ls="--")
             ax.annotate("limit", (1.0, limit), xycoords=("axes fraction", "data"), ha="right", va="bottom", fontsize=7)
-        unit = next((r["gates"][g].get("unit") for r in rows if r.get("gates") and g in r["gates"]), "")
-        ax.set_ylabel(f"{g} [{unit}]")
+        ax.set_ylabel(f"{g} [{gate_unit(rows, g) or ''}]")
         ax.grid(alpha=0.3)
     axs[0, 0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.45), ncol=2, frameon=False)
     axs[-1, 0].set_xlabel(f"{x_key} (as written in the scenario)")

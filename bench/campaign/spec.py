@@ -65,16 +65,21 @@ def _fail(path: Path, where: str, why: str) -> CampaignError:
     return CampaignError(f"{path}: {where}: {why}")
 
 
-def _numbers(path: Path, key: str, spec: dict, rng: np.random.Generator) -> list[Any]:
-    """A range {start, stop, steps} or seeded samples {low, high, samples}, in the key's written unit."""
+def _meta(path: Path, key: str) -> dict:
+    """The spec of the scenario key `section.key` an axis varies; a named error if there is none."""
     from scenarios import ScenarioError
-    from scenarios.overrides import field_meta, parse_value
+    from scenarios.overrides import field_meta
 
     section, _, name = key.partition(".")
     try:
-        meta = field_meta(section, name)
+        return field_meta(section, name)
     except ScenarioError as exc:
         raise _fail(path, f"axes.{key}", str(exc)) from None
+
+
+def _numbers(path: Path, key: str, meta: dict, spec: dict, rng: np.random.Generator) -> list[Any]:
+    """A range {start, stop, steps} or seeded samples {low, high, samples}, in the key's written unit."""
+    from scenarios.overrides import parse_value
 
     def number(v: Any, what: str) -> float:
         x = parse_value(str(v), meta, key) if isinstance(v, str) else v
@@ -99,25 +104,13 @@ def _numbers(path: Path, key: str, spec: dict, rng: np.random.Generator) -> list
                 f"{{low, high, samples}} (a list gives the values themselves)")
 
 
-def _check_key(path: Path, key: str) -> None:
-    from scenarios import ScenarioError
-    from scenarios.overrides import field_meta
-
-    section, _, name = key.partition(".")
-    try:
-        field_meta(section, name)
-    except ScenarioError as exc:
-        raise _fail(path, f"axes.{key}", str(exc)) from None
-
-
-def _written(path: Path, key: str, v: Any) -> Any:
+def _written(path: Path, key: str, meta: dict, v: Any) -> Any:
     """A list value as the key is written: "60mm" -> 60.0 for a key in mm; words and numbers as they are."""
     from scenarios import ScenarioError
-    from scenarios.overrides import field_meta, parse_value
+    from scenarios.overrides import parse_value
 
-    section, _, name = key.partition(".")
     try:
-        return parse_value(v, field_meta(section, name), key) if isinstance(v, str) else v
+        return parse_value(v, meta, key) if isinstance(v, str) else v
     except ScenarioError as exc:
         raise _fail(path, f"axes.{key}", str(exc)) from None
 
@@ -187,14 +180,13 @@ def load_campaign(path: str | Path) -> Campaign:
         if key not in OPTION_AXES and "." not in key:
             raise _fail(path, f"axes.{key}", f"a scenario key is section.key; the run options are "
                         f"{', '.join(OPTION_AXES)}")
-        if key not in OPTION_AXES:
-            _check_key(path, key)
+        meta = None if key in OPTION_AXES else _meta(path, key)
         if isinstance(spec, list):
             if not spec:
                 raise _fail(path, f"axes.{key}", "an empty list: give at least one value")
-            axes[key] = list(spec) if key in OPTION_AXES else [_written(path, key, v) for v in spec]
-        elif isinstance(spec, dict) and key not in OPTION_AXES:
-            axes[key] = _numbers(path, key, spec, rng)
+            axes[key] = list(spec) if meta is None else [_written(path, key, meta, v) for v in spec]
+        elif isinstance(spec, dict) and meta is not None:
+            axes[key] = _numbers(path, key, meta, spec, rng)
         else:
             raise _fail(path, f"axes.{key}", "a list of values, {start, stop, steps} or {low, high, samples}")
     gates = dict(data.get("gates", {}))

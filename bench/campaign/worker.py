@@ -36,7 +36,7 @@ def run_point(argv: list[str], out_root: str, plots: bool) -> dict:
         return {"status": "error", "reason": f"stopped before the motion (exit {code})", "exit_code": code,
                 "wall_s": time.perf_counter() - t0}
     gates = {g["gate"]: {"value": g.get("measured"), "limit": g.get("limit"), "unit": g.get("unit"),
-                         "passed": g["passed"]} for g in s["verdict"]["gates"]}
+                         "margin": g.get("margin"), "passed": g["passed"]} for g in s["verdict"]["gates"]}
     return {"status": "pass" if code == 0 else "fail", "exit_code": code,
             "reason": err.getvalue().strip().splitlines()[-1] if code and err.getvalue().strip() else None,
             "run": str(run_dir), "wall_s": time.perf_counter() - t0, "loop_s": s["loop_wall_time_s"],

@@ -53,7 +53,8 @@ def measured_slosh(rev: ReviewedLog, bp: float) -> dict[str, np.ndarray] | None:
     return {"formula38": phi_formula38(dp1, dp2, bp), "two_point": phi_two_point(dp1, dp2, bp)}
 
 
-def _peaks(t: np.ndarray, phi: np.ndarray, arrival: float) -> dict:
+def peaks(t: np.ndarray, phi: np.ndarray, arrival: float) -> dict:
+    """Largest |phi| while moving (t <= arrival) and after it; None where there is no sample."""
     moving = t <= arrival
     return {"peak": float(np.max(np.abs(phi[moving]))) if moving.any() else None,
             "residual": float(np.max(np.abs(phi[~moving]))) if (~moving).any() else None}
@@ -79,7 +80,7 @@ def differences(rev: ReviewedLog, sim: SimBeside, carried: np.ndarray, slosh: di
     mt, st = rev.levels_t, sim.sim_slosh_t
     rows = {}
     for name in ("formula38", "two_point"):
-        m, s = _peaks(mt, slosh[name], sim.arrival), _peaks(st, sim.sim_slosh[name], sim.arrival)
+        m, s = peaks(mt, slosh[name], sim.arrival), peaks(st, sim.sim_slosh[name], sim.arrival)
         rows[name] = {"unit": "rad", "measured": m, "simulated": s,
                       "peak_difference": None if None in (m["peak"], s["peak"]) else m["peak"] - s["peak"]}
     mo, so = residual_oscillation(mt, slosh["two_point"], sim.arrival), \

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from drivers import cia402 as c
-from drivers.base import AxisLimits, DriveState
+from drivers.base import AxisLimits
 from drivers.can.layout import SYNC_ID, AxisBus, BusLayout, layout_path
 from drivers.can.log_decode import Cycle, decode_cycles
 from drivers.can.log_events import Emcy, StateChange, emcy_frames, state_changes, sync_stats
@@ -146,15 +146,12 @@ def _eds_layout(eds: Path, nodes: list[int], axes: tuple[AxisLimits, ...], frame
 
 
 def _enabled(cy: Cycle) -> bool:
-    return bool(np.all(cy.controlword == c.CW_ENABLE_OPERATION)) and all(
-        sw >= 0 and _state(int(sw)) is DriveState.OPERATION_ENABLED for sw in cy.statusword)
-
-
-def _state(sw: int) -> DriveState | None:
+    """A real log may hold a statusword no CiA 402 state matches: that cycle is not enabled (its state change
+    shows it by name), where the replay refuses the log."""
     try:
-        return c.decode_statusword(sw)
+        return cy.enabled()
     except c.StatuswordError:
-        return None
+        return False
 
 
 def review_frames(frames: LogFrames, choice: LayoutChoice) -> ReviewedLog:

@@ -10,14 +10,14 @@ import numpy as np
 from bench.record.plot_common import legend_below, plt
 from bench.review.beside_plan import SimBeside
 from bench.review.bus_review import ReviewedLog
-from bench.review.log_recording import DISPLAY_UNITS as _SCALE
+from bench.review.log_recording import DISPLAY_UNITS
 
 
 def plot_axes(rev: ReviewedLog, sim: SimBeside | None, path: Path) -> None:
     units = sorted({a.unit for a in rev.axes})
     fig, axs = plt.subplots(2, len(units), figsize=(6.5 * len(units), 6.5), squeeze=False)
     for col, u in enumerate(units):
-        f, name = _SCALE[u]
+        f, name = DISPLAY_UNITS[u]
         top, bottom = axs[0][col], axs[1][col]
         for k, a in enumerate(rev.axes):
             if a.unit != u:

@@ -20,13 +20,12 @@ from robots.seam import Robot
 
 ROBOT_PREFIX = "robot"
 DISPLAY_UNITS = {"rad": (np.degrees(1.0), "deg"), "m": (1e3, "mm")}   # SI unit -> (factor, the unit shown)
-_SCALE = DISPLAY_UNITS
 
 
 def view_names(rev: ReviewedLog, slosh: bool) -> list[str]:
     units = sorted({a.unit for a in rev.axes})
-    names = ["3D scene"] + [f"commanded vs actual [{_SCALE[u][1]}]" for u in units] + \
-        [f"following error [{_SCALE[u][1]}]" for u in units] + ["drive state", "SYNC period [ms]", "bus events"]
+    names = ["3D scene"] + [f"commanded vs actual [{DISPLAY_UNITS[u][1]}]" for u in units] + \
+        [f"following error [{DISPLAY_UNITS[u][1]}]" for u in units] + ["drive state", "SYNC period [ms]", "bus events"]
     if rev.levels is not None:
         names.append("sensor levels [mm]")
     if slosh:
@@ -45,7 +44,7 @@ def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict | None) -> rrb.
     panels = []
     for u in sorted({a.unit for a in rev.axes}):
         k = [i for i, a in enumerate(rev.axes) if a.unit == u]
-        f, name = _SCALE[u]
+        f, name = DISPLAY_UNITS[u]
         panels.append(series_view(f"commanded vs actual [{name}]", f"/plots/axes_{u}",
                                   [rev.target[:, k] * f, rev.actual[:, k] * f]))
         panels.append(series_view(f"following error [{name}]", f"/plots/following_error_{u}",
@@ -103,7 +102,7 @@ def record_review(rev: ReviewedLog, robot: Robot, urdf: Path, rrd: Path, carried
 
 def _axes(rec: RerunRecorder, rev: ReviewedLog, sim: SimBeside | None) -> None:
     for k, a in enumerate(rev.axes):
-        f, unit = _SCALE[a.unit]
+        f, unit = DISPLAY_UNITS[a.unit]
         rec.log_scalars(f"plots/axes_{a.unit}/{a.name}/commanded", rev.t, rev.target[:, k] * f,
                         name=f"{a.name} commanded [{unit}]")
         rec.log_scalars(f"plots/axes_{a.unit}/{a.name}/actual", rev.t, rev.actual[:, k] * f,

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.residual_slosh import residual_oscillation
-from bench.review.beside_plan import SimBeside, differences, measured_slosh, simulate_beside
+from bench.review.beside_plan import SimBeside, differences, measured_slosh, peaks, simulate_beside
 from bench.review.bus_review import LogReviewError, ReviewedLog, review_log
 from bench.review.levels_csv import LevelsCsv
 from bench.review.log_recording import record_review, view_names
@@ -101,12 +101,12 @@ def _take_csv(rev: ReviewedLog, csv: LevelsCsv, offset: float) -> None:
 
 
 def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: dict, sim: SimBeside | None,
-            stamp: str) -> dict:
+            stamp: str, log_sha256: str) -> dict:
     arrival = sim.arrival if sim is not None else None
     fe = np.abs(rev.following_error)
     fe = np.where(np.isnan(fe), -np.inf, fe).max(axis=0, initial=-np.inf)     # -inf: a drive that never answered
     doc = {
-        "kind": "review", "driver": "log", "log": str(rev.log), "log_sha256": _sha256(rev.log), "frames": rev.frames,
+        "kind": "review", "driver": "log", "log": str(rev.log), "log_sha256": log_sha256, "frames": rev.frames,
         "scenario": sc.name, "robot": sc.meta.robot, "axes": [a.name for a in rev.axes],
         "node_ids": rev.node_ids, "pdo_layout": rev.pdo_source, "assumed": rev.assumed, "warnings": rev.warnings,
         "clock": rev.clock, "cycles": int(len(rev.t)), "duration_s": float(rev.t[-1]),
@@ -128,8 +128,7 @@ def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: d
         doc["peak_slosh_time_s"] = float(rev.levels_t[int(np.argmax(np.abs(slosh["two_point"])))])
         if arrival is not None:
             for name, v in slosh.items():
-                moving = rev.levels_t <= arrival
-                doc["slosh_rad"][name] |= {"peak": _max(v[moving]), "residual": _max(v[~moving])}
+                doc["slosh_rad"][name] |= peaks(rev.levels_t, v, arrival)
             doc["residual_oscillation"] = residual_oscillation(rev.levels_t, slosh["two_point"], arrival)
     if sim is not None:
         doc["arrival_s"] = arrival
@@ -139,10 +138,6 @@ def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: d
 
 def _f(v: float) -> float | None:
     return float(v) if np.isfinite(v) else None
-
-
-def _max(v: np.ndarray) -> float | None:
-    return float(np.max(np.abs(v))) if len(v) else None
 
 
 def _sha256(path: Path) -> str:
@@ -158,7 +153,8 @@ def write_review(req: ReviewRequest, out_root: Path) -> tuple[Path, dict]:
     rev, sc, slosh, sim = review(req)
     robot = rig_for(sc).robot
     carried = robot.carried_pose(rev.filled_actual())[:, :3, 3]
-    rid = run_id({"log": _sha256(req.log), "scenario": sc.sha256, "beside": sim is not None, "layout": rev.pdo_source,
+    digest = _sha256(req.log)
+    rid = run_id({"log": digest, "scenario": sc.sha256, "beside": sim is not None, "layout": rev.pdo_source,
                   "offset": req.offset, "levels": None if req.levels is None else str(req.levels.path)})
     with staged_run_folder(out_root, f"review_{sc.name}", rid) as (stage, rid):
         stamp = rid
@@ -167,6 +163,6 @@ def write_review(req: ReviewRequest, out_root: Path) -> tuple[Path, dict]:
         plot_axes(rev, sim, stage / "axes.png")
         if slosh:
             plot_slosh(rev, slosh, sim, stage / "slosh_phi.png")
-        doc = summary(rev, sc, robot, carried, slosh, sim, stamp)
+        doc = summary(rev, sc, robot, carried, slosh, sim, stamp, digest)
         (stage / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
     return out_root / f"review_{sc.name}" / rid, doc

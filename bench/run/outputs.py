@@ -16,24 +16,21 @@ from bench.run.pipeline import RunResult
 from bench.run.verdict import verdict
 
 
-@functools.cache
-def _versions() -> tuple[tuple[str, str], ...]:
-    """Installed versions do not change within a process (a campaign's worker runs many): read once, 50 ms."""
-    return tuple(versions_now().items())
-
-
 def versions() -> dict[str, str]:
-    return dict(_versions())
+    """A copy of `_installed()`, so a caller may change it."""
+    return dict(_installed())
 
 
-def versions_now() -> dict[str, str]:
+@functools.cache
+def _installed() -> tuple[tuple[str, str], ...]:
+    """Installed versions do not change within a process (a campaign's worker runs many): read once, 50 ms."""
     out = {"python": platform.python_version()}
     for dist in ("pourbench", "numpy", "scipy", "pybullet", "rerun-sdk", "python-can", "canopen", "matplotlib"):
         try:
             out[dist] = metadata.version(dist)
         except metadata.PackageNotFoundError:
             out[dist] = "not installed"
-    return out
+    return tuple(out.items())
 
 
 def _spill(result: RunResult) -> dict | None:

@@ -27,6 +27,11 @@ class Entry:
     name: str
 
     @property
+    def key(self) -> int:
+        """This entry's key in `PdoSpec.decode`'s result: the index, or index*256+sub for a sub-index."""
+        return self.index if self.subindex == 0 else self.index * 256 + self.subindex
+
+    @property
     def mapping(self) -> int:
         """The 0x16xx / 0x1Axx mapping value: index << 16 | subindex << 8 | length."""
         return self.index << 16 | self.subindex << 8 | self.bits
@@ -53,8 +58,7 @@ class PdoSpec:
         if len(data) < st.size:   # a cut or corrupted frame: a named error, not struct.error
             raise ValueError(f"PDO frame has {len(data)} data bytes: its mapping needs {st.size}")
         values = st.unpack(bytes(data[: st.size]))
-        keys = [e.index if e.subindex == 0 else e.index * 256 + e.subindex for e in self.entries]
-        return dict(zip(keys, values, strict=True))
+        return dict(zip((e.key for e in self.entries), values, strict=True))
 
     def encode(self, *values: int) -> bytes:
         return self.struct.pack(*values)

@@ -14,11 +14,12 @@ import can
 import numpy as np
 
 from drivers import cia402 as c
-from drivers.can.layout import SYNC_ID, BusLayout
+from drivers.base import DriveState
+from drivers.can.layout import SYNC_ID, TPDO_LEVELS, BusLayout
 from drivers.can.pdo_map import PdoMap
 from drivers.sensor_node import decode_level
 
-LEVEL_1, LEVEL_2 = 0x9130 * 256 + 1, 0x9130 * 256 + 2    # the sensor's process values (index*256+sub keys)
+LEVEL_1, LEVEL_2 = (e.key for e in TPDO_LEVELS.entries)    # the sensor's two process values
 
 
 @dataclass
@@ -31,10 +32,16 @@ class Cycle:
     statusword: np.ndarray          # after the SYNC (-1 where no TPDO came)
     actual: np.ndarray              # SI, NaN where no TPDO came
     velocity: np.ndarray
-    following_error: np.ndarray | None = None   # SI (0x60F4), NaN where no drive sent it
+    following_error: np.ndarray     # SI (0x60F4), NaN where no drive sent it
     levels: tuple[float, float] | None = None
     rpdo_nodes: set[int] = field(default_factory=set)   # nodes whose RPDO preceded this SYNC
     tpdo_nodes: set[int] = field(default_factory=set)   # nodes whose status TPDO followed it
+
+    def enabled(self) -> bool:
+        """Every drive commanded 0x0F and reporting operation enabled (a statusword matching no CiA 402 state
+        raises `drivers.cia402.StatuswordError`)."""
+        return bool(np.all(self.controlword == c.CW_ENABLE_OPERATION)) and all(
+            sw >= 0 and c.decode_statusword(int(sw)) is DriveState.OPERATION_ENABLED for sw in self.statusword)
 
     def complete(self, layout: BusLayout) -> bool:
         ids = {a.node_id for a in layout.axes}
@@ -91,5 +98,5 @@ def _take_tx(cy: Cycle, node_id: int, v: dict[int, int], k_of: dict[int, int], c
         cy.actual[k] = v[c.POSITION_ACTUAL] / cpu[k]
     if c.VELOCITY_ACTUAL in v:
         cy.velocity[k] = v[c.VELOCITY_ACTUAL] / cpu[k]
-    if c.FOLLOWING_ERROR_ACTUAL in v and cy.following_error is not None:
+    if c.FOLLOWING_ERROR_ACTUAL in v:
         cy.following_error[k] = v[c.FOLLOWING_ERROR_ACTUAL] / cpu[k]

@@ -12,11 +12,15 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from canopen.objectdictionary import datatypes
+
 from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, BusLayout, Entry, PdoSpec
+from drivers.eds_check import _BITS_TYPE, EdsError, _import, _variable
+from drivers.eds_check import _default as _checked_default
 
 COB_VALID_BIT = 1 << 31        # CiA 301 0x1400/0x1800 sub 1 bit 31: 1 = PDO does not exist (not valid)
-_SIZES = {0x0001: (8, False), 0x0002: (8, True), 0x0003: (16, True), 0x0004: (32, True), 0x0005: (8, False),
-          0x0006: (16, False), 0x0007: (32, False)}     # CiA 301 data types a PDO entry may have here
+#: CiA 301 data type -> (bits, signed) of a PDO entry: the integers `drivers.eds_check` knows, and BOOLEAN
+_SIZES = {t: bits for bits, t in _BITS_TYPE.items()} | {datatypes.BOOLEAN: (8, False)}
 
 
 class PdoMapError(ValueError):
@@ -45,8 +49,6 @@ class PdoMap:
     @classmethod
     def from_eds(cls, eds: str | Path, node_ids: Iterable[int], sensor: tuple[int, PdoMap] | None = None) -> PdoMap:
         """Every valid PDO of each node as the EDS's defaults configure it."""
-        from drivers.eds_check import _import
-
         path = Path(eds)
         frames: dict[int, PdoFrame] = {}
         for nid in node_ids:
@@ -84,29 +86,22 @@ def _node_pdos(od, path: Path) -> list[tuple[PdoSpec, int]]:
                 value = _default(od, path, mapping + n, sub)
                 index, subindex, bits = value >> 16, (value >> 8) & 0xFF, value & 0xFF
                 entries.append(Entry(index, subindex, bits, _signed(od, path, index, subindex, bits),
-                                     _name(od, index, subindex)))
+                                     _name(od, path, index, subindex)))
             if entries:
                 out.append((PdoSpec(direction, n + 1, tuple(entries)), cob & 0x7FF))
     return out
 
 
 def _default(od, path: Path, index: int, sub: int) -> int:
-    try:
-        value = od[index][sub].default if sub or hasattr(od[index], "subindices") else od[index].default
-    except (KeyError, TypeError):
-        raise PdoMapError(f"{path}: object 0x{index:04X}:{sub} is missing") from None
-    if not isinstance(value, int) or isinstance(value, bool):
-        raise PdoMapError(f"{path}: object 0x{index:04X}:{sub} has no integer DefaultValue ({value!r})")
-    return value
+    what = f"0x{index:04X}:{sub}"
+    return _checked_default(_variable(od, path, index, sub, what), path, index, sub, what)
 
 
 def _signed(od, path: Path, index: int, sub: int, bits: int) -> bool:
     """Signedness from the mapped object's data type; its size must be what the mapping says."""
     try:
-        obj = od[index]
-        var = obj[sub] if hasattr(obj, "subindices") else obj
-        size = _SIZES[var.data_type]
-    except KeyError:
+        size = _SIZES[_variable(od, path, index, sub, "a PDO-mapped object").data_type]
+    except (EdsError, KeyError):
         raise PdoMapError(f"{path}: a PDO maps 0x{index:04X}:{sub}, which the EDS does not describe as an "
                           "integer object") from None
     if size[0] != bits:
@@ -114,7 +109,5 @@ def _signed(od, path: Path, index: int, sub: int, bits: int) -> bool:
     return size[1]
 
 
-def _name(od, index: int, sub: int) -> str:
-    obj = od[index]
-    var = obj[sub] if hasattr(obj, "subindices") else obj
-    return str(var.name)
+def _name(od, path: Path, index: int, sub: int) -> str:
+    return str(_variable(od, path, index, sub, "a PDO-mapped object").name)
