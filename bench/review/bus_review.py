@@ -18,7 +18,7 @@ import numpy as np
 
 from drivers import cia402 as c
 from drivers.base import AxisLimits
-from drivers.can.layout import SYNC_ID, AxisBus, BusLayout, layout_path
+from drivers.can.layout import SYNC_ID, TPDO_LEVELS, AxisBus, BusLayout, layout_path
 from drivers.can.log_decode import Cycle, decode_cycles
 from drivers.can.log_events import Emcy, StateChange, emcy_frames, state_changes, sync_stats
 from drivers.can.pdo_map import PdoMap
@@ -123,10 +123,9 @@ def _eds_layout(eds: Path, nodes: list[int], axes: tuple[AxisLimits, ...], frame
         od = _import(eds, nodes[0])
         scaling = [od[i][s].default for i, s in c.POSITION_SCALING]
         cpu = [c.counts_per_unit(a.unit, *scaling) for a in axes]
-        sensor = None
-        if any(m.arbitration_id == 0x180 + SENSOR_NODE_ID for m in frames.frames):
-            sensor_layout = BusLayout(0.0, (), SENSOR_NODE_ID)
-            sensor = (SENSOR_NODE_ID, PdoMap.from_layout(sensor_layout))
+        sensor = None       # the bench's level-sensor node, when its TPDO is on the bus
+        if any(m.arbitration_id == TPDO_LEVELS.cob_id(SENSOR_NODE_ID) for m in frames.frames):
+            sensor = PdoMap.from_layout(BusLayout(0.0, (), SENSOR_NODE_ID))
         pdos = PdoMap.from_eds(eds, nodes, sensor)
     except (EdsError, KeyError, ValueError) as exc:
         raise LogReviewError(f"{eds}: {exc}") from None

@@ -22,25 +22,16 @@ ROBOT_PREFIX = "robot"
 DISPLAY_UNITS = {"rad": (np.degrees(1.0), "deg"), "m": (1e3, "mm")}   # SI unit -> (factor, the unit shown)
 
 
-def view_names(rev: ReviewedLog, slosh: bool) -> list[str]:
-    units = sorted({a.unit for a in rev.axes})
-    names = ["3D scene"] + [f"commanded vs actual [{DISPLAY_UNITS[u][1]}]" for u in units] + \
-        [f"following error [{DISPLAY_UNITS[u][1]}]" for u in units] + ["drive state", "SYNC period [ms]", "bus events"]
-    if rev.levels is not None:
-        names.append("sensor levels [mm]")
-    if slosh:
-        names.append("slosh angle [rad]")
-    return names
+def shown_slosh(slosh: dict | None, sim: SimBeside | None) -> dict[str, np.ndarray]:
+    """The slosh series the recording's slosh panel shows: measured, and the simulated run's as sim_*."""
+    out = dict(slosh or {})
+    if sim is not None:
+        out |= {f"sim_{k}": v for k, v in sim.sim_slosh.items()}
+    return out
 
 
-def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict | None) -> rrb.Blueprint:
-    """The camera from the front and above, at a distance that scales with the robot's reach (the carried
-    frame's distance from the root), looking between the root and the carried frame."""
-    middle = carried.mean(axis=0)
-    reach = max(0.5, float(np.linalg.norm(middle)))
-    target = 0.5 * middle
-    eye = rrb.EyeControls3D(position=target + reach * np.array([1.6, -2.2, 0.7]), look_target=target,
-                            eye_up=[0, 0, 1])
+def _panels(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[rrb.View]:
+    """Every view but the 3D scene, one unit per panel; their names are what `bench view` checks."""
     panels = []
     for u in sorted({a.unit for a in rev.axes}):
         k = [i for i, a in enumerate(rev.axes) if a.unit == u]
@@ -56,17 +47,29 @@ def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict | None) -> rrb.
         panels.append(series_view("sensor levels [mm]", "/plots/levels", [rev.levels * 1e3]))
     if slosh:
         panels.append(series_view("slosh angle [rad]", "/plots/slosh", list(slosh.values())))
-    return rrb.Blueprint(rrb.Horizontal(scene_view(eye, spacing=0.1), rrb.Vertical(*panels), column_shares=[3, 2]),
-                         collapse_panels=True)
+    return panels
+
+
+def view_names(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[str]:
+    return ["3D scene"] + [str(v.name) for v in _panels(rev, slosh)]
+
+
+def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict[str, np.ndarray]) -> rrb.Blueprint:
+    """The camera from the front and above, at a distance that scales with the robot's reach (the carried
+    frame's distance from the root), looking between the root and the carried frame."""
+    middle = carried.mean(axis=0)
+    reach = max(0.5, float(np.linalg.norm(middle)))
+    target = 0.5 * middle
+    eye = rrb.EyeControls3D(position=target + reach * np.array([1.6, -2.2, 0.7]), look_target=target,
+                            eye_up=[0, 0, 1])
+    return rrb.Blueprint(rrb.Horizontal(scene_view(eye, spacing=0.1), rrb.Vertical(*_panels(rev, slosh)),
+                                        column_shares=[3, 2]), collapse_panels=True)
 
 
 def record_review(rev: ReviewedLog, robot: Robot, urdf: Path, rrd: Path, carried: np.ndarray,
                   slosh: dict | None, sim: SimBeside | None) -> Path:
     rec = RerunRecorder(rrd, application_id="pourbench")
-    both = dict(slosh or {})
-    if sim is not None:
-        both |= {f"sim_{k}": v for k, v in sim.sim_slosh.items()}
-    rec.log_blueprint(blueprint(rev, carried, both or None))
+    rec.log_blueprint(blueprint(rev, carried, shown_slosh(slosh, sim)))
     rec.log_urdf(urdf, ROBOT_PREFIX)
     names, q = robot.urdf_joints(rev.filled_actual())
     rec.log_joint_columns(ROBOT_PREFIX, rev.t, names, q)

@@ -20,7 +20,7 @@ from bench.estimates.residual_slosh import residual_oscillation
 from bench.review.beside_plan import SimBeside, differences, measured_slosh, peaks, simulate_beside
 from bench.review.bus_review import LogReviewError, ReviewedLog, review_log
 from bench.review.levels_csv import LevelsCsv
-from bench.review.log_recording import record_review, view_names
+from bench.review.log_recording import record_review, shown_slosh, view_names
 from scenarios import Scenario
 
 EPOCH_LIKE = 1e8        # s: a time this large is a wall-clock stamp (1973 on), not a time since a start
@@ -120,7 +120,7 @@ def summary(rev: ReviewedLog, sc: Scenario, robot, carried: np.ndarray, slosh: d
         "recording": f"{stamp}.rrd",
         "review": {"root_frame": robot.root_frame, "carried_frame": robot.carried_link,
                    "planned_end_position_m": [float(v) for v in carried[-1]],
-                   "views": view_names(rev, bool(slosh) or sim is not None and bool(sim.sim_slosh))},
+                   "views": view_names(rev, shown_slosh(slosh, sim))},
     }
     if slosh:
         peak = {name: float(np.max(np.abs(v))) for name, v in slosh.items()}

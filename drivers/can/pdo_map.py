@@ -47,9 +47,9 @@ class PdoMap:
         return cls(frames, "the bench's PDO layout")
 
     @classmethod
-    def from_eds(cls, eds: str | Path, node_ids: Iterable[int], sensor: tuple[int, PdoMap] | None = None) -> PdoMap:
-        """Every valid PDO of each node as the EDS's defaults configure it."""
-        path = Path(eds)
+    def from_eds(cls, eds: str | Path, node_ids: Iterable[int], also: PdoMap | None = None) -> PdoMap:
+        """Every valid PDO of each node as the EDS's defaults configure it (plus `also`'s, e.g. a sensor's)."""
+        path, node_ids = Path(eds), list(node_ids)      # iterated twice: a generator must not run dry
         frames: dict[int, PdoFrame] = {}
         for nid in node_ids:
             od = _import(path, nid)
@@ -58,8 +58,8 @@ class PdoMap:
                     raise PdoMapError(f"{path}: node {nid}'s {spec.direction.upper()}PDO{spec.number} uses COB-ID "
                                       f"0x{cob:03X}, as node {frames[cob].node_id} does (give distinct node ids)")
                 frames[cob] = PdoFrame(nid, spec)
-        if sensor is not None:
-            frames |= sensor[1].frames
+        if also is not None:
+            frames |= also.frames
         return cls(frames, f"PDO defaults of {path.name} on nodes {sorted(set(node_ids))}")
 
     def rx(self, cob: int) -> PdoFrame | None:
