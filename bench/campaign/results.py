@@ -175,3 +175,11 @@ def worst_text(summary: dict) -> str:
 
 def _values(v: dict) -> str:
     return "(" + ", ".join(f"{k.split('.')[-1]}={_cell(x)}" for k, x in v.items()) + ")"
+
+
+def write_report(rows: list[dict], axes: dict[str, list], folder: Path) -> tuple[dict, list[Path]]:
+    """What `bench campaign` and `bench report CAMPAIGN_DIR` both write: the table (CSV, Markdown) and the gates'
+    plot; returns the summary and the files written."""
+    csv, md = write_tables(rows, folder)
+    plot = plot_gates(rows, axes, folder / "gates.png")
+    return summarise(rows), [csv, md] + ([plot] if plot else [])

@@ -27,7 +27,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bench.campaign.engine import run_campaign
-    from bench.campaign.results import plot_gates, summarise, worst_text, write_tables
+    from bench.campaign.results import worst_text, write_report
     from bench.campaign.spec import CampaignError, load_campaign
 
     if args.workers < 1:
@@ -41,17 +41,14 @@ def run(args: argparse.Namespace) -> int:
                               progress=not args.no_progress)
     except CampaignError as exc:
         raise CliError(str(exc)) from None
-    csv, md = write_tables(result.rows, folder)
-    summary = summarise(result.rows)
-    plot = plot_gates(result.rows, campaign.axes, folder / "gates.png")
+    summary, files = write_report(result.rows, campaign.axes, folder)
     doc = {"campaign": campaign.name, "file": str(campaign.file), "points": len(campaign.points),
            "ran": result.ran, "cached": result.cached, "interrupted": result.interrupted,
            "wall_s": result.wall_s, "workers": None if args.scheduler else args.workers,
            "scheduler": args.scheduler or "local", "summary": summary}
     (folder / "summary.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
     print(worst_text(summary))
-    print(f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote {csv}, {md}"
-          + (f", {plot}" if plot else ""))
+    print(f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote {', '.join(map(str, files))}")
     if result.interrupted:
         print(f"interrupted: {len(result.rows)} of {len(campaign.points)} rows kept; run the same command to go on")
         return 130

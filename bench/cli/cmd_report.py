@@ -28,10 +28,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _campaign(folder) -> int:
     """A campaign folder: pass/fail counts, the worst runs per gate, the table and the gates' plot redrawn."""
-    import tomllib
-
     from bench.campaign.engine import read_rows
-    from bench.campaign.results import plot_gates, summarise, worst_text, write_tables
+    from bench.campaign.results import worst_text, write_report
     from bench.campaign.spec import CampaignError, load_campaign
 
     rows = read_rows(folder)
@@ -39,12 +37,11 @@ def _campaign(folder) -> int:
         raise CliError(f"{folder}: a campaign folder without a finished row")
     try:
         axes = load_campaign(folder / "campaign.toml").axes
-    except (CampaignError, tomllib.TOMLDecodeError):
+    except CampaignError:           # the copy is gone or unreadable
         axes = {k: [r["values"][k] for r in rows] for k in rows[0]["values"]}   # the rows' own values
-    print(worst_text(summarise(rows)))
-    csv, md = write_tables(rows, folder)
-    plot = plot_gates(rows, axes, folder / "gates.png")
-    print(f"wrote {csv}, {md}" + (f", {plot}" if plot else ""))
+    summary, files = write_report(rows, axes, folder)
+    print(worst_text(summary))
+    print(f"wrote {', '.join(map(str, files))}")
     return 0
 
 

@@ -23,8 +23,6 @@ class SimBeside:
     offset: float                  # s: review time = plan time + offset
     plan_t: np.ndarray             # the carried frame's planned path, review clock
     plan_position: np.ndarray      # (P, 3) m
-    plan_control_t: np.ndarray     # the joint stream, review clock
-    plan_q: np.ndarray
     sim_t: np.ndarray              # the simulated run's cycles, review clock
     sim_actual: np.ndarray         # (M, n) SI
     sim_carried: np.ndarray        # (M, 3) m
@@ -38,11 +36,11 @@ def simulate_beside(sc: Scenario, offset: float) -> SimBeside:
 
     result = run_scenario(sc)
     rec, plan = result.record, result.plan
-    carried = rec.container_actual if hasattr(rec, "container_actual") else rec.ladle_frames
     slosh = {name: v for name, v in rec.slosh.series().items() if name in ("formula38", "two_point", "true")}
     return SimBeside(offset=offset, plan_t=plan.trajectory.t + offset, plan_position=plan.trajectory.position,
-                     plan_control_t=plan.control_t + offset, plan_q=plan.q, sim_t=rec.log.t + offset,
-                     sim_actual=rec.log.position, sim_carried=carried[:, :3, 3], sim_slosh_t=rec.slosh.t + offset,
+                     sim_t=rec.log.t + offset,
+                     sim_actual=rec.log.position, sim_carried=rec.carried_frames[:, :3, 3],
+                     sim_slosh_t=rec.slosh.t + offset,
                      sim_slosh=slosh, arrival=float(plan.trajectory.arrival) + offset)
 
 

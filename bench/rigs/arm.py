@@ -38,6 +38,11 @@ class ArmRun:
     master_levels: np.ndarray | None = None   # (M, 2) m: the levels as the driver delivered them, per cycle
 
     @property
+    def carried_frames(self) -> np.ndarray:
+        """(M, 4, 4) the carried frame (the container) from PyBullet per cycle, as every robot's record has it."""
+        return self.container_actual
+
+    @property
     def bus_formula38(self) -> np.ndarray | None:
         """Formula 38 (as printed) from what crossed the bus: the CAN master's own slosh estimate."""
         if self.master_levels is None or self.driver != "can":

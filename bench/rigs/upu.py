@@ -39,6 +39,11 @@ class UpuRun:
     driver: str = "sim"
 
     @property
+    def carried_frames(self) -> np.ndarray:
+        """(M, 4, 4) the carried frame (the ladle) from PyBullet per cycle, as every robot's record has it."""
+        return self.ladle_frames
+
+    @property
     def pose_demand(self) -> np.ndarray:
         """(M, 4): the pose whose IK each cycle's setpoint is (the planned pose at the cycle's end)."""
         return self.plan.pose[1:len(self.log.t) + 1]
