@@ -183,7 +183,7 @@ class CanDriver(Driver):
         self._levels = (math.nan, math.nan)
         self._rpdo_sent = False
         self.layout = BusLayout(self.cycle_time, axes, self._sensor.id if self._sensor else None, master_id,
-                                physics_dt)
+                                physics_dt, paced=self.realtime)
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
         if self.bus_log is not None:
             self.layout.save(layout_path(self.bus_log.path))

@@ -46,6 +46,10 @@ def pytest_runtest_setup(item):
 
 
 def pytest_collection_finish(session):
+    if NATIVE_VCAN and any(item.get_closest_marker("vcan") for item in session.items):
+        from tests.bench_process import warm_up
+
+        warm_up()    # the vcan tests' second processes fork from it: its imports run beside the first tests
     if NATIVE_VCAN or session.config.option.collectonly or os.environ.get("VCAN_GUEST_BACKGROUND", "1") == "0":
         return
     if any("guest_run" in getattr(item, "fixturenames", ()) for item in session.items):

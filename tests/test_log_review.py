@@ -5,6 +5,7 @@ by name."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 from pathlib import Path
@@ -210,6 +211,29 @@ def test_a_node_that_never_answers_is_named_and_the_rest_reviewed(can_run, tmp_p
     doc = json.loads((tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text())
     assert doc["warnings"] and doc["peak_following_error"]["shoulder_pan_joint"]["value"] is not None
     assert (tmp_path / "out" / "review_water_tank" / "latest" / doc["recording"]).is_file()
+
+
+def test_the_runs_layout_decides_the_clock_when_its_stamps_look_paced(can_run, tmp_path) -> None:
+    """An unpaced run on a loaded machine can come near the cycle (here SYNC every 1.05 cycles): the run's layout
+    says it was not paced, and that decides; without that word (None: a DBC, an EDS) the stamps do."""
+    layout = BusLayout.load(can_run / "bus.layout.json")
+    assert layout.paced is False
+    log, k, j = tmp_path / "near.log", -1, 0
+    with can.Logger(str(log)) as w:
+        for m in read_log(can_run / "bus.log"):
+            k, j = (k + 1, 0) if m.arbitration_id == SYNC_ID else (k, j + 1)
+            m.timestamp = 1000.0 + max(k, 0) * 1.05 * layout.cycle_time + 1e-6 * j
+            w.on_message_received(m)
+    said, unknown = tmp_path / "said.layout.json", tmp_path / "unknown.layout.json"
+    layout.save(said)
+    dataclasses.replace(layout, paced=None).save(unknown)
+    by_layout = review_log(log, layout_file=said)
+    by_stamps = review_log(log, layout_file=unknown)
+    assert by_layout.clock == "cycles" and by_stamps.clock == "stamps"
+    n = len(by_layout.t)
+    assert np.array_equal(by_layout.t, np.arange(n) * layout.cycle_time)
+    assert by_stamps.t[-1] == pytest.approx((n - 1) * 1.05 * layout.cycle_time, abs=2e-6)   # candump: us
+    assert any("layout says the run was not paced" in a for a in by_layout.assumed)
 
 
 @pytest.mark.parametrize("suffix", [".log", ".blf"])

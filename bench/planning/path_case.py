@@ -15,7 +15,6 @@ from typing import Any
 
 import numpy as np
 
-from bench.record.path_plots import plot_paths, plot_tilt
 from planner.path.layout import CROSSING_CASE, PAPER_CASE, PathCase, PlannerParams, catalogue_cup
 from planner.path.optimum import shortest_around_cup
 from planner.path.plan import plan
@@ -93,6 +92,8 @@ def run_path(args: Any) -> int:
                     "cup_source": case.cup.source},
            "params": asdict(params), "path": res.path.as_dict()}
     (out / "path.json").write_text(json.dumps(doc, indent=1), encoding="utf-8")
+    from bench.record.path_plots import plot_paths, plot_tilt  # matplotlib only for a plan with plots (1.8 s)
+
     label = [(f"{method}, delta = {params.delta:g}", res.path)]
     plot_paths(case, label, out / "path_xz.png", reference=opt.xz)
     plot_tilt(case, label, out / "tilt_z.png", "z")

@@ -5,8 +5,10 @@ drive EDS with the node ids; the robot from the scenario given, or the shipped s
 layout's axes. Whatever the log itself does not say is listed in `assumed`; whatever makes the review
 incomplete (a cut file, a node that never answered) in `warnings`.
 
-The clock: SYNC stamps from the first SYNC, when they keep the nominal cycle (median period within 10 %); an
-as-fast-as-possible dry run's stamps are no cycle, so there the time is the cycle count times the period.
+The clock: SYNC stamps from the first SYNC for a paced run; an as-fast-as-possible dry run's stamps are no
+cycle, so there the time is the cycle count times the period. The bench's layout file says which the run was;
+for a log without it (a DBC, an EDS) the stamps count as paced when their median period is within 10 % of the
+nominal cycle (an unpaced run on a loaded machine can come that close: the layout's word comes first).
 """
 
 from __future__ import annotations
@@ -161,14 +163,16 @@ def review_frames(frames: LogFrames, choice: LayoutChoice) -> ReviewedLog:
     stamps = np.array([cy.time for cy in cycles])
     stats = sync_stats(stamps, layout.cycle_time)
     median = stats.get("median_period_s", layout.cycle_time)
-    paced = abs(median - layout.cycle_time) <= PACED_TOLERANCE * layout.cycle_time
+    paced = layout.paced if layout.paced is not None else \
+        abs(median - layout.cycle_time) <= PACED_TOLERANCE * layout.cycle_time
     assumed = list(choice.assumed)
     if paced:
         t = stamps - stamps[0]
     else:
         t = np.arange(len(cycles)) * layout.cycle_time
+        why = "the layout says the run was not paced" if layout.paced is not None else "not the cycle"
         assumed.append(f"clock: SYNC k at k x {layout.cycle_time * 1e3:g} ms (the stamps' median period is "
-                       f"{median * 1e3:.3g} ms: an unpaced dry run's wall clock, not the cycle)")
+                       f"{median * 1e3:.3g} ms: an unpaced dry run's wall clock, {why})")
         stats = {"count": stats["count"], "nominal_period_s": layout.cycle_time, "paced": False,
                  "median_stamp_period_s": median}
     n = len(layout.axes)

@@ -101,6 +101,7 @@ class BusLayout:
     sensor_id: int | None = None
     master_id: int = MASTER_ID
     physics_dt: float | None = None    # of the plant behind the drives, when the master knows it (local pair)
+    paced: bool | None = None          # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
 
     def node(self, node_id: int) -> AxisBus:
         for a in self.axes:
@@ -117,7 +118,11 @@ class BusLayout:
         try:
             d = json.loads(text)
             axes = tuple(AxisBus(a["node_id"], AxisLimits(**a["axis"]), a["counts_per_unit"]) for a in d["axes"])
-            return cls(d["cycle_time"], axes, d.get("sensor_id"), d.get("master_id", MASTER_ID), d.get("physics_dt"))
+            paced = d.get("paced")
+            if paced is not None and not isinstance(paced, bool):
+                raise TypeError(f"paced = {paced!r}: true, false or absent")
+            return cls(d["cycle_time"], axes, d.get("sensor_id"), d.get("master_id", MASTER_ID), d.get("physics_dt"),
+                       paced)
         except (json.JSONDecodeError, KeyError, TypeError, AttributeError, IndexError) as exc:
             raise ValueError(f"bus layout: malformed ({type(exc).__name__}: {exc})") from None
 

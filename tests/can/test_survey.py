@@ -144,14 +144,13 @@ def test_bench_run_on_hardware_refuses_unsurveyed_mismatches_and_runs_once_accep
 def test_survey_over_vcan0_of_drives_in_another_process(tmp_path: Path) -> None:
     """Real SocketCAN: `bench drives` in a second process (the shipped EDS), surveyed from this one by
     `bench drives --survey`: the factory-default kinds on both nodes, exit 1, and the drives still running."""
-    import subprocess
-    import sys
+    from tests.bench_process import BenchProcess
 
-    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--nodes", "1-6",
-                               "--sensor-id", "0", "--duration", "120"], stdout=subprocess.PIPE, text=True)
+    drives = BenchProcess(["drives", "--channel", "vcan0", "--nodes", "1-6", "--sensor-id", "0", "--duration", "120"],
+                          tmp_path / "drives.out")
     try:
-        line = drives.stdout.readline()
-        assert "ready" in line, line
+        seen = drives.wait_for("ready", 150)
+        assert "ready" in seen, seen[-500:]
         out = tmp_path / "survey.json"
         code = main(["drives", "--survey", "--channel", "vcan0", "--nodes", "1-6", "--scenario", "water_tank",
                      "--json", str(out)])
@@ -162,4 +161,3 @@ def test_survey_over_vcan0_of_drives_in_another_process(tmp_path: Path) -> None:
         assert drives.poll() is None, "a survey stops nothing"
     finally:
         drives.terminate()
-        drives.wait(20)

@@ -5,9 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +16,7 @@ from drivers.can.log_decode import decode_cycles
 from drivers.can_driver import CanDriver
 from drivers.dry_run import dry_run_report
 from drivers.replay import replay_log
+from tests.bench_process import BenchProcess
 from tests.can.conftest import AXES
 
 pytestmark = pytest.mark.vcan
@@ -27,19 +25,13 @@ PHYSICS_DT = 0.01       # of `bench drives`' ServoPlant: 5 steps per cycle
 
 
 @pytest.fixture
-def drives_process():
-    cmd = [sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--nodes", "1-2",
-           "--physics-dt", str(PHYSICS_DT), "--exit-on-stop", "--duration", "120"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    line = proc.stdout.readline()
-    while "ready" not in line and time.monotonic() < deadline and proc.poll() is None:
-        line = proc.stdout.readline()
-    assert "ready" in line, f"bench drives did not come up: {line!r}"
+def drives_process(tmp_path):
+    proc = BenchProcess(["drives", "--channel", "vcan0", "--nodes", "1-2", "--physics-dt", str(PHYSICS_DT),
+                         "--exit-on-stop", "--duration", "120"], tmp_path / "drives.out")
+    seen = proc.wait_for("ready", 150)
+    assert "ready" in seen, f"bench drives did not come up: {seen[-500:]!r}"
     yield proc
-    if proc.poll() is None:
-        proc.terminate()
-        proc.wait(10)
+    proc.terminate()
 
 
 def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_path) -> None:
@@ -58,7 +50,7 @@ def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_p
         assert not fb.faults
     driver.close()
     assert drives_process.wait(10) == 0, "bench drives must exit 0 after NMT stop"
-    out = drives_process.stdout.read()
+    out = drives_process.output()
     assert f"{driver.sync_count} SYNCs handled" in out
 
     layout = BusLayout.load(layout_path(log))

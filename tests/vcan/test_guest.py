@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 import vcan_guest
-from test_remote_plant import scaled_cycles, short_water_tank  # the half-speed scenario the guest ran
+from test_remote_plant import pouring_cycles, scaled_cycles, short_water_tank  # the half-speed runs the guest ran
 from test_socketcan_basics import check_candump_log
 
 
@@ -29,11 +29,14 @@ def test_candump_log_from_the_guest_reads_back_on_the_host(guest_run):
     check_candump_log(log, json.loads(expected.read_text()))
 
 
-@pytest.mark.parametrize("scenario", ["water_tank"])
+@pytest.mark.parametrize("scenario", ["water_tank", "pouring"])
 def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, scenario: str, tmp_path):
-    """The short water_tank run over vcan0 (master here, plant in a second process) left its
-    candump logs and summaries in the results share: every SYNC of a log has its RPDOs before and its TPDOs
-    after."""
+    """The short water_tank and pouring runs over vcan0 (master there, plant in a second process) left their
+    bus logs and summaries in the results share: every SYNC of a log has its RPDOs before and its TPDOs
+    after, cantools decodes every PDO frame with the run's DBC, and `bench replay` reads the log back."""
+    import cantools
+
+    from bench.cli import main
     from drivers.bus_log import read_log
     from drivers.can.layout import BusLayout, layout_path
     from drivers.can.log_decode import decode_cycles
@@ -44,11 +47,19 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     summary = json.loads((run / "summary.json").read_text())
     layout = BusLayout.load(layout_path(log))
     decoded = decode_cycles(read_log(log), layout)
-    cycles = scaled_cycles(short_water_tank(tmp_path / "water_tank.toml"))
+    cycles = scaled_cycles(short_water_tank(tmp_path / "water_tank.toml")) if scenario == "water_tank" \
+        else pouring_cycles()
     # every cycle of the motion has its RPDOs before and TPDOs after the SYNC (bring-up and the NMT stop at the
     # end may leave a SYNC whose answers were cut off)
     assert summary["faults"] == [] and summary["cycles"] == cycles, (summary["faults"], summary["cycles"])
     assert sum(cy.complete(layout) for cy in decoded) >= cycles
+    assert len(summary["dry_run"]["axes"]) == {"water_tank": 6, "pouring": 4}[scenario]
+    db = cantools.database.load_file(str(run / "bus.dbc"))
+    frames = [m for m in read_log(log) if 0x180 <= m.arbitration_id < 0x580]   # TPDOs, RPDOs
+    assert frames and {m.arbitration_id for m in frames} <= {f.frame_id for f in db.messages}
+    for m in frames:
+        assert db.decode_message(m.arbitration_id, bytes(m.data))
+    assert main(["replay", str(log)]) == 0
 
 
 def test_bench_review_of_the_guests_candump_capture_matches_the_benchs_bus_log(guest_run):

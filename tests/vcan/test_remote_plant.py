@@ -1,25 +1,23 @@
-"""On a real SocketCAN vcan0 (the qemu guest, or a laptop): a short water_tank run through CanDriver with the
-simulated drives and the plant in a second process (`bench drives --scenario`), the master in this one, as a
-first motion on hardware would go: at half speed (`--speed-scale 0.5` on both sides) with a start hold. Its
-run folder (bus log, summary) goes to the results share, and the host checks the log afterwards."""
+"""On a real SocketCAN vcan0 (the qemu guest, or a laptop): short water_tank and pouring runs through CanDriver
+with the simulated drives and the plant in a second process (`bench drives --scenario`, forked from a preloaded
+server: tests/bench_process.py), the master in this one, with a start hold; water_tank as a first motion on
+hardware would go, at half speed (`--speed-scale 0.5` on both sides). Their run folders (bus log, DBC, summary)
+go to the results share, and the host checks them afterwards."""
 
 from __future__ import annotations
 
 import json
 import os
-import queue
 import shutil
 import signal
 import subprocess
-import sys
-import threading
-import time
 from pathlib import Path
 
 import pytest
 
 from bench.cli import main
 from scenarios.loader import SHIPPED
+from tests.bench_process import BenchProcess
 
 pytestmark = pytest.mark.vcan
 
@@ -42,36 +40,46 @@ def short_water_tank(path: Path) -> Path:
 SCALE = ["--speed-scale", "0.5"]
 
 
-def _line_with(proc: subprocess.Popen, word: str, timeout: float) -> str:
-    """The first stdout line of `proc` containing `word`, or the last line read when `timeout` s pass or the
-    process ends (a blocking readline in the test would hang the whole session on a silent process)."""
-    lines: queue.Queue[str] = queue.Queue()
-
-    def pump() -> None:
-        for text in proc.stdout:
-            lines.put(text)
-            if word in text:
-                return
-        lines.put("")
-
-    threading.Thread(target=pump, daemon=True).start()
-    deadline, line = time.monotonic() + timeout, ""
-    while (left := deadline - time.monotonic()) > 0:
-        try:
-            line = lines.get(timeout=left)
-        except queue.Empty:
-            break
-        if word in line or line == "":
-            return line
-    return line
-
-
 def scaled_cycles(path: Path) -> int:
     """The cycles of the short scenario at half speed, from its plan (setpoint k+1 ends cycle k)."""
     import scenarios
     from bench.planning.arm_plan import plan_arm
 
     return len(plan_arm(scenarios.load(str(path), ["bench.speed_scale=0.5"])).q) - 1
+
+
+# The pouring scenario shortened by overrides both processes take (the scenario's one validator): 25 Hz control on a
+# 250 Hz physics step, a 3 s window, a cheaper swarm (10 particles, 30 iterations): 75 cycles, for TCG.
+POURING_SET = ["--set", "bench.physics_rate=250", "--set", "bench.control_period=40", "--set", "bench.sensor_rate=25",
+               "--set", "scenario.duration=3.0", "--set", "path_plan.max_iter=30", "--set", "path_plan.particles=10"]
+
+
+def pouring_cycles() -> int:
+    """The cycles of the short pouring run, from its plan."""
+    import scenarios
+    from bench.planning.upu_plan import plan_upu
+
+    sets = [POURING_SET[i + 1] for i in range(0, len(POURING_SET), 2)]
+    return len(plan_upu(scenarios.load("pouring", sets)).q) - 1
+
+
+def _remote_run(scenario: str, results: Path, recording_id: str, scenario_args: list[str],
+                master_args: tuple[str, ...] = ()) -> None:
+    """`bench drives --scenario` in a second process on vcan0, then `bench run --drives remote` here; both exit 0."""
+    results.mkdir(parents=True, exist_ok=True)
+    drives = BenchProcess(["drives", "--channel", "vcan0", "--scenario", scenario, "--exit-on-stop", "--duration",
+                           "300", "--out", str(results / "plant"), "--recording-id", recording_id, *scenario_args],
+                          results / "drives.out")
+    try:
+        seen = drives.wait_for("ready", 150.0)
+        assert "ready" in seen, f"bench drives --scenario did not come up within 150 s: {seen[-500:]!r}"
+        code = main(["run", scenario, "--driver", "can", "--drives", "remote", "--channel", "vcan0",
+                     "--out", str(results), "--recording-id", recording_id, *scenario_args,
+                     "--hold", "0.2", *master_args])
+        assert code == 0
+        assert drives.wait(60) == 0, drives.output()[-2000:]
+    finally:
+        drives.terminate()
 
 
 def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
@@ -81,20 +89,9 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
     # can-utils' own candump beside the bench's bus log: a capture no code of the bench wrote (bench review's data)
     candump = subprocess.Popen(["candump", "-L", "vcan0"], stdout=(results / "candump.log").open("wb")) \
         if shutil.which("candump") else None
-    drives = subprocess.Popen([sys.executable, "-m", "bench", "drives", "--channel", "vcan0", "--scenario",
-                               str(scenario), "--exit-on-stop", "--duration", "170", "--out", str(results / "plant"),
-                               "--recording-id", "vcan-water-tank", *SCALE], stdout=subprocess.PIPE, text=True)
     try:
-        line = _line_with(drives, "ready", 150.0)
-        assert "ready" in line, f"bench drives --scenario did not come up within 150 s: {line!r}"
-        code = main(["run", str(scenario), "--driver", "can", "--drives", "remote", "--channel", "vcan0",
-                     "--out", str(results), "--recording-id", "vcan-water-tank", *SCALE, "--hold", "0.2"])
-        assert code == 0
-        assert drives.wait(60) == 0
+        _remote_run(str(scenario), results, "vcan-water-tank", SCALE)
     finally:
-        if drives.poll() is None:
-            drives.terminate()
-            drives.wait(10)
         if candump is not None:
             candump.send_signal(signal.SIGINT)      # candump flushes and exits on SIGINT
             candump.wait(10)
@@ -105,3 +102,14 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
     assert s["final_carried_frame_error_m"] < 1e-3
     assert s["speed_scale"] == 0.5 and s["options"]["hold_s"] == 0.2
     assert (results / "water_tank" / "latest" / "bus.log").stat().st_size > 0
+
+
+def test_pouring_through_vcan0_with_the_plant_in_a_second_process(tmp_path: Path) -> None:
+    """The 4-UPU's four linear drives behind vcan0 in `bench drives --scenario pouring`, the master here: the
+    platform ends on its plan by FK of the leg lengths the drives reported (the host reads the log back)."""
+    results = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "pouring_remote"
+    _remote_run("pouring", results, "vcan-pouring", POURING_SET, ("--no-plots",))
+    s = json.loads((results / "pouring" / "latest" / "summary.json").read_text())
+    assert s["drives"] == "remote" and s["faults"] == [] and s["cycles"] == pouring_cycles() > 60
+    assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0
+    assert s["final_carried_frame_error_m"] < 1e-3 and s["verdict"]["passed"]
