@@ -58,3 +58,18 @@ def pytest_collection_finish(session):
 
 def pytest_unconfigure(config):
     vcan_guest.stop_running()         # a session that ended before it waited for its background guest
+
+
+@pytest.fixture(scope="session")
+def can_run_of(tmp_path_factory):
+    """`can_run_of("pouring")`: the session's one CAN run of that scenario (tests/shared_runs.py)."""
+    from tests.shared_runs import can_run
+
+    runs = {}
+
+    def get(name: str):
+        if name not in runs:
+            runs[name] = can_run(name, tmp_path_factory.mktemp(f"can-{name}"))
+        return runs[name]
+
+    return get

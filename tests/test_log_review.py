@@ -33,8 +33,8 @@ def _run(out: Path, *extra: str) -> Path:
 
 
 @pytest.fixture(scope="module")
-def can_run(tmp_path_factory) -> Path:
-    return _run(tmp_path_factory.mktemp("runs"))
+def can_run(can_run_of) -> Path:
+    return can_run_of("water_tank").folder
 
 
 @pytest.fixture(scope="module")

@@ -19,8 +19,11 @@ from robots.upu.urdf import URDF_PATH
 
 
 def free_slosh_omega(t: np.ndarray, phi: np.ndarray, after: float) -> float | None:
-    """rad/s from the mean spacing of upward zero crossings of phi(t) after `after` (None: fewer than 3)."""
+    """rad/s from the mean spacing of upward zero crossings of phi(t) after `after` (None: fewer than 3, or a run
+    stopped before `after`)."""
     keep = t > after
+    if np.count_nonzero(keep) < 3:
+        return None
     t, y = t[keep], phi[keep] - np.mean(phi[keep])
     up = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
     if len(up) < 3:

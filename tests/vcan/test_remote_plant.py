@@ -90,7 +90,7 @@ def test_water_tank_through_vcan0_with_the_plant_in_a_second_process(tmp_path: P
     candump = subprocess.Popen(["candump", "-L", "vcan0"], stdout=(results / "candump.log").open("wb")) \
         if shutil.which("candump") else None
     try:
-        _remote_run(str(scenario), results, "vcan-water-tank", SCALE)
+        _remote_run(str(scenario), results, "vcan-water-tank", SCALE, ("--no-plots",))
     finally:
         if candump is not None:
             candump.send_signal(signal.SIGINT)      # candump flushes and exits on SIGINT
