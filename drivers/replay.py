@@ -39,8 +39,9 @@ class ReplayReport:
             for name, u, m, r in zip(self.axes, self.units, self.max_abs, self.rms, strict=True)}}
 
     def table(self) -> str:
-        rows = [f"{'axis':<10} {'max |d|':>12} {'rms':>12}  unit"]
-        rows += [f"{n:<10} {m:12.4g} {r:12.4g}  {u}" for n, u, m, r in
+        w = max(10, *(len(n) for n in self.axes))
+        rows = [f"{'axis':<{w}} {'max |d|':>12} {'rms':>12}  unit"]
+        rows += [f"{n:<{w}} {m:12.4g} {r:12.4g}  {u}" for n, u, m, r in
                  zip(self.axes, self.units, self.max_abs, self.rms, strict=True)]
         return "\n".join(rows + [f"{self.cycles} cycles replayed"])
 

@@ -61,15 +61,15 @@ def pytest_unconfigure(config):
 
 
 @pytest.fixture(scope="session")
-def can_run_of(tmp_path_factory):
-    """`can_run_of("pouring")`: the session's one CAN run of that scenario (tests/shared_runs.py)."""
-    from tests.shared_runs import can_run
+def run_of(tmp_path_factory):
+    """`run_of("pouring", "can")`: the session's one run of that scenario on that driver (tests/shared_runs.py)."""
+    from tests.shared_runs import bench_run
 
     runs = {}
 
-    def get(name: str):
-        if name not in runs:
-            runs[name] = can_run(name, tmp_path_factory.mktemp(f"can-{name}"))
-        return runs[name]
+    def get(name: str, driver: str = "sim"):
+        if (name, driver) not in runs:
+            runs[name, driver] = bench_run(name, driver, tmp_path_factory.mktemp(f"{driver}-{name}"))
+        return runs[name, driver]
 
     return get

@@ -1,7 +1,8 @@
-"""One `bench run SCENARIO --driver can --channel virtual` per test session and scenario, for the modules that
-read a CAN run's folder (test_can_run, test_log_review): a full pouring run costs ~15 s, and three modules ran
-their own. The run goes through the CLI (`bench.cli.main`, exit 0 asserted); the `RunResult` the pipeline gave
-the CLI is kept beside the folder for the tests that compare records in memory."""
+"""One `bench run SCENARIO --driver sim|can` (CAN: `--channel virtual`) per test session, scenario and driver,
+for the modules that read a run's folder or record (test_can_run, test_log_review, test_pouring_run): a full
+pouring run costs ~10-15 s, and the modules ran six of them. The run goes through the CLI (`bench.cli.main`,
+exit 0 asserted); the `RunResult` the pipeline gave the CLI is kept beside the folder for the tests that
+compare records in memory."""
 
 from __future__ import annotations
 
@@ -16,12 +17,12 @@ from bench.run.pipeline import RunResult
 
 
 @dataclass(frozen=True)
-class CanRun:
+class SharedRun:
     folder: Path           # runs/<scenario>/<id>/ of the run
     result: RunResult      # what run_scenario returned inside that `bench run`
 
 
-def can_run(name: str, out: Path) -> CanRun:
+def bench_run(name: str, driver: str, out: Path) -> SharedRun:
     got: list[RunResult] = []
     real = pipeline.run_scenario
 
@@ -31,6 +32,7 @@ def can_run(name: str, out: Path) -> CanRun:
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(pipeline, "run_scenario", keep)
-        assert main(["run", name, "--driver", "can", "--channel", "virtual", "--out", str(out)]) == 0
+        bus = ["--channel", "virtual"] if driver == "can" else []
+        assert main(["run", name, "--driver", driver, *bus, "--out", str(out)]) == 0
     [result] = got
-    return CanRun((out / name / "latest").resolve(), result)
+    return SharedRun((out / name / "latest").resolve(), result)

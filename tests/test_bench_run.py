@@ -11,17 +11,14 @@ import pytest
 from rerun.chunk import RrdReader
 
 import scenarios
-from bench.cli import main
 from planner.trajectory import xz_direction
 from robots.arm.ur5e import UR5E
 from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verify_rrd
 
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("runs")
-    assert main(["run", "water_tank", "--out", str(out)]) == 0
-    return out / "water_tank" / "latest"
+def run_dir(run_of) -> Path:
+    return run_of("water_tank").folder         # `bench run water_tank`, exit 0
 
 
 def test_run_folder_holds_recording_csv_plot_summary(run_dir: Path) -> None:
@@ -57,10 +54,8 @@ def test_recording_animates_every_joint_from_the_urdf(run_dir: Path) -> None:
 
 
 @pytest.fixture(scope="module")
-def water_run():
-    from bench.run.pipeline import run_scenario
-
-    return run_scenario(scenarios.load("water_tank")).record
+def water_run(run_of):
+    return run_of("water_tank").result.record
 
 
 def test_the_liquid_sees_the_actual_motion_and_it_matches_the_plan(water_run) -> None:

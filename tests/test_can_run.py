@@ -11,22 +11,20 @@ import cantools
 import numpy as np
 import pytest
 
-import scenarios
 from bench.cli import main
-from bench.run.pipeline import run_scenario
 from drivers.bus_log import read_log
 
 
 @pytest.fixture(scope="module")
-def water_runs(can_run_of):
-    can = can_run_of("water_tank").result
-    return run_scenario(scenarios.load("water_tank")).record, can.record, can
+def water_runs(run_of):
+    can = run_of("water_tank", "can").result
+    return run_of("water_tank", "sim").result.record, can.record, can
 
 
 @pytest.fixture(scope="module")
-def pouring_runs(can_run_of):
-    can = can_run_of("pouring").result
-    return run_scenario(scenarios.load("pouring")).record, can.record, can
+def pouring_runs(run_of):
+    can = run_of("pouring", "can").result
+    return run_of("pouring", "sim").result.record, can.record, can
 
 
 def test_can_and_sim_runs_give_the_same_slosh(water_runs) -> None:
@@ -64,8 +62,8 @@ def test_the_pouring_run_over_can_tracks_and_sloshes_as_over_the_simulator(pouri
 
 
 @pytest.mark.parametrize(("scenario", "nodes"), [("water_tank", 6), ("pouring", 4)])
-def test_can_run_folder_has_the_bus_log_its_dbc_and_a_clean_dry_run(can_run_of, scenario: str, nodes: int) -> None:
-    run = can_run_of(scenario).folder       # `bench run SCENARIO --driver can --channel virtual`, exit 0
+def test_can_run_folder_has_the_bus_log_its_dbc_and_a_clean_dry_run(run_of, scenario: str, nodes: int) -> None:
+    run = run_of(scenario, "can").folder       # `bench run SCENARIO --driver can --channel virtual`, exit 0
     s = json.loads((run / "summary.json").read_text())
     assert s["driver"] == "can" and s["bus_log"] == "bus.log" and s["drives"] == "local"
     dry = s["dry_run"]

@@ -33,8 +33,8 @@ def _run(out: Path, *extra: str) -> Path:
 
 
 @pytest.fixture(scope="module")
-def can_run(can_run_of) -> Path:
-    return can_run_of("water_tank").folder
+def can_run(run_of) -> Path:
+    return run_of("water_tank", "can").folder
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,6 @@ import pytest
 from rerun.chunk import RrdReader
 
 import scenarios
-from bench.cli import main
 from bench.record.upu_recording import UPU_PREFIX, WORLD_ENTITIES
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.upu.urdf import LEG_JOINTS
@@ -20,10 +19,8 @@ from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verif
 
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("runs")
-    assert main(["run", "pouring", "--out", str(out)]) == 0
-    return out / "pouring" / "latest"
+def run_dir(run_of) -> Path:
+    return run_of("pouring").folder            # `bench run pouring`, exit 0
 
 
 @pytest.fixture(scope="module")
@@ -35,10 +32,8 @@ def csv(run_dir: Path) -> dict[str, np.ndarray]:
 
 
 @pytest.fixture(scope="module")
-def pour_run():
-    from bench.run.pipeline import run_scenario
-
-    return run_scenario(scenarios.load("pouring")).record
+def pour_run(run_of):
+    return run_of("pouring").result.record
 
 
 def test_run_folder_holds_recording_csv_plots_summary(run_dir: Path) -> None:

@@ -55,11 +55,12 @@ def test_the_pouring_mechanism_runs_against_its_plant_in_the_drives_role(tmp_pat
     """The 4-UPU's plant behind the bus (`bench drives --scenario pouring`: four drives, no level sensor, the
     ladle's liquid in the plant's own recording); the master ends where the plan ends, by FK of the bus."""
     channel = f"virtual:remote-upu-{time.monotonic_ns()}"
+    short = ["--set", "bench.physics_rate=500", "--set", "scenario.duration=3.0"]   # both sides; it ends at 2.5 s
     plant_out, master_out = tmp_path / "plant", tmp_path / "master"
     codes: list[int] = []
     drives = threading.Thread(target=lambda: codes.append(main([
         "drives", "--channel", channel, "--scenario", "pouring", "--exit-on-stop", "--duration", "120",
-        "--out", str(plant_out), "--recording-id", "shared-upu"])), daemon=True)
+        "--out", str(plant_out), "--recording-id", "shared-upu", *short])), daemon=True)
     drives.start()
     seen = ""
     deadline = time.monotonic() + 90
@@ -69,11 +70,11 @@ def test_the_pouring_mechanism_runs_against_its_plant_in_the_drives_role(tmp_pat
         seen += capsys.readouterr().out
     assert "nodes [1, 2, 3, 4] ready" in seen and "sensor" not in seen
     assert main(["run", "pouring", "--driver", "can", "--drives", "remote", "--channel", channel,
-                 "--out", str(master_out), "--recording-id", "shared-upu"]) == 0
+                 "--out", str(master_out), "--recording-id", "shared-upu", "--no-plots", *short]) == 0
     drives.join(60)
     assert codes == [0]
     s = json.loads((master_out / "pouring" / "latest" / "summary.json").read_text())
-    assert s["drives"] == "remote" and s["faults"] == [] and s["cycles"] == 1500
+    assert s["drives"] == "remote" and s["faults"] == [] and s["cycles"] == 750
     assert s["final_carried_frame_error_m"] < 2e-4 and s["slosh_from_bus_rad"] is None
     assert len(s["dry_run"]["axes"]) == 4 and s["dry_run"]["incomplete_cycles"] == 0
     assert len(list((plant_out / "pouring").glob("plant-*/*-plant.rrd"))) == 1
