@@ -68,8 +68,9 @@ def dbc_text(layout: BusLayout) -> str:
             _signal("NmtNodeId", 8, 8, False, 1.0, "", ",".join(drives + sensor)), ""]
     out += [f"BO_ {SYNC_ID} SYNC: 0 Master", ""]
     physics = f"; physics step {_fmt(layout.physics_dt)} s" if layout.physics_dt is not None else ""
+    pace = {None: "", True: "; paced", False: "; unpaced"}[layout.paced]   # SYNC on the wall clock or not
     comments = [f'CM_ BO_ {SYNC_ID} "SYNC: every drive applies its RPDO and answers with its TPDOs; '
-                f'cycle {_fmt(layout.cycle_time)} s{physics}";']
+                f'cycle {_fmt(layout.cycle_time)} s{physics}{pace}";']
     values = []
     for a in layout.axes:
         nid, drive, unit = a.node_id, f"Drive{a.node_id}", a.axis.unit

@@ -6,9 +6,10 @@ Controlword_N (0|16 unsigned) and TargetPosition_N (16|32 signed), TxPDO1 0x180+
 PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N with VelocityActual_N (and FollowingErrorActual_N), all
 little-endian. Each position signal has factor 1 / counts per unit and the axis's unit (rad or m; the velocity
 unit/s), offset 0; the RPDO's comment names the axis, its counts per unit and its limits, and every factor must
-agree with those counts. The SYNC's comment gives the cycle (and the physics step); the level sensor (TxPDO1 with
-Level1_S, Level2_S) and the master's heartbeat are optional. Anything else - not a DBC, a missing message or
-signal, a moved signal, inconsistent scaling - is one `DbcLayoutError` naming the file, the message and the fault.
+agree with those counts. The SYNC's comment gives the cycle (and the physics step, and whether SYNC was paced);
+the level sensor (TxPDO1 with Level1_S, Level2_S) and the master's heartbeat are optional. Anything else - not
+a DBC, a missing message or signal, a moved signal, inconsistent scaling - is one `DbcLayoutError` naming the
+file, the message and the fault.
 """
 
 from __future__ import annotations
@@ -39,7 +40,8 @@ AXIS_COMMENT = re.compile(
     rf"^axis (?P<name>.+): (?P<cpu>{NUM}) counts per (?P<unit>rad|m); limits \[(?P<lower>{NUM}), (?P<upper>{NUM})\] "
     rf"(?P=unit); max velocity (?P<v>{NUM}) (?P=unit)/s; max acceleration (?P<a>{NUM}) (?P=unit)/s\^2; "
     rf"following error window (?P<w>{NUM}) (?P=unit)$")
-CYCLE_COMMENT = re.compile(rf"cycle (?P<cycle>{NUM}) s(?:; physics step (?P<dt>{NUM}) s)?")
+CYCLE_COMMENT = re.compile(rf"cycle (?P<cycle>{NUM}) s(?:; physics step (?P<dt>{NUM}) s)?"
+                           r"(?:; (?P<pace>paced|unpaced))?")
 _SCALED = {0x607A: "", 0x6064: "", 0x606C: "/s", 0x60F4: ""}
 _OPTIONAL = {0x6061, 0x60F4}           # carried in the PDO, not read by the replay: checked only when present
 REL_TOL = 1e-9                         # factor * counts per unit == 1 (the DBC writes 17 digits)
@@ -193,4 +195,4 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     if not 1 <= master <= 127 or master in drives or master == sensor:
         raise DbcLayoutError(f"{path}: master heartbeat 0x{0x700 + master:03X}: node {master} must be in 1..127 "
                              "and not a drive or the sensor")
-    return BusLayout(cycle, axes, sensor, master, physics_dt)
+    return BusLayout(cycle, axes, sensor, master, physics_dt, {"paced": True, "unpaced": False}.get(m["pace"]))
