@@ -12,6 +12,7 @@ them in eq. 18 (`fitted`), the same budget rule the min-time planner uses.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -159,7 +160,15 @@ def _common(cfg: StudyConfig, make, phi_max: float, phi_res: float):
 
 
 def comparison(cfg: StudyConfig) -> list[Row]:
-    """The table's rows, in the issue's order, plus the paper's plan as printed and the lower bound."""
+    """The table's rows, in the issue's order, plus the paper's plan as printed and the lower bound.
+
+    A pure function of the frozen config (~8 s), so computed once per process for each config: `bench plan
+    timing` and the replication's timing check ask for the same study (and do so in one test session)."""
+    return list(_comparison(cfg))
+
+
+@functools.cache
+def _comparison(cfg: StudyConfig) -> tuple[Row, ...]:
     lim, p = cfg.limits, cfg.params
     rows = [evaluate(cfg, "paper-piecewise (stated accelerations)",
                      [piecewise_profile(L, a) for L, a in zip(cfg.lengths, cfg.stage_acc, strict=True)],
@@ -198,7 +207,7 @@ def comparison(cfg: StudyConfig) -> list[Row]:
                     f"{sb.segments[0].n}, {sb.fine:.4f} s at {sb.segments[0].n_check}, extrapolated): no "
                     "corner-stopping plan is faster; "
                     f"ours is {100 * (plan.duration / sb.duration - 1):.1f} % above it"))
-    return rows
+    return tuple(rows)
 
 
 def robustness(cfg: StudyConfig, row: Row, other: SloshParams) -> Row:
