@@ -202,3 +202,23 @@ def test_a_drive_request_with_an_eds_builds_both_ends_of_the_local_pair_from_it(
         assert driver.enable().enabled
     finally:
         driver.close()
+
+
+def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_read_again(tmp_path: Path) -> None:
+    """load_eds parses a file once per text and node id (a bring-up asked twice per drive); every caller still
+    gets its own dictionary, and a changed file is parsed anew."""
+    from drivers.eds_check import SHIPPED_EDS, load_eds
+
+    p = tmp_path / "drive.eds"
+    text = SHIPPED_EDS.read_text()
+    p.write_text(text)
+    a, b = load_eds(p, 3), load_eds(p, 3)
+    assert a is not b and a[0x6065].default == b[0x6065].default == 0xFFFFFFFF
+    assert a[0x1800][1].default == b[0x1800][1].default == 0x183          # $NODEID resolved per node id
+    a[0x6065].default = 7
+    assert b[0x6065].default == load_eds(p, 3)[0x6065].default == 0xFFFFFFFF
+    assert load_eds(p, 4)[0x1800][1].default == 0x184
+    p.write_text(text.replace("ParameterName=Following error window\nObjectType=0x7\nDataType=0x0007\n"
+                              "AccessType=rw\nDefaultValue=0xFFFFFFFF", "ParameterName=Following error window\n"
+                              "ObjectType=0x7\nDataType=0x0007\nAccessType=rw\nDefaultValue=1000"))
+    assert load_eds(p, 3)[0x6065].default == 1000
