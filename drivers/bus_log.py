@@ -16,6 +16,7 @@ from pathlib import Path
 
 import can
 
+from drivers.can.bench_clock import BenchClock
 from drivers.can.channel import open_bus
 
 #: s a frame is held before it is written, so that frames reach the file in the order of their timestamps
@@ -29,10 +30,14 @@ class BusLog:
     context, python-can's virtual bus in `send`), not of their arrival at this socket: two senders (the master,
     the drives' thread) can be preempted between stamping a frame and queueing it, and a frame then arrives up
     to a GIL switch later than a newer one. A reorder buffer of `REORDER_WINDOW` s puts them back in order;
-    equal stamps keep their arrival order."""
+    equal stamps keep their arrival order.
 
-    def __init__(self, channel: str, path: str | Path) -> None:
+    `bench_cycle` (an unpaced run): the file is stamped on the bench's clock (`drivers.can.bench_clock`), so the
+    log shows the planned cycle; the run's bus layout says so (`paced` false)."""
+
+    def __init__(self, channel: str, path: str | Path, bench_cycle: float | None = None) -> None:
         self.path = Path(path)
+        self.bench = BenchClock(bench_cycle) if bench_cycle is not None else None
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._bus = open_bus(channel, receive_buffer=8 << 20)
         self._writer = can.Logger(str(self.path))
@@ -60,10 +65,21 @@ class BusLog:
         finally:
             while held:
                 self._write(heapq.heappop(held)[2])
+            for m in self.bench.flush() if self.bench is not None else ():
+                self._emit(m)
 
     def _write(self, msg: can.Message) -> None:
+        """A frame in wall-stamp order: onto the bench clock if the log keeps one, then to the file."""
+        for m in self.bench.take(msg) if self.bench is not None else (msg,):
+            self._emit(m)
+
+    def _emit(self, msg: can.Message) -> None:
         self._writer.on_message_received(msg)
         self.count += 1
+
+    def log_time(self, wall: float) -> float:
+        """A wall time (`time.time()`) of the run on this log's clock (complete after `stop()`)."""
+        return wall if self.bench is None else self.bench.log_time(wall)
 
     def stop(self) -> None:
         if self._stop.is_set():

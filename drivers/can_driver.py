@@ -108,7 +108,8 @@ class CanDriver(Driver):
         try:
             # the log starts before any frame is sent (or is handed in, started before the drives booted)
             if self.bus_log is None and self._log_path is not None:
-                self.bus_log = BusLog(self.channel, self._log_path)
+                self.bus_log = BusLog(self.channel, self._log_path,
+                                      bench_cycle=None if self.realtime else self.cycle_time)
             self._net = canopen.Network(open_bus(self.channel))
             self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
             self._net.connect()
@@ -451,6 +452,8 @@ class CanDriver(Driver):
                 self._net.disconnect()
             if self.bus_log is not None:
                 self.bus_log.stop()
+                if self.detected is not None:     # the detection on the log's clock, for the fault report
+                    self.detected["log_time"] = self.bus_log.log_time(self.detected["unix_time"])
             for thing in self._owned:
                 thing.close()
 

@@ -1,5 +1,9 @@
 """The dry-run report of a CAN run, as a dict for the bench's summary.json: bus timing, setpoint dynamics
-against the limits, timestamp order, and every CiA 402 state transition with its time (from the statuswords)."""
+against the limits, timestamp order, and every CiA 402 state transition with its time (from the statuswords).
+
+SYNC period, jitter and missed cycles are measured only where the layout says the run was paced (or does not
+say): an unpaced run's log is stamped on the bench clock (`drivers.can.bench_clock`), whose periods are the
+nominal cycle by construction."""
 
 from __future__ import annotations
 
@@ -12,8 +16,14 @@ from drivers.bus_log import read_log
 from drivers.can.layout import SYNC_ID, BusLayout, layout_path
 from drivers.can.log_decode import decode_cycles
 
+UNPACED_NOTE = ("unpaced run: the log is stamped on the bench clock (SYNC k at the first SYNC + (k - 1) x "
+                "nominal_period), not the host's; period, jitter and missed cycles are for --realtime runs only")
 
-def _sync_stats(times: np.ndarray, nominal: float) -> dict:
+
+def _sync_stats(times: np.ndarray, nominal: float, paced: bool | None) -> dict:
+    if paced is False:
+        return {"count": int(len(times)), "nominal_period": nominal, "paced": False, "clock": "bench",
+                "note": UNPACED_NOTE}
     periods = np.diff(times)
     if len(periods) == 0:
         return {"count": int(len(times)), "nominal_period": nominal}
@@ -39,7 +49,7 @@ def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
         "frames": len(frames),
         "timestamps": {"monotone": back == 0, "backward_steps": back, "max_backward_s": max_back},
         "sync": _sync_stats(np.array([m.timestamp for m in frames if m.arbitration_id == SYNC_ID]),
-                            layout.cycle_time),
+                            layout.cycle_time, layout.paced),
         "incomplete_cycles": sum(not cy.complete(layout) for cy in cycles),
         "axes": {}, "transitions": [],
     }

@@ -99,9 +99,14 @@ def _where(index: int, subindex: int) -> str:
     return f"0x{index:04X}" + (f":{subindex}" if subindex else "")
 
 
-def _import(path: Path, text: str, node_id: int | None) -> canopen.ObjectDictionary:
+def _import(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
     """canopen's EDS import with every failure of the file named: the root where malformed input is caught
-    (canopen logs what it skips; the check below names what matters, in one line)."""
+    (canopen logs what it skips; the check below names what matters, in one line). Unchecked: for reading a
+    foreign EDS's PDO defaults (drivers.can.pdo_map)."""
+    return _parse(path, read_text(path, "EDS", EdsError), node_id)
+
+
+def _parse(path: Path, text: str, node_id: int | None) -> canopen.ObjectDictionary:
     return parse_quietly(path, "EDS", EdsError, _eds_log, lambda: import_eds(io.StringIO(text), node_id))
 
 
@@ -257,7 +262,7 @@ def _checked_od(path: Path, text: str, node_id: int | None, simulated: bool) -> 
     """The parsed and checked dictionary, pickled: each node gets its own copy (1 ms) of one parse (40-70 ms;
     a bring-up parses the file twice per drive, master and drive side, ~60 % of a local pair's set-up time).
     Keyed by the file's text, so an edited file is parsed again; a file that fails is never kept."""
-    od = _import(path, text, node_id)
+    od = _parse(path, text, node_id)
     check_od(od, path, simulated=simulated)
     return pickle.dumps(od)
 

@@ -86,13 +86,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, 
         from drivers.dry_run import dry_run_report
 
         doc["bus_log"] = diag.bus_log.name
-        doc["dry_run"] = dry_run_report(diag.bus_log)
-        if not diag.paced:      # an as-fast-as-possible run: its stamps are no cycle, so no period or jitter
-            sync = doc["dry_run"]["sync"]
-            doc["dry_run"]["sync"] = {"count": sync["count"], "nominal_period": sync["nominal_period"],
-                                      "paced": False, "note": "unpaced run: frame stamps are the host's wall "
-                                      "clock of an as-fast-as-possible loop; period, jitter and missed cycles "
-                                      "are reported for --realtime runs only"}
+        doc["dry_run"] = dry_run_report(diag.bus_log)      # its layout says whether the run was paced
         doc["fault"] = fault_report(diag)
     if diag.survey is not None:
         doc["survey"] = diag.survey       # --hardware: what the drives said before the bench wrote anything

@@ -209,8 +209,9 @@ def fault_report(diag: Diagnostics) -> dict | None:
         return rec
     controlwords: dict[str, list[str]] = {}
     nmt, n = [], 0
+    since = det.get("log_time", det["unix_time"])      # on the log's clock (the bench's in an unpaced run)
     for msg in can.LogReader(str(bus_log)):
-        if msg.timestamp < det["unix_time"]:
+        if msg.timestamp < since:
             continue
         n += 1
         cob = msg.arbitration_id

@@ -63,7 +63,8 @@ def test_dry_run_report(recorded) -> None:
     rep = dry_run_report(log)
     assert rep["timestamps"] == {"monotone": True, "backward_steps": 0, "max_backward_s": 0.0}
     assert rep["sync"]["count"] == syncs and rep["incomplete_cycles"] == 0
-    assert rep["sync"]["missed_cycles"] >= 0 and rep["sync"]["jitter_p99"] >= 0
+    # an unpaced run: the log on the bench clock, no timing figures (they would be the host's speed)
+    assert rep["sync"]["clock"] == "bench" and "jitter_p99" not in rep["sync"] and "missed_cycles" not in rep["sync"]
     for k, name in enumerate(("rot", "lin")):
         ax = rep["axes"][name]
         peak = 1.875 * DELTA[k]                                                 # quintic: 15/8 * delta / 1 s
@@ -76,6 +77,22 @@ def test_dry_run_report(recorded) -> None:
     times = [t["time"] for t in rep["transitions"]]
     assert times == sorted(times)
     assert rep["levels"]["samples"] == syncs
+
+
+def test_a_paced_runs_log_keeps_wall_time_and_its_timing_is_measured(tmp_path) -> None:
+    log = tmp_path / "bus.log"
+    driver, _ = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(),
+                               log_path=log, heartbeat_ms=20, realtime=True)
+    driver.enable()
+    for _ in range(50):
+        driver.sync()
+    driver.close()
+    assert BusLayout.load(layout_path(log)).paced is True
+    sync = dry_run_report(log)["sync"]
+    assert "clock" not in sync and sync["count"] == driver.sync_count
+    # wall-clock stamps of a paced run: the mean period is the cycle (the pacer's grid), jitter and misses measured
+    assert sync["period_mean"] == pytest.approx(CYCLE, rel=0.25) and sync["jitter_p99"] >= 0   # a miss: 2 cycles
+    assert sync["missed_cycles"] >= 0
 
 
 @pytest.mark.parametrize("ext", ["asc", "blf"])

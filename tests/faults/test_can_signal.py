@@ -21,8 +21,10 @@ NODES = range(1, 7)
 def test_sigint_mid_can_run_stops_every_drive_and_keeps_every_file(tmp_path: Path) -> None:
     scenario = tmp_path / "water_tank.toml"
     scenario.write_text((SHIPPED / "water_tank.toml").read_text().replace("duration = 5.0", "duration = 20.0"))
+    # a 20 ms cycle: the drives share this process's GIL, and a loaded host (the vcan guest beside the suite) once
+    # held them past a 4 ms cycle (TPDOs late: a bus fault, not the signal this test sends)
     cmd = [sys.executable, "-m", "bench", "run", str(scenario), "--driver", "can", "--channel", "virtual",
-           "--realtime", "--out", str(tmp_path)]
+           "--realtime", "--set", "bench.control_period=20", "--set", "bench.sensor_rate=50", "--out", str(tmp_path)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = proc.stdout.readline()        # printed once the imports are done, before planning
     assert "planning and running" in first, first
