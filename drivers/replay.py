@@ -32,9 +32,11 @@ class ReplayReport:
     cycles: int
     max_abs: np.ndarray     # per axis, SI
     rms: np.ndarray
+    clock: str = "unknown"  # the log's stamps, from its layout: "bench" (an unpaced run, drivers.can.bench_clock),
+    #                         "wall" (a paced run), "unknown" (a layout that does not say: a foreign DBC)
 
     def as_dict(self) -> dict:
-        return {"cycles": self.cycles, "axes": {
+        return {"cycles": self.cycles, "clock": self.clock, "axes": {
             name: {"unit": u, "max_abs": float(m), "rms": float(r)}
             for name, u, m, r in zip(self.axes, self.units, self.max_abs, self.rms, strict=True)}}
 
@@ -43,7 +45,9 @@ class ReplayReport:
         rows = [f"{'axis':<{w}} {'max |d|':>12} {'rms':>12}  unit"]
         rows += [f"{n:<{w}} {m:12.4g} {r:12.4g}  {u}" for n, u, m, r in
                  zip(self.axes, self.units, self.max_abs, self.rms, strict=True)]
-        return "\n".join(rows + [f"{self.cycles} cycles replayed"])
+        clock = {"bench": "stamped on the bench clock (an unpaced run)", "wall": "stamped on wall time (a paced run)",
+                 "unknown": "its layout does not say which clock stamped it"}[self.clock]
+        return "\n".join(rows + [f"{self.cycles} cycles replayed; the log is {clock}"])
 
 
 def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: float = 30.0) -> ReplayReport:
@@ -80,4 +84,5 @@ def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: f
         diffs.append(cy.actual - sim.sync().position)
     d = np.array(diffs)
     return ReplayReport(tuple(a.name for a in axes), tuple(a.unit for a in axes), len(stream),
-                        np.max(np.abs(d), axis=0), np.sqrt(np.mean(d**2, axis=0)))
+                        np.max(np.abs(d), axis=0), np.sqrt(np.mean(d**2, axis=0)),
+                        {False: "bench", True: "wall", None: "unknown"}[layout.paced])

@@ -50,6 +50,7 @@ def test_replay_matches_the_recorded_drives_to_rounding(recorded) -> None:
     assert report.cycles >= N + 1                                               # the enabling cycle and the move
     assert np.all(report.max_abs <= half_count * 1.01), (report.max_abs, half_count)
     assert set(report.as_dict()["axes"]) == {"rot", "lin"}
+    assert report.clock == "bench" and "bench clock (an unpaced run)" in report.table()
 
 
 def test_replay_refuses_a_log_without_layout(tmp_path) -> None:
@@ -93,6 +94,7 @@ def test_a_paced_runs_log_keeps_wall_time_and_its_timing_is_measured(tmp_path) -
     # wall-clock stamps of a paced run: the mean period is the cycle (the pacer's grid), jitter and misses measured
     assert sync["period_mean"] == pytest.approx(CYCLE, rel=0.25) and sync["jitter_p99"] >= 0   # a miss: 2 cycles
     assert sync["missed_cycles"] >= 0
+    assert replay_log(log).clock == "wall"
 
 
 @pytest.mark.parametrize("ext", ["asc", "blf"])
