@@ -83,7 +83,6 @@ class Diagnostics:
     driver: str                                  # registry name
     detected: dict | None = None                 # the first fault while running: sync, bench time, reason, lines
     transitions: tuple[tuple[float, int, str, str], ...] = ()   # (bench time, node, from, to)
-    paced: bool = False                          # cycles paced to the wall clock (timing figures mean something)
     missed_cycles: int | None = None             # paced runs: deadlines passed by more than a cycle
     bus: dict | None = None                      # CAN: monitor counts (late TPDOs, tolerated misses, cause SYNC)
     injected: dict | None = None                 # a fault injector's record (what, when injected, frames touched)

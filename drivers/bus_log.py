@@ -46,6 +46,11 @@ class BusLog:
         self._thread = threading.Thread(target=self._run, name=f"bus-log {self.path.name}", daemon=True)
         self._thread.start()
 
+    @classmethod
+    def for_run(cls, channel: str, path: str | Path, cycle_time: float, realtime: bool) -> BusLog:
+        """A run's log: wall time for a paced (real-time) run, the bench clock of its cycle otherwise."""
+        return cls(channel, path, bench_cycle=None if realtime else cycle_time)
+
     def _run(self) -> None:
         deadline = None
         held: list[tuple[float, int, can.Message]] = []

@@ -108,8 +108,7 @@ class CanDriver(Driver):
         try:
             # the log starts before any frame is sent (or is handed in, started before the drives booted)
             if self.bus_log is None and self._log_path is not None:
-                self.bus_log = BusLog(self.channel, self._log_path,
-                                      bench_cycle=None if self.realtime else self.cycle_time)
+                self.bus_log = BusLog.for_run(self.channel, self._log_path, self.cycle_time, self.realtime)
             self._net = canopen.Network(open_bus(self.channel))
             self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
             self._net.connect()
@@ -318,7 +317,7 @@ class CanDriver(Driver):
         bus = None if m is None else {"cause_sync": m.cause_sync, "tolerated_misses": m.tolerated_misses,
                                       "late_tpdos": m.late_tpdos}
         return Diagnostics(driver=self.name, detected=self.detected, transitions=tuple(self.transitions),
-                           paced=self.realtime, missed_cycles=self.missed_cycles if self.realtime else None,
+                           missed_cycles=self.missed_cycles if self.realtime else None,
                            bus=bus, injected=None if self.injector is None else self.injector.record(),
                            bus_log=None if self.bus_log is None else self.bus_log.path,
                            survey=None if self.survey is None else self.survey.as_dict())

@@ -68,9 +68,8 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
     if eds is not None:
         check_eds(eds, simulated=True)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
-    # hears the drives boot too; an unpaced run's log is stamped on the bench clock (drivers.can.bench_clock)
-    bench_cycle = None if driver_kwargs.get("realtime") else cycle_time
-    bus_log = BusLog(channel, log_path, bench_cycle=bench_cycle) if log_path is not None else None
+    realtime = bool(driver_kwargs.get("realtime"))     # the log starts first: it hears the drives boot too
+    bus_log = BusLog.for_run(channel, log_path, cycle_time, realtime) if log_path is not None else None
     rack_bus = open_bus(channel)
     injector = None
     if inject is not None:

@@ -20,9 +20,9 @@ UNPACED_NOTE = ("unpaced run: the log is stamped on the bench clock (SYNC k at t
                 "nominal_period), not the host's; period, jitter and missed cycles are for --realtime runs only")
 
 
-def _sync_stats(times: np.ndarray, nominal: float, paced: bool | None) -> dict:
-    if paced is False:
-        return {"count": int(len(times)), "nominal_period": nominal, "paced": False, "clock": "bench",
+def _sync_stats(times: np.ndarray, nominal: float, clock: str) -> dict:
+    if clock == "bench":
+        return {"count": int(len(times)), "nominal_period": nominal, "paced": False, "clock": clock,
                 "note": UNPACED_NOTE}
     periods = np.diff(times)
     if len(periods) == 0:
@@ -49,7 +49,7 @@ def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
         "frames": len(frames),
         "timestamps": {"monotone": back == 0, "backward_steps": back, "max_backward_s": max_back},
         "sync": _sync_stats(np.array([m.timestamp for m in frames if m.arbitration_id == SYNC_ID]),
-                            layout.cycle_time, layout.paced),
+                            layout.cycle_time, layout.clock),
         "incomplete_cycles": sum(not cy.complete(layout) for cy in cycles),
         "axes": {}, "transitions": [],
     }

@@ -32,8 +32,7 @@ class ReplayReport:
     cycles: int
     max_abs: np.ndarray     # per axis, SI
     rms: np.ndarray
-    clock: str = "unknown"  # the log's stamps, from its layout: "bench" (an unpaced run, drivers.can.bench_clock),
-    #                         "wall" (a paced run), "unknown" (a layout that does not say: a foreign DBC)
+    clock: str = "unknown"  # the log's stamps: its layout's `clock` (bench, wall, unknown for a foreign DBC)
 
     def as_dict(self) -> dict:
         return {"cycles": self.cycles, "clock": self.clock, "axes": {
@@ -85,4 +84,4 @@ def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: f
     d = np.array(diffs)
     return ReplayReport(tuple(a.name for a in axes), tuple(a.unit for a in axes), len(stream),
                         np.max(np.abs(d), axis=0), np.sqrt(np.mean(d**2, axis=0)),
-                        {False: "bench", True: "wall", None: "unknown"}[layout.paced])
+                        layout.clock)

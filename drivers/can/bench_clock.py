@@ -28,7 +28,6 @@ class BenchClock:
         if not cycle > 0:
             raise ValueError(f"bench clock: cycle = {cycle!r} s: must be > 0")
         self.cycle = cycle
-        self.syncs = 0
         self._held: list[can.Message] = []
         self._walls: list[float] = []       # per SYNC: its wall stamp, its bench stamp, its cycle's compression
         self._benches: list[float] = []
@@ -37,13 +36,12 @@ class BenchClock:
     def take(self, msg: can.Message) -> list[can.Message]:
         """One frame (wall order) -> the frames that can be written now, restamped."""
         if msg.arbitration_id != SYNC_ID or msg.is_error_frame or msg.is_remote_frame:
-            if not self.syncs:
+            if not self._walls:
                 return [msg]
             self._held.append(msg)
             return []
         out = self._close_cycle(msg.timestamp)
-        bench = msg.timestamp if not self.syncs else self._benches[0] + self.syncs * self.cycle
-        self.syncs += 1
+        bench = self._benches[0] + len(self._benches) * self.cycle if self._benches else msg.timestamp
         self._walls.append(msg.timestamp)
         self._benches.append(bench)
         self._scales.append(1.0)
@@ -62,7 +60,7 @@ class BenchClock:
         return self._benches[k] + (wall - self._walls[k]) * self._scales[k]
 
     def _close_cycle(self, end_wall: float | None) -> list[can.Message]:
-        if not self.syncs:
+        if not self._walls:
             return []
         wall, bench = self._walls[-1], self._benches[-1]
         span = end_wall - wall if end_wall is not None else 0.0

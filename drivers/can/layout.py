@@ -103,6 +103,11 @@ class BusLayout:
     physics_dt: float | None = None    # of the plant behind the drives, when the master knows it (local pair)
     paced: bool | None = None          # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
 
+    @property
+    def clock(self) -> str:
+        """Whose time the log's stamps are: "wall" (paced), "bench" (unpaced: drivers.can.bench_clock), "unknown"."""
+        return {True: "wall", False: "bench", None: "unknown"}[self.paced]
+
     def node(self, node_id: int) -> AxisBus:
         for a in self.axes:
             if a.node_id == node_id:

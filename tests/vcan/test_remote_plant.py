@@ -50,8 +50,9 @@ def scaled_cycles(path: Path) -> int:
 
 # The pouring scenario shortened by overrides both processes take (the scenario's one validator): 25 Hz control on a
 # 250 Hz physics step, a 3 s window, a cheaper swarm (10 particles, 30 iterations): 75 cycles, for TCG.
-POURING_SET = ["--set", "bench.physics_rate=250", "--set", "bench.control_period=40", "--set", "bench.sensor_rate=25",
-               "--set", "scenario.duration=3.0", "--set", "path_plan.max_iter=30", "--set", "path_plan.particles=10"]
+POURING_OVERRIDES = ["bench.physics_rate=250", "bench.control_period=40", "bench.sensor_rate=25",
+                     "scenario.duration=3.0", "path_plan.max_iter=30", "path_plan.particles=10"]
+POURING_SET = [arg for o in POURING_OVERRIDES for arg in ("--set", o)]
 
 
 def pouring_cycles() -> int:
@@ -59,8 +60,7 @@ def pouring_cycles() -> int:
     import scenarios
     from bench.planning.upu_plan import plan_upu
 
-    sets = [POURING_SET[i + 1] for i in range(0, len(POURING_SET), 2)]
-    return len(plan_upu(scenarios.load("pouring", sets)).q) - 1
+    return len(plan_upu(scenarios.load("pouring", POURING_OVERRIDES)).q) - 1
 
 
 def _remote_run(scenario: str, results: Path, recording_id: str, scenario_args: list[str],
