@@ -101,7 +101,7 @@ class SplineCurve(PlaneCurve):
     def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = np.asarray(s, dtype=float)
         c = np.clip(s, 0.0, self.length)
-        x, d1, d2 = (np.atleast_2d(self.spline(c, k)).reshape(c.size, 2) for k in range(3))
+        x, d1, d2 = (np.asarray(self.spline(c, k)).reshape(2, c.size).T for k in range(3))  # splprep: (2, n)
         out = (c != s)
         x = x + (s - c)[:, None] * d1 + self.shift
         d2 = np.where(out[:, None], 0.0, d2)

@@ -1,0 +1,352 @@
+"""The fastest slosh-safe motion along a whole curved path: s(t) rest to rest, limits on slosh, the carried frame's
+acceleration (curvature included), the path jerk and the robot's axes, all at once.
+
+Why a new planner: the segment planner (`min_time`) must stop at every corner of a polyline; a smooth path (the
+GA-IPSO B-spline, the paper's polyline with its 0.005 m of arcs restored) allows no reason to stop, and there the
+liquid is driven by the path's curvature as well as its acceleration: a = X'(s) s'' + X''(s) s'^2.
+
+Decision variable: the path jerk u = s''' piecewise constant on N equal intervals of a duration T (as the segment
+LP; TOPP-RA parametrises by s instead, which makes the pendulum's time dynamics nonlinear). The kinematics (s, v,
+a) are exact polynomials in u. What is not linear in u is the geometry at s(t) and the v^2 terms; both are taken
+on a nominal schedule s0(t) (the previous iterate, the same shape run in T): X'(s0), X''(s0), gamma(s0), and
+v^2 ~ 2 v0 v - v0^2 (the tangent, exact at the fixed point). With them the pendulum (eq. 18, consistent signs,
+linearised in phi; translation and tilt about the lever D_f, theta_g; stiffness (g + a_pz0) / l frozen per step)
+is linear time-varying in u, discretised exactly per step with its forcing linear between grid points, and at a
+fixed T the farthest reachable s(T) is one LP (HiGHS, warm-started):
+  |u| <= j_max;  |phi| <= phi_max - margin on the fine grid;  0 <= v <= min(v_max, sqrt(a_max / kappa(s0)),
+  qd_max / |q'(s0)|) on the fine grid (exact in v);  |d . a| <= a_max for 8 directions d and the tangent at the
+  knots (a 16-gon about the circle, exact along the tangent);  |q'(s0) a + q''(s0) v^2| <= qdd_max at the knots;
+  v(T) = a(T) = 0 and the free-slosh amplitude at T in the octagon inscribed in phi_res.
+The shortest T with s(T) >= L is root-found (Illinois), the plan becomes the next nominal, until T settles. Then
+the plan is checked in the truth: the exact geometry at its own s(t) and the nonlinear eq. 18 (RK4), exact |a|,
+the axes' rates; a limit class exceeded is replanned with its limit scaled down by the excess (as `min_time`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from planner.jerk_profile import PiecewiseJerkProfile
+from planner.min_time_ltv import jerk_steps
+from planner.min_time_segment import Limits, _highs_solve, _octagon
+from planner.path_geometry import AxisMap, PathGeometry
+from planner.slosh.excitation import Excitation
+from planner.slosh.metrics import residual_amplitude
+from planner.slosh.nonlinear import simulate_nonlinear
+from planner.slosh.params import SloshParams
+from planner.slosh.path import segment_grid
+
+FIXED_POINT_ITER = 20   # nominal updates per round at most (they settle in 3-6)
+CHECK_ROUNDS = 6        # truth check / budget shrink rounds at most
+SAFETY = 5e-4           # relative room the truth check must leave
+DIRECTIONS = 8          # fixed directions of the acceleration polygon (plus the tangent)
+SUB = 3                 # fine steps per jerk interval
+RELAX = 0.25            # damped nominal update once the iterates turn back (a sharp path's oscillate undamped)
+W2_FLOOR = 0.1          # of w_n^2: the least stiffness the LP's pendulum is given on a nominal schedule
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Fractions of the limits the LP is given (the truth check lowers one when it is exceeded)."""
+
+    phi: float = 1.0
+    acc: float = 1.0
+    axes: float = 1.0
+
+
+@dataclass(frozen=True)
+class Nominal:
+    """A schedule shape in unit time tau = t / T, sampled: s0(tau) and its tau-derivatives (m, m, m)."""
+
+    tau: np.ndarray
+    s: np.ndarray
+    ds: np.ndarray
+    dds: np.ndarray
+
+    @classmethod
+    def of_profile(cls, prof: PiecewiseJerkProfile, samples: int = 801) -> Nominal:
+        tau = np.linspace(0.0, 1.0, samples)
+        tp = prof.duration
+        s, v, a = prof.evaluate(tau * tp)
+        return cls(tau, s, v * tp, a * tp * tp)
+
+    @classmethod
+    def of_speed(cls, s: np.ndarray, speed: np.ndarray, samples: int = 801) -> Nominal:
+        """The shape of a speed profile v(s) (e.g. the kinematic bound's): t(s) by the trapezoid rule in 1/v."""
+        root = np.maximum(speed, 1e-6 * max(float(np.max(speed)), 1e-12))
+        t = np.concatenate([[0.0], np.cumsum(2.0 * np.diff(s) / (root[1:] + root[:-1]))])
+        tau = np.linspace(0.0, 1.0, samples)
+        s_tau = np.interp(tau * t[-1], t, s)
+        ds = np.gradient(s_tau, tau)
+        return cls(tau, s_tau, ds, np.gradient(ds, tau))
+
+    def blend(self, other: Nominal, weight: float) -> Nominal:
+        """(1 - weight) self + weight other, shape by shape (the damped fixed-point update)."""
+        return Nominal(self.tau, *((1.0 - weight) * a + weight * b for a, b in
+                                   zip((self.s, self.ds, self.dds), (other.s, other.ds, other.dds), strict=True)))
+
+    def at(self, tau: np.ndarray, duration: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(s0, v0, a0) at t = tau T for a duration T: the same shape run faster or slower."""
+        return (np.interp(tau, self.tau, self.s), np.interp(tau, self.tau, self.ds) / duration,
+                np.interp(tau, self.tau, self.dds) / duration**2)
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The plan in the exact geometry and eq. 18 (what it is safe in)."""
+
+    peak_phi: float        # rad, while moving
+    residual: float        # rad: free-slosh amplitude at arrival
+    peak_acc: float        # m/s^2: max |a| of the carried frame
+    peak_speed: float      # m/s: max path speed
+    axis_speed: float      # max |q_dot| / qd_max over the axes (0 without axes)
+    axis_acc: float        # max |q_ddot| / qdd_max
+    t: np.ndarray = field(repr=False)
+    phi: np.ndarray = field(repr=False)
+
+    def excess(self, lim: Limits) -> Budget:
+        """Each limit class's ratio to its limit (> 1: exceeded)."""
+        return Budget(max(self.peak_phi / lim.phi_max, self.residual / lim.phi_res), self.peak_acc / lim.a_max,
+                      max(self.axis_speed, self.axis_acc))
+
+
+@dataclass(frozen=True)
+class PathPlan:
+    profile: PiecewiseJerkProfile   # s(t) along the whole path
+    limits: Limits
+    budget: Budget                  # what the LP was finally given
+    truth: Truth
+    lp_solves: int
+    fixed_point_iterations: int
+    nominal: Nominal = field(repr=False)
+    settled: bool = True            # the last update moved T by < rel_tol / 2 (else: the last iterate, checked)
+    spread: float = 0.0             # relative range of T over the last 5 updates: how far from a fixed point
+
+
+    @property
+    def duration(self) -> float:
+        return self.profile.duration
+
+
+def _spread(history: list[float]) -> float:
+    last = history[-5:]
+    return (max(last) - min(last)) / min(last)
+
+
+def _relu(x: np.ndarray, k: int) -> np.ndarray:
+    return np.maximum(x, 0.0) ** k
+
+
+@dataclass(frozen=True)
+class PathLP:
+    """The affine maps u -> every constrained quantity at one (T, N) on one nominal; last column: constant."""
+
+    n: int
+    s_end: np.ndarray     # (n,)
+    rows: np.ndarray      # (R, n + 1)
+    lo: np.ndarray        # (R,)
+    hi: np.ndarray        # (R,)
+
+    @classmethod
+    def build(cls, p: SloshParams, geom: PathGeometry, axes: AxisMap | None, lim: Limits, budget: Budget,
+              residual: float, nominal: Nominal, duration: float, n: int) -> PathLP:
+        m = n * SUB
+        h = duration / m
+        t = np.arange(m + 1) * h
+        knots_t = np.arange(n + 1) * (duration / n)
+        starts, ends = knots_t[:-1][None, :], knots_t[1:][None, :]
+        dt0, dt1 = t[:, None] - starts, t[:, None] - ends
+        gs = (_relu(dt0, 3) - _relu(dt1, 3)) / 6.0            # (m+1, n): s, v, a per unit jerk on each interval
+        gv = (_relu(dt0, 2) - _relu(dt1, 2)) / 2.0
+        ga = _relu(dt0, 1) - _relu(dt1, 1)
+        one = np.zeros((m + 1, 1))
+        aff = lambda g, c=None: np.hstack([g, one if c is None else c[:, None]])  # noqa: E731
+
+        s0, v0, a0 = nominal.at(t / duration, duration)
+        x, d1, d2, gam, g1, g2 = geom.at(s0)
+        V, A = aff(gv), aff(ga)
+        v2 = v0[:, None] * V   # v^2 ~ v0 v: exact at v = v0 and at rest (the tangent 2 v0 v - v0^2 goes negative
+        # for v < v0 / 2 and makes a shorter T infeasible wherever v0^2 kappa > a_max)
+        acc = d1[:, :, None] * A[:, None, :] + d2[:, :, None] * v2[:, None, :]   # (m+1, 2, n+1) a of the frame
+        # The pendulum's forcing per fine step is the step's MEAN acceleration, from the velocities at its ends:
+        # (X'(s1) v1 - X'(s0) v0) / h is exact for any turn between them, where X''(s0) v^2 sampled at points
+        # misses a tight arc passed within a step (the 1.5 mm arcs of the water-tank path: ~30 ms).
+        mid = lambda x: 0.5 * (x[1:] + x[:-1])  # noqa: E731
+        vel = d1[:, :, None] * V[:, None, :]                              # (m+1, 2, n+1) frame velocity
+        vel0 = d1 * v0[:, None]
+        e1 = -g1[:, None] * V                                              # eta' (eta = -gamma, the pendulum's sense)
+        e1_0 = -g1 * v0
+        psi = mid(p.pivot_angle - gam)
+        d = p.pivot_distance
+        e2 = np.diff(e1, axis=0) / h
+        e2_0 = np.diff(e1_0) / h
+        e1sq = mid(e1_0)[:, None] * mid(e1)                               # eta'^2 ~ eta0' eta'
+        apx = np.diff(vel[:, 0], axis=0) / h - d * (np.sin(psi)[:, None] * e2 + np.cos(psi)[:, None] * e1sq)
+        apz0 = np.diff(vel0[:, 1]) / h + d * (np.cos(psi) * e2_0 - np.sin(psi) * mid(e1_0) ** 2)
+        force = -apx / p.length + p.damping_per_mass * mid(e1)           # phi'' = -c phi' - w^2 phi + force
+        # floor: an early nominal may dip towards free fall; the plans it leads to are judged in the truth
+        w2 = np.maximum((p.g + apz0) / p.length, W2_FLOOR * p.omega_n**2)
+        ad, _ = jerk_steps(p, -p.length, h, w2)              # b = (0, 1): the forcing enters phi'' directly
+        phi_m, c0 = ad[:, 3:, 3:], ad[:, 3:, 2]             # exact step, forcing held at its mean
+        ph = np.zeros((m + 1, 2, n + 1))
+        for k in range(m):
+            ph[k + 1] = phi_m[k] @ ph[k] + np.outer(c0[k], force[k])
+        acc = d1[:, :, None] * A[:, None, :] + d2[:, :, None] * v2[:, None, :]   # (m+1, 2, n+1) a of the frame
+
+        rows, lo, hi = [], [], []
+
+        def add(r: np.ndarray, low, high) -> None:
+            rows.append(r)
+            lo.append(np.broadcast_to(low, r.shape[:1]))
+            hi.append(np.broadcast_to(high, r.shape[:1]))
+
+        margin = (float(np.max(w2)) * lim.phi_max + lim.a_max / p.length) * h * h / 8.0
+        pb = budget.phi * lim.phi_max - margin
+        add(ph[1:, 0], -pb, pb)
+        kn = slice(SUB, None, SUB)  # the knots after the start
+        kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+        a_lim = budget.acc * lim.a_max
+        vcap = np.minimum(lim.v_max, np.sqrt(a_lim / np.maximum(kappa, 1e-12)))
+        if axes is not None:
+            q1, q2 = axes.derivatives(s0)
+            vcap = np.minimum(vcap, np.min(budget.axes * axes.qd_max / np.maximum(np.abs(q1), 1e-12), axis=1))
+            qdd = q1[kn, :, None] * A[kn, None, :] + q2[kn, :, None] * v2[kn, None, :]   # (n, k, n+1)
+            add(qdd.reshape(-1, n + 1), -np.tile(budget.axes * axes.qdd_max, n), np.tile(budget.axes * axes.qdd_max, n))
+        add(V[1:], 0.0, vcap[1:])
+        ang = np.arange(DIRECTIONS) * math.pi / DIRECTIONS
+        dirs = np.column_stack([np.cos(ang), np.sin(ang)])
+        tang = d1 / np.linalg.norm(d1, axis=1)[:, None]
+        add(np.einsum("dj,kjc->kdc", dirs, acc[kn]).reshape(-1, n + 1), -a_lim, a_lim)
+        add(np.einsum("kj,kjc->kc", tang[kn], acc[kn]), -a_lim, a_lim)
+        oct_rows, oct_b = _octagon(p, residual)
+        add(oct_rows[:4] @ ph[-1], -oct_b, oct_b)
+        add(np.vstack([V[-1], A[-1]]), 0.0, 0.0)
+        r = np.vstack(rows)
+        return cls(n, gs[-1], r, np.concatenate(lo) - r[:, n], np.concatenate(hi) - r[:, n])
+
+    def solve(self, j_max: float, length: float | None, warm: dict) -> np.ndarray | None:
+        """Jerks maximising s(T) (length None) or meeting s(T) = length; None if infeasible."""
+        n = self.n
+        if length is None:
+            a, lo, hi, cost = self.rows[:, :n], self.lo, self.hi, -self.s_end
+        else:
+            a = np.vstack([self.rows[:, :n], self.s_end])
+            lo, hi, cost = np.append(self.lo, length), np.append(self.hi, length), np.zeros(n)
+        return _highs_solve(a, lo, hi, cost, j_max, warm)
+
+
+def _intervals(duration: float, h_target: float, n_max: int) -> int:
+    return int(min(max(math.ceil(duration / h_target), 24), n_max))
+
+
+def _shortest(p, geom, axes, lim, budget, residual, nominal, t_lower, t_guess, h_target, n_max, rel_tol, warm):
+    """The shortest T (Illinois on D(T) - L) whose LP reaches L on this nominal, and its jerks."""
+    length = geom.length
+    solves = 0
+    n = _intervals(t_guess, h_target, n_max)
+
+    def lp(t: float) -> PathLP:
+        return PathLP.build(p, geom, axes, lim, budget, residual, nominal, t, n)
+
+    def excess(t: float) -> float:
+        nonlocal solves
+        solves += 1
+        prob = lp(t)
+        u = prob.solve(lim.j_max, None, warm)
+        return -length if u is None else float(prob.s_end @ u) - length
+
+    lo, hi = max(t_lower, 0.9 * t_guess), 1.1 * t_guess
+    f_lo, f_hi = excess(lo), excess(hi)
+    while f_lo >= 0.0 and lo > t_lower:
+        hi, f_hi = lo, f_lo
+        lo = max(t_lower, 0.8 * lo)
+        f_lo = excess(lo)
+    while f_hi < 0.0:
+        if hi > 120.0:
+            raise RuntimeError(f"{geom.name}: no motion along the {length:.4f} m path within 120 s")
+        lo, f_lo, hi = hi, f_hi, 1.3 * hi
+        f_hi = excess(hi)
+    side = 0
+    for _ in range(40):
+        if f_lo >= 0.0 or hi / lo - 1.0 <= rel_tol:
+            break
+        t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        t = min(max(t, lo + 0.05 * (hi - lo)), hi - 0.05 * (hi - lo))
+        ft = excess(t)
+        if ft >= 0.0:
+            hi, f_hi = t, ft
+            f_lo *= 0.5 if side == 1 else 1.0
+            side = 1
+        else:
+            lo, f_lo = t, ft
+            f_hi *= 0.5 if side == -1 else 1.0
+            side = -1
+    if f_lo >= 0.0:
+        hi = lo
+    for _ in range(3):
+        u = lp(hi).solve(lim.j_max, length, warm)
+        solves += 1
+        if u is not None:
+            return hi, u, solves
+        hi *= 1.0 + rel_tol
+    raise RuntimeError(f"{geom.name}: the LP reaches L at T = {hi:.4f} s but cannot meet it exactly")
+
+
+def truth(p: SloshParams, geom: PathGeometry, axes: AxisMap | None, prof: PiecewiseJerkProfile,
+          dt: float = 5e-4) -> Truth:
+    """The plan through the exact geometry at its own s(t) and the nonlinear eq. 18 (consistent, RK4)."""
+    t = segment_grid(prof.duration, dt)
+    s, v, a = prof.evaluate(t)
+    _, _, acc, g, gd, gdd = geom.motion(s, v, a)
+    r = simulate_nonlinear(p, Excitation(t, acc[:, 0], acc[:, 2], -g, -gd, -gdd))
+    qs = qa = 0.0
+    if axes is not None:
+        qs, qa, _, _ = axes.usage(s, v, a)
+    return Truth(float(np.max(np.abs(r.phi))), float(residual_amplitude(p, r.phi[-1], r.phi_dot[-1])),
+                 float(np.max(np.linalg.norm(acc, axis=1))), float(np.max(v)), qs, qa, t, r.phi)
+
+
+def plan_path_min_time(p: SloshParams, geom: PathGeometry, lim: Limits, axes: AxisMap | None = None, *,
+                       h_target: float = 0.02, n_max: int = 72, rel_tol: float = 2e-3,
+                       check_dt: float = 5e-4, t_lower: float | None = None) -> PathPlan:
+    """The fastest rest-to-rest s(t) along `geom` meeting `lim` (and the axes' limits) in eq. 18.
+
+    t_lower: a time nothing is faster than (default: the kinematic bound, `min_time_path_bound.kinematic_bound`).
+    """
+    from planner.min_time_path_bound import kinematic_bound  # the bound uses this module's geometry only
+
+    bound = kinematic_bound(geom, lim, axes)
+    t_lower = bound.duration if t_lower is None else t_lower
+    nominal = Nominal.of_speed(bound.s, bound.speed)   # curvature-aware from the start
+    budget, warm, solves, iters = Budget(), {}, 0, 0
+    t_guess = 1.5 * t_lower
+    prof, history = None, []
+    for _ in range(CHECK_ROUNDS):
+        weight, settled = 1.0, False
+        for _ in range(FIXED_POINT_ITER):
+            iters += 1
+            duration, u, k = _shortest(p, geom, axes, lim, budget, lim.phi_res * budget.phi, nominal,
+                                       t_lower * (1.0 - 1e-9), t_guess, h_target, n_max, rel_tol, warm)
+            solves += k
+            prof = PiecewiseJerkProfile(np.full(u.size, duration / u.size), u, geom.length)
+            tau = np.linspace(0.0, 1.0, 201)
+            drift = float(np.max(np.abs(prof.evaluate(tau * duration)[0] - nominal.at(tau, duration)[0])))
+            settled = abs(duration / t_guess - 1.0) <= 0.5 * rel_tol and drift <= 1e-3 * geom.length
+            if len(history) >= 2 and (duration - history[-1]) * (history[-1] - history[-2]) < 0.0:
+                weight = RELAX   # the iterates turned back: damp from here on
+            nominal, t_guess = nominal.blend(Nominal.of_profile(prof), weight), duration
+            history.append(duration)
+            if settled:
+                break
+        tr = truth(p, geom, axes, prof, check_dt)
+        ex = tr.excess(lim)
+        room = {"phi": 1.0 - SAFETY, "acc": 1.0 + 1e-6, "axes": 1.0 + 1e-6}  # phi: the RK4's own error
+        over = [k for k in room if getattr(ex, k) > room[k]]
+        if not over:
+            return PathPlan(prof, lim, budget, tr, solves, iters, nominal, settled, _spread(history))
+        budget = replace(budget, **{k: getattr(budget, k) * (1.0 - 2 * SAFETY) / getattr(ex, k) for k in over})
+    raise RuntimeError(f"{geom.name}: the truth check still exceeds a limit after {CHECK_ROUNDS} rounds "
+                       f"(budget {budget})")

@@ -1,0 +1,124 @@
+"""The whole-path min-time planner (planner/min_time_path.py) and its bounds.
+
+Facts checked: on one straight segment it solves the segment planner's problem, so both find the same time; on a
+curved, tilting path its plan, rebuilt as the bench's Trajectory and re-simulated by an independent integrator
+(DOP853 through `Excitation.from_trajectory`), meets the slosh, acceleration and axis limits; nothing is faster
+than the kinematic bound, and the plan is within 3 % of its local LP bound; the geometry's chain rule and the
+axis map's derivatives agree with finite differences.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planner.min_time import plan_min_time
+from planner.min_time_path import plan_path_min_time
+from planner.min_time_path_bound import kinematic_bound, local_bound
+from planner.min_time_segment import Limits
+from planner.path_geometry import AxisMap, PathGeometry, straight_geometry
+from planner.path_timing import PathCurve
+from planner.plane_curve import SplineCurve
+from planner.slosh.excitation import Excitation
+from planner.slosh.metrics import residual_amplitude
+from planner.slosh.nonlinear import simulate_nonlinear
+from planner.slosh.params import paper_params
+from tests.test_path_timing import arc_path
+
+LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)
+
+
+def tilted_arc() -> PathGeometry:
+    """The 0.3 m-radius arc of the path-timing tests (0.2 m, tilt 20 -> 10 deg) as the ladle's tilt centre."""
+    curve = PathCurve.from_path(arc_path(), tilt_degree=5)
+    poly = curve.tilt.poly
+    d1, d2 = poly.deriv(1), poly.deriv(2)
+    return PathGeometry(SplineCurve(curve.spline, curve.length, np.zeros(2)), np.zeros(3),
+                        lambda s: (poly(s), d1(s), d2(s)), name="tilted arc")
+
+
+def test_on_one_straight_segment_it_finds_the_segment_planner_s_time() -> None:
+    p = paper_params()
+    whole = plan_path_min_time(p, straight_geometry(0.103, 1.221), LIM)
+    seg = plan_min_time(p, [0.103], [1.221], LIM)
+    assert whole.duration == pytest.approx(seg.duration, rel=0.01)
+    assert whole.truth.peak_phi <= LIM.phi_max and whole.truth.residual <= LIM.phi_res
+    assert whole.truth.peak_acc <= LIM.a_max * (1 + 1e-6)
+
+
+def test_kinematic_bound_of_a_straight_line_is_bang_bang() -> None:
+    lim = Limits(a_max=2.0, j_max=1e4, phi_max=0.5, phi_res=0.5, v_max=0.3)
+    b = kinematic_bound(straight_geometry(0.2, 0.3), lim)
+    # accelerate to 0.3 m/s (0.0225 m), cruise, decelerate: 2 v / a + (L - v^2 / a) / v
+    assert b.duration == pytest.approx(2 * 0.3 / 2.0 + (0.2 - 0.3**2 / 2.0) / 0.3, rel=1e-3)
+    assert abs(b.duration - b.duration_coarse) < 1e-3 * b.duration
+
+
+@pytest.fixture(scope="module")
+def ladle_plan():
+    from bench.estimates.ladle_slosh import ladle_mode_params
+    from robots.upu.robot import UpuRobot
+
+    geom = tilted_arc()
+    axes = AxisMap.of_robot(UpuRobot(), geom)
+    p = ladle_mode_params(0.243, 0.37)
+    lim = Limits(a_max=3.0, j_max=52.3, phi_max=0.05, phi_res=0.02)
+    return p, geom, axes, lim, plan_path_min_time(p, geom, lim, axes)
+
+
+def test_the_plan_meets_every_limit_in_an_independent_simulation(ladle_plan) -> None:
+    p, geom, axes, lim, plan = ladle_plan
+    traj = geom.trajectory(plan.profile, dt=2.5e-4, duration=plan.duration)
+    r = simulate_nonlinear(p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12)
+    assert np.max(np.abs(r.phi)) <= lim.phi_max
+    assert residual_amplitude(p, r.phi[-1], r.phi_dot[-1]) <= lim.phi_res * (1 + 1e-3)
+    assert np.max(np.linalg.norm(traj.acceleration, axis=1)) <= lim.a_max * (1 + 1e-5)
+    # the axes by IK of the sampled trajectory, differentiated numerically: an independent chain rule
+    q = axes.spline(np.clip(plan.profile.evaluate(traj.t)[0], 0.0, geom.length))
+    qd = np.gradient(q, traj.t, axis=0)
+    assert np.max(np.abs(qd) / axes.qd_max) <= 1.0 + 1e-3
+    # the slosh limit, not the kinematics, is what sets the time: well above the kinematic bound
+    assert plan.duration > 1.2 * kinematic_bound(geom, lim, axes).duration
+
+
+def test_the_plan_is_within_3_percent_of_its_local_bound(ladle_plan) -> None:
+    p, geom, axes, lim, plan = ladle_plan
+    kin = kinematic_bound(geom, lim, axes).duration
+    loc = local_bound(p, geom, lim, plan, axes)
+    assert kin <= loc.duration <= plan.duration * (1 + 1e-3)
+    assert plan.duration <= 1.03 * loc.duration
+
+
+def test_trajectory_is_the_chain_rule_of_the_geometry() -> None:
+    from planner.quintic import QuinticRestToRest
+
+    geom = tilted_arc()
+    prof = QuinticRestToRest.from_peak_acceleration(geom.length, 0.5)  # any rest-to-rest s(t) will do
+    traj = geom.trajectory(prof, dt=1e-4, duration=prof.duration)
+    for x, dx in ((traj.position, traj.velocity), (traj.velocity, traj.acceleration)):
+        num = np.gradient(x, traj.t, axis=0)
+        assert np.max(np.abs(num[2:-2] - dx[2:-2])) < 1e-4 * np.max(np.abs(dx))
+    num = np.gradient(traj.tilt, traj.t)
+    assert np.max(np.abs(num[2:-2] - traj.tilt_rate[2:-2])) < 1e-4 * np.max(np.abs(traj.tilt_rate))
+    assert traj.position[-1, [0, 2]] == pytest.approx(arc_path().xz[-1], abs=1e-6)
+    assert math.degrees(traj.tilt[0]) == pytest.approx(20.0, abs=0.05)
+
+
+def test_axis_map_derivatives_match_finite_differences_of_the_ik() -> None:
+    from robots.upu.robot import UpuRobot
+
+    geom = tilted_arc()
+    robot = UpuRobot()
+    axes = AxisMap.of_robot(robot, geom)
+    s = np.linspace(0.02, geom.length - 0.02, 7)
+    eps = 1e-5
+
+    def ik(sv: np.ndarray) -> np.ndarray:
+        x, _, _, g, _, _ = geom.at(sv)
+        return robot.joint_stream(sv, geom.embed(x), g)
+
+    num = (ik(s + eps) - ik(s - eps)) / (2 * eps)
+    d1, _ = axes.derivatives(s)
+    assert np.max(np.abs(d1 - num)) < 1e-5 * np.max(np.abs(num))
