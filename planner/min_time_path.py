@@ -9,17 +9,23 @@ Decision variable: the path jerk u = s''' piecewise constant on N equal interval
 LP; TOPP-RA parametrises by s instead, which makes the pendulum's time dynamics nonlinear). The kinematics (s, v,
 a) are exact polynomials in u. What is not linear in u is the geometry at s(t) and the v^2 terms; both are taken
 on a nominal schedule s0(t) (the previous iterate, the same shape run in T): X'(s0), X''(s0), gamma(s0), and
-v^2 ~ 2 v0 v - v0^2 (the tangent, exact at the fixed point). With them the pendulum (eq. 18, consistent signs,
-linearised in phi; translation and tilt about the lever D_f, theta_g; stiffness (g + a_pz0) / l frozen per step)
-is linear time-varying in u, discretised exactly per step with its forcing linear between grid points, and at a
-fixed T the farthest reachable s(T) is one LP (HiGHS, warm-started):
-  |u| <= j_max;  |phi| <= phi_max - margin on the fine grid;  0 <= v <= min(v_max, sqrt(a_max / kappa(s0)),
-  qd_max / |q'(s0)|) on the fine grid (exact in v);  |d . a| <= a_max for 8 directions d and the tangent at the
-  knots (a 16-gon about the circle, exact along the tangent);  |q'(s0) a + q''(s0) v^2| <= qdd_max at the knots;
-  v(T) = a(T) = 0 and the free-slosh amplitude at T in the octagon inscribed in phi_res.
-The shortest T with s(T) >= L is root-found (Illinois), the plan becomes the next nominal, until T settles. Then
-the plan is checked in the truth: the exact geometry at its own s(t) and the nonlinear eq. 18 (RK4), exact |a|,
-the axes' rates; a limit class exceeded is replanned with its limit scaled down by the excess (as `min_time`).
+v^2 ~ v0 v (exact at the fixed point and at rest). With them the pendulum (eq. 18, consistent signs, linearised
+in phi; translation and tilt about the lever D_f, theta_g; stiffness (g + a_pz0) / l frozen per step) is linear
+time-varying in u, discretised exactly per step with its forcing held at the step's mean (from the frame's
+velocities at the step's ends), and at a fixed T the farthest reachable s(T) is one LP (HiGHS, warm-started):
+  |u| <= j_max;  |phi| <= phi_max - margin on the fine grid;  0 <= v <= min(v_max, sqrt(a_max / kappa),
+  qd_max / |q'(s0)|) on the fine grid (exact in v; kappa the largest within CAP_WINDOW of s0);  |a| <= a_max at
+  the knots in the path's tangent-normal frame (a 16-gon about the circle, exact along the tangent);
+  |q'(s0) a + q''(s0) v^2| <= qdd_max at the knots;  v(T) = a(T) = 0 and the free-slosh amplitude at T in the
+  octagon inscribed in phi_res.
+The shortest T with s(T) >= L is root-found (Illinois), the plan becomes the next nominal (damped once the
+iterates turn back), until T settles. Then the plan is checked in the truth: the exact geometry at its own s(t)
+and the nonlinear eq. 18 (RK4), exact |a|, the axes' rates; a limit class exceeded is replanned with its limit
+scaled down by the excess (as `min_time`). Whatever is returned met the truth.
+Where it works and where not (measured, docs/slosh_and_timing.md): on the GA-IPSO spline (curvature < 3 1/m) it
+settles in 4-11 updates within ~1 % of its local bound; on the polyline with 1.5 mm arcs it does not settle (the
+plan meets a tight arc a little before or after its nominal does, and the arc's speed cap and its centripetal
+acceleration then fall on the wrong steps), and the budget it needs makes it slower than stopping at the corners.
 """
 
 from __future__ import annotations
@@ -45,6 +51,8 @@ SAFETY = 5e-4           # relative room the truth check must leave
 DIRECTIONS = 8          # fixed directions of the acceleration polygon (plus the tangent)
 SUB = 3                 # fine steps per jerk interval
 RELAX = 0.25            # damped nominal update once the iterates turn back (a sharp path's oscillate undamped)
+CAP_WINDOW = 1e-3       # m: the curvature speed cap holds for the worst curvature this close to s0 (the plan
+#                         passes a tight arc within ~1 mm of where its nominal does; undamped it speeds into it)
 W2_FLOOR = 0.1          # of w_n^2: the least stiffness the LP's pendulum is given on a nominal schedule
 
 
@@ -170,7 +178,6 @@ class PathLP:
         V, A = aff(gv), aff(ga)
         v2 = v0[:, None] * V   # v^2 ~ v0 v: exact at v = v0 and at rest (the tangent 2 v0 v - v0^2 goes negative
         # for v < v0 / 2 and makes a shorter T infeasible wherever v0^2 kappa > a_max)
-        acc = d1[:, :, None] * A[:, None, :] + d2[:, :, None] * v2[:, None, :]   # (m+1, 2, n+1) a of the frame
         # The pendulum's forcing per fine step is the step's MEAN acceleration, from the velocities at its ends:
         # (X'(s1) v1 - X'(s0) v0) / h is exact for any turn between them, where X''(s0) v^2 sampled at points
         # misses a tight arc passed within a step (the 1.5 mm arcs of the water-tank path: ~30 ms).
@@ -194,7 +201,6 @@ class PathLP:
         ph = np.zeros((m + 1, 2, n + 1))
         for k in range(m):
             ph[k + 1] = phi_m[k] @ ph[k] + np.outer(c0[k], force[k])
-        acc = d1[:, :, None] * A[:, None, :] + d2[:, :, None] * v2[:, None, :]   # (m+1, 2, n+1) a of the frame
 
         rows, lo, hi = [], [], []
 
@@ -207,7 +213,7 @@ class PathLP:
         pb = budget.phi * lim.phi_max - margin
         add(ph[1:, 0], -pb, pb)
         kn = slice(SUB, None, SUB)  # the knots after the start
-        kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+        kappa = _window_max(geom, s0, CAP_WINDOW)
         a_lim = budget.acc * lim.a_max
         vcap = np.minimum(lim.v_max, np.sqrt(a_lim / np.maximum(kappa, 1e-12)))
         if axes is not None:
@@ -216,11 +222,16 @@ class PathLP:
             qdd = q1[kn, :, None] * A[kn, None, :] + q2[kn, :, None] * v2[kn, None, :]   # (n, k, n+1)
             add(qdd.reshape(-1, n + 1), -np.tile(budget.axes * axes.qdd_max, n), np.tile(budget.axes * axes.qdd_max, n))
         add(V[1:], 0.0, vcap[1:])
+        # |a| <= a_max in the path's own frame: tangential |X'| a + (X'.X'')/|X'| v^2 and normal kappa |X'|^2 v^2,
+        # kappa the window's worst (as the speed cap), so a turn the plan meets a little early or late is covered;
+        # a 16-gon about the circle, exact along the tangent (a straight line's whole limit)
+        speed = np.linalg.norm(d1, axis=1)
+        tan_c = np.einsum("ij,ij->i", d1, d2) / speed
+        tang = speed[kn, None] * A[kn] + tan_c[kn, None] * v2[kn]
+        norm = (kappa * speed**2)[kn, None] * v2[kn]
         ang = np.arange(DIRECTIONS) * math.pi / DIRECTIONS
-        dirs = np.column_stack([np.cos(ang), np.sin(ang)])
-        tang = d1 / np.linalg.norm(d1, axis=1)[:, None]
-        add(np.einsum("dj,kjc->kdc", dirs, acc[kn]).reshape(-1, n + 1), -a_lim, a_lim)
-        add(np.einsum("kj,kjc->kc", tang[kn], acc[kn]), -a_lim, a_lim)
+        rows_tn = np.cos(ang)[None, :, None] * tang[:, None, :] + np.sin(ang)[None, :, None] * norm[:, None, :]
+        add(rows_tn.reshape(-1, n + 1), -a_lim, a_lim)
         oct_rows, oct_b = _octagon(p, residual)
         add(oct_rows[:4] @ ph[-1], -oct_b, oct_b)
         add(np.vstack([V[-1], A[-1]]), 0.0, 0.0)
@@ -236,6 +247,15 @@ class PathLP:
             a = np.vstack([self.rows[:, :n], self.s_end])
             lo, hi, cost = np.append(self.lo, length), np.append(self.hi, length), np.zeros(n)
         return _highs_solve(a, lo, hi, cost, j_max, warm)
+
+
+def _window_max(geom: PathGeometry, s0: np.ndarray, half: float, samples: int = 8001) -> np.ndarray:
+    """The largest curvature within `half` of each s0 (on a dense grid of the path)."""
+    grid = np.linspace(0.0, geom.length, samples)
+    kap = geom.curvature(grid)
+    lo = np.clip(np.searchsorted(grid, s0 - half, side="left"), 0, samples - 1)
+    hi = np.clip(np.searchsorted(grid, s0 + half, side="right"), 1, samples)
+    return np.array([kap[a:max(b, a + 1)].max() for a, b in zip(lo, hi, strict=True)])
 
 
 def _intervals(duration: float, h_target: float, n_max: int) -> int:

@@ -68,6 +68,18 @@ def _check_whole(sc: Scenario) -> None:
         for table in ("container", "path", "timing", "arm"):
             if getattr(sc, table) is None:
                 raise ScenarioError(f"{f}: [{table}]: missing section (scenario.robot = 'arm' needs it)")
+        if sc.path.source == "path_plan" and sc.path_plan is None:
+            raise ScenarioError(f"{f}: [path_plan]: missing section (path.source = 'path_plan' plans the path)")
+        method = sc.timing.method
+        if sc.path.curved and method != "min_time_path":
+            what = ("source = 'path_plan'" if sc.path.source == "path_plan"
+                    else f"corner_arcs = {sc.path.corner_arcs * 1e3:g} mm")
+            raise ScenarioError(f"{f}: timing.method = {method!r}: times straight segments rest to rest, but "
+                                f"path.{what} makes the path curved: must be 'min_time_path'")
+        if not sc.path.curved and method == "min_time_path":
+            raise ScenarioError(f"{f}: timing.method = 'min_time_path': needs a curved path (path.corner_arcs > 0 "
+                                "mm or path.source = 'path_plan'); the sharp polyline stops at its corners: use "
+                                "'min_time'")
         n = len(sc.path.segment_lengths)
         if len(sc.timing.segment_peak_acceleration) != n:
             raise ScenarioError(

@@ -6,8 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bench.planning.scenario_path import arm_geometry, time_curve
+from planner.min_time_segment import Limits
 from planner.time_scale import time_scaled
-from planner.timing_methods import plan_timing
+from planner.timing_methods import plan_timing, slosh_params
 from planner.trajectory import Trajectory
 from robots.arm.container import ContainerGeometry
 from robots.arm.robot import ArmRobot
@@ -34,11 +36,24 @@ class ArmPlan:
     container: ContainerGeometry
 
 
+def container_motion(sc: Scenario, robot: ArmRobot) -> Trajectory:
+    """The container's planned motion: the polyline timed segment by segment ([timing].method), or a curved path
+    (arcs, the GA-IPSO path) timed as a whole by the min-time planner with the arm's joint limits."""
+    geom = arm_geometry(sc)
+    if geom is None:
+        return plan_timing(sc)
+    t = sc.timing
+    lim = Limits(t.a_max, t.j_max, t.phi_max, t.phi_res)
+    traj, _ = time_curve(geom, slosh_params(sc), lim, robot, dt=sc.bench.physics_dt, duration=sc.meta.duration,
+                         start_delay=t.start_delay, field="scenario.duration")
+    return traj
+
+
 def plan_arm(sc: Scenario, robot: ArmRobot | None = None) -> ArmPlan:
     """Plan the container motion ([timing]), at [bench] speed_scale of its speed, and turn it into joint
     setpoints, one per control cycle."""
     robot = robot or arm_robot(sc)
-    traj = time_scaled(plan_timing(sc), sc.bench.speed_scale)
+    traj = time_scaled(container_motion(sc, robot), sc.bench.speed_scale)
     idx = np.arange(0, len(traj.t), sc.bench.steps_per_control)
     q = robot.joint_stream(traj.t[idx], traj.position[idx], traj.tilt[idx])
     return ArmPlan(trajectory=traj, control_t=traj.t[idx], q=q, container=robot.container)

@@ -137,15 +137,22 @@ class ArmRig:
     def plan(self) -> ArmPlan:
         return plan_arm(self.scenario, self.robot)
 
-    def check_spill(self, plan: ArmPlan):
-        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the plan would spill."""
+    def spill_model(self):
+        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a motion needs."""
         from bench.plant.liquid import MultiModeSlosh
-        from bench.plant.spill_margin import Vessel, check_plan
+        from bench.plant.spill_margin import Vessel
 
-        sc, c = self.scenario, plan.container
+        sc, c = self.scenario, self.robot.container
         plant = MultiModeSlosh(c.inner_radius, c.fill_depth, sc.liquid.n_modes, nu=sc.liquid.kinematic_viscosity,
                                density=sc.liquid.density, damping=sc.liquid.damping)
-        return check_plan(plan.trajectory, Vessel.of_container(c), plant, limit=0.0, every=10)
+        return Vessel.of_container(c), plant, None
+
+    def check_spill(self, plan: ArmPlan):
+        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the plan would spill."""
+        from bench.plant.spill_margin import check_plan
+
+        vessel, plant, offset = self.spill_model()
+        return check_plan(plan.trajectory, vessel, plant, limit=0.0, offset=offset, every=10)
 
     def open_plant(self, plan: ArmPlan, rows: int) -> ArmPlant:
         return ArmPlant(self.scenario, self.robot, plan, rows)

@@ -54,6 +54,11 @@ class Rig(Protocol):
 
     def plan(self) -> Plan: ...
 
+    def spill_model(self) -> tuple[Any, Any, Any]:
+        """(vessel, liquid plant, plant origin in the carried frame or None) for `spill_margin.evaluate_plan`: the
+        same model `check_spill` refuses plans with, for any motion (the timing table's rows too)."""
+        ...
+
     def check_spill(self, plan: Plan) -> Any:
         """The liquid's model on the planned motion, before anything starts: a `SpillMargin`, or
         `bench.plant.spill_margin.SpillRefused` naming the time, the margin and the limit."""

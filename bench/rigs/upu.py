@@ -130,17 +130,23 @@ class UpuRig:
     def plan(self) -> UpuPlan:
         return plan_upu(self.scenario, self.robot)
 
-    def check_spill(self, plan: UpuPlan):
-        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit) if it would spill."""
+    def spill_model(self):
+        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a motion needs."""
         from bench.plant.liquid import MultiModeSlosh
-        from bench.plant.spill_margin import Vessel, check_plan
+        from bench.plant.spill_margin import Vessel
         from robots.upu.ladle import LADLE
 
         sc, lm = self.scenario, self.scenario.ladle
         plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
                                density=lm.density, damping=sc.liquid.damping)
-        return check_plan(plan.trajectory, Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant,
-                          limit=0.0, offset=LADLE.cavity_bottom, every=10)
+        return Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant, LADLE.cavity_bottom
+
+    def check_spill(self, plan: UpuPlan):
+        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit) if it would spill."""
+        from bench.plant.spill_margin import check_plan
+
+        vessel, plant, offset = self.spill_model()
+        return check_plan(plan.trajectory, vessel, plant, limit=0.0, offset=offset, every=10)
 
     def open_plant(self, plan: UpuPlan, rows: int) -> UpuPlant:
         return UpuPlant(self.scenario, self.robot, plan, rows)

@@ -14,10 +14,19 @@ from scenarios.fields import Where, spec
 
 @dataclass(frozen=True, kw_only=True)
 class LadleMotion:
-    timing: str = spec("paper_piecewise_corrected", choices=("paper_piecewise_corrected", "quintic"),
-                       doc="rest-to-rest unit profile of the arc length s(t) over the whole path")
+    timing: str = spec("paper_piecewise_corrected", choices=("paper_piecewise_corrected", "quintic", "min_time"),
+                       doc="rest-to-rest unit profile of the arc length s(t) over the whole path at "
+                           "peak_path_acceleration, or min_time: the fastest motion meeting phi_max, phi_res, "
+                           "a_max, j_max and the legs' limits in the ladle's own pendulum")
     peak_path_acceleration: float = spec(0.5, unit="m/s^2", lo=0.0, lo_open=True, hi=10.0,
-                                         doc="peak |s''| of the path timing (sets the duration)")
+                                         doc="peak |s''| of the path timing (sets the duration; not min_time)")
+    phi_max: float = spec(0.08, unit="rad", lo=0.0, lo_open=True, hi=1.0,
+                          doc="min_time: slosh limit while moving (the paper's 0.08 rad)")
+    phi_res: float = spec(0.08, unit="rad", lo=0.0, lo_open=True, hi=1.0, doc="min_time: residual slosh limit")
+    a_max: float = spec(3.0, unit="m/s^2", lo=0.0, lo_open=True, hi=50.0,
+                        doc="min_time: the tilt centre's acceleration limit (a bench choice: the paper gives none)")
+    j_max: float = spec(52.3, unit="m/s^3", lo=0.0, lo_open=True, hi=5000.0,
+                        doc="min_time: path jerk limit (the paper's own plan's peak on the water-tank path)")
     start_delay: float = spec(0.5, unit="s", lo=0.0, hi=60.0, doc="at rest before the motion")
     tilt_degree: int = spec(5, lo=0, hi=9, doc="degree of the tilt polynomial gamma(s) (paper sec. 5.2.2)")
     inner_radius_equivalent: float = spec(0.243, unit="m", lo=0.01, hi=1.0,

@@ -7,14 +7,15 @@ from dataclasses import dataclass
 
 from scenarios.fields import Where, spec
 
-TIMING_METHODS = ("quintic", "paper_piecewise", "paper_piecewise_corrected", "min_time")
+TIMING_METHODS = ("quintic", "paper_piecewise", "paper_piecewise_corrected", "min_time", "min_time_path")
 
 
 @dataclass(frozen=True, kw_only=True)
 class Timing:
     method: str = spec("paper_piecewise", choices=TIMING_METHODS,
                        doc="quintic: s = 10t^3-15t^4+6t^5 per segment; paper_piecewise: eqs. 33-37 as printed; "
-                           "paper_piecewise_corrected: without the corner overshoot; min_time: ours")
+                           "paper_piecewise_corrected: without the corner overshoot; min_time: ours, per "
+                           "segment; min_time_path: ours along the whole curved path")
     segment_peak_acceleration: tuple[float, ...] = spec(
         unit="m/s^2", lo=0.0, lo_open=True, hi=50.0, length=(1, 64),
         doc="peak path acceleration of each segment (the paper's stage accelerations)")

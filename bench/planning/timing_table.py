@@ -1,0 +1,172 @@
+"""`bench plan timing` without a scenario: one table over the four paths the paper's motion can take.
+
+Cases: the water tank on the paper's polyline (`water_tank`), on the polyline with its 5 mm of corner arcs
+(`water_tank_arcs`), on the GA-IPSO path (`water_tank_smooth`), and the ladle on the GA-IPSO path with its tilt
+(`pouring`, in the ladle's own pendulum: the paper's with the ladle-sized cylinder's first mode). Rows: the
+paper's piecewise plan at its stated accelerations and searched, its corrected monotone variant (searched),
+Ruckig + ZV (searched), ours, and the bounds. Every row is judged in its case's model (eq. 18, consistent) and
+its min spill margin is the scenario's liquid plant (all modes, `bench.plant.spill_margin`) on the row's motion
+plus TAIL s of free slosh: the same model that refuses a plan before a run.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+import scenarios
+from bench.planning.scenario_path import arm_geometry, planned_path, tilted_geometry
+from bench.plant.spill_margin import evaluate_plan
+from planner.trajectory import Trajectory
+
+CASES = (("water tank (polyline)", "water_tank"), ("water tank (arcs)", "water_tank_arcs"),
+         ("water tank (smooth)", "water_tank_smooth"), ("ladle (GA-IPSO path)", "pouring"))
+TAIL = 2.0          # s of free slosh after arrival in the spill margin
+MARGIN_DT = 1e-3    # s: the margin's trajectory grid
+
+
+@dataclass(frozen=True)
+class TableRow:
+    case: str
+    name: str
+    duration: float        # s
+    peak: float            # rad
+    residual: float        # rad
+    margin_mm: float       # mm, min over the motion and the tail (nan for bounds)
+    plan_seconds: float    # s of CPU
+    feasible: bool
+    note: str
+
+    def as_dict(self) -> dict:
+        return dict(vars(self))
+
+
+def _timed(fn: Callable):
+    t0 = time.process_time()
+    out = fn()
+    return out, time.process_time() - t0
+
+
+def _margin(rig, traj: Trajectory) -> float:
+    vessel, plant, offset = rig.spill_model()
+    return evaluate_plan(traj, vessel, plant, offset=offset, every=10).minimum * 1e3
+
+
+def polyline_rows(case: str, sc) -> list[TableRow]:
+    from bench.rigs.arm import ArmRig
+    from planner.corrected_profiles import corrected_piecewise_unit
+    from planner.min_time import plan_min_time
+    from planner.min_time_bound import slosh_lower_bound
+    from planner.paper_profiles import piecewise_profile
+    from planner.ruckig_baseline import ruckig_limits_factory
+    from planner.shapers import shaped_factory
+    from planner.timing_study import StudyConfig, _per_segment, evaluate, fitted, jerk_capped
+    from planner.trajectory import polyline_trajectory
+
+    cfg = StudyConfig.from_scenario(sc, sc.timing.phi_max, sc.timing.phi_res)
+    lim, p, rig = cfg.limits, cfg.params, ArmRig(sc)
+    unit = corrected_piecewise_unit()
+    rk = ruckig_limits_factory(lim.a_max, lim.j_max, lim.v_max)
+    makers = {
+        "paper-piecewise (stated)": lambda: evaluate(cfg, "", [piecewise_profile(L, a) for L, a in zip(
+            cfg.lengths, cfg.stage_acc, strict=True)], "eqs. 33-37 at the paper's stage accelerations, not searched"),
+        "paper-piecewise": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+            cfg, jerk_capped(piecewise_profile, lim.j_max), f, r), "eq. 34, the paper's search per segment"),
+        "paper-piecewise (corrected monotone)": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+            cfg, jerk_capped(lambda length, a: piecewise_profile(length, a, unit), lim.j_max), f, r),
+            "degree-8 monotone unit profile, searched per segment"),
+        "ruckig+zv": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+            cfg, shaped_factory(rk, "zv", p.omega_n, p.zeta), f, r), "shaped and searched per segment"),
+        "ours (min-time, per segment)": lambda: evaluate(cfg, "", plan_min_time(
+            p, cfg.lengths, cfg.angles, lim).profiles, "LP per segment on the LTV pendulum, eq.-18 checked"),
+    }
+    rows = []
+    for name, make in makers.items():
+        row, sec = _timed(make)
+        traj = polyline_trajectory(sc.path.start, cfg.angles, row.profiles, MARGIN_DT, row.duration + TAIL)
+        rows.append(TableRow(case, name, row.duration, row.peak_motion, row.residual, _margin(rig, traj), sec,
+                             row.feasible, row.note))
+    sb, sec = _timed(lambda: slosh_lower_bound(p, cfg.lengths, cfg.angles, lim))
+    rows.append(TableRow(case, "slosh lower bound", sb.duration, math.nan, math.nan, math.nan, sec, False,
+                         "each segment alone from the best corner state (relaxed LP, extrapolated): no "
+                         "corner-stopping plan is faster"))
+    return rows
+
+
+def curve_case(sc):
+    """(CurveCase, rig, geometry) of a curved-path scenario (arm) or of the pouring task (ladle)."""
+    from bench.estimates.ladle_slosh import ladle_mode_params
+    from planner.min_time_segment import Limits
+    from planner.path_geometry import AxisMap
+    from planner.path_timing_study import CurveCase
+
+    if sc.meta.robot == "upu":
+        from bench.rigs.upu import UpuRig
+
+        lm, rig = sc.ladle, UpuRig(sc)
+        geom = tilted_geometry(planned_path(sc), lm.tilt_degree)
+        lim = Limits(lm.a_max, lm.j_max, lm.phi_max, lm.phi_res)
+        return CurveCase(sc.name, ladle_mode_params(lm.inner_radius_equivalent, lm.fill_depth), geom, lim,
+                         AxisMap.of_robot(rig.robot, geom), lm.peak_path_acceleration,
+                         "[ladle] peak_path_acceleration, a bench choice"), rig, geom
+    from bench.rigs.arm import ArmRig
+    from planner.timing_methods import slosh_params
+
+    rig, t = ArmRig(sc), sc.timing
+    geom = arm_geometry(sc)
+    return CurveCase(sc.name, slosh_params(sc), geom, Limits(t.a_max, t.j_max, t.phi_max, t.phi_res),
+                     AxisMap.of_robot(rig.robot, geom)), rig, geom
+
+
+def curve_rows(case: str, sc) -> list[TableRow]:
+    from planner.path_timing_study import comparison
+
+    (cc, rig, geom), sec = _timed(lambda: curve_case(sc))
+    rows = []
+    study, _ = comparison(cc)
+    for r in study:
+        margin = math.nan
+        if r.profile is not None:
+            margin = _margin(rig, geom.trajectory(r.profile, MARGIN_DT, r.duration + TAIL))
+        rows.append(TableRow(case, r.name, r.duration, r.peak, r.residual, margin, r.plan_seconds, r.feasible,
+                             r.note))
+    return rows
+
+
+def table(names: tuple[tuple[str, str], ...] = CASES) -> list[TableRow]:
+    out = []
+    for case, name in names:
+        sc = scenarios.load(name)
+        out += curve_rows(case, sc) if (sc.meta.robot == "upu" or sc.path.curved) else polyline_rows(case, sc)
+    return out
+
+
+def ratios(rows: list[TableRow]) -> dict[str, dict[str, float]]:
+    """Per case: ours over each baseline and over the bound (the issue's goals are read from these)."""
+    out: dict[str, dict[str, float]] = {}
+    for case in dict.fromkeys(r.case for r in rows):
+        by = {r.name: r for r in rows if r.case == case}
+        ours = next(r for n, r in by.items() if n.startswith("ours"))
+        d = {}
+        for n, r in by.items():
+            if r is not ours and np.isfinite(r.duration) and r.duration > 0:
+                d[f"ours / {n}"] = ours.duration / r.duration
+        out[case] = d
+    return out
+
+
+def markdown(rows: list[TableRow]) -> str:
+    lines = ["| case | method | motion time (s) | peak phi (rad) | residual (rad) | min spill margin (mm) | "
+             "planning (s CPU) | meets limits | note |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def f(x: float, fmt: str) -> str:
+        return "-" if not np.isfinite(x) else format(x, fmt)
+
+    for r in rows:
+        lines.append(f"| {r.case} | {r.name} | {f(r.duration, '.3f')} | {f(r.peak, '.4f')} | {f(r.residual, '.4f')} "
+                     f"| {f(r.margin_mm, '.1f')} | {r.plan_seconds:.2f} | {'yes' if r.feasible else 'no'} | {r.note} |")
+    return "\n".join(lines) + "\n"
