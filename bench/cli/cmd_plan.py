@@ -16,10 +16,14 @@ HELP = "run the path planner (GA-IPSO) or the timing planner on a scenario and w
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("stage", choices=["path", "timing"], help="which planner stage")
-    p.add_argument("scenario", help="scenario name (e.g. water_tank) or path to a .toml file")
+    p.add_argument("scenario", nargs="?", default=None,
+                   help="scenario name (e.g. water_tank) or path to a .toml file; `plan timing` without one: the "
+                        "table over water_tank, water_tank_arcs, water_tank_smooth and pouring")
     p.add_argument("--out", default=None, help="output folder (default runs/<scenario>/plan-<stage>/)")
-    p.add_argument("--phi-max", type=float, default=0.08, help="timing: slosh limit while moving, rad")
-    p.add_argument("--phi-res", type=float, default=None, help="timing: residual slosh limit, rad (default phi-max)")
+    p.add_argument("--phi-max", type=float, default=None,
+                   help="timing: slosh limit while moving, rad (default: the scenario's, 0.08)")
+    p.add_argument("--phi-res", type=float, default=None,
+                   help="timing: residual slosh limit, rad (default: --phi-max if given, else the scenario's)")
 
 
 def _clean(x):
@@ -33,20 +37,58 @@ def _clean(x):
     return x
 
 
+def _limit_overrides(args: argparse.Namespace) -> dict[str, float]:
+    """--phi-max / --phi-res as scenario keys (checked here; the scenario's own range check runs on load)."""
+    out = {}
+    for flag, key, val in (("--phi-max", "phi_max", args.phi_max), ("--phi-res", "phi_res", args.phi_res)):
+        if val is not None:
+            if not (0.0 < val <= 1.0):
+                raise CliError(f"{flag} = {val}: must be in (0, 1] rad")
+            out[key] = val
+    if "phi_max" in out and "phi_res" not in out:
+        out["phi_res"] = out["phi_max"]
+    return out
+
+
+def run_table(args: argparse.Namespace, names: tuple[tuple[str, str], ...] | None = None) -> int:
+    """The four-case table (or one curved case): rows, ratios and the issue's goals, written and printed."""
+    from bench.planning.timing_table import CASES, goals, markdown, ratios, table
+
+    names = names or CASES
+    rows = table(names, _limit_overrides(args))
+    out = Path(args.out or ("runs/plan-timing" if len(names) > 1 else f"runs/{names[0][1]}/plan-timing"))
+    out.mkdir(parents=True, exist_ok=True)
+    doc = {"cases": [n for _, n in names], "rows": [r.as_dict() for r in rows], "ratios": ratios(rows),
+           "goals": goals(rows)}
+    (out / "timing.json").write_text(json.dumps(_clean(doc), indent=2) + "\n")
+    text = markdown(rows)
+    (out / "table.md").write_text(text)
+    print(text)
+    for g in doc["goals"]:
+        print(f"goal {'met' if g['met'] else 'NOT met'}: {g['what']} = {g['value']:.3f} (goal {g['goal']})")
+    print(f"wrote {out / 'timing.json'}, {out / 'table.md'}")
+    return 0
+
+
 def run_timing(args: argparse.Namespace) -> int:
     import scenarios
     from bench.record.timing_plots import write_all
     from planner.min_time import plan_min_time
     from planner.timing_study import StudyConfig, comparison, experiment_53, table_markdown
 
+    if args.scenario is None:
+        return run_table(args)
     sc = scenarios.load(args.scenario)
+    if sc.meta.robot == "upu" or (sc.path is not None and sc.path.curved):
+        return run_table(args, ((sc.name, args.scenario),))
     if sc.path is None or sc.timing is None:
         raise CliError(f"scenario {sc.name!r} has no [path] or [timing] section (`plan timing` times the arm's "
                        "segment path, e.g. water_tank)")
-    if not (0.0 < args.phi_max <= 1.0):
-        raise CliError(f"--phi-max = {args.phi_max}: must be in (0, 1] rad")
+    lim = _limit_overrides(args)
+    phi_max = lim.get("phi_max", sc.timing.phi_max)
+    phi_res = lim.get("phi_res", sc.timing.phi_res)
     out = Path(args.out or f"runs/{sc.name}/plan-timing")
-    cfg = StudyConfig.from_scenario(sc, args.phi_max, args.phi_res)
+    cfg = StudyConfig.from_scenario(sc, phi_max, phi_res)
     t0 = time.perf_counter()
     plan = plan_min_time(cfg.params, cfg.lengths, cfg.angles, cfg.limits)
     plan_s = time.perf_counter() - t0
@@ -81,6 +123,8 @@ def run_timing(args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     if args.stage == "timing":
         return run_timing(args)
+    if args.scenario is None:
+        raise CliError("plan path: needs a scenario (e.g. pouring) or a built-in case (paper, crossing)")
     from bench.planning.path_case import run_path
 
     return run_path(args)

@@ -137,10 +137,19 @@ def curve_rows(case: str, sc) -> list[TableRow]:
     return rows
 
 
-def table(names: tuple[tuple[str, str], ...] = CASES) -> list[TableRow]:
+def load_case(name: str, limits: dict[str, float] | None = None):
+    """The scenario with slosh limits set on the section that holds them ([ladle] for the 4-UPU, else [timing])."""
+    sc = scenarios.load(name)
+    if limits:
+        section = "ladle" if sc.meta.robot == "upu" else "timing"
+        sc = scenarios.load(name, [f"{section}.{k}={v!r}" for k, v in limits.items()])
+    return sc
+
+
+def table(names: tuple[tuple[str, str], ...] = CASES, limits: dict[str, float] | None = None) -> list[TableRow]:
     out = []
     for case, name in names:
-        sc = scenarios.load(name)
+        sc = load_case(name, limits)
         out += curve_rows(case, sc) if (sc.meta.robot == "upu" or sc.path.curved) else polyline_rows(case, sc)
     return out
 
@@ -156,6 +165,41 @@ def ratios(rows: list[TableRow]) -> dict[str, dict[str, float]]:
             if r is not ours and np.isfinite(r.duration) and r.duration > 0:
                 d[f"ours / {n}"] = ours.duration / r.duration
         out[case] = d
+    return out
+
+
+def goals(rows: list[TableRow]) -> list[dict]:
+    """The issue's goals (#16) that these rows can judge, each with its measured value."""
+    by = {(r.case, r.name): r for r in rows}
+    out = []
+
+    def goal(what: str, value: float, limit: float, op: str = "<=") -> None:
+        if np.isfinite(value):
+            out.append({"what": what, "value": value, "goal": f"{op} {limit:g}",
+                        "met": bool(value <= limit if op == "<=" else value >= limit)})
+
+    def get(case: str, name: str) -> TableRow | None:
+        return by.get((case, name))
+
+    poly, smooth, ladle = "water tank (polyline)", "water tank (smooth)", "ladle (GA-IPSO path)"
+    if (o := get(smooth, "ours (min-time, whole path)")) is not None:
+        if (pp := get(poly, "paper-piecewise")) is not None:
+            goal("water tank smooth: ours / paper-piecewise searched on the polyline", o.duration / pp.duration, 0.35)
+        if (ps := get(smooth, "paper-piecewise")) is not None and ps.feasible:
+            goal("water tank smooth: ours / paper-piecewise searched along the smooth path",
+                 o.duration / ps.duration, 0.35)
+        goal("water tank smooth: ours / local slosh bound", o.duration / get(smooth, "local slosh bound").duration,
+             1.03)
+        goal("water tank smooth: planning CPU s", o.plan_seconds, 1.0)
+    if (o := get(poly, "ours (min-time, per segment)")) is not None:
+        goal("water tank polyline: ours / slosh lower bound", o.duration / get(poly, "slosh lower bound").duration,
+             1.03)
+    if (o := get(ladle, "ours (min-time, whole path)")) is not None:
+        pp = get(ladle, "paper-piecewise")
+        if pp is not None and pp.feasible:
+            goal("ladle: ours / paper-piecewise searched (ladle's own model)", o.duration / pp.duration, 0.5)
+        goal("ladle: ours' min spill margin, mm", o.margin_mm, 0.0, ">=")
+        goal("ladle: planning CPU s", o.plan_seconds, 1.0)
     return out
 
 

@@ -1,6 +1,8 @@
 """[ladle]: how the 4-UPU times the planned path and what liquid rides in its ladle (bench/upu_run.py).
 
-The path is timed rest to rest along its whole length by one monotone profile (planner/path_timing.py). The
+The path is timed rest to rest along its whole length: by the min-time planner (planner/min_time_path.py, the
+legs' speed and acceleration limits through the IK included) or by one monotone profile at a stated peak
+acceleration (planner/path_timing.py). The
 liquid plant is the bench's upright-cylinder `MultiModeSlosh`, so the ladle's frustum (0.47 / 0.52 m across)
 is stood for by a cylinder of the paper's mean width B1 = 0.486 m (radius 0.243 m) at the paper's fill d1.
 """
@@ -23,8 +25,9 @@ class LadleMotion:
     phi_max: float = spec(0.08, unit="rad", lo=0.0, lo_open=True, hi=1.0,
                           doc="min_time: slosh limit while moving (the paper's 0.08 rad)")
     phi_res: float = spec(0.08, unit="rad", lo=0.0, lo_open=True, hi=1.0, doc="min_time: residual slosh limit")
-    a_max: float = spec(3.0, unit="m/s^2", lo=0.0, lo_open=True, hi=50.0,
-                        doc="min_time: the tilt centre's acceleration limit (a bench choice: the paper gives none)")
+    a_max: float = spec(10.0, unit="m/s^2", lo=0.0, lo_open=True, hi=50.0,
+                        doc="min_time: the tilt centre's acceleration ceiling (a bench choice: the paper gives "
+                            "none; the legs' limits and the slosh bind first)")
     j_max: float = spec(52.3, unit="m/s^3", lo=0.0, lo_open=True, hi=5000.0,
                         doc="min_time: path jerk limit (the paper's own plan's peak on the water-tank path)")
     start_delay: float = spec(0.5, unit="s", lo=0.0, hi=60.0, doc="at rest before the motion")
