@@ -19,7 +19,7 @@ from drivers.bus_log import BusLog
 from drivers.can.channel import is_virtual_channel, open_bus
 from drivers.can_driver import CanDriver
 from drivers.drive_rack import DriveRack, run_drive_rack
-from drivers.eds_check import check_eds
+from drivers.eds_check import EdsError, check_eds, load_eds
 from drivers.plant import JointPlant, LevelSource
 from drivers.sensor_node import SENSOR_NODE_ID
 
@@ -52,6 +52,22 @@ class _RackOnBus:
         self.bus.shutdown()
 
 
+def check_eds_scaling(eds: str | Path, axes: Sequence[AxisLimits], node_ids: Sequence[int]) -> None:
+    """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults); every axis's limits
+    must then fit the data types the bring-up writes them in. `EdsError` naming the file, before any bus opens
+    (not a `DriverError` half-way through a bring-up)."""
+    from drivers import cia402
+    from drivers.can.bringup import axis_parameters
+
+    for node_id, axis in zip(node_ids, axes, strict=True):
+        od = load_eds(eds, node_id, simulated=True)
+        try:
+            cpu = cia402.counts_per_unit(axis.unit, *(int(od[i][k].default) for i, k in cia402.POSITION_SCALING))
+            axis_parameters(f"node {node_id} (axis {axis.name})", axis, cpu)
+        except (DriverError, ValueError, TypeError) as exc:
+            raise EdsError(f"{eds}: position scaling: {exc}") from None
+
+
 def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
                     level_source: LevelSource | None = None, *, channel: str | None = None,
                     node_ids: Sequence[int] | None = None, log_path: str | Path | None = None,
@@ -67,6 +83,7 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     if eds is not None:
         check_eds(eds, simulated=True)
+        check_eds_scaling(eds, axes, ids)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
     realtime = bool(driver_kwargs.get("realtime"))     # the log starts first: it hears the drives boot too
     bus_log = BusLog.for_run(channel, log_path, cycle_time, realtime) if log_path is not None else None

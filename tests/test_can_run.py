@@ -51,7 +51,14 @@ def test_the_pouring_run_over_can_tracks_and_sloshes_as_over_the_simulator(pouri
     ps, pc = sim.slosh.peaks(sim.plan.trajectory.arrival), can.slosh.peaks(can.plan.trajectory.arrival)
     for name in ("model", "ladle_mode", "true"):
         for what in ("peak", "residual"):
+            if name != "true" and what == "peak":
+                continue  # below: a pendulum still rising at arrival peaks "while moving" on the last sample
             assert pc[name][what] == pytest.approx(ps[name][what], rel=0.01, abs=1e-5), (name, what)
+    # the pendulum series are functions of the plan alone, sampled on each run's sensor clock (4 ms apart): their
+    # peak over the whole record is a true maximum, the same on both within the sampling's 0.3 %
+    for name in ("model", "ladle_mode"):
+        s_pk, c_pk = (float(np.max(np.abs(r.slosh.series()[name]))) for r in (sim, can))
+        assert c_pk == pytest.approx(s_pk, rel=0.01), name
     # the slope at the centre carries the higher modes, which the loop-closure solver's step-to-step jitter
     # excites differently on the two clocks: the same order, not the same value
     assert pc["centre"]["peak"] == pytest.approx(ps["centre"]["peak"], rel=0.2)

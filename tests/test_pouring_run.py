@@ -92,13 +92,19 @@ def test_the_liquid_starts_still_at_the_ladles_tilt(pour_run) -> None:
 
 
 def test_the_liquid_sees_the_ladles_actual_motion(pour_run) -> None:
-    """The constant tilt makes the cylinder bottom's acceleration the tilt centre's: PyBullet's (one-cycle mean,
-    1.5 ms late) equals the planned one to 0.015 m/s^2 against a 0.45 m/s^2 peak, in all three axes (the
-    mechanism has settled under gravity before the clock starts, so y does not ring)."""
+    """The constant tilt makes the cylinder bottom's acceleration the tilt centre's. The plant reads PyBullet's as a
+    velocity difference over one control cycle (4 ms): the planned velocity differenced the same way (1 ms later,
+    the read after the step) matches it to 3 % of the peak |a| (3.5 m/s^2 under the min-time plan) in all three
+    axes; y, planned 0, is the closed-loop mechanism's lateral ring (0.09 m/s^2)."""
     liq, traj = pour_run.liquid, pour_run.plan.trajectory
-    planned = np.column_stack([np.interp(liq.t - 0.0015, traj.t, traj.acceleration[:, k]) for k in range(3)])
-    assert np.max(np.abs(liq.accel_world - planned)) < 0.015
-    assert np.max(np.abs(liq.accel_world[:, 2])) > 0.4
+    assert np.ptp(traj.tilt) < 1e-12
+    window, late = 0.004, 0.001
+    planned = np.column_stack([(np.interp(liq.t - late, traj.t, traj.velocity[:, k])
+                                - np.interp(liq.t - late - window, traj.t, traj.velocity[:, k])) / window
+                               for k in range(3)])
+    peak = np.max(np.linalg.norm(planned, axis=1))
+    assert peak > 2.0
+    assert np.max(np.abs(liq.accel_world - planned)) < 0.03 * peak
 
 
 def test_free_slosh_after_arrival_is_the_equivalent_cylinders_first_mode(pour_run) -> None:

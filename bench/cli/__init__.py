@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -48,7 +49,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     anywhere (imports included) is one line and 130 (a run's own handlers stop the drives first), never a
     traceback."""
     try:
-        return _dispatch(argv)
+        code = _dispatch(argv)
+        if argv is None:  # the process's own entry, done and written: a Ctrl-C while the interpreter shuts down
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # would only turn this code into death by SIGINT (-2)
+        return code
     except KeyboardInterrupt:     # Ctrl-C outside a run's own handling (start-up, a subcommand without one)
         print("bench: interrupted (SIGINT)", file=sys.stderr)
         if argv is None:          # the process's own entry: 130 whatever CPython recorded (see _exit_130)

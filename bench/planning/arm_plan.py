@@ -6,8 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.planning.scenario_path import arm_geometry, time_curve
-from planner.min_time_segment import Limits
 from planner.time_scale import time_scaled
 from planner.timing_methods import plan_timing, slosh_params
 from planner.trajectory import Trajectory
@@ -39,9 +37,13 @@ class ArmPlan:
 def container_motion(sc: Scenario, robot: ArmRobot) -> Trajectory:
     """The container's planned motion: the polyline timed segment by segment ([timing].method), or a curved path
     (arcs, the GA-IPSO path) timed as a whole by the min-time planner with the arm's joint limits."""
-    geom = arm_geometry(sc)
-    if geom is None:
+    if not sc.path.curved:
         return plan_timing(sc)
+    # the whole-path planner (scipy's HiGHS) is imported for curved paths only: a polyline run never loads it
+    from bench.planning.scenario_path import arm_geometry, time_curve
+    from planner.min_time_segment import Limits
+
+    geom = arm_geometry(sc)
     t = sc.timing
     lim = Limits(t.a_max, t.j_max, t.phi_max, t.phi_res)
     traj, _ = time_curve(geom, slosh_params(sc), lim, robot, dt=sc.bench.physics_dt, duration=sc.meta.duration,

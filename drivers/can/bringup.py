@@ -43,6 +43,21 @@ def _in_range(who: str, field: str, value: float, bounds: tuple[int, int]) -> in
     return round(value)
 
 
+def axis_parameters(who: str, axis: AxisLimits, cpu: float) -> dict[tuple[int, int | None], int]:
+    """The axis's limits in drive counts (0x607D, 0x6065, 0x607F, 0x6085), each checked against its data type:
+    `DriverError` names the first that does not fit (a scaling too fine for the axis's travel)."""
+    return {
+        (c.SOFTWARE_POSITION_LIMIT, 1): _in_range(who, "0x607D:1 min position limit", axis.lower * cpu, INT32),
+        (c.SOFTWARE_POSITION_LIMIT, 2): _in_range(who, "0x607D:2 max position limit", axis.upper * cpu, INT32),
+        (c.FOLLOWING_ERROR_WINDOW, None): max(1, _in_range(who, "0x6065 following error window",
+                                                           axis.following_error_window * cpu, UINT32)),
+        (c.FOLLOWING_ERROR_TIMEOUT, None): 0,
+        (c.MAX_PROFILE_VELOCITY, None): _in_range(who, "0x607F max profile velocity", axis.max_velocity * cpu, UINT32),
+        (c.QUICK_STOP_DECELERATION, None): _in_range(who, "0x6085 quick stop deceleration",
+                                                     axis.max_acceleration * cpu, UINT32),
+    }
+
+
 def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, int], int]) -> None:
     for (index, sub), value in values.items():
         var = node.sdo[index] if sub is None else node.sdo[index][sub]
@@ -106,14 +121,7 @@ def configure_drive(node: canopen.RemoteNode, axis: AxisLimits, cycle_time: floa
     params = {
         (c.MODES_OF_OPERATION, None): c.MODE_CSP,
         (c.INTERPOLATION_PERIOD, 1): value, (c.INTERPOLATION_PERIOD, 2): index,
-        (c.SOFTWARE_POSITION_LIMIT, 1): _in_range(who, "0x607D:1 min position limit", axis.lower * cpu, INT32),
-        (c.SOFTWARE_POSITION_LIMIT, 2): _in_range(who, "0x607D:2 max position limit", axis.upper * cpu, INT32),
-        (c.FOLLOWING_ERROR_WINDOW, None): max(1, _in_range(who, "0x6065 following error window",
-                                                           axis.following_error_window * cpu, UINT32)),
-        (c.FOLLOWING_ERROR_TIMEOUT, None): 0,
-        (c.MAX_PROFILE_VELOCITY, None): _in_range(who, "0x607F max profile velocity", axis.max_velocity * cpu, UINT32),
-        (c.QUICK_STOP_DECELERATION, None): _in_range(who, "0x6085 quick stop deceleration",
-                                                     axis.max_acceleration * cpu, UINT32),
+        **axis_parameters(who, axis, cpu),
         (c.QUICK_STOP_OPTION, None): 6,           # quick stop ramp, then stay in QUICK STOP ACTIVE
         (0x1006, None): round(cycle_time * 1e6),  # communication cycle period, us
         (0x1017, None): heartbeat_ms,

@@ -154,6 +154,17 @@ def test_a_bad_eds_is_refused_before_any_bus_is_opened(tmp_path: Path) -> None:
         CanDriver(AXES, CYCLE, channel=fresh_channel(), eds=p)
 
 
+def test_a_scaling_too_fine_for_the_axes_travel_is_refused_before_any_bus(tmp_path: Path) -> None:
+    """2^31 - 1 increments per revolution put the rotary axis's quick-stop deceleration (30 rad/s^2) at 1.0e10
+    counts/s^2, beyond 0x6085's uint32 (the fuzz test found the like on 0x607D): the pair refuses the file by name
+    instead of failing half-way through a bring-up."""
+    p = write(tmp_path, with_key(SHIPPED, "608Fsub1", "DefaultValue", "0x7FFFFFFF"))
+    check_eds(p, simulated=True)                    # the file alone is well-formed
+    message = r"position scaling: node 1 \(axis rot\): 0x6085 quick stop deceleration = 1025347\d{4}\.\d+ counts"
+    with pytest.raises(EdsError, match=message):
+        local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(), eds=p)
+
+
 def _one_line(capsys) -> str:
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
