@@ -56,6 +56,16 @@ def test_hash_changes_with_content() -> None:
     ("segment_peak_acceleration = [1.39, 1.07, 0.24, 0.36]", "segment_peak_acceleration = [1.39, 1.07]",
      "must have one entry per path segment (4)"),
     ("duration = 5.0", 'duration = "5"', "water_tank.toml: scenario.duration = '5' s: must be a finite number"),
+    # a curved path is timed as a whole; the segment methods time straight segments only, and back
+    ("segment_angles = [1.221, 1.954, 0.139, 0.872]", "segment_angles = [1.221, 1.954, 0.139, 0.872]\n"
+     "corner_arcs = 5.0", "timing.method = 'paper_piecewise': times straight segments rest to rest, but "
+     "path.corner_arcs = 5 mm makes the path curved: must be 'min_time_path'"),
+    ('method = "paper_piecewise"', 'method = "min_time_path"',
+     "timing.method = 'min_time_path': needs a curved path (path.corner_arcs > 0 mm or path.source = 'path_plan')"),
+    ("segment_angles = [1.221, 1.954, 0.139, 0.872]", "segment_angles = [1.221, 1.954, 0.139, 0.872]\n"
+     'source = "path_plan"', "[path_plan]: missing section (path.source = 'path_plan' plans the path)"),
+    ("segment_angles = [1.221, 1.954, 0.139, 0.872]", "segment_angles = [1.221, 1.954, 0.139, 0.872]\n"
+     "corner_arcs = 120.0", "path.corner_arcs = 120.0 mm: must be in [0, 100]"),
 ])
 def test_errors_name_file_key_value_and_range(old: str, new: str, message: str) -> None:
     assert old in WATER

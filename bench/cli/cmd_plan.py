@@ -56,7 +56,7 @@ def run_table(args: argparse.Namespace, names: tuple[tuple[str, str], ...] | Non
 
     names = names or CASES
     rows = table(names, _limit_overrides(args))
-    out = Path(args.out or ("runs/plan-timing" if len(names) > 1 else f"runs/{names[0][1]}/plan-timing"))
+    out = Path(args.out or ("runs/plan-timing" if len(names) > 1 else f"runs/{Path(names[0][1]).stem}/plan-timing"))
     out.mkdir(parents=True, exist_ok=True)
     doc = {"cases": [n for _, n in names], "rows": [r.as_dict() for r in rows], "ratios": ratios(rows),
            "goals": goals(rows)}
@@ -80,7 +80,10 @@ def run_timing(args: argparse.Namespace) -> int:
         return run_table(args)
     sc = scenarios.load(args.scenario)
     if sc.meta.robot == "upu" or (sc.path is not None and sc.path.curved):
-        return run_table(args, ((sc.name, args.scenario),))
+        from bench.planning.timing_table import CASES
+
+        label = next((case for case, name in CASES if name == sc.name), sc.name)
+        return run_table(args, ((label, args.scenario),))
     if sc.path is None or sc.timing is None:
         raise CliError(f"scenario {sc.name!r} has no [path] or [timing] section (`plan timing` times the arm's "
                        "segment path, e.g. water_tank)")
