@@ -22,7 +22,8 @@ from drivers.sim import SimDriver
 
 
 class ReplayError(ValueError):
-    """A log that cannot be replayed (no layout, no enabled cycles, a setpoint the simulator refuses)."""
+    """A log that cannot be replayed (no layout, no enabled cycles, a setpoint the simulator refuses or cannot
+    follow)."""
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,11 @@ def replay_log(log: str | Path, layout: BusLayout | None = None, bandwidth_hz: f
             sim.write(cy.target)
         except SetpointError as exc:
             raise ReplayError(f"{log}: cycle at t = {cy.time:.6f}: {exc}") from exc
-        diffs.append(cy.actual - sim.sync().position)
+        fb = sim.sync()
+        if fb.faults:   # the simulator's drive cannot follow the logged stream: named, not a refused next write
+            raise ReplayError(f"{log}: cycle at t = {cy.time:.6f}: the replay's {bandwidth_hz:g} Hz servo faulted: "
+                              f"{fb.faults[0]} (the logged stream steps faster than it follows; --bandwidth-hz)")
+        diffs.append(cy.actual - fb.position)
     d = np.array(diffs)
     return ReplayReport(tuple(a.name for a in axes), tuple(a.unit for a in axes), len(stream),
                         np.max(np.abs(d), axis=0), np.sqrt(np.mean(d**2, axis=0)),

@@ -59,6 +59,21 @@ def test_replay_refuses_a_log_without_layout(tmp_path) -> None:
         replay_log(tmp_path / "x.log")
 
 
+def test_a_stream_the_replay_servo_cannot_follow_is_a_named_error(recorded) -> None:
+    """The same log through a 0.2 Hz servo with 0.01-unit following windows: it lags the move by ~0.1 rad, and
+    the replay names the axis that faulted and when, instead of failing on the next write to a faulted drive."""
+    from dataclasses import replace
+
+    log, _, _ = recorded
+    layout = BusLayout.load(layout_path(log))
+    tight = replace(layout, axes=tuple(replace(a, axis=replace(a.axis, following_error_window=0.01))
+                                       for a in layout.axes))
+    with pytest.raises(ReplayError, match=r"the replay's 0.2 Hz servo faulted: axis rot: following error "
+                                          r"0\.01\d* rad > window 0\.01 rad at t = "):
+        replay_log(log, tight, bandwidth_hz=0.2)
+    assert replay_log(log, tight).cycles >= N + 1     # the bench's 30 Hz servo follows it within 0.01
+
+
 def test_dry_run_report(recorded) -> None:
     log, syncs, _ = recorded
     rep = dry_run_report(log)

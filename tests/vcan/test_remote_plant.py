@@ -49,9 +49,13 @@ def scaled_cycles(path: Path) -> int:
 
 
 # The pouring scenario shortened by overrides both processes take (the scenario's one validator): 25 Hz control on a
-# 250 Hz physics step, a 3 s window, a cheaper swarm (10 particles, 30 iterations): 75 cycles, for TCG.
+# 250 Hz physics step, a 3 s window, a cheaper swarm (10 particles, 30 iterations): 75 cycles, for TCG. At 25 Hz
+# the min-time plan's CSP steps (its velocity changes by a 40 ms x 3.7 m/s^2 = 0.15 m/s per cycle) exceed the legs'
+# 0.5 mm following window (measured on the host: the tracking gate fails, the replay's servo faults), so the short
+# run times the path by the monotone unit profile at 0.5 m/s^2, the bus path being what this test is about.
 POURING_OVERRIDES = ["bench.physics_rate=250", "bench.control_period=40", "bench.sensor_rate=25",
-                     "scenario.duration=3.0", "path_plan.max_iter=30", "path_plan.particles=10"]
+                     "scenario.duration=3.0", "path_plan.max_iter=30", "path_plan.particles=10",
+                     "ladle.timing=paper_piecewise_corrected"]
 POURING_SET = [arg for o in POURING_OVERRIDES for arg in ("--set", o)]
 
 
