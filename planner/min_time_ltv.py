@@ -45,7 +45,7 @@ def schedule_from(p: SloshParams, prof: SegmentProfile | None, sin_th: float, a_
     return w2
 
 
-def jerk_steps(p: SloshParams, cos_th: float, h: float, w2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def jerk_steps(p: SloshParams, cos_th: float, h: float | np.ndarray, w2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold steps (Ad (M, 5, 5), Bd (M, 5)) of x = (s, v, a, phi, phi') with jerk input, one per
     w^2 value, in closed form (a batched expm of the 6x6 system costs ~1 ms a step here; this ~1 us).
 
@@ -64,7 +64,7 @@ def jerk_steps(p: SloshParams, cos_th: float, h: float, w2: np.ndarray) -> tuple
     inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = -c / w2, -1.0 / w2, 1.0, 0.0
     eye = np.eye(2)
     g1 = inv @ (e - eye)
-    g2 = inv @ (g1 - h * eye)
+    g2 = inv @ (g1 - np.broadcast_to(np.asarray(h, dtype=float), (m,))[:, None, None] * eye)  # h: one or per step
     b = np.array([0.0, -cos_th / p.length])
     ad = np.zeros((m, 5, 5))
     ad[:, 0, 0] = ad[:, 1, 1] = ad[:, 2, 2] = 1.0

@@ -35,15 +35,21 @@ class KinematicBound:
     speed: np.ndarray       # (n,) m/s: the bang-bang speed profile
 
 
-def _topp(geom: PathGeometry, lim: Limits, axes: AxisMap | None, n: int) -> tuple[float, np.ndarray, np.ndarray]:
+def _topp(geom: PathGeometry, lim: Limits, axes: AxisMap | None, n: int,
+          rest_at: np.ndarray | None = None) -> tuple[float, np.ndarray, np.ndarray]:
     s = np.linspace(0.0, geom.length, n + 1)
-    ds = s[1] - s[0]
+    if rest_at is not None and len(rest_at):   # the stops on the grid
+        s = np.unique(np.concatenate([s, np.asarray(rest_at, dtype=float)]))
+        n = s.size - 1
+    ds = np.diff(s)
     _, d1, d2, *_ = geom.at(s)
     speed = np.linalg.norm(d1, axis=1)
     alpha = speed                                            # tangential: alpha s'' + beta x
     beta = np.einsum("ij,ij->i", d1, d2) / speed
     normal = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed
     cap = np.minimum(lim.v_max**2, lim.a_max / np.maximum(normal, 1e-12))
+    if rest_at is not None:
+        cap[np.searchsorted(s, np.asarray(rest_at, dtype=float))] = 0.0
     q1 = q2 = None
     if axes is not None:
         q1, q2 = axes.derivatives(s)
@@ -60,18 +66,20 @@ def _topp(geom: PathGeometry, lim: Limits, axes: AxisMap | None, n: int) -> tupl
 
     fwd = np.zeros(n + 1)
     for i in range(n):
-        fwd[i + 1] = min(cap[i + 1], max(fwd[i] + 2.0 * ds * accel_range(i, fwd[i])[1], 0.0))
+        fwd[i + 1] = min(cap[i + 1], max(fwd[i] + 2.0 * ds[i] * accel_range(i, fwd[i])[1], 0.0))
     x = np.zeros(n + 1)
     for i in range(n - 1, -1, -1):
-        x[i] = min(fwd[i], max(x[i + 1] - 2.0 * ds * accel_range(i + 1, x[i + 1])[0], 0.0))
+        x[i] = min(fwd[i], max(x[i + 1] - 2.0 * ds[i] * accel_range(i + 1, x[i + 1])[0], 0.0))
     x[0] = x[-1] = 0.0
     root = np.sqrt(np.maximum(x, 0.0))
     return float(np.sum(2.0 * ds / np.maximum(root[1:] + root[:-1], 1e-300))), s, root
 
 
-def kinematic_bound(geom: PathGeometry, lim: Limits, axes: AxisMap | None = None, n: int = 4000) -> KinematicBound:
-    t, s, v = _topp(geom, lim, axes, n)
-    t_coarse, _, _ = _topp(geom, lim, axes, n // 2)
+def kinematic_bound(geom: PathGeometry, lim: Limits, axes: AxisMap | None = None, n: int = 4000,
+                    rest_at: np.ndarray | None = None) -> KinematicBound:
+    """rest_at: path coordinates where the motion must stop (a sharp corner)."""
+    t, s, v = _topp(geom, lim, axes, n, rest_at)
+    t_coarse, _, _ = _topp(geom, lim, axes, n // 2, rest_at)
     return KinematicBound(t, t_coarse, s, v)
 
 
@@ -91,6 +99,6 @@ def local_bound(p: SloshParams, geom: PathGeometry, lim: Limits, plan: PathPlan,
     for k in (n, 2 * n):
         h = plan.duration / k * (1.0 + 1e-9)
         t, _, _ = _shortest(p, geom, axes, lim, Budget(), lim.phi_res, plan.nominal, 0.5 * plan.duration,
-                            plan.duration, h, k, rel_tol, {})
+                            plan.duration, h, k, rel_tol, {}, plan.phases)
         out.append(t)
     return LocalBound(min(2.0 * out[1] - out[0], out[1]), out[0], out[1], n)

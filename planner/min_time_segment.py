@@ -149,8 +149,8 @@ def solve_segment(p: SloshParams, cos_th: float, duration: float, n: int, lim: L
     return float(g[-1, 0] @ x), x
 
 
-def _highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.ndarray, bound: float,
-                 warm: dict | None) -> np.ndarray | None:
+def _highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.ndarray,
+                 bound: float | tuple[np.ndarray, np.ndarray], warm: dict | None) -> np.ndarray | None:
     """min cost x subject to lo <= A x <= hi, |x| <= bound, by HiGHS' dual simplex without presolve (the rows are
     dense), started from the last optimal basis of an LP of the same shape in `warm` (the neighbouring T of the
     root search): a few pivots instead of a cold start. None if not optimal."""
@@ -164,7 +164,10 @@ def _highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.nd
     mat.index_ = np.tile(np.arange(m, dtype=np.int32), n)
     mat.value_ = np.ascontiguousarray(a_rows.T).ravel()
     lp.col_cost_ = np.ascontiguousarray(cost, dtype=float)
-    lp.col_lower_, lp.col_upper_ = np.full(n, -bound), np.full(n, bound)
+    if isinstance(bound, tuple):   # per-column (lower, upper)
+        lp.col_lower_, lp.col_upper_ = (np.ascontiguousarray(b, dtype=float) for b in bound)
+    else:
+        lp.col_lower_, lp.col_upper_ = np.full(n, -bound), np.full(n, bound)
     lp.row_lower_, lp.row_upper_ = lo, hi
     solver = _highs._Highs()
     solver.setOptionValue("output_flag", False)

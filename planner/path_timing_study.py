@@ -19,8 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planner.corrected_profiles import corrected_piecewise_unit
-from planner.min_time_path import PathPlan, Truth, plan_path_min_time, truth
+from planner.min_time_path import PathPlan, Truth, truth
 from planner.min_time_path_bound import kinematic_bound, local_bound
+from planner.min_time_phases import plan_curve
 from planner.min_time_segment import Limits
 from planner.paper_profiles import piecewise_profile
 from planner.path_geometry import AxisMap, PathGeometry
@@ -129,12 +130,14 @@ def comparison(case: CurveCase) -> tuple[list[CurveRow], PathPlan]:
         rows.append(_row(case, name, prof, time.process_time() - t0,
                          f"{what}; largest A found = {a:.4g} m/s^2 (scan + bisection)"))
     t0 = time.process_time()
-    plan = plan_path_min_time(case.params, case.geom, case.limits, case.axes)
+    plan = plan_curve(case.params, case.geom, case.limits, case.axes)
     sec = time.process_time() - t0
+    pinned = "" if plan.phases is None or plan.phases.count == 1 else \
+        f", {plan.phases.count} phases pinned at the curvature steps, shares searched"
     rows.append(_row(case, "ours (min-time, whole path)", plan.profile, sec,
-                     f"LP on the LTV pendulum along the path, {plan.fixed_point_iterations} schedule updates, "
-                     f"{plan.lp_solves} LPs" + ("" if plan.settled else
-                                                 f", not settled (T spread {100 * plan.spread:.2f} %)")))
+                     f"LP on the LTV pendulum along the path{pinned}, {plan.fixed_point_iterations} schedule "
+                     f"updates, {plan.lp_solves} LPs" + ("" if plan.settled else
+                                                         f", not settled (T spread {100 * plan.spread:.2f} %)")))
     kin = kinematic_bound(case.geom, case.limits, case.axes)
     rows.append(CurveRow("kinematic bound", kin.duration, math.nan, math.nan, case.limits.a_max, False, 0.0,
                          "TOPP in (s, s'^2) without slosh or jerk: no plan under these limits is faster"))

@@ -1,10 +1,11 @@
 """Smooth planar paths in the world XZ plane, parametrised by a path coordinate s: X(s), X'(s), X''(s).
 
-Two kinds, the paths a whole-path min-time planner would time (issue #16 item 2, not built yet):
+The paths the whole-path min-time planner times (planner/min_time_path.py):
 * `ArcPolyline`: the paper's straight segments with each corner replaced by a tangent circular arc; the arcs
   share one radius chosen so that their total length is given (the paper's 0.005 m of arcs that its sec. 5.3
   gave "straight-line processing"). Exact unit-speed arclength.
 * `SplineCurve`: a B-spline xz(s) (the GA-IPSO path's `PathCurve`), s its sample arclength (|X'| ~ 1).
+* `Polyline`: the sharp segments themselves, for a plan that stops at each corner.
 Beyond [0, L] both continue along the end tangent (the LP evaluates the geometry on a guessed schedule).
 """
 
@@ -27,6 +28,11 @@ class PlaneCurve:
 
     def start(self) -> np.ndarray:
         return self.geometry(np.zeros(1))[0][0]
+
+    def features(self) -> tuple[np.ndarray, bool] | None:
+        """(cuts, rest): the path coordinates where the curvature jumps, ends included (a planner pins the times
+        it reaches them), and whether the motion must stop there (a sharp corner); None for a smooth curve."""
+        return None
 
 
 @dataclass(frozen=True)
@@ -65,6 +71,10 @@ class ArcPolyline(PlaneCurve):
                 s += arc
         return cls(np.asarray(origin, dtype=float), tuple(pieces), s, radius)
 
+    def features(self) -> tuple[np.ndarray, bool]:
+        """Every line's and arc's start, and the end: the arcs' curvature steps from 0 to 1 / radius there."""
+        return np.array([pc[1] for pc in self.pieces] + [self.length], dtype=float), False
+
     def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = np.asarray(s, dtype=float)
         x, d1, d2 = np.zeros((s.size, 2)), np.zeros((s.size, 2)), np.zeros((s.size, 2))
@@ -83,6 +93,42 @@ class ArcPolyline(PlaneCurve):
             else:
                 x[m] = p0 + np.column_stack([(np.sin(ang) - math.sin(th)) / k, (math.cos(th) - np.cos(ang)) / k])
         return x, d1, d2
+
+
+@dataclass(frozen=True)
+class Polyline(PlaneCurve):
+    """The sharp polyline itself: straight segments, X'' = 0, X' jumps at the corners (a plan must stop there:
+    `min_time_path.Phases(rest=True)` cuts it at `corners`)."""
+
+    origin: np.ndarray
+    lengths: np.ndarray
+    angles: np.ndarray
+    length: float
+
+    @classmethod
+    def build(cls, lengths: Sequence[float], angles: Sequence[float], origin: Sequence[float] = (0.0, 0.0)
+              ) -> Polyline:
+        ln, an = np.asarray(lengths, dtype=float), np.asarray(angles, dtype=float)
+        if ln.shape != an.shape or ln.size < 1 or np.any(ln <= 0):
+            raise ValueError("lengths and angles: need >= 1 segment of positive length, one angle each")
+        return cls(np.asarray(origin, dtype=float), ln, an, float(ln.sum()))
+
+    @property
+    def corners(self) -> np.ndarray:
+        """Path coordinates of the corners (m), ends included."""
+        return np.concatenate([[0.0], np.cumsum(self.lengths)])
+
+    def features(self) -> tuple[np.ndarray, bool]:
+        return self.corners, True
+
+    def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = np.asarray(s, dtype=float)
+        c = self.corners
+        k = np.clip(np.searchsorted(c, s, side="right") - 1, 0, self.lengths.size - 1)
+        u = np.column_stack([np.cos(self.angles), np.sin(self.angles)])
+        starts = self.origin + np.concatenate([[np.zeros(2)], np.cumsum(self.lengths[:, None] * u, axis=0)])[:-1]
+        d1 = u[k]
+        return starts[k] + (s - c[k])[:, None] * d1, d1, np.zeros((s.size, 2))
 
 
 def _arc_offset(th: float, k: float, arc: float) -> np.ndarray:

@@ -122,3 +122,45 @@ def test_axis_map_derivatives_match_finite_differences_of_the_ik() -> None:
     num = (ik(s + eps) - ik(s - eps)) / (2 * eps)
     d1, _ = axes.derivatives(s)
     assert np.max(np.abs(d1 - num)) < 1e-5 * np.max(np.abs(num))
+
+
+def test_pinned_corners_plan_the_segments_jointly_no_slower_than_one_after_another() -> None:
+    """Two segments of the paper's polyline (0.014 m up-left, then 0.016 m nearly level): the greedy segment
+    planner's plan, at rest at the corner, is one the joint LP may choose, so the joint plan with its share of
+    time searched is no slower (to the grids' 0.5 %), and it meets the limits in eq. 18."""
+    from planner.min_time_phases import plan_phased
+    from planner.plane_curve import Polyline
+
+    p, lengths, angles = paper_params(), [0.014, 0.016], [1.954, 0.139]
+    greedy = plan_min_time(p, lengths, angles, LIM)
+    geom = PathGeometry(Polyline.build(lengths, angles), np.zeros(3), name="two segments")
+    shares = np.array([prof.duration for prof in greedy.profiles])
+    joint = plan_phased(p, geom, LIM, geom.curve.features()[0], rest=True, ratios=shares, max_evals=20).plan
+    assert joint.duration <= greedy.duration * 1.005
+    assert joint.truth.peak_phi <= LIM.phi_max and joint.truth.residual <= LIM.phi_res
+    corner_t = joint.phases.ratios[0] * joint.duration
+    s, v, a = joint.profile.evaluate(np.array([corner_t]))
+    assert s[0] == pytest.approx(0.014, abs=1e-9) and abs(v[0]) < 1e-9 and abs(a[0]) < 1e-6   # at rest there
+
+
+def test_a_tight_arc_is_met_on_its_own_steps_and_saves_the_stop() -> None:
+    """The same two segments joined by a 1.49 mm-radius arc (2.7 mm long): with the arc's ends pinned the plan
+    settles, passes the arc no faster than its centripetal limit sqrt(a_max r) allows, meets every limit in an
+    independent simulation (DOP853 through the bench's Trajectory), and beats stopping at the sharp corner."""
+    from planner.min_time_phases import plan_curve
+    from planner.plane_curve import ArcPolyline
+
+    p, lengths, angles = paper_params(), [0.014, 0.016], [1.954, 0.139]
+    geom = PathGeometry(ArcPolyline.build(lengths, angles, 0.0027), np.zeros(3), name="one arc")
+    plan = plan_curve(p, geom, LIM)
+    assert plan.settled and plan.phases.count == 3
+    traj = geom.trajectory(plan.profile, dt=2.5e-4, duration=plan.duration)
+    r = simulate_nonlinear(p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12)
+    assert np.max(np.abs(r.phi)) <= LIM.phi_max
+    assert residual_amplitude(p, r.phi[-1], r.phi_dot[-1]) <= LIM.phi_res * (1 + 1e-3)
+    assert np.max(np.linalg.norm(traj.acceleration, axis=1)) <= LIM.a_max * (1 + 1e-3)
+    _, arc_start, arc_len, *_ = geom.curve.pieces[1]
+    s, v, _ = plan.profile.evaluate(traj.t)
+    in_arc = (s > arc_start) & (s < arc_start + arc_len)
+    assert np.max(v[in_arc]) <= math.sqrt(LIM.a_max * geom.curve.radius) * (1 + 1e-3)
+    assert plan.duration < 0.97 * plan_min_time(p, lengths, angles, LIM).duration

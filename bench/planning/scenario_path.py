@@ -7,7 +7,8 @@ import functools
 
 import numpy as np
 
-from planner.min_time_path import PathPlan, plan_path_min_time
+from planner.min_time_path import PathPlan
+from planner.min_time_phases import plan_curve
 from planner.min_time_segment import Limits
 from planner.path.curve import Path
 from planner.path_geometry import AxisMap, PathGeometry
@@ -63,7 +64,7 @@ def time_curve(geom: PathGeometry, params: SloshParams, lim: Limits, robot, *, d
     """The min-time plan along `geom` (the robot's axes included) as the carried frame's Trajectory.
 
     field: the scenario key that sets the duration, named when the plan does not fit in it."""
-    plan = plan_path_min_time(params, geom, lim, AxisMap.of_robot(robot, geom))
+    plan = plan_curve(params, geom, lim, AxisMap.of_robot(robot, geom))
     need = start_delay + plan.duration
     if need > duration + 1e-9:
         raise ValueError(f"{field} = {duration:g} s: the min-time plan needs start delay + motion = {need:.3f} s")

@@ -90,11 +90,31 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
         traj = polyline_trajectory(sc.path.start, cfg.angles, row.profiles, MARGIN_DT, row.duration + TAIL)
         rows.append(TableRow(case, name, row.duration, row.peak_motion, row.residual, _margin(rig, traj), sec,
                              row.feasible, row.note))
+    rows.append(_joint_polyline(case, sc, cfg, rig))
     sb, sec = _timed(lambda: slosh_lower_bound(p, cfg.lengths, cfg.angles, lim))
     rows.append(TableRow(case, "slosh lower bound", sb.duration, math.nan, math.nan, math.nan, sec, False,
                          "each segment alone from the best corner state (relaxed LP, extrapolated): no "
                          "corner-stopping plan is faster"))
     return rows
+
+
+def _joint_polyline(case: str, sc, cfg, rig) -> TableRow:
+    """The polyline planned as one path with its corners pinned (at rest) and the shares of time searched
+    (`min_time_phases`): all segments in one LP, instead of one after the other."""
+    from planner.min_time_phases import plan_curve
+    from planner.path_geometry import AxisMap, PathGeometry
+    from planner.path_timing_study import CurveCase, _row
+    from planner.plane_curve import Polyline
+
+    start = np.asarray(sc.path.start, dtype=float)
+    geom = PathGeometry(Polyline.build(cfg.lengths, cfg.angles, start[[0, 2]]), np.array([0.0, start[1], 0.0]),
+                        name="polyline")
+    cc = CurveCase(sc.name, cfg.params, geom, cfg.limits, AxisMap.of_robot(rig.robot, geom))
+    plan, sec = _timed(lambda: plan_curve(cc.params, geom, cc.limits, cc.axes))
+    r = _row(cc, "ours (min-time, whole path, corners pinned)", plan.profile, sec,
+             f"one LP over the four segments, at rest at the corners, time shares searched; {plan.lp_solves} LPs")
+    margin = _margin(rig, geom.trajectory(plan.profile, MARGIN_DT, plan.duration + TAIL))
+    return TableRow(case, r.name, r.duration, r.peak, r.residual, margin, sec, r.feasible, r.note)
 
 
 def curve_case(sc):
@@ -159,7 +179,7 @@ def ratios(rows: list[TableRow]) -> dict[str, dict[str, float]]:
     out: dict[str, dict[str, float]] = {}
     for case in dict.fromkeys(r.case for r in rows):
         by = {r.name: r for r in rows if r.case == case}
-        ours = next(r for n, r in by.items() if n.startswith("ours"))
+        ours = min((r for n, r in by.items() if n.startswith("ours") and r.feasible), key=lambda r: r.duration)
         d = {}
         for n, r in by.items():
             if r is not ours and np.isfinite(r.duration) and r.duration > 0:
@@ -191,9 +211,10 @@ def goals(rows: list[TableRow]) -> list[dict]:
         goal("water tank smooth: ours / local slosh bound", o.duration / get(smooth, "local slosh bound").duration,
              1.03)
         goal("water tank smooth: planning CPU s", o.plan_seconds, 1.0)
-    if (o := get(poly, "ours (min-time, per segment)")) is not None:
-        goal("water tank polyline: ours / slosh lower bound", o.duration / get(poly, "slosh lower bound").duration,
-             1.03)
+    for name in ("ours (min-time, per segment)", "ours (min-time, whole path, corners pinned)"):
+        if (o := get(poly, name)) is not None:
+            goal(f"water tank polyline: {name} / slosh lower bound",
+                 o.duration / get(poly, "slosh lower bound").duration, 1.03)
     if (o := get(ladle, "ours (min-time, whole path)")) is not None:
         pp = get(ladle, "paper-piecewise")
         if pp is not None and pp.feasible:
