@@ -23,9 +23,10 @@ iterates turn back), until T settles. Then the plan is checked in the truth: the
 and the nonlinear eq. 18 (RK4), exact |a|, the axes' rates; a limit class exceeded is replanned with its limit
 scaled down by the excess (as `min_time`). Whatever is returned met the truth.
 Where it works and where not (measured, docs/slosh_and_timing.md): on the GA-IPSO spline (curvature < 3 1/m) it
-settles in 4-11 updates within ~1 % of its local bound; on the polyline with 1.5 mm arcs it does not settle (the
-plan meets a tight arc a little before or after its nominal does, and the arc's speed cap and its centripetal
-acceleration then fall on the wrong steps), and the budget it needs makes it slower than stopping at the corners.
+settles in 4-11 updates within ~1 % of its local bound; where the curvature jumps (1.5 mm arcs) a free schedule
+does not settle (the plan meets the arc a little before or after its nominal does, and the arc's speed cap and
+its centripetal acceleration fall on the wrong steps): there `Phases` pins the time each cut is reached, and
+`min_time_phases` searches those times.
 """
 
 from __future__ import annotations

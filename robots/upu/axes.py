@@ -7,8 +7,9 @@ from robots.axes import AxisLimits
 from robots.upu.geometry import ACTUATORS, STROKE
 
 # Bench choices, not datasheets (the paper names no actuators): a heavy-load electric cylinder (roller screw)
-# moves at up to ~0.5 m/s with ~0.5 g; the leg-4 base motor at 1 rad/s and 10 rad/s^2. The pouring plan at
-# 0.5 m/s^2 path acceleration asks 0.19 m/s, 0.48 m/s^2 and 0.28 rad/s, 0.60 rad/s^2 (about 40 % / 10 %).
+# moves at up to ~0.5 m/s with ~0.5 g; the leg-4 base motor at 1 rad/s and 10 rad/s^2. The pouring task's
+# min-time plan, which has them as limits, asks 0.35 m/s, 3.7 m/s^2 and 0.66 rad/s, 7.1 rad/s^2 (~70 %); the unit
+# profile at 0.5 m/s^2 path acceleration asked 0.19 m/s, 0.48 m/s^2 and 0.28 rad/s, 0.60 rad/s^2.
 PRISMATIC_MAX_VELOCITY = 0.5       # m/s
 PRISMATIC_MAX_ACCELERATION = 5.0   # m/s^2
 REVOLUTE_MAX_VELOCITY = 1.0        # rad/s
