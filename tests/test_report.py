@@ -48,3 +48,16 @@ def test_not_a_run_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["report", str(d)]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("bench report: ") and len(err.splitlines()) == 1
+
+
+def test_a_min_time_plans_own_figures_are_rows_and_absent_ones_dashes() -> None:
+    """The nested min_time_plan figures of one run appear in its column; a run timed otherwise shows a dash."""
+    from bench.review.report_table import render
+
+    timed = {"robot": "upu", "timing_method": "min_time", "motion_time_s": 0.765,
+             "min_time_plan": {"peak_phi_rad": 0.0796, "residual_phi_rad": 0.076}}
+    other = {"robot": "arm", "timing_method": "paper_piecewise", "min_time_plan": None}
+    lines = {ln.split(" | ")[0].strip("| "): ln for ln in render([("a", timed), ("b", other)]).splitlines()}
+    assert lines["peak phi, the min-time plan in its own model (eq. 18) [rad]"].endswith("| 0.0796 | — |")
+    assert lines["motion time [s]"].endswith("| 0.765 | — |")
+    assert lines["timing"].endswith("| min_time | paper_piecewise |")

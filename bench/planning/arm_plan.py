@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from planner.trajectory import Trajectory
 from robots.arm.container import ContainerGeometry
 from robots.arm.robot import ArmRobot
 from scenarios import Scenario
+
+if TYPE_CHECKING:  # the whole-path planner is imported for curved paths only (container_motion)
+    from planner.min_time_path import PathPlan
 
 
 def container_geometry(sc: Scenario) -> ContainerGeometry:
@@ -32,13 +36,14 @@ class ArmPlan:
     control_t: np.ndarray       # (M,) s: control cycle times
     q: np.ndarray               # (M, 6) rad: joint setpoints at the control cycles
     container: ContainerGeometry
+    timing: PathPlan | None = None  # the whole-path min-time plan of a curved path, None for the polyline
 
 
-def container_motion(sc: Scenario, robot: ArmRobot) -> Trajectory:
+def container_motion(sc: Scenario, robot: ArmRobot) -> tuple[Trajectory, PathPlan | None]:
     """The container's planned motion: the polyline timed segment by segment ([timing].method), or a curved path
     (arcs, the GA-IPSO path) timed as a whole by the min-time planner with the arm's joint limits."""
     if not sc.path.curved:
-        return plan_timing(sc)
+        return plan_timing(sc), None
     # the whole-path planner (scipy's HiGHS) is imported for curved paths only: a polyline run never loads it
     from bench.planning.scenario_path import arm_geometry, time_curve
     from planner.min_time_segment import Limits
@@ -46,16 +51,16 @@ def container_motion(sc: Scenario, robot: ArmRobot) -> Trajectory:
     geom = arm_geometry(sc)
     t = sc.timing
     lim = Limits(t.a_max, t.j_max, t.phi_max, t.phi_res)
-    traj, _ = time_curve(geom, slosh_params(sc), lim, robot, dt=sc.bench.physics_dt, duration=sc.meta.duration,
-                         start_delay=t.start_delay, field="scenario.duration")
-    return traj
+    return time_curve(geom, slosh_params(sc), lim, robot, dt=sc.bench.physics_dt, duration=sc.meta.duration,
+                      start_delay=t.start_delay, field="scenario.duration")
 
 
 def plan_arm(sc: Scenario, robot: ArmRobot | None = None) -> ArmPlan:
     """Plan the container motion ([timing]), at [bench] speed_scale of its speed, and turn it into joint
     setpoints, one per control cycle."""
     robot = robot or arm_robot(sc)
-    traj = time_scaled(container_motion(sc, robot), sc.bench.speed_scale)
+    motion, timing = container_motion(sc, robot)
+    traj = time_scaled(motion, sc.bench.speed_scale)
     idx = np.arange(0, len(traj.t), sc.bench.steps_per_control)
     q = robot.joint_stream(traj.t[idx], traj.position[idx], traj.tilt[idx])
-    return ArmPlan(trajectory=traj, control_t=traj.t[idx], q=q, container=robot.container)
+    return ArmPlan(trajectory=traj, control_t=traj.t[idx], q=q, container=robot.container, timing=timing)

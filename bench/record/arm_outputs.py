@@ -9,6 +9,7 @@ import numpy as np
 
 from bench.estimates.slosh_estimates import slosh_labels
 from bench.record.arm_recording import VIEW_NAMES, record_arm_run
+from bench.record.timing_summary import min_time_summary
 from bench.rigs.arm import ArmRun
 from robots.arm.ur5e import UR5E
 
@@ -39,6 +40,8 @@ def summary(run: ArmRun, wall_time: float) -> dict:
         "peak_phi_true_rad": slosh["true"]["peak"],
         "residual_phi_true_rad": slosh["true"]["residual"],
         "timing_method": sc.timing.method,
+        "motion_time_s": run.plan.trajectory.arrival - run.plan.trajectory.motion_start,
+        "min_time_plan": min_time_summary(run.plan.timing),
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
         "review": {"root_frame": "base_link", "carried_frame": "container",
                    "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],

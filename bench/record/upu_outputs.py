@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.ladle_slosh import ladle_mode_params
+from bench.record.timing_summary import min_time_summary
 from bench.record.upu_recording import VIEW_NAMES, record_upu_run
 from bench.rigs.upu import UpuRun
 from planner.slosh.params import cylinder_omega, paper_params
@@ -43,20 +44,6 @@ def write_actuator_csv(path: Path, run: UpuRun) -> None:
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
-def _min_time(run: UpuRun) -> dict | None:
-    """The min-time plan's own figures (ladle's pendulum, eq. 18 on the planned motion), None for a unit profile."""
-    plan, lm = run.plan.timing, run.scenario.ladle
-    if plan is None:
-        return None
-    tr = plan.truth
-    return {"duration_s": plan.duration, "model": "eq. 18 (consistent), the ladle's first mode, planned motion",
-            "peak_phi_rad": tr.peak_phi, "residual_phi_rad": tr.residual, "peak_acceleration_m_s2": tr.peak_acc,
-            "axis_speed_use": tr.axis_speed, "axis_acceleration_use": tr.axis_acc,
-            "limits": {"phi_max_rad": lm.phi_max, "phi_res_rad": lm.phi_res, "a_max_m_s2": lm.a_max,
-                       "j_max_m_s3": lm.j_max},
-            "lp_solves": plan.lp_solves, "schedule_updates": plan.fixed_point_iterations, "settled": plan.settled}
-
-
 def summary(run: UpuRun, wall_time: float) -> dict:
     sc, log, traj, lm = run.scenario, run.log, run.plan.trajectory, run.scenario.ladle
     slosh = run.slosh.peaks(traj.arrival)
@@ -76,7 +63,7 @@ def summary(run: UpuRun, wall_time: float) -> dict:
         "peak_path_acceleration_m_s2": (lm.peak_path_acceleration if run.plan.timing is None
                                         else float(np.max(np.abs(run.plan.timing.profile.evaluate(
                                             np.linspace(0.0, run.plan.timing.duration, 2001))[2])))),
-        "min_time_plan": _min_time(run),
+        "min_time_plan": min_time_summary(run.plan.timing),
         "path": {"method": sc.path_plan.method, "seed": sc.path_plan.seed, "length_m": run.plan.path.length,
                  "iterations": run.plan.path_iterations, "cpu_time_s": run.plan.path_cpu_s,
                  "tilt_range_rad": [float(run.plan.path.tilt.min()), float(run.plan.path.tilt.max())],

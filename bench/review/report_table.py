@@ -14,7 +14,11 @@ HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
     ("--set", "overrides", 1.0, ""),
     ("cycles", "cycles", 1.0, ""),
     ("simulated", "duration_s", 1.0, "s"),
+    ("timing", "timing_method", 1.0, ""),
     ("planned arrival", "arrival_s", 1.0, "s"),
+    ("motion time", "motion_time_s", 1.0, "s"),
+    ("peak phi, the min-time plan in its own model (eq. 18)", "min_time_plan.peak_phi_rad", 1.0, "rad"),
+    ("residual phi, the min-time plan in its own model (eq. 18)", "min_time_plan.residual_phi_rad", 1.0, "rad"),
     ("peak tracking error, carried frame (PyBullet)", "peak_container_error_m", 1e3, "mm"),
     ("final tracking error, carried frame (PyBullet)", "final_container_error_m", 1e3, "mm"),
 )
@@ -70,6 +74,10 @@ def _verdict(s: dict[str, Any]) -> str:
 
 
 def _special(key: str, s: dict[str, Any]) -> Any:
+    if "." in key:                      # a nested figure: "section.key"
+        head, rest = key.split(".", 1)
+        inner = s.get(head)
+        return _special(rest, inner) if isinstance(inner, dict) else None
     if key == "overrides":
         return " ".join(s.get("overrides") or []) or None
     if key == "real_time_factor" and s.get("options", {}).get("realtime"):
