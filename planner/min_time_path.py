@@ -46,14 +46,14 @@ from planner.slosh.nonlinear import simulate_nonlinear
 from planner.slosh.params import SloshParams
 from planner.slosh.path import segment_grid
 
-FIXED_POINT_ITER = 20   # nominal updates per round at most (they settle in 3-6)
+FIXED_POINT_ITER = 20   # nominal updates per round at most (4-11 on the GA-IPSO path; pinned cuts 10-20)
 CHECK_ROUNDS = 6        # truth check / budget shrink rounds at most
 SAFETY = 5e-4           # relative room the truth check must leave
-DIRECTIONS = 8          # fixed directions of the acceleration polygon (plus the tangent)
+DIRECTIONS = 8          # directions of the acceleration polygon in the tangent-normal frame (a 16-gon)
 SUB = 3                 # fine steps per jerk interval
 RELAX = 0.25            # damped nominal update once the iterates turn back (a sharp path's oscillate undamped)
-CAP_WINDOW = 1e-3       # m: the curvature speed cap holds for the worst curvature this close to s0 (the plan
-#                         passes a tight arc within ~1 mm of where its nominal does; undamped it speeds into it)
+CAP_WINDOW = 1e-3       # m: the curvature speed cap holds for the worst curvature this close to s0 (a free
+#                         schedule meets a tight arc up to ~1 mm from where its nominal does)
 MIN_PHASE_INTERVALS = 4  # jerk intervals per phase at least
 W2_FLOOR = 0.1          # of w_n^2: the least stiffness the LP's pendulum is given on a nominal schedule
 
