@@ -124,6 +124,9 @@ def comparison(case: CurveCase) -> tuple[list[CurveRow], PathPlan]:
         rows.append(_row(case, "paper-piecewise (stated)", prof, time.process_time() - t0,
                          f"corrected unit profile at the stated {case.stated_acceleration:g} m/s^2 "
                          f"({case.stated_source}), not searched"))
+    else:
+        rows.append(_row(case, "paper-piecewise (stated)", None, 0.0, "none stated: the paper's stage "
+                         "accelerations are one per straight segment, and this path is timed as a whole"))
     for name, (make, what) in families(case).items():
         t0 = time.process_time()
         prof, a = search(case, make)
