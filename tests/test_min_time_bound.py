@@ -40,3 +40,26 @@ def test_no_feasible_plan_beats_the_bound_segment_by_segment() -> None:
     for prof, seg in zip(plan.profiles, bound.segments, strict=True):
         assert prof.duration >= seg.extrapolated and seg.duration >= seg.duration_check * (1 - 1e-3)
     assert plan.duration >= bound.duration >= plan.lower_bound
+
+
+def test_the_paired_bound_lies_between_the_slosh_free_time_and_a_real_plan() -> None:
+    """Two level segments, 0.05 m out and 0.03 m back (a 180 deg corner): level, eq. 18's stiffness is eq. 19's,
+    so the joint plan (corner pinned at rest, share searched, checked in eq. 18) is a plan of the bound's own
+    model; the pair bound (the corner exact, extrapolated over the jerk grid) may not exceed it, nor be below
+    the slosh-free Ruckig times."""
+    import math
+
+    import numpy as np
+
+    from planner.min_time_pair_bound import pair_bound
+    from planner.min_time_phases import plan_phased
+    from planner.path_geometry import PathGeometry
+    from planner.plane_curve import Polyline
+
+    p, lim = paper_params(), Limits(1.39, 52.3, 0.08, 0.04)
+    lengths, angles = [0.05, 0.03], [0.0, math.pi]
+    geom = PathGeometry(Polyline.build(lengths, angles), np.zeros(3), name="out and back")
+    plan = plan_phased(p, geom, lim, geom.curve.features()[0], rest=True, max_evals=20).plan
+    bound = pair_bound(p, (0.05, 0.0), (0.03, math.pi), lim, 0.0, lim.phi_res, n=16)
+    ruckig = sum(ruckig_profile(x, lim.a_max, lim.j_max).duration for x in lengths)
+    assert ruckig <= bound.duration <= plan.duration * (1 + 1e-3)

@@ -26,6 +26,7 @@ from planner.trajectory import Trajectory
 CASES = (("water tank (polyline)", "water_tank"), ("water tank (arcs)", "water_tank_arcs"),
          ("water tank (smooth)", "water_tank_smooth"), ("ladle (GA-IPSO path)", "pouring"))
 TAIL = 2.0          # s of free slosh after arrival in the spill margin
+PAIR_N = 24         # jerk intervals per segment of the paired bound (and 2x; ~13 s for the water tank)
 MARGIN_DT = 1e-3    # s: the margin's trajectory grid
 
 
@@ -61,6 +62,7 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     from planner.corrected_profiles import corrected_piecewise_unit
     from planner.min_time import plan_min_time
     from planner.min_time_bound import slosh_lower_bound
+    from planner.min_time_pair_bound import paired_slosh_bound
     from planner.paper_profiles import piecewise_profile
     from planner.ruckig_baseline import ruckig_limits_factory
     from planner.shapers import shaped_factory
@@ -95,6 +97,11 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     rows.append(TableRow(case, "slosh lower bound", sb.duration, math.nan, math.nan, math.nan, sec, False,
                          "each segment alone from the best corner state (relaxed LP, extrapolated): no "
                          "corner-stopping plan is faster"))
+    (pb, pairs), sec = _timed(lambda: paired_slosh_bound(p, cfg.lengths, cfg.angles, lim, n=PAIR_N))
+    parts = " + ".join(f"{x.duration:.4f}" for x in pairs)
+    rows.append(TableRow(case, "paired slosh bound", pb, math.nan, math.nan, math.nan, sec, False,
+                         "segments (1, 2) and (3, 4) in pairs, their inner corner exact, the corner between the "
+                         f"pairs relaxed (eq. 19, N = {PAIR_N} and {2 * PAIR_N}, extrapolated): {parts} s"))
     return rows
 
 
@@ -213,8 +220,9 @@ def goals(rows: list[TableRow]) -> list[dict]:
         goal("water tank smooth: planning CPU s", o.plan_seconds, 1.0)
     for name in ("ours (min-time, per segment)", "ours (min-time, whole path, corners pinned)"):
         if (o := get(poly, name)) is not None:
-            goal(f"water tank polyline: {name} / slosh lower bound",
-                 o.duration / get(poly, "slosh lower bound").duration, 1.03)
+            for bound in ("slosh lower bound", "paired slosh bound"):
+                if (b := get(poly, bound)) is not None:
+                    goal(f"water tank polyline: {name} / {bound}", o.duration / b.duration, 1.03)
     if (o := get(ladle, "ours (min-time, whole path)")) is not None:
         pp = get(ladle, "paper-piecewise")
         if pp is not None and pp.feasible:
