@@ -2,9 +2,10 @@
 
 `python benchmarks/polyline_joint.py`: the water tank's four segments (paper envelope, phi 0.08 / 0.08 rad, the
 paper's pendulum) planned as one path at rest at the corners (`min_time_phases.plan_phased`) from two starting
-shares (the greedy segment planner's durations, the kinematic bound's), the LP optimum at the found shares
-extrapolated to N -> inf (`local_bound`), a plan on a grid twice as fine, and the corner-stopping slosh bound.
-Prints one line per figure (~60 s).
+shares (the greedy segment planner's durations, the kinematic bound's), 41 random shares around the bound's
+proportions on the same nominal, the LP optimum at the found shares extrapolated to N -> inf (`local_bound`), a
+plan on a grid twice as fine, and the corner-stopping slosh bounds (per segment, paired). One line per figure
+(~90 s).
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ import numpy as np
 
 from planner.min_time import plan_min_time
 from planner.min_time_bound import slosh_lower_bound
-from planner.min_time_path import plan_path_min_time
-from planner.min_time_path_bound import local_bound
+from planner.min_time_pair_bound import paired_slosh_bound
+from planner.min_time_path import _shortest, plan_path_min_time
+from planner.min_time_path_bound import kinematic_bound, local_bound
 from planner.min_time_phases import plan_phased
 from planner.min_time_segment import Limits
 from planner.path_geometry import PathGeometry
@@ -41,12 +43,24 @@ def main() -> None:
         print(f"joint plan from the {label}: {r.plan.duration:.4f} s, shares {np.round(r.plan.phases.ratios, 4)}, "
               f"{r.evaluations} root-finds, {time.process_time() - t0:.1f} s CPU")
         best = r.plan if best is None or r.plan.duration < best.duration else best
+    kb = kinematic_bound(geom, lim, rest_at=geom.curve.features()[0][1:-1])
+    rng, better = np.random.default_rng(0), 0
+    props = np.array([0.3815, 0.144, 0.199, 0.275])
+    for r in [props] + [rng.dirichlet(props * 40) for _ in range(40)]:
+        try:
+            t = _shortest(p, geom, None, lim, best.budget, lim.phi_res, best.nominal, kb.duration, best.duration,
+                          0.02, 72, 2e-3, {}, best.phases.with_ratios(r))[0]
+        except RuntimeError:
+            continue
+        better += t < best.duration * (1 - 1e-4)
+    print(f"41 random shares on the same nominal: {better} shorter than the searched ones")
     loc = local_bound(p, geom, lim, best)
     fine = plan_path_min_time(p, geom, lim, phases=best.phases, nominal=best.nominal, n_max=144, h_target=0.01)
     print(f"LP optimum at those shares: {loc.coarse:.4f} s (N = {loc.n}), {loc.fine:.4f} s (2N), extrapolated "
           f"{loc.duration:.4f} s; a plan on the finer grid: {fine.duration:.4f} s")
-    print(f"joint / slosh bound = {best.duration / bound:.4f}; at-shares optimum / slosh bound = "
-          f"{loc.duration / bound:.4f}")
+    paired, _ = paired_slosh_bound(p, LENGTHS, ANGLES, lim, n=24)
+    print(f"paired slosh bound {paired:.4f} s; joint / slosh bound = {best.duration / bound:.4f}, / paired = "
+          f"{best.duration / paired:.4f}; at-shares optimum / paired = {loc.duration / paired:.4f}")
 
 
 if __name__ == "__main__":
