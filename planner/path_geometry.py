@@ -14,7 +14,6 @@ differentiates it in s by an interpolating quintic spline: q'(s), q''(s) for the
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -126,20 +125,12 @@ class AxisMap:
 
 def straight_geometry(length: float, angle: float, origin=(0.0, 0.0, 0.0)) -> PathGeometry:
     """One straight segment at theta_a from +x toward +z: the whole-path planner's degenerate case."""
-    return PathGeometry(_Line(float(length), float(angle)), np.asarray(origin, float), name="line")
+    from planner.plane_curve import Polyline
+
+    return PathGeometry(Polyline.build([length], [angle]), np.asarray(origin, float), name="line")
 
 
 def _vec(xz: np.ndarray) -> np.ndarray:
+    """(n, 3) world vectors of (n, 2) vectors in the path's XZ plane."""
     xz = np.atleast_2d(xz)
     return np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
-
-
-@dataclass(frozen=True)
-class _Line(PlaneCurve):
-    length: float
-    angle: float
-
-    def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        s = np.asarray(s, dtype=float)
-        u = np.array([math.cos(self.angle), math.sin(self.angle)])
-        return s[:, None] * u, np.tile(u, (s.size, 1)), np.zeros((s.size, 2))

@@ -19,8 +19,6 @@ from planner.min_time_path import plan_path_min_time
 from planner.min_time_path_bound import kinematic_bound, local_bound
 from planner.min_time_segment import Limits
 from planner.path_geometry import AxisMap, PathGeometry, straight_geometry
-from planner.path_timing import PathCurve
-from planner.plane_curve import SplineCurve
 from planner.slosh.excitation import Excitation
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.nonlinear import simulate_nonlinear
@@ -32,11 +30,9 @@ LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)
 
 def tilted_arc() -> PathGeometry:
     """The 0.3 m-radius arc of the path-timing tests (0.2 m, tilt 20 -> 10 deg) as the ladle's tilt centre."""
-    curve = PathCurve.from_path(arc_path(), tilt_degree=5)
-    poly = curve.tilt.poly
-    d1, d2 = poly.deriv(1), poly.deriv(2)
-    return PathGeometry(SplineCurve(curve.spline, curve.length, np.zeros(2)), np.zeros(3),
-                        lambda s: (poly(s), d1(s), d2(s)), name="tilted arc")
+    from bench.planning.scenario_path import tilted_geometry
+
+    return tilted_geometry(arc_path(), 5, name="tilted arc")
 
 
 def test_on_one_straight_segment_it_finds_the_segment_planner_s_time() -> None:
