@@ -116,17 +116,29 @@ def segment_bound(p: SloshParams, length: float, th: float, lim: Limits, start_r
         d = reach(p, cos_th, t, n, lim, start_radius, end_radius, schedule=schedule)
         return not math.isnan(d) and d >= length
 
+    bracket = feasible_bracket(ok, lo, rel_tol)
+    if bracket is None:
+        raise RuntimeError(f"segment of {length} m at {th:.3f} rad: nothing reaches it within {LIMIT_S:g} s")
+    return bracket[1]
+
+
+LIMIT_S = 60.0   # s: a duration search gives up beyond this
+
+
+def feasible_bracket(ok, lo: float, rel_tol: float) -> tuple[float, float] | None:
+    """(last infeasible, first feasible) duration to rel_tol for a monotone test `ok`, searched from `lo` up
+    ((lo, lo) if lo already is); None if nothing up to LIMIT_S is."""
     if ok(lo):
-        return lo
+        return lo, lo
     hi = 1.5 * lo
     while not ok(hi):
         lo, hi = hi, 1.5 * hi
-        if hi > 60.0:
-            raise RuntimeError(f"segment of {length} m at {th:.3f} rad: nothing reaches it within 60 s")
+        if hi > LIMIT_S:
+            return None
     while hi / lo - 1.0 > rel_tol:
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if ok(mid) else (mid, hi)
-    return hi
+    return lo, hi
 
 
 def slosh_lower_bound(p: SloshParams, lengths: Sequence[float], angles: Sequence[float], lim: Limits,

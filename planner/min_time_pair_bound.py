@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
-from planner.min_time_bound import _start_responses, segment_bound
+from planner.min_time_bound import _start_responses, feasible_bracket, segment_bound
 from planner.min_time_segment import Limits, SegmentLP, octagon_rows
 from planner.ruckig_baseline import ruckig_profile
 from planner.slosh.params import SloshParams
@@ -88,18 +88,8 @@ def _least_tb(p, seg_a, seg_b, t_a, n, lim, start_radius, end_radius, phi_max, t
         d = pair_reach(p, seg_a, seg_b, t_a, t, n, lim, start_radius, end_radius, phi_max)
         return not math.isnan(d) and d >= seg_b[0]
 
-    lo = t_lo * (1.0 - 1e-9)
-    if ok(lo):
-        return lo
-    hi = 1.5 * lo
-    while not ok(hi):
-        lo, hi = hi, 1.5 * hi
-        if hi > 60.0:
-            return math.inf          # A at this t_a leaves nothing B can finish: (t_a, any t_b) infeasible
-    while hi / lo - 1.0 > rel_tol:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if ok(mid) else (mid, hi)
-    return lo
+    bracket = feasible_bracket(ok, t_lo * (1.0 - 1e-9), rel_tol)
+    return math.inf if bracket is None else bracket[0]   # inf: A at this t_a leaves nothing B can finish
 
 
 @dataclass(frozen=True)
