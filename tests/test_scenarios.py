@@ -66,6 +66,9 @@ def test_hash_changes_with_content() -> None:
      'source = "path_plan"', "[path_plan]: missing section (path.source = 'path_plan' plans the path)"),
     ("segment_angles = [1.221, 1.954, 0.139, 0.872]", "segment_angles = [1.221, 1.954, 0.139, 0.872]\n"
      "corner_arcs = 120.0", "path.corner_arcs = 120.0 mm: must be in [0, 100]"),
+    ("segment_angles = [1.221, 1.954, 0.139, 0.872]", "segment_angles = [1.221, 1.954, 0.139, 0.872]\n"
+     'corner_arcs = 5.0\nsource = "path_plan"',
+     "path.corner_arcs = 5.0 mm: applies to the segment polyline only: must be 0 with source = 'path_plan'"),
 ])
 def test_errors_name_file_key_value_and_range(old: str, new: str, message: str) -> None:
     assert old in WATER
