@@ -23,10 +23,16 @@ def test_base_node_402_enables_a_drive_on_the_eds_defaults() -> None:
     with drive_and_master() as (net, node, rack, cap):
         node.setup_402_state_machine(read_pdos=True)          # the drive's PDO configuration, read over SDO
         assert [(node.tpdo[n].enabled, node.tpdo[n].trans_type) for n in (1, 2)] == [(True, 0xFF)] * 2
+        tpdo1 = node.tpdo[1]
+        before = tpdo1.timestamp
+        cap.drain()                                            # from here on: every frame NMT start causes
         node.nmt.state = "OPERATIONAL"
-        cap.drain()
         net.sync.start(PERIOD)
-        assert node.tpdo[1].wait_for_reception(2.0) is not None, "event-driven: the first TPDO after NMT start"
+        # the TPDO that NMT start triggers is sent once and may come before anyone waits (wait_for_reception
+        # waits for the next one: under load it missed it), so wait for its timestamp to change
+        with tpdo1.receive_condition:
+            got = tpdo1.receive_condition.wait_for(lambda: tpdo1.timestamp != before, 2.0)
+        assert got, "event-driven: the first TPDO after NMT start"
         node.state = "OPERATION ENABLED"
         assert node.state == "OPERATION ENABLED"
         time.sleep(10 * PERIOD)
