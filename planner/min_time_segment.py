@@ -155,24 +155,19 @@ def _highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.nd
     dense), started from the last optimal basis of an LP of the same shape in `warm` (the neighbouring T of the
     root search): a few pivots instead of a cold start. None if not optimal."""
     m, n = a_rows.shape
-    lp = _highs.HighsLp()
-    lp.num_col_, lp.num_row_ = n, m
-    mat = lp.a_matrix_
-    mat.num_col_, mat.num_row_ = n, m
-    mat.format_ = _highs.MatrixFormat.kColwise
-    mat.start_ = np.arange(0, m * n + 1, m, dtype=np.int32)
-    mat.index_ = np.tile(np.arange(m, dtype=np.int32), n)
-    mat.value_ = np.ascontiguousarray(a_rows.T).ravel()
-    lp.col_cost_ = np.ascontiguousarray(cost, dtype=float)
     if isinstance(bound, tuple):   # per-column (lower, upper)
-        lp.col_lower_, lp.col_upper_ = (np.ascontiguousarray(b, dtype=float) for b in bound)
+        col_lo, col_hi = (np.ascontiguousarray(b, dtype=float) for b in bound)
     else:
-        lp.col_lower_, lp.col_upper_ = np.full(n, -bound), np.full(n, bound)
-    lp.row_lower_, lp.row_upper_ = lo, hi
+        col_lo, col_hi = np.full(n, -bound), np.full(n, bound)
     solver = _highs._Highs()
     solver.setOptionValue("output_flag", False)
     solver.setOptionValue("presolve", "off")
-    solver.passModel(lp)
+    # the arrays go in as numpy buffers (a HighsLp's fields are copied element by element: ~5 ms per LP here)
+    solver.passModel(n, m, m * n, int(_highs.MatrixFormat.kColwise), int(_highs.ObjSense.kMinimize), 0.0,
+                     np.ascontiguousarray(cost, dtype=float), col_lo, col_hi, np.ascontiguousarray(lo, dtype=float),
+                     np.ascontiguousarray(hi, dtype=float), np.arange(0, m * n + 1, m, dtype=np.int32),
+                     np.tile(np.arange(m, dtype=np.int32), n), np.ascontiguousarray(a_rows.T).ravel(),
+                     np.zeros(n, dtype=np.int32))
     key = (m, n)
     if warm is not None and key in warm:
         solver.setBasis(warm[key])
