@@ -242,7 +242,10 @@ def test_a_cut_log_is_reviewed_as_far_as_it_goes_and_named(can_run, tmp_path, ca
     _rewrite(can_run / "bus.log", whole, lambda m: True)
     cut = tmp_path / f"cut{suffix}"
     data = whole.read_bytes()
-    cut.write_bytes(data[: len(data) // 2 + 7])
+    at = len(data) // 2
+    if suffix == ".log":   # 7 bytes into a line: the midpoint itself could fall 7 bytes before a line's end
+        at = data.index(b"\n", at) + 1
+    cut.write_bytes(data[: at + 7])
     shutil.copy(whole.with_name("whole.layout.json"), cut.with_name("cut.layout.json"))
     code = main(["review", str(cut), "--out", str(tmp_path / "out")])
     out = capsys.readouterr().out
