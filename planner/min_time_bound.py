@@ -79,13 +79,20 @@ def _start_responses(p: SloshParams, cos_th: float, duration: float, m: int,
     return out
 
 
+def segment_responses(p: SloshParams, cos_th: float, duration: float, n: int, sub: int = 3,
+                      schedule: Schedule | None = None) -> np.ndarray:
+    """(M+1, 5, n + 2): the fine-grid state's response to a unit jerk on each of the n intervals, then to a unit
+    start phi and a unit start phi'."""
+    lp = SegmentLP.build(p, cos_th, duration, n, sub, (0.0, 0.0), schedule)
+    return np.concatenate([lp.gain, _start_responses(p, cos_th, duration, n * sub, schedule)], axis=2)
+
+
 def reach(p: SloshParams, cos_th: float, duration: float, n: int, lim: Limits, start_radius: float,
           end_radius: float, sub: int = 3, schedule: Schedule | None = None) -> float:
     """The farthest distance reachable in `duration` under the relaxed constraints (nan if none is feasible).
 
     Variables: the n jerks and the start slosh state (phi0, phi0'); the response is linear in all of them."""
-    lp = SegmentLP.build(p, cos_th, duration, n, sub, (0.0, 0.0), schedule)
-    g = np.concatenate([lp.gain, _start_responses(p, cos_th, duration, n * sub, schedule)], axis=2)  # (M+1, 5, n+2)
+    g = segment_responses(p, cos_th, duration, n, sub, schedule)
     knots = g[::sub]
     rows = octagon_rows(p)
     a_ub = np.vstack([g[1:, 3], -g[1:, 3], knots[1:, 2], -knots[1:, 2], knots[1:, 1], -knots[1:, 1],

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
-from planner.min_time_bound import _start_responses, feasible_bracket, segment_bound
-from planner.min_time_segment import Limits, SegmentLP, octagon_rows
+from planner.min_time_bound import feasible_bracket, segment_bound, segment_responses
+from planner.min_time_segment import Limits, octagon_rows
 from planner.ruckig_baseline import ruckig_profile
 from planner.slosh.params import SloshParams
 
@@ -36,20 +36,14 @@ GRID = 12           # T_A values per pair
 SPAN = 1.6          # the searched T_A range: [T_A,min, SPAN T_A,min]
 
 
-def _maps(p: SloshParams, th: float, duration: float, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """(gain (M+1, 5, n) to the jerks, start response (M+1, 5, 2)) of one segment in eq. 19."""
-    lp = SegmentLP.build(p, math.cos(th), duration, n, SUB, (0.0, 0.0))
-    return lp.gain, _start_responses(p, math.cos(th), duration, n * SUB, None)
-
-
 def pair_reach(p: SloshParams, seg_a: tuple[float, float], seg_b: tuple[float, float], t_a: float, t_b: float,
                n: int, lim: Limits, start_radius: float, end_radius: float, phi_max: float) -> float:
     """How far B gets in t_b when A first covers its whole length in t_a (nan if A cannot): the pair's LP.
 
     Variables: A's jerks, A's start state (free in its disk, or rest), B's jerks; B starts where A ends."""
     (len_a, th_a), (_, th_b) = seg_a, seg_b
-    ga, sa = _maps(p, th_a, t_a, n)
-    gb, sb = _maps(p, th_b, t_b, n)
+    ra, rb = (segment_responses(p, math.cos(th), t, n, SUB) for th, t in ((th_a, t_a), (th_b, t_b)))
+    ga, sa, gb, sb = ra[:, :, :n], ra[:, :, n:], rb[:, :, :n], rb[:, :, n:]
     nv = 2 * n + 2                                   # [uA (n), x0A (2), uB (n)]
     end_a = np.concatenate([ga[-1], sa[-1]], axis=1)  # (5, n + 2): A's end state
     ga_full = np.zeros((ga.shape[0], 5, nv))

@@ -38,7 +38,7 @@ import numpy as np
 
 from planner.jerk_profile import PiecewiseJerkProfile
 from planner.min_time_ltv import jerk_steps
-from planner.min_time_segment import Limits, _highs_solve, _octagon
+from planner.min_time_segment import Limits, _highs_solve, _octagon, illinois
 from planner.path_geometry import AxisMap, PathGeometry
 from planner.slosh.excitation import Excitation
 from planner.slosh.metrics import residual_amplitude
@@ -171,8 +171,6 @@ class Truth:
     peak_speed: float      # m/s: max path speed
     axis_speed: float      # max |q_dot| / qd_max over the axes (0 without axes)
     axis_acc: float        # max |q_ddot| / qdd_max
-    t: np.ndarray = field(repr=False)
-    phi: np.ndarray = field(repr=False)
 
     def excess(self, lim: Limits) -> Budget:
         """Each limit class's ratio to its limit (> 1: exceeded)."""
@@ -324,10 +322,10 @@ class PathLP:
         return _highs_solve(self.rows, self.lo, self.hi, cost, (lower, upper), warm)
 
 
-def _window_max(geom: PathGeometry, s0: np.ndarray, half: float, samples: int = 8001) -> np.ndarray:
-    """The largest curvature within `half` of each s0 (on a dense grid of the path)."""
-    grid = np.linspace(0.0, geom.length, samples)
-    kap = geom.curvature(grid)
+def _window_max(geom: PathGeometry, s0: np.ndarray, half: float) -> np.ndarray:
+    """The largest curvature within `half` of each s0 (on the path's dense curvature grid)."""
+    grid, kap = geom.curvature_grid
+    samples = grid.size
     lo = np.clip(np.searchsorted(grid, s0 - half, side="left"), 0, samples - 1)
     hi = np.clip(np.searchsorted(grid, s0 + half, side="right"), 1, samples)
     return np.array([kap[a:max(b, a + 1)].max() for a, b in zip(lo, hi, strict=True)])
@@ -364,23 +362,7 @@ def _shortest(p, geom, axes, lim, budget, residual, nominal, t_lower, t_guess, h
             raise RuntimeError(f"{geom.name}: no motion along the {length:.4f} m path within 120 s")
         lo, f_lo, hi = hi, f_hi, 1.3 * hi
         f_hi = excess(hi)
-    side = 0
-    for _ in range(40):
-        if f_lo >= 0.0 or hi / lo - 1.0 <= rel_tol:
-            break
-        t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-        t = min(max(t, lo + 0.05 * (hi - lo)), hi - 0.05 * (hi - lo))
-        ft = excess(t)
-        if ft >= 0.0:
-            hi, f_hi = t, ft
-            f_lo *= 0.5 if side == 1 else 1.0
-            side = 1
-        else:
-            lo, f_lo = t, ft
-            f_hi *= 0.5 if side == -1 else 1.0
-            side = -1
-    if f_lo >= 0.0:
-        hi = lo
+    hi = illinois(excess, lo, f_lo, hi, f_hi, rel_tol, 40)
     for _ in range(3):
         prob = lp(hi)
         x = prob.solve(lim.j_max, True, warm)
@@ -400,9 +382,9 @@ def truth(p: SloshParams, geom: PathGeometry, axes: AxisMap | None, prof: Piecew
     r = simulate_nonlinear(p, Excitation(t, acc[:, 0], acc[:, 2], -g, -gd, -gdd))
     qs = qa = 0.0
     if axes is not None:
-        qs, qa, _, _ = axes.usage(s, v, a)
+        qs, qa = axes.usage(s, v, a)
     return Truth(float(np.max(np.abs(r.phi))), float(residual_amplitude(p, r.phi[-1], r.phi_dot[-1])),
-                 float(np.max(np.linalg.norm(acc, axis=1))), float(np.max(v)), qs, qa, t, r.phi)
+                 float(np.max(np.linalg.norm(acc, axis=1))), float(np.max(v)), qs, qa)
 
 
 def plan_path_min_time(p: SloshParams, geom: PathGeometry, lim: Limits, axes: AxisMap | None = None, *,
@@ -418,10 +400,11 @@ def plan_path_min_time(p: SloshParams, geom: PathGeometry, lim: Limits, axes: Ax
     from planner.min_time_path_bound import kinematic_bound  # the bound uses this module's geometry only
 
     phases = phases or Phases.whole(geom.length)
-    bound = kinematic_bound(geom, lim, axes, rest_at=phases.bounds[1:-1] if phases.rest else None)
-    t_lower = bound.duration if t_lower is None else t_lower
-    if nominal is None:
-        nominal = Nominal.of_speed(bound.s, bound.speed, phases.bounds)   # curvature-aware from the start
+    if t_lower is None or nominal is None:
+        bound = kinematic_bound(geom, lim, axes, rest_at=phases.bounds[1:-1] if phases.rest else None)
+        t_lower = bound.duration if t_lower is None else t_lower
+        if nominal is None:
+            nominal = Nominal.of_speed(bound.s, bound.speed, phases.bounds)   # curvature-aware from the start
     budget, warm, solves, iters = Budget(), {}, 0, 0
     t_guess = 1.5 * t_lower
     prof, history = None, []

@@ -83,7 +83,8 @@ def plan_phased(p: SloshParams, geom: PathGeometry, lim: Limits, cuts: np.ndarra
         t = np.concatenate([[0.0], np.cumsum(2.0 * np.diff(kb.s) / (speed[1:] + speed[:-1]))])
         ratios = np.diff(np.interp(cuts, kb.s, t))
     phases = Phases(cuts, np.asarray(ratios, float) / np.sum(ratios), rest)
-    plan = plan_path_min_time(p, geom, lim, axes, phases=phases, t_lower=kb.duration)
+    plan = plan_path_min_time(p, geom, lim, axes, phases=phases, t_lower=kb.duration,
+                              nominal=Nominal.of_speed(kb.s, kb.speed, cuts))
     evals, history = 0, []
     for _ in range(ROUNDS):
         phases, k, h = search_shares(p, geom, lim, phases, plan.nominal, axes, plan.budget, kb.duration,

@@ -201,6 +201,32 @@ class SegmentPlan:
     lp_solves: int
 
 
+def illinois(excess: Callable[[float], float], lo: float, f_lo: float, hi: float, f_hi: float, rel_tol: float,
+             max_iter: int) -> float:
+    """The least T (to rel_tol) with excess(T) >= 0 in a bracket [lo, hi] with excess(hi) >= 0: the Illinois
+    (regula falsi) method, each end's value halved when the other end moved twice. lo itself if excess(lo) >= 0."""
+    if f_lo >= 0.0:
+        return lo
+    side = 0
+    for _ in range(max_iter):
+        if hi / lo - 1.0 <= rel_tol:
+            break
+        t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
+        t = min(max(t, lo + 0.05 * (hi - lo)), hi - 0.05 * (hi - lo))  # keep off the ends
+        ft = excess(t)
+        if ft >= 0.0:
+            hi, f_hi = t, ft
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        else:
+            lo, f_lo = t, ft
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+    return hi
+
+
 def min_time_segment(p: SloshParams, length: float, cos_th: float, lim: Limits, residual: float,
                      x0: tuple[float, float], t_lower: float, h_target: float = 0.01, rel_tol: float = 2e-3,
                      max_iter: int = 40, schedule: Schedule | None = None,
@@ -240,25 +266,7 @@ def min_time_segment(p: SloshParams, length: float, cos_th: float, lim: Limits, 
         lo, f_lo, hi = hi, f_hi, hi * 1.6
         n = int(min(max(math.ceil(hi / h_target), 16), 64))
         f_lo, f_hi = excess(lo, n), excess(hi, n)
-    if f_lo >= 0.0:
-        hi = lo
-    side = 0
-    for _ in range(max_iter):
-        if hi / lo - 1.0 <= rel_tol:
-            break
-        t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
-        t = min(max(t, lo + 0.05 * (hi - lo)), hi - 0.05 * (hi - lo))  # keep off the ends
-        ft = excess(t, n)
-        if ft >= 0.0:
-            hi, f_hi = t, ft
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
-        else:
-            lo, f_lo = t, ft
-            if side == -1:
-                f_hi *= 0.5
-            side = -1
+    hi = illinois(lambda t: excess(t, n), lo, f_lo, hi, f_hi, rel_tol, max_iter)
     _, u = solve_segment(p, cos_th, hi, n, lim, residual, x0, length=length, schedule=schedule, warm=warm)
     solves += 1
     if u is None:  # the max-distance LP said reachable; meet L exactly a hair later

@@ -14,6 +14,7 @@ differentiates it in s by an interpolating quintic spline: q'(s), q''(s) for the
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -23,6 +24,7 @@ from scipy.interpolate import make_interp_spline
 from planner.plane_curve import PlaneCurve
 from planner.trajectory import SegmentProfile, Trajectory
 
+CURVATURE_SAMPLES = 8001
 TiltFn = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]  # s -> (gamma, gamma', gamma'')
 
 
@@ -47,6 +49,13 @@ class PathGeometry:
         g, g1, g2 = self.tilt(np.clip(s, 0.0, self.length))
         outside = (s < 0.0) | (s > self.length)   # beyond the ends the tilt is held (as the curve's tangent is)
         return x, d1, d2, np.asarray(g, float), np.where(outside, 0.0, g1), np.where(outside, 0.0, g2)
+
+    @functools.cached_property
+    def curvature_grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """(s, kappa) on CURVATURE_SAMPLES points of the path, once: the planner's speed cap looks it up in every
+        LP it builds."""
+        grid = np.linspace(0.0, self.length, CURVATURE_SAMPLES)
+        return grid, self.curvature(grid)
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
         """|X' x X''| / |X'|^3 (1/m)."""
@@ -115,12 +124,10 @@ class AxisMap:
         d1, d2 = self.derivatives(s)
         return d1 * v[:, None], d1 * a[:, None] + d2 * (v**2)[:, None]
 
-    def usage(self, s: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[float, float, int, int]:
-        """(max |q_dot| / qd_max, max |q_ddot| / qdd_max, the axis of each) over the motion."""
+    def usage(self, s: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple[float, float]:
+        """(max |q_dot| / qd_max, max |q_ddot| / qdd_max) over the motion and the axes."""
         qd, qdd = self.rates(s, v, a)
-        rv, ra = np.abs(qd) / self.qd_max, np.abs(qdd) / self.qdd_max
-        iv, ia = np.unravel_index(np.argmax(rv), rv.shape), np.unravel_index(np.argmax(ra), ra.shape)
-        return float(rv[iv]), float(ra[ia]), int(iv[1]), int(ia[1])
+        return float(np.max(np.abs(qd) / self.qd_max)), float(np.max(np.abs(qdd) / self.qdd_max))
 
 
 def straight_geometry(length: float, angle: float, origin=(0.0, 0.0, 0.0)) -> PathGeometry:

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from planner.corrected_profiles import corrected_piecewise_unit
-from planner.min_time_path import PathPlan, Truth, truth
+from planner.min_time_path import Truth, truth
 from planner.min_time_path_bound import kinematic_bound, local_bound
 from planner.min_time_phases import plan_curve
 from planner.min_time_segment import Limits
@@ -116,7 +116,7 @@ def families(case: CurveCase) -> dict[str, tuple[Family, str]]:
                           f"time-optimal jerk-limited s(t), ZV-shaped at w_n = {p.omega_n:.2f} rad/s")}
 
 
-def comparison(case: CurveCase) -> tuple[list[CurveRow], PathPlan]:
+def comparison(case: CurveCase) -> list[CurveRow]:
     rows = []
     if case.stated_acceleration is not None:
         t0 = time.process_time()
@@ -148,4 +148,4 @@ def comparison(case: CurveCase) -> tuple[list[CurveRow], PathPlan]:
     rows.append(CurveRow("local slosh bound", loc.duration, math.nan, math.nan, math.nan, False, 0.0,
                          f"the LP about ours' own schedule, whole limits, N = {loc.n} ({loc.coarse:.4f} s) and "
                          f"{2 * loc.n} ({loc.fine:.4f} s), extrapolated: an estimate, not a proof"))
-    return rows, plan
+    return rows

@@ -52,8 +52,9 @@ def _timed(fn: Callable):
     return out, time.process_time() - t0
 
 
-def _margin(rig, traj: Trajectory) -> float:
-    vessel, plant, offset = rig.spill_model()
+def _margin(model: tuple, traj: Trajectory) -> float:
+    """mm: the lowest freeboard of `traj` in a rig's `spill_model()` (built once per case: the plant is reset)."""
+    vessel, plant, offset = model
     return evaluate_plan(traj, vessel, plant, offset=offset, every=10).minimum * 1e3
 
 
@@ -71,6 +72,7 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
 
     cfg = StudyConfig.from_scenario(sc, sc.timing.phi_max, sc.timing.phi_res)
     lim, p, rig = cfg.limits, cfg.params, ArmRig(sc)
+    model = rig.spill_model()
     unit = corrected_piecewise_unit()
     rk = ruckig_limits_factory(lim.a_max, lim.j_max, lim.v_max)
     makers = {
@@ -90,9 +92,9 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     for name, make in makers.items():
         row, sec = _timed(make)
         traj = polyline_trajectory(sc.path.start, cfg.angles, row.profiles, MARGIN_DT, row.duration + TAIL)
-        rows.append(TableRow(case, name, row.duration, row.peak_motion, row.residual, _margin(rig, traj), sec,
+        rows.append(TableRow(case, name, row.duration, row.peak_motion, row.residual, _margin(model, traj), sec,
                              row.feasible, row.note))
-    rows.append(_joint_polyline(case, sc, cfg, rig))
+    rows.append(_joint_polyline(case, sc, cfg, rig, model))
     sb, sec = _timed(lambda: slosh_lower_bound(p, cfg.lengths, cfg.angles, lim))
     rows.append(TableRow(case, "slosh lower bound", sb.duration, math.nan, math.nan, math.nan, sec, False,
                          "each segment alone from the best corner state (relaxed LP, extrapolated): no "
@@ -105,7 +107,7 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     return rows
 
 
-def _joint_polyline(case: str, sc, cfg, rig) -> TableRow:
+def _joint_polyline(case: str, sc, cfg, rig, model: tuple) -> TableRow:
     """The polyline planned as one path with its corners pinned (at rest) and the shares of time searched
     (`min_time_phases`): all segments in one LP, instead of one after the other."""
     from planner.min_time_phases import plan_curve
@@ -120,7 +122,7 @@ def _joint_polyline(case: str, sc, cfg, rig) -> TableRow:
     plan, sec = _timed(lambda: plan_curve(cc.params, geom, cc.limits, cc.axes))
     r = _row(cc, "ours (min-time, whole path, corners pinned)", plan.profile, sec,
              f"one LP over the four segments, at rest at the corners, time shares searched; {plan.lp_solves} LPs")
-    margin = _margin(rig, geom.trajectory(plan.profile, MARGIN_DT, plan.duration + TAIL))
+    margin = _margin(model, geom.trajectory(plan.profile, MARGIN_DT, plan.duration + TAIL))
     return TableRow(case, r.name, r.duration, r.peak, r.residual, margin, sec, r.feasible, r.note)
 
 
@@ -152,13 +154,13 @@ def curve_case(sc):
 def curve_rows(case: str, sc) -> list[TableRow]:
     from planner.path_timing_study import comparison
 
-    (cc, rig, geom), sec = _timed(lambda: curve_case(sc))
+    cc, rig, geom = curve_case(sc)
+    model = rig.spill_model()
     rows = []
-    study, _ = comparison(cc)
-    for r in study:
+    for r in comparison(cc):
         margin = math.nan
         if r.profile is not None:
-            margin = _margin(rig, geom.trajectory(r.profile, MARGIN_DT, r.duration + TAIL))
+            margin = _margin(model, geom.trajectory(r.profile, MARGIN_DT, r.duration + TAIL))
         rows.append(TableRow(case, r.name, r.duration, r.peak, r.residual, margin, r.plan_seconds, r.feasible,
                              r.note))
     return rows
