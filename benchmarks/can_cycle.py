@@ -5,7 +5,8 @@
 
 `--channel vcan0` runs both ends over SocketCAN instead; `--drives-process` (SocketCAN only) runs the drives in a
 second process (`bench drives`), as hardware would be: the master's process then carries the master alone, and
-on a 2-CPU machine the two ends run in parallel. Prints one JSON object.
+on a 2-CPU machine the two ends run in parallel. `--cpu` pins the run to one CPU ('auto': the highest; 'none':
+not pinned), as a real-time `bench run` pins itself (drivers/can/cpu_pin.py). Prints one JSON object.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from drivers.base import AxisLimits  # noqa: E402
+from drivers.can.cpu_pin import CpuPin  # noqa: E402
 from drivers.can_driver import CanDriver  # noqa: E402
 from drivers.can_setup import local_can_pair  # noqa: E402
 from drivers.servo_plant import ServoPlant  # noqa: E402
@@ -55,20 +57,28 @@ def _drives_process(channel: str, physics_dt: float):
         proc.wait(30)
 
 
-def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_process: bool = False) -> dict:
+def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_process: bool = False,
+         cpu: int | str | None = "auto") -> dict:
     physics_dt = min(cycle, 1e-3)
     with contextlib.ExitStack() as stack:
+        pinned = None
+        if not realtime and cpu is not None:       # a real-time driver pins itself (drivers/can/cpu_pin.py)
+            pin = CpuPin.pin(None if cpu == "auto" else cpu)
+            stack.callback(pin.restore)
+            pinned = pin.cpu
         if drives_process:
             stack.enter_context(_drives_process(channel, physics_dt))
             driver = CanDriver(AXES, cycle, channel=channel, node_ids=list(range(1, len(AXES) + 1)),
                                sensor_id=0x20, realtime=realtime, boot_timeout=20.0, sync_timeout=1.0,
-                               physics_dt=physics_dt)
+                               physics_dt=physics_dt, cpu=cpu)
             driver.configure()
             rack = None
         else:
             driver, rack = local_can_pair(len(AXES), ServoPlant(len(AXES), physics_dt=physics_dt), AXES, cycle,
-                                          _Levels(), channel=channel, realtime=realtime, sync_timeout=1.0)
-        return _measure(driver, rack, cycle, cycles)
+                                          _Levels(), channel=channel, realtime=realtime, sync_timeout=1.0,
+                                          cpu=cpu)
+        result = _measure(driver, rack, cycle, cycles)
+        return result | {"cpu": pinned if not realtime else result.pop("pacing", {}).get("cpu")}
 
 
 def _measure(driver, rack, cycle: float, cycles: int) -> dict:
@@ -91,6 +101,7 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
         elapsed = time.perf_counter() - t0
         syncs = np.array(driver.sync_times[first:])
         missed = driver.missed_cycles
+        pacing = driver.diagnostics().pacing
     finally:
         driver.close()
     per_cycle = len(AXES) + 1 + 2 * len(AXES) + 1        # RPDOs, SYNC, two TPDOs per drive, the sensor's TPDO
@@ -101,6 +112,7 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
             "frames_per_s": per_cycle * done / elapsed, "missed_cycles": missed,
             "sync_period_mean_s": float(np.mean(periods)), "sync_jitter_p99_s": float(np.percentile(jitter, 99)),
             "sync_jitter_max_s": float(np.max(jitter)),
+            "pacing": pacing or {},
             "rack_errors": None if rack is None else rack.errors, "drives": "process" if rack is None else "local"}
 
 
@@ -112,6 +124,7 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=60.0, help="realtime mode: s")
     p.add_argument("--channel", default=None, help="default: a fresh virtual channel; or vcan0")
     p.add_argument("--drives-process", action="store_true", help="the drives in a second process (SocketCAN)")
+    p.add_argument("--cpu", default="auto", help="pin the run to this CPU: 'auto' (the highest), N, or 'none'")
     p.add_argument("--switch-interval", type=float, default=None, help="sys.setswitchinterval (s); default 5 ms")
     a = p.parse_args()
     if a.switch_interval is not None:
@@ -120,8 +133,9 @@ def main() -> int:
         p.error("--drives-process needs --channel vcan0 (a virtual channel is one process's own)")
     cycle = 1.0 / a.rate
     cycles = a.cycles if a.mode == "fast" else int(round(a.duration * a.rate))
+    cpu = None if a.cpu == "none" else a.cpu if a.cpu == "auto" else int(a.cpu)
     result = {"mode": a.mode, "channel": a.channel or "virtual"} | _run(cycle, cycles, a.mode == "realtime", a.channel,
-                                                                a.drives_process)
+                                                                a.drives_process, cpu)
     print(json.dumps(result, indent=2))
     return 0
 

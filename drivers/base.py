@@ -88,6 +88,7 @@ class Diagnostics:
     injected: dict | None = None                 # a fault injector's record (what, when injected, frames touched)
     bus_log: Path | None = None                  # CAN: candump log of the whole bus (layout and DBC beside it)
     survey: dict | None = None                   # CAN with --hardware: the drive survey before enable
+    pacing: dict | None = None                   # CAN real time: the SYNC timer and the CPU the run was pinned to
 
 
 class Driver(ABC):

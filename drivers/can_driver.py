@@ -29,9 +29,11 @@ from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveStat
 from drivers.bus_log import BusLog
 from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.channel import open_bus
+from drivers.can.cpu_pin import CpuPin
 from drivers.can.faults import BusMonitor, fault_lines
 from drivers.can.layout import MASTER_ID, RPDO_CONTROL, AxisBus, BusLayout, dbc_path, layout_path
 from drivers.can.pacing import SyncPacer
+from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values
 from drivers.can.survey import Survey, check_kinds, require_accepted, survey_nodes
 from drivers.dbc_export import export_dbc
 from drivers.eds_check import load_eds
@@ -56,7 +58,7 @@ class CanDriver(Driver):
                  log_path: str | Path | None = None, bus_log: BusLog | None = None,
                  sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None,
                  guard: SetpointGuard | None = None, owned: Sequence[Closeable] = (), injector=None,
-                 survey: Sequence[str] | None = None) -> None:
+                 survey: Sequence[str] | None = None, cpu: int | str | None = "auto") -> None:
         super().__init__(axes, cycle_time, guard)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if len(ids) != self.n_axes or len(set(ids)) != len(ids) or not all(1 <= i <= 127 for i in ids):
@@ -85,6 +87,10 @@ class CanDriver(Driver):
         self._bus_error = False
         self.monitor: BusMonitor | None = None
         self._pacer = SyncPacer(cycle_time) if realtime else None
+        if not (cpu is None or cpu == "auto" or (isinstance(cpu, int) and cpu >= 0)):
+            raise ValueError(f"cpu = {cpu!r}: must be 'auto', a CPU number >= 0, or None (no pinning)")
+        self._cpu = cpu                             # real time: the CPU to pin to ('auto': the highest allowed)
+        self._cpu_pin: CpuPin | None = None
         self._received: set[int] = set()
         self._rx = threading.Condition()
         self.bus_log = bus_log
@@ -106,6 +112,8 @@ class CanDriver(Driver):
         self._configured = True
         master_id, heartbeat_ms, consumer_ms, boot_timeout, physics_dt, sdo_timeout = self._bring_up_args
         try:
+            if self.realtime and self._cpu is not None:   # before the bus's threads start: they inherit it
+                self._cpu_pin = CpuPin.pin(None if self._cpu == "auto" else self._cpu)
             # the log starts before any frame is sent (or is handed in, started before the drives booted)
             if self.bus_log is None and self._log_path is not None:
                 self.bus_log = BusLog.for_run(self.channel, self._log_path, self.cycle_time, self.realtime)
@@ -170,6 +178,8 @@ class CanDriver(Driver):
                 node.pdo.subscribe()
             for pdo_map in node.tpdo.map.values():
                 if pdo_map.enabled:
+                    if isinstance(node, BaseNode402):
+                        cache_tpdo_values(node, pdo_map)
                     pdo_map.add_callback(self._on_tpdo)
             node.nmt.state = "OPERATIONAL"
         self._expected = {m.cob_id for n in self._all_nodes for m in n.tpdo.map.values() if m.enabled}
@@ -182,6 +192,8 @@ class CanDriver(Driver):
         self._states = [DriveState.NOT_READY_TO_SWITCH_ON] * self.n_axes
         self._levels = (math.nan, math.nan)
         self._rpdo_sent = False
+        self._rpdo_out = [(m, PdoCodec.of(m)) for m in (n.rpdo[RPDO_CONTROL.number] for n in self._nodes)]
+        self._sensor_codec = PdoCodec.of(self._sensor.tpdo[1]) if self._sensor is not None else None
         self.layout = BusLayout(self.cycle_time, axes, self._sensor.id if self._sensor else None, master_id,
                                 physics_dt, paced=self.realtime)
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
@@ -206,10 +218,13 @@ class CanDriver(Driver):
                 self._rx.notify_all()
 
     def _send_rpdos(self) -> None:
-        for node, cw, target in zip(self._nodes, self._cw, self._targets, strict=True):
-            pdo_map = node.rpdo[RPDO_CONTROL.number]
-            pdo_map[c.CONTROLWORD].raw = cw
-            pdo_map[c.TARGET_POSITION].raw = int(target)
+        for (pdo_map, codec), cw, target in zip(self._rpdo_out, self._cw, self._targets, strict=True):
+            if codec is None:
+                pdo_map[c.CONTROLWORD].raw = cw
+                pdo_map[c.TARGET_POSITION].raw = int(target)
+            else:
+                codec.pack_into(pdo_map, codec.values_by_index(pdo_map, {c.CONTROLWORD: cw,
+                                                                         c.TARGET_POSITION: int(target)}))
             pdo_map.transmit()
         self._rpdo_sent = True
 
@@ -285,7 +300,9 @@ class CanDriver(Driver):
         self.drive_following_error = np.array([v[c.FOLLOWING_ERROR_ACTUAL] for v in raw], dtype=float) / cpu
         if self._sensor is not None:
             m = self._sensor.tpdo[1]
-            self._levels = tuple(decode_level(v.raw) for v in m.map)
+            raw_levels = self._sensor_codec.unpack(m.data) if self._sensor_codec is not None and \
+                len(m.data) >= self._sensor_codec.size else [v.raw for v in m.map]
+            self._levels = tuple(decode_level(v) for v in raw_levels)
         faults = fault_lines(self._nodes, self.axes, states, self.counts_per_unit, t) + self._bus_faults
         if faults and self._running and self.detected is None:
             self.detected = {"sync": self.sync_count, "bench_time_s": t, "unix_time": time.time(),
@@ -319,8 +336,14 @@ class CanDriver(Driver):
         return Diagnostics(driver=self.name, detected=self.detected, transitions=tuple(self.transitions),
                            missed_cycles=self.missed_cycles if self.realtime else None,
                            bus=bus, injected=None if self.injector is None else self.injector.record(),
-                           bus_log=None if self.bus_log is None else self.bus_log.path,
+                           bus_log=None if self.bus_log is None else self.bus_log.path, pacing=self._pacing(),
                            survey=None if self.survey is None else self.survey.as_dict())
+
+    def _pacing(self) -> dict | None:
+        """How a real-time run timed its SYNCs, and on which CPU it ran (None: unpaced)."""
+        if not self.realtime:
+            return None
+        return {"sync_timer": "python pacer", "cpu": None if self._cpu_pin is None else self._cpu_pin.cpu}
 
     def _write(self, setpoints: np.ndarray) -> None:
         if self._stopping or not all(s is DriveState.OPERATION_ENABLED for s in self._states):
@@ -455,6 +478,8 @@ class CanDriver(Driver):
                     self.detected["log_time"] = self.bus_log.log_time(self.detected["unix_time"])
             for thing in self._owned:
                 thing.close()
+            if self._cpu_pin is not None:
+                self._cpu_pin.restore()
 
     def save_layout(self, path: str | Path) -> None:
         """The bus layout (axes, node IDs, counts per unit, cycle) as JSON, for replay and dry-run reports."""

@@ -22,6 +22,7 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
+from drivers.can.pdo_codec import PdoCodec, codec_or_none
 from drivers.pdo_timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
@@ -47,6 +48,7 @@ class DriveNode:
         self._period_check = period_check
         self.faults: list[str] = []
         self._tpdo_clock = TpdoClock()
+        self._codecs: dict[int, PdoCodec | None] = {}    # per PDO map, rebuilt when the mappings are read
         self._reset_application()
         self.node.add_read_callback(self._on_read)
         self.node.add_write_callback(self._on_write)
@@ -93,6 +95,7 @@ class DriveNode:
         if cmd == 0x01:                    # start: take the PDO configuration written in PRE-OPERATIONAL
             self.node.rpdo.read()
             self.node.tpdo.read()
+            self._codecs.clear()
             self._tpdo_clock.reset()
         elif cmd in (0x02, 0x80) and self.state in _MOVING:
             self.state = DriveState.SWITCH_ON_DISABLED   # the bus went away under a moving axis: stop there
@@ -202,13 +205,18 @@ class DriveNode:
         this CSP drive runs once per SYNC, so it too acts at the next SYNC."""
         if self.node.nmt.state != "OPERATIONAL":
             return
-        for var in pdo_map.map:
-            if var.index == c.CONTROLWORD:
-                self._rx_cw = var.raw
-            elif var.index == c.TARGET_POSITION:
-                self._rx_target = var.raw
-            elif var.index == c.MODES_OF_OPERATION and var.raw in (0, c.MODE_CSP):
-                self._mode = var.raw
+        codec = codec_or_none(self._codecs, pdo_map)
+        if codec is not None and len(pdo_map.data) >= codec.size:
+            received = zip(codec.indices, codec.unpack(pdo_map.data), strict=True)
+        else:
+            received = ((var.index, var.raw) for var in pdo_map.map)
+        for index, value in received:
+            if index == c.CONTROLWORD:
+                self._rx_cw = value
+            elif index == c.TARGET_POSITION:
+                self._rx_target = value
+            elif index == c.MODES_OF_OPERATION and value in (0, c.MODE_CSP):
+                self._mode = value
 
     # --- the cycle ------------------------------------------------------------------------------------------------
     @property
@@ -340,6 +348,10 @@ class DriveNode:
         """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's clock."""
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
-            for var in pdo_map.map:
-                var.raw = self._live(var.index, var.subindex)
+            codec = codec_or_none(self._codecs, pdo_map)
+            if codec is None:
+                for var in pdo_map.map:
+                    var.raw = self._live(var.index, var.subindex)
+            else:
+                codec.pack_into(pdo_map, [self._live(i, s) for i, s in codec.keys])
         transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

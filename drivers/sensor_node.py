@@ -12,6 +12,7 @@ import canopen
 from canopen import objectdictionary as od
 from canopen.sdo import SdoAbortedError
 
+from drivers.can.pdo_codec import PdoCodec, codec_or_none
 from drivers.pdo_timing import TPDO_TYPES, TpdoClock, transmit_due
 from drivers.plant import LevelSource
 
@@ -104,6 +105,7 @@ class SensorNode:
         self.clock = 0.0
         self._period_us = 0
         self._tpdo_clock = TpdoClock()
+        self._codecs: dict[int, PdoCodec | None] = {}    # per PDO map, rebuilt when the mapping is read
 
     def attach(self, network: canopen.Network) -> None:
         network.add_node(self.node)
@@ -114,6 +116,7 @@ class SensorNode:
     def _on_nmt(self, can_id: int, data: bytearray, timestamp: float) -> None:
         if data[1] in (0, self.id) and data[0] == 0x01:
             self.node.tpdo.read()
+            self._codecs.clear()
             self._tpdo_clock.reset()
         elif data[1] in (0, self.id) and data[0] in (0x81, 0x82):
             self.node.nmt.send_command(0x81)
@@ -140,6 +143,10 @@ class SensorNode:
         self._sync_count += 1
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
-            for var in pdo_map.map:
-                var.raw = self._on_read(var.index, var.subindex, None) or 0
+            codec = codec_or_none(self._codecs, pdo_map)
+            if codec is None:
+                for var in pdo_map.map:
+                    var.raw = self._on_read(var.index, var.subindex, None) or 0
+            else:
+                codec.pack_into(pdo_map, [self._on_read(i, s, None) or 0 for i, s in codec.keys])
         transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

@@ -88,6 +88,8 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, 
         doc["bus_log"] = diag.bus_log.name
         doc["dry_run"] = dry_run_report(diag.bus_log)      # its layout says whether the run was paced
         doc["fault"] = fault_report(diag)
+    if diag.pacing is not None:
+        doc["pacing"] = diag.pacing       # --realtime: which timer sent SYNC, which CPU the run was pinned to
     if diag.survey is not None:
         doc["survey"] = diag.survey       # --hardware: what the drives said before the bench wrote anything
     doc["spill"] = _spill(result)

@@ -33,7 +33,12 @@ def open_bus(channel: str, *, receive_buffer: int | None = None, **extra: Any) -
     while busy (the bus log); python-can's virtual bus queues without bound anyway."""
     kwargs = bus_kwargs(channel) | extra
     try:
-        bus = can.Bus(**kwargs)
+        if kwargs["interface"] == "virtual":
+            from drivers.can.virtual_bus import LeanVirtualBus
+
+            bus = LeanVirtualBus(**{k: v for k, v in kwargs.items() if k != "interface"})
+        else:
+            bus = can.Bus(**kwargs)
     except (OSError, can.CanError, ValueError) as exc:
         raise ChannelError(f"channel {channel!r}: cannot open {kwargs['interface']} bus: {exc}") from exc
     sock = getattr(bus, "socket", None)

@@ -27,5 +27,4 @@ class SyncPacer:
             self._deadline += skipped * self.period
             return
         while (left := self._deadline - time.perf_counter()) > 0:
-            if left > 2e-3:
-                time.sleep(left - 1.5e-3)
+            time.sleep(left - 1.5e-3 if left > 2e-3 else 0)
