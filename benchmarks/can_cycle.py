@@ -58,7 +58,7 @@ def _drives_process(channel: str, physics_dt: float):
 
 
 def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_process: bool = False,
-         cpu: int | str | None = "auto") -> dict:
+         cpu: int | str | None = "auto", sync_timer: str = "auto") -> dict:
     physics_dt = min(cycle, 1e-3)
     with contextlib.ExitStack() as stack:
         pinned = None
@@ -70,13 +70,13 @@ def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_
             stack.enter_context(_drives_process(channel, physics_dt))
             driver = CanDriver(AXES, cycle, channel=channel, node_ids=list(range(1, len(AXES) + 1)),
                                sensor_id=0x20, realtime=realtime, boot_timeout=20.0, sync_timeout=1.0,
-                               physics_dt=physics_dt, cpu=cpu)
+                               physics_dt=physics_dt, cpu=cpu, sync_timer=sync_timer)
             driver.configure()
             rack = None
         else:
             driver, rack = local_can_pair(len(AXES), ServoPlant(len(AXES), physics_dt=physics_dt), AXES, cycle,
                                           _Levels(), channel=channel, realtime=realtime, sync_timeout=1.0,
-                                          cpu=cpu)
+                                          cpu=cpu, sync_timer=sync_timer)
         result = _measure(driver, rack, cycle, cycles)
         return result | {"cpu": pinned if not realtime else result.pop("pacing", {}).get("cpu")}
 
@@ -85,7 +85,7 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
     try:
         start = driver.enable().position
         phase = np.arange(len(AXES))
-        first = len(driver.sync_times)
+        first, first_bus = len(driver.sync_times), len(driver.bus_sync_stamps)
         t0 = time.perf_counter()
         faults: tuple[str, ...] = ()
         done = 0
@@ -99,7 +99,8 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
                 driver.quick_stop()
                 break
         elapsed = time.perf_counter() - t0
-        syncs = np.array(driver.sync_times[first:])
+        # the SYNCs' own times: the bus timer's, as the receiving socket stamped them, where the bus timed them
+        syncs = np.array(driver.bus_sync_stamps[first_bus:] if driver.bus_sync_stamps else driver.sync_times[first:])
         missed = driver.missed_cycles
         pacing = driver.diagnostics().pacing
     finally:
@@ -124,6 +125,9 @@ def main() -> int:
     p.add_argument("--duration", type=float, default=60.0, help="realtime mode: s")
     p.add_argument("--channel", default=None, help="default: a fresh virtual channel; or vcan0")
     p.add_argument("--drives-process", action="store_true", help="the drives in a second process (SocketCAN)")
+    p.add_argument("--sync-timer", choices=["auto", "pacer", "bus"], default="auto",
+                   help="real time: SYNC from the Python pacer, or the bus's timer (SocketCAN: the kernel's; "
+                        "virtual: python-can's thread); auto: the kernel's where there is one")
     p.add_argument("--cpu", default="auto", help="pin the run to this CPU: 'auto' (the highest), N, or 'none'")
     p.add_argument("--switch-interval", type=float, default=None, help="sys.setswitchinterval (s); default 5 ms")
     a = p.parse_args()
@@ -135,7 +139,7 @@ def main() -> int:
     cycles = a.cycles if a.mode == "fast" else int(round(a.duration * a.rate))
     cpu = None if a.cpu == "none" else a.cpu if a.cpu == "auto" else int(a.cpu)
     result = {"mode": a.mode, "channel": a.channel or "virtual"} | _run(cycle, cycles, a.mode == "realtime", a.channel,
-                                                                a.drives_process, cpu)
+                                                                a.drives_process, cpu, a.sync_timer)
     print(json.dumps(result, indent=2))
     return 0
 

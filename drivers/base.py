@@ -99,6 +99,9 @@ class Driver(ABC):
     interlock (`robots.seam.SetpointGuard`), run after the limit checks of every `write()`."""
 
     name = "driver"
+    #: True where `sync()` itself keeps the wall-clock cycle (a real-time bus: its SYNC timer); the run loop
+    #: paces only a driver that does not, so two clocks never pace one cycle
+    paces_itself = False
 
     def __init__(self, axes: Sequence[AxisLimits], cycle_time: float, guard: SetpointGuard | None = None) -> None:
         if not axes:

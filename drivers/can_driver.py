@@ -31,7 +31,7 @@ from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.channel import open_bus
 from drivers.can.cpu_pin import CpuPin
 from drivers.can.faults import BusMonitor, fault_lines
-from drivers.can.layout import MASTER_ID, RPDO_CONTROL, AxisBus, BusLayout, dbc_path, layout_path
+from drivers.can.layout import MASTER_ID, RPDO_CONTROL, SYNC_ID, AxisBus, BusLayout, dbc_path, layout_path
 from drivers.can.pacing import SyncPacer
 from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values
 from drivers.can.survey import Survey, check_kinds, require_accepted, survey_nodes
@@ -39,6 +39,8 @@ from drivers.dbc_export import export_dbc
 from drivers.eds_check import load_eds
 from drivers.sensor_node import decode_level, sensor_object_dictionary
 from robots.seam import SetpointGuard
+
+SYNC_TIMERS = ("auto", "pacer", "bus")
 
 
 class Closeable(Protocol):
@@ -58,7 +60,8 @@ class CanDriver(Driver):
                  log_path: str | Path | None = None, bus_log: BusLog | None = None,
                  sdo_timeout: float = 1.0, burst_gap: float = 0.02, eds: str | Path | None = None,
                  guard: SetpointGuard | None = None, owned: Sequence[Closeable] = (), injector=None,
-                 survey: Sequence[str] | None = None, cpu: int | str | None = "auto") -> None:
+                 survey: Sequence[str] | None = None, cpu: int | str | None = "auto",
+                 sync_timer: str = "auto") -> None:
         super().__init__(axes, cycle_time, guard)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if len(ids) != self.n_axes or len(set(ids)) != len(ids) or not all(1 <= i <= 127 for i in ids):
@@ -86,7 +89,21 @@ class CanDriver(Driver):
         self._rx_frames = 0
         self._bus_error = False
         self.monitor: BusMonitor | None = None
-        self._pacer = SyncPacer(cycle_time) if realtime else None
+        if sync_timer not in SYNC_TIMERS:
+            raise ValueError(f"sync_timer = {sync_timer!r}: must be one of {SYNC_TIMERS}")
+        # real time: SYNC on the bus's own timer (the kernel's broadcast manager on SocketCAN) and the cycle run
+        # on each SYNC received, or on the Python pacer; 'auto': the bus's where it is the kernel's
+        bus_timed = realtime and (sync_timer == "bus" or (sync_timer == "auto" and not channel.startswith("virtual")))
+        self._pacer = SyncPacer(cycle_time) if realtime and not bus_timed else None
+        self._bus_timed = bus_timed
+        self.paces_itself = realtime
+        self._sync_bus: can.BusABC | None = None    # bus-timed: the send-only bus whose timer sends SYNC
+        self._sync_task = None
+        self._bus_syncs = 0                         # bus-timed: SYNCs received (the notifier thread counts)
+        self.bus_sync_stamps: list[float] = []      # ... their receive timestamps (SocketCAN: the kernel's)
+        self._handled = 0                           # ... of which the cycle has handled up to this one
+        self.late_rpdo_syncs: list[int] = []        # bus-timed: the SYNCs before which this cycle's RPDOs did not come
+        self.skipped_syncs = 0                      # bus-timed: SYNCs that came and went while the master was busy
         if not (cpu is None or cpu == "auto" or (isinstance(cpu, int) and cpu >= 0)):
             raise ValueError(f"cpu = {cpu!r}: must be 'auto', a CPU number >= 0, or None (no pinning)")
         self._cpu = cpu                             # real time: the CPU to pin to ('auto': the highest allowed)
@@ -120,6 +137,8 @@ class CanDriver(Driver):
             self._net = canopen.Network(open_bus(self.channel))
             self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
             self._net.connect()
+            if self._bus_timed:
+                self._net.subscribe(SYNC_ID, self._on_sync_frame)
             for node in self._all_nodes:
                 node.sdo.RESPONSE_TIMEOUT = sdo_timeout      # canopen's 0.3 s is short for a loaded (emulated) host
                 self._net.add_node(node)
@@ -210,6 +229,45 @@ class CanDriver(Driver):
             if self._received >= self._expected:
                 self._rx.notify_all()
 
+    def _on_sync_frame(self, can_id: int, data: bytearray, timestamp: float) -> None:
+        """Bus-timed: a SYNC of the timer opens the next cycle (the notifier thread, in bus order: every TPDO
+        after it is this cycle's)."""
+        if self.monitor is not None:
+            self.monitor.new_window(timestamp)
+        with self._rx:
+            self._bus_syncs += 1
+            self.bus_sync_stamps.append(timestamp)
+            self._received = set()
+            self._rx_frames = 0
+            self._rx.notify_all()
+
+    def _start_sync_timer(self) -> None:
+        self._sync_bus = open_bus(self.channel, send_only=True)
+        self._sync_task = self._sync_bus.send_periodic(
+            can.Message(arbitration_id=SYNC_ID, data=b"", is_extended_id=False), self.cycle_time)
+
+    def _next_bus_sync(self) -> None:
+        """Bus-timed: wait for the SYNC after the last one handled; those that came meanwhile are skipped."""
+        if self._sync_task is None:
+            self._start_sync_timer()
+        wait = max(self.sync_timeout, 3 * self.cycle_time)
+        with self._rx:
+            want = self._handled + 1
+            if not self._rx.wait_for(lambda: self._bus_syncs >= want, wait):
+                raise DriverError(f"SYNC {want}: the bus's timer ({self._timer_name()}) sent no SYNC within "
+                                  f"{wait} s")
+            self.skipped_syncs += self._bus_syncs - want
+            self._handled = self._bus_syncs
+
+    def _timer_name(self) -> str:
+        if self._pacer is not None:
+            return "python pacer"
+        if self._sync_task is None:
+            return "bus timer (not started)"
+        cls = type(self._sync_task)
+        kind = "kernel broadcast manager" if "socketcan" in cls.__module__ else "python-can thread"
+        return f"{kind} ({cls.__module__}.{cls.__qualname__})"
+
     def _on_error_frame(self, msg: can.Message) -> None:
         """An error frame ends the wait for this cycle's TPDOs at once (the monitor names it)."""
         if msg.is_error_frame:
@@ -218,6 +276,9 @@ class CanDriver(Driver):
                 self._rx.notify_all()
 
     def _send_rpdos(self) -> None:
+        if self._bus_timed and self._running and (n := self._bus_syncs) > self._handled:
+            # the next SYNC is on the bus already: these act a cycle late, and every SYNC since had no fresh RPDO
+            self.late_rpdo_syncs.extend(range(self._handled + 1, n + 1))
         for (pdo_map, codec), cw, target in zip(self._rpdo_out, self._cw, self._targets, strict=True):
             if codec is None:
                 pdo_map[c.CONTROLWORD].raw = cw
@@ -235,20 +296,28 @@ class CanDriver(Driver):
             raise DriverError("sync: configure() first (the bus is not up)")
         if not self._rpdo_sent:
             self._send_rpdos()                      # every SYNC has its RPDOs: hold the last targets
-        if self._pacer is not None:
-            self._pacer.wait()
-        with self._rx:
-            self._received = set()
-            self._rx_frames = 0
-        if self.monitor is not None:
-            self.monitor.new_window(time.time())     # the frames' clock: virtual and SocketCAN stamp time.time()
-        self._net.sync.transmit()
+        if self._bus_timed:
+            self._next_bus_sync()
+        else:
+            if self._pacer is not None:
+                self._pacer.wait()
+            with self._rx:
+                self._received = set()
+                self._rx_frames = 0
+            if self.monitor is not None:
+                self.monitor.new_window(time.time())  # the frames' clock: virtual and SocketCAN stamp time.time()
+            self._net.sync.transmit()
         self.sync_times.append(time.perf_counter())
         ok, missing = self._wait_tpdos(tolerant=self._running or self._stopping)
         if not ok and not (self._running or self._stopping):
             raise DriverError(f"SYNC {self.sync_count + 1}: no TPDO 0x{', 0x'.join(f'{m:03X}' for m in missing)} "
                               f"within {self.sync_timeout} s")
-        self.sync_count += 1
+        if self._bus_timed:
+            with self._rx:                          # every SYNC on the bus stepped the plant: the bench clock
+                self.skipped_syncs += self._bus_syncs - self._handled   # one that came during the wait
+                self._handled = self.sync_count = self._bus_syncs
+        else:
+            self.sync_count += 1
         self._rpdo_sent = False
         if self.monitor is not None and self._running and self.detected is None and not self._bus_faults:
             self._bus_faults = self.monitor.check(self.sync_count)
@@ -326,7 +395,10 @@ class CanDriver(Driver):
 
     @property
     def missed_cycles(self) -> int:
-        """Real-time mode: SYNC deadlines passed by more than a cycle (0 otherwise)."""
+        """Real-time mode: SYNC deadlines passed by more than a cycle (Python pacer), or cycles whose RPDOs came
+        after the next SYNC (bus-timed); 0 otherwise."""
+        if self._bus_timed:
+            return len(self.late_rpdo_syncs)
         return self._pacer.missed if self._pacer is not None else 0
 
     def diagnostics(self) -> Diagnostics:
@@ -343,7 +415,10 @@ class CanDriver(Driver):
         """How a real-time run timed its SYNCs, and on which CPU it ran (None: unpaced)."""
         if not self.realtime:
             return None
-        return {"sync_timer": "python pacer", "cpu": None if self._cpu_pin is None else self._cpu_pin.cpu}
+        out = {"sync_timer": self._timer_name(), "cpu": None if self._cpu_pin is None else self._cpu_pin.cpu}
+        if self._bus_timed:
+            out |= {"late_rpdo_cycles": len(self.late_rpdo_syncs), "skipped_syncs": self.skipped_syncs}
+        return out
 
     def _write(self, setpoints: np.ndarray) -> None:
         if self._stopping or not all(s is DriveState.OPERATION_ENABLED for s in self._states):
@@ -467,6 +542,10 @@ class CanDriver(Driver):
             pass
         finally:
             self._closed = True
+            if self._sync_task is not None:
+                self._sync_task.stop()
+            if self._sync_bus is not None:
+                self._sync_bus.shutdown()
             if self._net is not None:
                 for node in self._all_nodes:
                     node.nmt.state = "STOPPED"

@@ -35,6 +35,16 @@ def _sync_stats(times: np.ndarray, nominal: float, clock: str) -> dict:
             "jitter_max": float(np.max(jitter)), "missed_cycles": missed}
 
 
+def late_rpdo_syncs(cycles, layout: BusLayout) -> list[int]:
+    """1-based numbers of the SYNCs (after the first) that some drive's RPDO did not precede."""
+    ids = {a.node_id for a in layout.axes}
+    return [k + 1 for k, cy in enumerate(cycles) if k > 0 and not cy.rpdo_nodes >= ids]
+
+
+def _late(syncs: list[int]) -> dict:
+    return {"cycles": len(syncs), "first_syncs": syncs[:20]}
+
+
 def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
     """Everything is judged from the log itself; times are s since the log's first frame."""
     layout = layout or BusLayout.load(layout_path(log))
@@ -51,6 +61,9 @@ def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
         "sync": _sync_stats(np.array([m.timestamp for m in frames if m.arbitration_id == SYNC_ID]),
                             layout.cycle_time, layout.clock),
         "incomplete_cycles": sum(not cy.complete(layout) for cy in cycles),
+        # a SYNC some drive's RPDO did not precede: that drive acted on the cycle before's target (a bus-timed
+        # run's real "missed" figure: the master's RPDOs came after the timer's next SYNC)
+        "rpdo_late": _late(late_rpdo_syncs(cycles, layout)),
         "axes": {}, "transitions": [],
     }
     T = layout.cycle_time

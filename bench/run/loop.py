@@ -25,7 +25,7 @@ class CycleLog:
     velocity: np.ndarray     # (M, n) actual
     faults: tuple[str, ...]  # every fault seen, in order
     wall_time: float         # s spent in the loop
-    late_cycles: int         # realtime only: cycles that started after their deadline
+    late_cycles: int         # realtime, paced by the loop: cycles that started after their deadline
     interrupted: int | None = None  # the signal that stopped the run, if one did
 
     @property
@@ -88,6 +88,7 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
     `start.hold_s`, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
     (inside `bench.run.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
     and end the run."""
+    realtime = realtime and not driver.paces_itself     # a real-time bus keeps the cycle with its SYNC timer
     enabled = driver.enable()
     if start_pose is not None:
         _hold_start(driver, enabled, start_pose, start or StartCheck(), realtime)

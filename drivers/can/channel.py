@@ -28,17 +28,23 @@ def bus_kwargs(channel: str) -> dict[str, Any]:
     return {"interface": "socketcan", "channel": channel}
 
 
-def open_bus(channel: str, *, receive_buffer: int | None = None, **extra: Any) -> can.BusABC:
+# a receive filter no frame of this bench matches (extended ID 0, exact): a send-only SocketCAN socket
+_NOTHING = [{"can_id": 0, "can_mask": 0x1FFFFFFF, "extended": True}]
+
+
+def open_bus(channel: str, *, receive_buffer: int | None = None, send_only: bool = False,
+             **extra: Any) -> can.BusABC:
     """`receive_buffer` (bytes) enlarges a SocketCAN socket's queue, for listeners that must not drop frames
-    while busy (the bus log); python-can's virtual bus queues without bound anyway."""
+    while busy (the bus log); python-can's virtual bus queues without bound anyway. `send_only`: a bus nobody
+    reads (a SYNC timer's): it receives nothing (a kernel filter on SocketCAN, off the receivers on virtual)."""
     kwargs = bus_kwargs(channel) | extra
     try:
         if kwargs["interface"] == "virtual":
             from drivers.can.virtual_bus import LeanVirtualBus
 
-            bus = LeanVirtualBus(**{k: v for k, v in kwargs.items() if k != "interface"})
+            bus = LeanVirtualBus(send_only=send_only, **{k: v for k, v in kwargs.items() if k != "interface"})
         else:
-            bus = can.Bus(**kwargs)
+            bus = can.Bus(**kwargs, **({"can_filters": _NOTHING} if send_only else {}))
     except (OSError, can.CanError, ValueError) as exc:
         raise ChannelError(f"channel {channel!r}: cannot open {kwargs['interface']} bus: {exc}") from exc
     sock = getattr(bus, "socket", None)

@@ -15,10 +15,26 @@ import time
 
 from can import Message
 from can.exceptions import CanOperationError
-from can.interfaces.virtual import VirtualBus
+from can.interfaces.virtual import VirtualBus, channels_lock
 
 
 class LeanVirtualBus(VirtualBus):
+    """`send_only=True`: a bus that only sends (a SYNC timer's): it takes itself off the channel's receivers, so
+    no frame queues up unread in it."""
+
+    def __init__(self, *args, send_only: bool = False, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._receiving = not send_only
+        if send_only:
+            with channels_lock:
+                self.channel.remove(self.queue)
+
+    def shutdown(self) -> None:
+        if not self._receiving and self._open:
+            with channels_lock:
+                self.channel.append(self.queue)     # the parent's shutdown removes it again
+        super().shutdown()
+
     def send(self, msg: Message, timeout: float | None = None) -> None:
         self._check_if_open()
         timestamp = msg.timestamp if self.preserve_timestamps else time.time()

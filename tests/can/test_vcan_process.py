@@ -39,7 +39,8 @@ def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_p
     out_dir.mkdir(parents=True, exist_ok=True)
     log = out_dir / "bus.log"
     driver = CanDriver(AXES, CYCLE, channel="vcan0", node_ids=[1, 2], sensor_id=0x20, realtime=True,
-                       log_path=log, boot_timeout=10.0, sync_timeout=2.0, physics_dt=PHYSICS_DT)
+                       log_path=log, boot_timeout=10.0, sync_timeout=2.0, physics_dt=PHYSICS_DT,
+                       sync_timer="pacer")   # the pacer's invariants, checked below (kernel timer: test_kernel_sync)
     driver.configure()
     start = driver.enable().position
     n = 40                                                        # 2 s move
