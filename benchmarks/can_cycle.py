@@ -111,8 +111,9 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
     return {"axes": len(AXES), "cycle_time": cycle, "cycles": done, "elapsed_s": elapsed, "faults": list(faults),
             "cycles_per_s": done / elapsed, "frames_per_cycle": per_cycle,
             "frames_per_s": per_cycle * done / elapsed, "missed_cycles": missed,
-            "sync_period_mean_s": float(np.mean(periods)), "sync_jitter_p99_s": float(np.percentile(jitter, 99)),
-            "sync_jitter_max_s": float(np.max(jitter)),
+            "sync_period_mean_s": float(np.mean(periods)) if len(periods) else None,
+            "sync_jitter_p99_s": float(np.percentile(jitter, 99)) if len(periods) else None,
+            "sync_jitter_max_s": float(np.max(jitter)) if len(periods) else None,
             "pacing": pacing or {},
             "rack_errors": None if rack is None else rack.errors, "drives": "process" if rack is None else "local"}
 
