@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 SCENARIO ?= water_tank
 
-.PHONY: run test lint replicate images clean viewer-deps
+.PHONY: run test lint replicate images clean viewer-deps bytecode
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -13,13 +13,18 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[dev]'
 	@touch $(STAMP)
 
+# The project's own modules byte-compiled (only the changed ones): this machine kind sets
+# PYTHONDONTWRITEBYTECODE=1, so without it every process compiled ~150 modules, ~80 ms of each `bench run`.
+bytecode: $(STAMP)
+	@$(BIN)/python -m compileall -q -j 0 bench robots planner drivers scenarios tests benchmarks >/dev/null
+
 # Debian packages the headless rerun viewer needs (software Vulkan); installed once, as root.
 VIEWER_DEBS := mesa-vulkan-drivers libvulkan1
 viewer-deps:
 	@dpkg -s $(VIEWER_DEBS) >/dev/null 2>&1 || { apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(VIEWER_DEBS) >/dev/null; }
 
-run: $(STAMP) viewer-deps
+run: $(STAMP) bytecode viewer-deps
 	$(BIN)/bench run $(SCENARIO)
 	$(BIN)/bench view runs/$(SCENARIO)/latest
 
@@ -40,7 +45,7 @@ vcan-test: $(STAMP) vcan-guest
 vcan-demo: $(STAMP) vcan-guest
 	$(BIN)/python $(VCAN_GUEST) run tests/vcan/test_remote_plant.py
 
-test: $(STAMP) viewer-deps vcan-guest
+test: $(STAMP) bytecode viewer-deps vcan-guest
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q --durations=15
 

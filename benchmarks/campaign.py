@@ -42,14 +42,18 @@ def run_cost(repeat: int) -> dict:
                 s = json.loads((Path(tmp) / "water_tank" / "latest" / "summary.json").read_text())
                 loops.append(s["loop_wall_time_s"])
             out[name] = {"wall_s": statistics.median(walls), "loop_s": statistics.median(loops)}
-    base = statistics.median(_wall([py, "-c", "import numpy, pybullet, scipy.linalg"]) for _ in range(repeat))
-    rerun = statistics.median(_wall([py, "-c", "import rerun"]) for _ in range(repeat))
-    empty = statistics.median(_wall([py, "-c", "pass"]) for _ in range(repeat))
+    # the floors end as `bench` ends (bench.cli._exit_now: atexit, then no module teardown), so the
+    # ratio compares like with like; the plain `python -c` floors (teardown included) are reported beside them
+    quick = "; import atexit, os; atexit._run_exitfuncs(); os._exit(0)"
+    base = statistics.median(_wall([py, "-c", "import numpy, pybullet, scipy.linalg" + quick]) for _ in range(repeat))
+    rerun = statistics.median(_wall([py, "-c", "import rerun" + quick]) for _ in range(repeat))
+    empty = statistics.median(_wall([py, "-c", "pass" + quick]) for _ in range(repeat))
+    plain = statistics.median(_wall([py, "-c", "import numpy, pybullet, scipy.linalg, rerun"]) for _ in range(repeat))
     floor = base + rerun - empty          # one interpreter start, both import sets
     for v in out.values():
         v["ratio"] = (v["wall_s"] - floor) / v["loop_s"]
     return {"python_numpy_pybullet_scipy_linalg_s": base, "rerun_s": rerun - empty, "interpreter_s": empty,
-            "unavoidable_s": floor, **out}
+            "unavoidable_s": floor, "unavoidable_with_teardown_s": plain, **out}
 
 
 def _rss() -> float:

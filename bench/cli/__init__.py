@@ -52,6 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         code = _dispatch(argv)
         if argv is None:  # the process's own entry, done and written: a Ctrl-C while the interpreter shuts down
             signal.signal(signal.SIGINT, signal.SIG_IGN)  # would only turn this code into death by SIGINT (-2)
+            _exit_now(code)
         return code
     except KeyboardInterrupt:     # Ctrl-C outside a run's own handling (start-up, a subcommand without one)
         print("bench: interrupted (SIGINT)", file=sys.stderr)
@@ -61,6 +62,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:       # `bench ... | head`: the reader left; nothing more to say
         sys.stderr.close()
         return 0
+
+
+def _exit_now(code: int) -> None:
+    """End the process without the interpreter's module teardown: ~0.1 s of every command after numpy, scipy,
+    PyBullet and rerun are loaded (measured: `python -c "import rerun"` spends 0.06 s after its last line),
+    time a shell run otherwise pays for nothing. Everything the command wrote is closed by then (files by their
+    `with`, the bus log and the recordings by their owners); the atexit handlers still run (rerun's flush,
+    logging, multiprocessing), then stdout and stderr are flushed."""
+    import atexit
+    import os
+
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def _exit_130() -> None:
