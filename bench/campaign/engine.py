@@ -109,12 +109,26 @@ class CampaignResult:
     addresses: dict[str, list[str]] = dataclasses.field(default_factory=dict)   # scheduler, workers: as used
 
 
+# Dask's housekeeping, slowed down for a cluster whose every process runs on the campaign's own cores: the event
+# loops' 20 ms tick, the 100 ms worker memory monitor and the 0.5 s system monitor of every scheduler, nanny and
+# worker woke ~150 times a second together. On this 2-core machine that made a run on 2 workers 10 % slower
+# than on 1 (per-run wall median 0.267 s against 0.244 s; with these, 0.244 against 0.242 s: `python
+# benchmarks/campaign.py`). The memory limit is still enforced, within seconds instead of 0.1 s.
+QUIET_DASK = {"distributed.admin.tick.interval": "200ms", "distributed.admin.system-monitor.interval": "5s",
+              "distributed.worker.memory.monitor-interval": "5s",
+              "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1,
+                                                      "OPENBLAS_NUM_THREADS": 1}}
+
+
 def local_cluster(workers: int):
-    """Loopback only, no dashboard, one thread per worker process."""
+    """Loopback only, no dashboard, one thread per worker process, quiet housekeeping (`QUIET_DASK`: the
+    scheduler and the workers read it when they start)."""
+    import dask
     from distributed import LocalCluster
 
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None, silence_logs=40)
+    with dask.config.set(QUIET_DASK):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None, silence_logs=40)
 
 
 def run_campaign(campaign: Campaign, folder: Path, *, workers: int = 2, scheduler: str | None = None,
