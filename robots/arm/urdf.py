@@ -13,6 +13,7 @@ Regenerate the shipped default with ``python -m robots.arm.urdf``.
 
 from __future__ import annotations
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -169,8 +170,11 @@ def _joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, ori
                       velocity=_num(lim.max_velocity))
 
 
+@functools.lru_cache(maxsize=32)
 def arm_urdf(container: ContainerGeometry = DEFAULT_CONTAINER, spec: ArmSpec = UR5E) -> str:
-    """The URDF XML text of `spec` with `container` bolted to its flange; raises ValueError over payload."""
+    """The URDF XML text of `spec` with `container` bolted to its flange; raises ValueError over payload.
+    Remembered per (frozen) geometry: a run asks for it twice (the world, the run folder's copy), a campaign's
+    worker for every run."""
     if container.total_mass > spec.payload:
         raise ValueError(f"container with water weighs {container.total_mass:.3f} kg: must be <= the "
                          f"{spec.name} payload {spec.payload} kg")

@@ -106,9 +106,13 @@ def test_a_paced_runs_log_keeps_wall_time_and_its_timing_is_measured(tmp_path) -
     assert BusLayout.load(layout_path(log)).paced is True
     sync = dry_run_report(log)["sync"]
     assert "clock" not in sync and sync["count"] == driver.sync_count
-    # wall-clock stamps of a paced run: the mean period is the cycle (the pacer's grid), jitter and misses measured
-    assert sync["period_mean"] == pytest.approx(CYCLE, rel=0.25) and sync["jitter_p99"] >= 0   # a miss: 2 cycles
-    assert sync["missed_cycles"] >= 0
+    # wall-clock stamps of a paced run, on the pacer's grid: SYNC k goes out at its deadline plus a lateness of
+    # less than a period, and the grid moves on by the periods it skipped, so the log's first-to-last span is
+    # (SYNCs - 1 + missed) periods within one (plus the stamping delay). A stall of the host (one made the plain
+    # mean period 25 % long once) is counted as missed, not hidden
+    span_periods = sync["period_mean"] * (sync["count"] - 1) / CYCLE
+    assert abs(span_periods - (driver.sync_count - 1 + driver.missed_cycles)) <= 1.2, (sync, driver.missed_cycles)
+    assert sync["jitter_p99"] >= 0 and sync["missed_cycles"] >= 0
     assert replay_log(log).clock == "wall"
 
 

@@ -36,6 +36,8 @@ def test_sigint_mid_can_run_stops_every_drive_and_keeps_every_file(tmp_path: Pat
     run = tmp_path / "water_tank" / "latest"
     summary = json.loads((run / "summary.json").read_text())
     assert summary["interrupted_by"] == "SIGINT" and 0.0 < summary["duration_s"] < 20.0
+    # who timed SYNC (no kernel timer on `virtual`) and the CPU the real-time run pinned itself to
+    assert summary["pacing"]["sync_timer"] == "python pacer" and isinstance(summary["pacing"]["cpu"], int)
     assert RrdReader(run / summary["recording"]).recordings(), "the .rrd must open"
     frames = list(read_log(run / summary["bus_log"]))
     assert len(frames) > 1000
