@@ -85,7 +85,8 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
     try:
         start = driver.enable().position
         phase = np.arange(len(AXES))
-        first, first_bus = len(driver.sync_times), len(driver.bus_sync_stamps)
+        stamps = driver.bus_sync.stamps if driver.bus_sync is not None else None
+        first, first_bus = len(driver.sync_times), len(stamps or ())
         t0 = time.perf_counter()
         faults: tuple[str, ...] = ()
         done = 0
@@ -100,7 +101,7 @@ def _measure(driver, rack, cycle: float, cycles: int) -> dict:
                 break
         elapsed = time.perf_counter() - t0
         # the SYNCs' own times: the bus timer's, as the receiving socket stamped them, where the bus timed them
-        syncs = np.array(driver.bus_sync_stamps[first_bus:] if driver.bus_sync_stamps else driver.sync_times[first:])
+        syncs = np.array(stamps[first_bus:] if stamps is not None else driver.sync_times[first:])
         missed = driver.missed_cycles
         pacing = driver.diagnostics().pacing
     finally:

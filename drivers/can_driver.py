@@ -7,6 +7,9 @@ machine (Shutdown 0x06, Switch on 0x07, Enable operation 0x0F) one SYNC per step
 after setting each target 0x607A to the drive's own 0x6064. Each cycle `write()` sends one RPDO per axis
 (controlword + target in counts) and `sync()` sends SYNC and waits, bounded, for every node's TPDOs of that cycle.
 A fault anywhere sends quick stop (0x02) to every other drive at once. SI inside; counts only in the PDOs.
+Real time (`realtime=True`): SYNC on the kernel's timer on SocketCAN, `sync()` then waits for it instead of
+sending it (`drivers/can/bus_sync.py`); the Python pacer on `virtual` (`drivers/can/pacing.py`); the process
+pinned to one CPU for the run (`drivers/can/cpu_pin.py`).
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from drivers import cia402 as c
 from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveState, Feedback
 from drivers.bus_log import BusLog
 from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
+from drivers.can.bus_sync import BusTimedSync
 from drivers.can.channel import open_bus
 from drivers.can.cpu_pin import CpuPin
 from drivers.can.faults import BusMonitor, fault_lines
@@ -91,25 +95,20 @@ class CanDriver(Driver):
         self.monitor: BusMonitor | None = None
         if sync_timer not in SYNC_TIMERS:
             raise ValueError(f"sync_timer = {sync_timer!r}: must be one of {SYNC_TIMERS}")
+        self._rx = threading.Condition()
         # real time: SYNC on the bus's own timer (the kernel's broadcast manager on SocketCAN) and the cycle run
-        # on each SYNC received, or on the Python pacer; 'auto': the bus's where it is the kernel's
+        # on each SYNC received (drivers/can/bus_sync.py), or on the Python pacer; 'auto': the bus's timer where
+        # it is the kernel's
         bus_timed = realtime and (sync_timer == "bus" or (sync_timer == "auto" and not channel.startswith("virtual")))
         self._pacer = SyncPacer(cycle_time) if realtime and not bus_timed else None
-        self._bus_timed = bus_timed
+        self.bus_sync = BusTimedSync(channel, cycle_time, self._rx, self._open_window) if bus_timed else None
+        # ... its counts: `bus_sync.late` (SYNCs whose cycle's RPDOs came after them), `.skipped`, `.stamps`
         self.paces_itself = realtime
-        self._sync_bus: can.BusABC | None = None    # bus-timed: the send-only bus whose timer sends SYNC
-        self._sync_task = None
-        self._bus_syncs = 0                         # bus-timed: SYNCs received (the notifier thread counts)
-        self.bus_sync_stamps: list[float] = []      # ... their receive timestamps (SocketCAN: the kernel's)
-        self._handled = 0                           # ... of which the cycle has handled up to this one
-        self.late_rpdo_syncs: list[int] = []        # bus-timed: the SYNCs before which this cycle's RPDOs did not come
-        self.skipped_syncs = 0                      # bus-timed: SYNCs that came and went while the master was busy
         if not (cpu is None or cpu == "auto" or (isinstance(cpu, int) and cpu >= 0)):
             raise ValueError(f"cpu = {cpu!r}: must be 'auto', a CPU number >= 0, or None (no pinning)")
         self._cpu = cpu                             # real time: the CPU to pin to ('auto': the highest allowed)
         self._cpu_pin: CpuPin | None = None
         self._received: set[int] = set()
-        self._rx = threading.Condition()
         self.bus_log = bus_log
         self._log_path = log_path
         self._nodes = [BaseNode402(i, od) for i, od in zip(ids, drive_ods, strict=True)]
@@ -137,8 +136,8 @@ class CanDriver(Driver):
             self._net = canopen.Network(open_bus(self.channel))
             self._net.NOTIFIER_CYCLE = 0.05   # receive timeout: bounds how long close() waits for the thread
             self._net.connect()
-            if self._bus_timed:
-                self._net.subscribe(SYNC_ID, self._on_sync_frame)
+            if self.bus_sync is not None:
+                self._net.subscribe(SYNC_ID, self.bus_sync.on_frame)
             for node in self._all_nodes:
                 node.sdo.RESPONSE_TIMEOUT = sdo_timeout      # canopen's 0.3 s is short for a loaded (emulated) host
                 self._net.add_node(node)
@@ -229,44 +228,15 @@ class CanDriver(Driver):
             if self._received >= self._expected:
                 self._rx.notify_all()
 
-    def _on_sync_frame(self, can_id: int, data: bytearray, timestamp: float) -> None:
-        """Bus-timed: a SYNC of the timer opens the next cycle (the notifier thread, in bus order: every TPDO
-        after it is this cycle's)."""
+    def _open_window(self, sync_time: float) -> None:
+        """A SYNC opens the window of its cycle's TPDOs (the monitor's, and the wait's); under `_rx`."""
         if self.monitor is not None:
-            self.monitor.new_window(timestamp)
-        with self._rx:
-            self._bus_syncs += 1
-            self.bus_sync_stamps.append(timestamp)
-            self._received = set()
-            self._rx_frames = 0
-            self._rx.notify_all()
-
-    def _start_sync_timer(self) -> None:
-        self._sync_bus = open_bus(self.channel, send_only=True)
-        self._sync_task = self._sync_bus.send_periodic(
-            can.Message(arbitration_id=SYNC_ID, data=b"", is_extended_id=False), self.cycle_time)
-
-    def _next_bus_sync(self) -> None:
-        """Bus-timed: wait for the SYNC after the last one handled; those that came meanwhile are skipped."""
-        if self._sync_task is None:
-            self._start_sync_timer()
-        wait = max(self.sync_timeout, 3 * self.cycle_time)
-        with self._rx:
-            want = self._handled + 1
-            if not self._rx.wait_for(lambda: self._bus_syncs >= want, wait):
-                raise DriverError(f"SYNC {want}: the bus's timer ({self._timer_name()}) sent no SYNC within "
-                                  f"{wait} s")
-            self.skipped_syncs += self._bus_syncs - want
-            self._handled = self._bus_syncs
+            self.monitor.new_window(sync_time)
+        self._received = set()
+        self._rx_frames = 0
 
     def _timer_name(self) -> str:
-        if self._pacer is not None:
-            return "python pacer"
-        if self._sync_task is None:
-            return "bus timer (not started)"
-        cls = type(self._sync_task)
-        kind = "kernel broadcast manager" if "socketcan" in cls.__module__ else "python-can thread"
-        return f"{kind} ({cls.__module__}.{cls.__qualname__})"
+        return "python pacer" if self.bus_sync is None else self.bus_sync.name()
 
     def _on_error_frame(self, msg: can.Message) -> None:
         """An error frame ends the wait for this cycle's TPDOs at once (the monitor names it)."""
@@ -276,9 +246,8 @@ class CanDriver(Driver):
                 self._rx.notify_all()
 
     def _send_rpdos(self) -> None:
-        if self._bus_timed and self._running and (n := self._bus_syncs) > self._handled:
-            # the next SYNC is on the bus already: these act a cycle late, and every SYNC since had no fresh RPDO
-            self.late_rpdo_syncs.extend(range(self._handled + 1, n + 1))
+        if self.bus_sync is not None and self._running:
+            self.bus_sync.rpdos_sent()
         for (pdo_map, codec), cw, target in zip(self._rpdo_out, self._cw, self._targets, strict=True):
             if codec is None:
                 pdo_map[c.CONTROLWORD].raw = cw
@@ -296,26 +265,21 @@ class CanDriver(Driver):
             raise DriverError("sync: configure() first (the bus is not up)")
         if not self._rpdo_sent:
             self._send_rpdos()                      # every SYNC has its RPDOs: hold the last targets
-        if self._bus_timed:
-            self._next_bus_sync()
+        if self.bus_sync is not None:
+            self.bus_sync.wait_next(self.sync_timeout)
         else:
             if self._pacer is not None:
                 self._pacer.wait()
-            with self._rx:
-                self._received = set()
-                self._rx_frames = 0
-            if self.monitor is not None:
-                self.monitor.new_window(time.time())  # the frames' clock: virtual and SocketCAN stamp time.time()
+            with self._rx:              # the frames' clock: virtual and SocketCAN stamp time.time()
+                self._open_window(time.time())
             self._net.sync.transmit()
         self.sync_times.append(time.perf_counter())
         ok, missing = self._wait_tpdos(tolerant=self._running or self._stopping)
         if not ok and not (self._running or self._stopping):
             raise DriverError(f"SYNC {self.sync_count + 1}: no TPDO 0x{', 0x'.join(f'{m:03X}' for m in missing)} "
                               f"within {self.sync_timeout} s")
-        if self._bus_timed:
-            with self._rx:                          # every SYNC on the bus stepped the plant: the bench clock
-                self.skipped_syncs += self._bus_syncs - self._handled   # one that came during the wait
-                self._handled = self.sync_count = self._bus_syncs
+        if self.bus_sync is not None:
+            self.sync_count = self.bus_sync.settle()   # every SYNC on the bus stepped the plant: the bench clock
         else:
             self.sync_count += 1
         self._rpdo_sent = False
@@ -397,8 +361,8 @@ class CanDriver(Driver):
     def missed_cycles(self) -> int:
         """Real-time mode: SYNC deadlines passed by more than a cycle (Python pacer), or cycles whose RPDOs came
         after the next SYNC (bus-timed); 0 otherwise."""
-        if self._bus_timed:
-            return len(self.late_rpdo_syncs)
+        if self.bus_sync is not None:
+            return len(self.bus_sync.late)
         return self._pacer.missed if self._pacer is not None else 0
 
     def diagnostics(self) -> Diagnostics:
@@ -416,8 +380,8 @@ class CanDriver(Driver):
         if not self.realtime:
             return None
         out = {"sync_timer": self._timer_name(), "cpu": None if self._cpu_pin is None else self._cpu_pin.cpu}
-        if self._bus_timed:
-            out |= {"late_rpdo_cycles": len(self.late_rpdo_syncs), "skipped_syncs": self.skipped_syncs}
+        if self.bus_sync is not None:
+            out |= {"late_rpdo_cycles": len(self.bus_sync.late), "skipped_syncs": self.bus_sync.skipped}
         return out
 
     def _write(self, setpoints: np.ndarray) -> None:
@@ -542,10 +506,8 @@ class CanDriver(Driver):
             pass
         finally:
             self._closed = True
-            if self._sync_task is not None:
-                self._sync_task.stop()
-            if self._sync_bus is not None:
-                self._sync_bus.shutdown()
+            if self.bus_sync is not None:
+                self.bus_sync.stop()
             if self._net is not None:
                 for node in self._all_nodes:
                     node.nmt.state = "STOPPED"

@@ -49,13 +49,13 @@ def test_every_sync_of_the_timer_is_a_cycle_and_late_rpdos_are_counted_where_the
     finally:
         driver.close()
     assert rack.errors == []
-    assert set(induced) <= set(driver.late_rpdo_syncs)
-    assert pacing["late_rpdo_cycles"] == len(driver.late_rpdo_syncs) == driver.missed_cycles
+    assert set(induced) <= set(driver.bus_sync.late)
+    assert pacing["late_rpdo_cycles"] == len(driver.bus_sync.late) == driver.missed_cycles
     layout = BusLayout.load(layout_path(log))
     cycles = decode_cycles(read_log(log), layout)
     from_log = late_rpdo_syncs(cycles, layout)
     assert set(induced) <= set(from_log)             # the bus's own order says the same
-    assert set(driver.late_rpdo_syncs) <= set(from_log)
+    assert set(driver.bus_sync.late) <= set(from_log)
     assert len(cycles) >= driver.sync_count          # the timer ran on until close: SYNCs after the last cycle
     report = dry_run_report(log)
     assert report["rpdo_late"]["cycles"] == len(from_log)
@@ -74,7 +74,7 @@ def test_a_master_stalled_for_several_cycles_skips_those_syncs_and_its_clock_cou
         driver.write(fb.position)
         time.sleep(4.5 * CYCLE)
         fb = driver.sync()
-        skipped, count = driver.skipped_syncs, driver.sync_count
+        skipped, count = driver.bus_sync.skipped, driver.sync_count
     finally:
         driver.close()
     assert skipped >= 3 and count - before >= 4    # the plant stepped on every one of them

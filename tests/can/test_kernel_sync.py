@@ -52,12 +52,12 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
     layout = BusLayout.load(layout_path(log))
     cycles = decode_cycles(read_log(log), layout)
     from_log = late_rpdo_syncs(cycles, layout)
-    assert set(induced) <= set(driver.late_rpdo_syncs) <= set(from_log)
+    assert set(induced) <= set(driver.bus_sync.late) <= set(from_log)
     periods = np.diff([cy.time for cy in cycles])
     assert np.median(periods) == pytest.approx(CYCLE, rel=0.05)      # the kernel's period, stamped by the kernel
     report = dry_run_report(log)
     assert report["rpdo_late"]["cycles"] == len(from_log)
     (out_dir / "result.json").write_text(json.dumps({
         "cycle_s": CYCLE, "pacing": pacing, "induced_late_syncs": induced,
-        "master_late_syncs": driver.late_rpdo_syncs, "log_late_syncs": from_log, "sync": report["sync"],
+        "master_late_syncs": driver.bus_sync.late, "log_late_syncs": from_log, "sync": report["sync"],
         "period_p99_abs_dev_s": float(np.percentile(np.abs(periods - CYCLE), 99))}, indent=2))
