@@ -78,7 +78,7 @@ def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_
                                           _Levels(), channel=channel, realtime=realtime, sync_timeout=1.0,
                                           cpu=cpu, sync_timer=sync_timer)
         result = _measure(driver, rack, cycle, cycles)
-        return result | {"cpu": pinned if not realtime else result.pop("pacing", {}).get("cpu")}
+        return result | {"cpu": pinned if not realtime else result["pacing"].get("cpu")}
 
 
 def _measure(driver, rack, cycle: float, cycles: int) -> dict:
