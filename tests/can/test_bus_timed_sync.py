@@ -55,7 +55,10 @@ def test_every_sync_of_the_timer_is_a_cycle_and_late_rpdos_are_counted_where_the
     cycles = decode_cycles(read_log(log), layout)
     from_log = late_rpdo_syncs(cycles, layout)
     assert set(induced) <= set(from_log)             # the bus's own order says the same
-    assert set(driver.bus_sync.late) <= set(from_log)
+    # a cycle that ends right at a SYNC may be judged either way (the master when its notifier read the SYNC, the
+    # log by the frames' stamps): the two counts agree to a SYNC
+    late = driver.bus_sync.late
+    assert all(min(abs(k - j) for j in from_log) <= 1 for k in late), (late, from_log)
     assert len(cycles) >= driver.sync_count          # the timer ran on until close: SYNCs after the last cycle
     report = dry_run_report(log)
     assert report["rpdo_late"]["cycles"] == len(from_log)

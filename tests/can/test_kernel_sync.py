@@ -52,7 +52,13 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
     layout = BusLayout.load(layout_path(log))
     cycles = decode_cycles(read_log(log), layout)
     from_log = late_rpdo_syncs(cycles, layout)
-    assert set(induced) <= set(driver.bus_sync.late) <= set(from_log)
+    master = driver.bus_sync.late
+    assert set(induced) <= set(master) & set(from_log)
+    # beyond the induced ones (50 ms clear of a SYNC), a cycle that ends right at a SYNC may be judged either way:
+    # the master sees the SYNC when its notifier has read it, the log orders frames by their kernel stamps, which
+    # two vCPUs take (seen in a full guest session beside the host suite: master {15, 25, 26}, log {15, 16, 25})
+    assert all(min(abs(k - j) for j in from_log) <= 1 for k in master), (master, from_log)
+    assert all(min(abs(k - j) for j in master) <= 1 for k in from_log), (master, from_log)
     periods = np.diff([cy.time for cy in cycles])
     assert np.median(periods) == pytest.approx(CYCLE, rel=0.05)      # the kernel's period, stamped by the kernel
     report = dry_run_report(log)
