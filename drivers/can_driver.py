@@ -32,12 +32,12 @@ from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveStat
 from drivers.bus_log import BusLog
 from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.bus_sync import BusTimedSync
-from drivers.can.channel import open_bus
+from drivers.can.channel import is_python_virtual, open_bus
 from drivers.can.cpu_pin import CpuPin
 from drivers.can.faults import BusMonitor, fault_lines
 from drivers.can.layout import MASTER_ID, RPDO_CONTROL, SYNC_ID, AxisBus, BusLayout, dbc_path, layout_path
 from drivers.can.pacing import SyncPacer
-from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values
+from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values, read_mapped
 from drivers.can.survey import Survey, check_kinds, require_accepted, survey_nodes
 from drivers.dbc_export import export_dbc
 from drivers.eds_check import load_eds
@@ -99,7 +99,7 @@ class CanDriver(Driver):
         # real time: SYNC on the bus's own timer (the kernel's broadcast manager on SocketCAN) and the cycle run
         # on each SYNC received (drivers/can/bus_sync.py), or on the Python pacer; 'auto': the bus's timer where
         # it is the kernel's
-        bus_timed = realtime and (sync_timer == "bus" or (sync_timer == "auto" and not channel.startswith("virtual")))
+        bus_timed = realtime and (sync_timer == "bus" or (sync_timer == "auto" and not is_python_virtual(channel)))
         self._pacer = SyncPacer(cycle_time) if realtime and not bus_timed else None
         self.bus_sync = BusTimedSync(channel, cycle_time, self._rx, self._open_window) if bus_timed else None
         # ... its counts: `bus_sync.late` (SYNCs whose cycle's RPDOs came after them), `.skipped`, `.stamps`
@@ -333,9 +333,7 @@ class CanDriver(Driver):
         self.drive_following_error = np.array([v[c.FOLLOWING_ERROR_ACTUAL] for v in raw], dtype=float) / cpu
         if self._sensor is not None:
             m = self._sensor.tpdo[1]
-            raw_levels = self._sensor_codec.unpack(m.data) if self._sensor_codec is not None and \
-                len(m.data) >= self._sensor_codec.size else [v.raw for v in m.map]
-            self._levels = tuple(decode_level(v) for v in raw_levels)
+            self._levels = tuple(decode_level(v) for _, v in read_mapped(m, self._sensor_codec))
         faults = fault_lines(self._nodes, self.axes, states, self.counts_per_unit, t) + self._bus_faults
         if faults and self._running and self.detected is None:
             self.detected = {"sync": self.sync_count, "bench_time_s": t, "unix_time": time.time(),

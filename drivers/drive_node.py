@@ -22,7 +22,7 @@ from canopen.sdo import SdoAbortedError
 
 from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.can.pdo_codec import PdoCodec, codec_or_none
+from drivers.can.pdo_codec import PdoCodec, codec_or_none, read_mapped, write_mapped
 from drivers.pdo_timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
 EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
@@ -205,12 +205,7 @@ class DriveNode:
         this CSP drive runs once per SYNC, so it too acts at the next SYNC."""
         if self.node.nmt.state != "OPERATIONAL":
             return
-        codec = codec_or_none(self._codecs, pdo_map)
-        if codec is not None and len(pdo_map.data) >= codec.size:
-            received = zip(codec.indices, codec.unpack(pdo_map.data), strict=True)
-        else:
-            received = ((var.index, var.raw) for var in pdo_map.map)
-        for index, value in received:
+        for index, value in read_mapped(pdo_map, codec_or_none(self._codecs, pdo_map)):
             if index == c.CONTROLWORD:
                 self._rx_cw = value
             elif index == c.TARGET_POSITION:
@@ -348,10 +343,5 @@ class DriveNode:
         """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's clock."""
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
-            codec = codec_or_none(self._codecs, pdo_map)
-            if codec is None:
-                for var in pdo_map.map:
-                    var.raw = self._live(var.index, var.subindex)
-            else:
-                codec.pack_into(pdo_map, [self._live(i, s) for i, s in codec.keys])
+            write_mapped(pdo_map, codec_or_none(self._codecs, pdo_map), self._live)
         transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

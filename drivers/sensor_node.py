@@ -12,7 +12,7 @@ import canopen
 from canopen import objectdictionary as od
 from canopen.sdo import SdoAbortedError
 
-from drivers.can.pdo_codec import PdoCodec, codec_or_none
+from drivers.can.pdo_codec import PdoCodec, codec_or_none, write_mapped
 from drivers.pdo_timing import TPDO_TYPES, TpdoClock, transmit_due
 from drivers.plant import LevelSource
 
@@ -143,10 +143,5 @@ class SensorNode:
         self._sync_count += 1
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
-            codec = codec_or_none(self._codecs, pdo_map)
-            if codec is None:
-                for var in pdo_map.map:
-                    var.raw = self._on_read(var.index, var.subindex, None) or 0
-            else:
-                codec.pack_into(pdo_map, [self._on_read(i, s, None) or 0 for i, s in codec.keys])
+            write_mapped(pdo_map, codec_or_none(self._codecs, pdo_map), lambda i, s: self._on_read(i, s, None) or 0)
         transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

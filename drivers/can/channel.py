@@ -19,11 +19,16 @@ def is_virtual_channel(channel: str) -> bool:
     return channel.startswith("vcan") or channel == "virtual" or channel.startswith("virtual:")
 
 
+def is_python_virtual(channel: str) -> bool:
+    """python-can's in-process bus ('virtual', 'virtual:NAME'): no kernel behind it, so no kernel timer either."""
+    return channel == "virtual" or channel.startswith("virtual:")
+
+
 def bus_kwargs(channel: str) -> dict[str, Any]:
     """python-can arguments for a channel name; 'virtual:NAME' keeps separate in-process buses apart."""
     if not channel:
         raise ChannelError("channel = '': must be 'vcanN', 'canN', 'virtual' or 'virtual:NAME'")
-    if channel == "virtual" or channel.startswith("virtual:"):
+    if is_python_virtual(channel):
         return {"interface": "virtual", "channel": channel.partition(":")[2] or "pourbench"}
     return {"interface": "socketcan", "channel": channel}
 

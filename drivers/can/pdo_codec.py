@@ -12,7 +12,7 @@ and the caller keeps canopen's per-variable path.
 from __future__ import annotations
 
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from canopen.objectdictionary import INTEGER_TYPES, ODVariable
 from canopen.pdo import PdoMap
@@ -75,21 +75,34 @@ def codec_or_none(cache: dict[int, PdoCodec | None], pdo_map: PdoMap) -> PdoCode
     return cache[key]
 
 
+def read_mapped(pdo_map: PdoMap, codec: PdoCodec | None) -> list[tuple[int, object]]:
+    """(object index, value) of every variable of a received map, in map order: one unpack by the codec, or
+    canopen's per-variable path without one or for a frame shorter than its mapping (canopen then names it)."""
+    if codec is not None and len(pdo_map.data) >= codec.size:
+        return list(zip(codec.indices, codec.unpack(pdo_map.data), strict=True))
+    return [(var.index, var.raw) for var in pdo_map.map]
+
+
+def write_mapped(pdo_map: PdoMap, codec: PdoCodec | None, value_of: Callable[[int, int], object]) -> None:
+    """Every variable of `pdo_map` set to `value_of(index, subindex)`: one pack by the codec, or canopen's
+    per-variable path without one."""
+    if codec is None:
+        for var in pdo_map.map:
+            var.raw = value_of(var.index, var.subindex)
+    else:
+        codec.pack_into(pdo_map, [value_of(i, s) for i, s in codec.keys])
+
+
 def cache_tpdo_values(node, pdo_map: PdoMap) -> None:
     """canopen's `BaseNode402` keeps the last value of every TPDO object in `node.tpdo_values` through a
     per-variable callback; swap it, in place (callbacks keep their order), for one that unpacks the frame once.
-    Same dict, same values; a frame shorter than its mapping goes to canopen's callback, which names it."""
+    Same dict, same values; a frame shorter than its mapping takes canopen's per-variable path, which names it."""
     codec = PdoCodec.of(pdo_map)
     original = node.on_TPDOs_update_callback
     if codec is None or original not in pdo_map.callbacks:
         return
 
     def update(mapobject: PdoMap) -> None:
-        try:
-            values = codec.unpack(mapobject.data)
-        except struct.error:
-            original(mapobject)
-            return
-        node.tpdo_values.update(zip(codec.indices, values, strict=True))
+        node.tpdo_values.update(read_mapped(mapobject, codec))
 
     pdo_map.callbacks[pdo_map.callbacks.index(original)] = update
