@@ -111,3 +111,16 @@ def capture_channel(request):
     cap = Capture(ch)
     yield ch, cap
     cap.close()
+
+
+def miss_next_sync(driver, timeout: float = 10.0) -> int:
+    """Hold a bus-timed master until the SYNC after the last one it handled is received (so its next RPDOs are
+    late by construction, whatever the host's or the emulated guest's timing); that SYNC's number."""
+    bus_sync = driver.bus_sync
+    want = bus_sync.handled + 1
+    deadline = time.monotonic() + timeout
+    while bus_sync.received < want:
+        if time.monotonic() > deadline:
+            raise AssertionError(f"no SYNC {want} within {timeout} s")
+        time.sleep(0.001)
+    return want

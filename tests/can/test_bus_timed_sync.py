@@ -17,7 +17,7 @@ from drivers.can.log_decode import decode_cycles
 from drivers.can_setup import local_can_pair
 from drivers.dry_run import dry_run_report, late_rpdo_syncs
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import AXES, START, fresh_channel
+from tests.can.conftest import AXES, START, fresh_channel, miss_next_sync
 
 # a cycle long enough that the simulated drives, Python threads of this (test) process beside the python-can
 # timer's, answer within it on a loaded host: a TPDO after the next SYNC is a bus fault here, as on a real bus
@@ -40,8 +40,7 @@ def test_every_sync_of_the_timer_is_a_cycle_and_late_rpdos_are_counted_where_the
         assert "python-can thread" in driver.diagnostics().pacing["sync_timer"]
         for k in range(60):
             if k in (15, 30, 45):
-                time.sleep(1.5 * CYCLE)      # the master is late: its RPDOs go out after the next SYNC
-                induced.append(driver.sync_count + 1)
+                induced.append(miss_next_sync(driver))   # the master is late: its RPDOs go out after it
             driver.write(fb.position)
             fb = driver.sync()
             assert fb.time == pytest.approx(driver.sync_count * CYCLE)   # every SYNC on the bus is a cycle

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import time
 from pathlib import Path
 
 import numpy as np
@@ -21,11 +20,11 @@ from drivers.can.log_decode import decode_cycles
 from drivers.can_setup import local_can_pair
 from drivers.dry_run import dry_run_report, late_rpdo_syncs
 from drivers.servo_plant import ServoPlant
-from tests.can.conftest import AXES, START
+from tests.can.conftest import AXES, START, miss_next_sync
 
 pytestmark = pytest.mark.vcan
 CYCLE = 0.1             # 10 Hz: the TCG guest runs Python ~50x slower; the simulated drives must answer in a cycle
-LATE_AT = (10, 20)      # cycles after which the master sleeps 1.5 cycles: its next RPDOs miss a SYNC
+LATE_AT = (10, 20)      # cycles after which the master waits for the next SYNC: its RPDOs miss it
 
 
 def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tmp_path) -> None:
@@ -39,8 +38,7 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
         fb = driver.enable()
         for k in range(30):
             if k in LATE_AT:
-                time.sleep(1.5 * CYCLE)
-                induced.append(driver.sync_count + 1)
+                induced.append(miss_next_sync(driver))   # the master is late: its RPDOs go out after it
             driver.write(fb.position)
             fb = driver.sync()
             assert not fb.faults, fb.faults
@@ -54,9 +52,10 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
     from_log = late_rpdo_syncs(cycles, layout)
     master = driver.bus_sync.late
     assert set(induced) <= set(master) & set(from_log)
-    # beyond the induced ones (50 ms clear of a SYNC), a cycle that ends right at a SYNC may be judged either way:
-    # the master sees the SYNC when its notifier has read it, the log orders frames by their kernel stamps, which
-    # two vCPUs take (seen in a full guest session beside the host suite: master {15, 25, 26}, log {15, 16, 25})
+    # beyond the induced ones (sent after their SYNC was received), a cycle that ends right at a SYNC may be
+    # judged either way: the master sees the SYNC when its notifier has read it, the log orders frames by their
+    # kernel stamps, which two vCPUs take (seen in a full guest session beside the host suite: master
+    # {15, 25, 26}, log {15, 16, 25})
     assert all(min(abs(k - j) for j in from_log) <= 1 for k in master), (master, from_log)
     assert all(min(abs(k - j) for j in master) <= 1 for k in from_log), (master, from_log)
     periods = np.diff([cy.time for cy in cycles])
