@@ -11,7 +11,7 @@ import numpy as np
 from bench.plant.container_motion import ContainerMotion
 from bench.plant.liquid.base import container_inputs
 from bench.plant.liquid.multimode import MultiModeSlosh
-from bench.plant.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid
+from bench.plant.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid, surface_snapshots
 from bench.plant.spill_margin import Vessel, vessel_margin
 from robots.stepping import GRAVITY
 from robots.upu.ladle import LADLE
@@ -77,8 +77,7 @@ class LadleLiquid:
         self._surface_every = max(1, round(1.0 / (SURFACE_RATE * clock.physics_dt)))
         self._steps = 0
         self._rows: list[tuple] = []
-        self._surf_t: list[float] = []
-        self._surf: list[np.ndarray] = []
+        self._surf: list[tuple[float, np.ndarray]] = []   # (t, elevation) snapshots: `surface_snapshots`
 
     def __call__(self, world: UpuWorld) -> None:
         self._steps += 1
@@ -95,14 +94,13 @@ class LadleLiquid:
             self._rows.append((t, plane, self.plant.surface_slope()[0], tilt, kin.acceleration.copy(), f[2], margin,
                                float(self._wall_az[i])))
         if self._steps % self._surface_every == 0:
-            self._surf_t.append(t)
-            self._surf.append(self.plant.elevation(self._grid))
+            self._surf.append((t, self.plant.elevation(self._grid)))
 
     def record(self) -> LadleLiquidRecord:
         if not self._rows:
             raise RuntimeError("the ladle's liquid recorded nothing: was it stepped?")
         t, pl, cs, tilt, acc, g, margin, az = (np.array(c) for c in zip(*self._rows, strict=True))
         return LadleLiquidRecord(t=t, plane_slope=pl, centre_slope=cs, tilt=tilt, accel_world=acc, g_eff=g,
-                                 surface_t=np.array(self._surf_t), surface_points=self._grid,
-                                 surface_height=np.array(self._surf), bottom_offset=self.offset.copy(),
+                                 **surface_snapshots(self._surf), surface_points=self._grid,
+                                 bottom_offset=self.offset.copy(),
                                  spill_margin=margin, spill_azimuth=az)

@@ -52,6 +52,13 @@ class LiquidRecord:
     spill_azimuth: np.ndarray | None = None  # (K,) rad: where on the wall it is
 
 
+def surface_snapshots(snaps: list[tuple[float, np.ndarray]]) -> dict[str, np.ndarray]:
+    """`surface_t` (S,) and `surface_height` (S, P) of a plant's (t, elevation) snapshots. Each snapshot is one
+    append of a finished pair, so a signal that ends the run between two statements (SIGINT raises there) cannot
+    leave times and heights of different lengths: it once did, and an interrupted run's recording failed."""
+    return {"surface_t": np.array([t for t, _ in snaps]), "surface_height": np.array([h for _, h in snaps])}
+
+
 def plane_fit_nodes(radius: float, n_r: int = 12, n_theta: int = 8) -> tuple[np.ndarray, np.ndarray]:
     """Points and weights w such that sum(w * eta) = the x slope of the least-squares plane through the surface,
     int eta x dA / int x^2 dA over the disk (Gauss-Legendre in r; equispaced angles are exact for the linear
@@ -101,8 +108,7 @@ class LiquidRig:
         self.invalid_reason = ""
         self.last_levels = (container.fill_depth, container.fill_depth)   # what a sensor node would send now
         self._rows: list[tuple] = []
-        self._surf_t: list[float] = []
-        self._surf: list[np.ndarray] = []
+        self._surf: list[tuple[float, np.ndarray]] = []   # (t, elevation) snapshots: `surface_snapshots`
         self.vessel = Vessel.of_container(container)
         self._wall_az, self._wall_pts = self.vessel.wall_points()
 
@@ -151,8 +157,7 @@ class LiquidRig:
             self._rows.append((t, sample.levels, sample.true_levels, (sx, sy), plane, accel, g_eff, margin,
                                float(self._wall_az[i])))
         if surface:
-            self._surf_t.append(t)
-            self._surf.append(self.plant.elevation(self._grid))
+            self._surf.append((t, self.plant.elevation(self._grid)))
 
     def record(self) -> LiquidRecord:
         if not self._rows:
@@ -160,7 +165,7 @@ class LiquidRig:
         t, lv, tl, sl, pl, acc, g, margin, az = zip(*self._rows, strict=True)
         return LiquidRecord(t=np.array(t), levels=np.array(lv), true_levels=np.array(tl), slope=np.array(sl),
                             plane_slope=np.array(pl),
-                            accel_world=np.array(acc), g_eff=np.array(g), surface_t=np.array(self._surf_t),
-                            surface_points=self._grid, surface_height=np.array(self._surf),
+                            accel_world=np.array(acc), g_eff=np.array(g), **surface_snapshots(self._surf),
+                            surface_points=self._grid,
                             invalid_reason=self.invalid_reason, spill_margin=np.array(margin),
                             spill_azimuth=np.array(az))
