@@ -48,6 +48,9 @@ REL_TOL = 1e-9                         # factor * counts per unit == 1 (the DBC 
 
 
 _cantools_log = logging.getLogger("cantools")
+# a signal's "start|length" in an SG_ line; CAN FD frames carry at most 64 bytes
+_SG_BITS = re.compile(r"^\s*SG_\s+(\S+)[^:\n]*:\s*(\d+)\|(\d+)@", re.MULTILINE)
+_MAX_BITS = 512
 
 
 class DbcLayoutError(ReplayError):
@@ -62,6 +65,13 @@ def _load(path: Path):
     import cantools
 
     text = read_text(path, "DBC", DbcLayoutError)
+    # cantools builds a Python list as long as a signal's start bit before it checks the signal fits its frame: a
+    # start of 10**9 took minutes and gigabytes (found by tests/test_fuzz_inputs.py); refused here, by name
+    for m in _SG_BITS.finditer(text):
+        name, start, length = m.group(1), int(m.group(2)), int(m.group(3))
+        if start >= _MAX_BITS or length > _MAX_BITS:
+            raise DbcLayoutError(f"{path}: signal {name}: start bit {start}, length {length}: both must be below "
+                                 f"{_MAX_BITS} (a CAN FD frame's 64 bytes)")
     # cantools logs what it overwrites (a repeated message): here that is refused below, in one line
     db = parse_quietly(path, "DBC", DbcLayoutError, _cantools_log,
                        lambda: cantools.database.load_string(text, database_format="dbc", strict=True))

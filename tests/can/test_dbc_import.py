@@ -93,6 +93,9 @@ TEXT = dbc_text(LAYOUTS[0])
     ("VERSION \"\"\nBO_ 1 X: 8 M\n SG_ a : 60|8@1+ (1,0) [0|0] \"\" M\n", "not a usable DBC ("),
     ("hello", "not a usable DBC ("),
     ('VERSION ""\n\nBU_: Master\n', "no message 0x080 (SYNC)"),
+    # cantools would build a list of 10**9 entries for this start bit before finding it does not fit
+    (TEXT.replace("Statusword_1 : 0|16@1+", "Statusword_1 : 1000000000|16@1+"),
+     "signal Statusword_1: start bit 1000000000, length 16: both must be below 512 (a CAN FD frame's 64 bytes)"),
 ])
 def test_a_dbc_without_what_replay_needs_is_one_named_error(tmp_path: Path, text: str, message: str) -> None:
     assert text != TEXT
