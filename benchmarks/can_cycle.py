@@ -6,7 +6,7 @@
 `--channel vcan0` runs both ends over SocketCAN instead; `--drives-process` (SocketCAN only) runs the drives in a
 second process (`bench drives`), as hardware would be: the master's process then carries the master alone, and
 on a 2-CPU machine the two ends run in parallel. `--cpu` pins the run to one CPU ('auto': the highest; 'none':
-not pinned), as a real-time `bench run` pins itself (drivers/can/cpu_pin.py). Prints one JSON object.
+not pinned), as a real-time `bench run` pins itself (drivers/can/master/cpu_pin.py). Prints one JSON object.
 """
 
 from __future__ import annotations
@@ -23,11 +23,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from drivers.sim.servo_plant import ServoPlant  # noqa: E402
+
 from drivers.base import AxisLimits  # noqa: E402
-from drivers.can.cpu_pin import CpuPin  # noqa: E402
-from drivers.can_driver import CanDriver  # noqa: E402
-from drivers.can_setup import local_can_pair  # noqa: E402
-from drivers.servo_plant import ServoPlant  # noqa: E402
+from drivers.can.master.cpu_pin import CpuPin  # noqa: E402
+from drivers.can.master.driver import CanDriver  # noqa: E402
+from drivers.can.setup import local_can_pair  # noqa: E402
 
 AXES = tuple(AxisLimits(f"j{k + 1}", unit, -1.0, 1.0, 2.0, 20.0, 0.5)
              for k, unit in enumerate(("rad", "rad", "rad", "m", "m", "m")))
@@ -62,7 +63,7 @@ def _run(cycle: float, cycles: int, realtime: bool, channel: str | None, drives_
     physics_dt = min(cycle, 1e-3)
     with contextlib.ExitStack() as stack:
         pinned = None
-        if not realtime and cpu is not None:       # a real-time driver pins itself (drivers/can/cpu_pin.py)
+        if not realtime and cpu is not None:       # a real-time driver pins itself (drivers/can/master/cpu_pin.py)
             pin = CpuPin.pin(None if cpu == "auto" else cpu)
             stack.callback(pin.restore)
             pinned = pin.cpu

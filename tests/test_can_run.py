@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from bench.cli import main
-from drivers.bus_log import read_log
+from drivers.can.files.bus_log import read_log
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
-from drivers.eds_check import SHIPPED_EDS
-from drivers.fault_injector import DEFAULT_PARAMS, FaultSpec, FaultSpecError, parse_fault
+from drivers.can.devices.injector import DEFAULT_PARAMS, FaultSpec, FaultSpecError, parse_fault
+from drivers.can.files.eds import SHIPPED_EDS
 from scenarios.loader import SHIPPED
 
 CASES = 60

@@ -14,17 +14,17 @@ from pathlib import Path
 
 import pytest
 from canopen.profiles.p402 import BaseNode402
+from drivers.sim.servo_plant import ServoPlant
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
-from drivers.can.layout import BusLayout
-from drivers.can_setup import local_can_pair
-from drivers.dbc_export import dbc_text
-from drivers.dbc_import import DbcLayoutError, layout_from_dbc
-from drivers.drive_node import DriveNode
-from drivers.eds_check import SHIPPED_EDS, EdsError, load_eds
-from drivers.servo_plant import ServoPlant
+from drivers.can.devices.drive import DriveNode
+from drivers.can.files.dbc_export import dbc_text
+from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
+from drivers.can.files.eds import SHIPPED_EDS, EdsError, load_eds
+from drivers.can.pdo.layout import BusLayout
+from drivers.can.setup import local_can_pair
 from tests.can.conftest import AXES, CYCLE, START, fresh_channel
 from tests.test_fuzz_replay import mutate, recorded_log
 

@@ -8,17 +8,17 @@ import math
 
 import numpy as np
 import pytest
+from drivers.sim.servo_plant import ServoPlant
 
 import scenarios
 from bench.run.options import RunOptions
 from bench.run.pipeline import run_scenario
 from drivers.base import AxisLimits, DriverError, InterlockError, SetpointError
-from drivers.can.channel import open_bus
-from drivers.can_driver import CanDriver
-from drivers.can_setup import open_local_pair
-from drivers.drive_rack import run_drive_rack
-from drivers.servo_plant import ServoPlant
-from drivers.sim import SimDriver
+from drivers.can.bus.channel import open_bus
+from drivers.can.devices.rack import run_drive_rack
+from drivers.can.master.driver import CanDriver
+from drivers.can.setup import open_local_pair
+from drivers.sim.driver import SimDriver
 from robots.errors import SingularPoseError
 from robots.upu.kinematics import inverse_kinematics
 from robots.upu.robot import SingularBandGuard, UpuRobot, check_singular_band
@@ -48,7 +48,7 @@ def test_sim_driver_refuses_a_step_beyond_the_acceleration_limit_and_keeps_the_l
 
 
 def test_can_driver_sends_no_rpdo_for_a_setpoint_beyond_the_acceleration_limit() -> None:
-    from drivers.can_setup import local_can_pair
+    from drivers.can.setup import local_can_pair
 
     ch = fresh_channel()
     cap = Capture(ch)

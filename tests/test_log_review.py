@@ -18,12 +18,12 @@ import scenarios
 from bench.cli import main
 from bench.review.bus_review import LogReviewError, review_log
 from bench.review.log_review import ReviewRequest, review, write_review
-from drivers.bus_log import read_log
-from drivers.can.layout import SYNC_ID, BusLayout
-from drivers.can.log_events import EMCY_BASE, emcy_meaning
-from drivers.can.pdo_map import PdoMap
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.log_events import EMCY_BASE, emcy_meaning
+from drivers.can.pdo.layout import SYNC_ID, BusLayout
+from drivers.can.pdo.map import PdoMap
 
-EDS = Path("drivers/cia402_csp_drive.eds")
+EDS = Path("drivers/can/files/cia402_csp_drive.eds")
 
 
 def _run(out: Path, *extra: str) -> Path:

@@ -20,7 +20,7 @@ HELP = "run simulated CiA 402 drives (and the plant behind them) on a CAN channe
 
 
 def _servo_plant(n_axes: int, physics_dt: float):
-    from drivers.servo_plant import ServoPlant
+    from drivers.sim.servo_plant import ServoPlant
 
     return ServoPlant(n_axes, physics_dt)
 
@@ -64,7 +64,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="host this scenario's plant (the robot's PyBullet world, its liquid, its level sensors if "
                         "any) instead of ideal servos")
     p.add_argument("--eds", metavar="FILE", default=None,
-                   help="build the simulated drives from this EDS (a vendor's) instead of drivers/cia402_csp_drive.eds")
+                   help="build the simulated drives from this EDS (a vendor's) instead of drivers/can/files/cia402_csp_drive.eds")
     scenario_args.add_arguments(p)        # --scenario: the same overrides as the master's `bench run`
     p.add_argument("--survey", action="store_true",
                    help="instead of hosting drives: read the drives on --channel (--nodes) by SDO, write nothing, "
@@ -76,8 +76,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from drivers.can.channel import ChannelError, open_bus
-    from drivers.drive_rack import run_drive_rack
+    from drivers.can.bus.channel import ChannelError, open_bus
+    from drivers.can.devices.rack import run_drive_rack
 
     if args.survey:
         return _survey(args)
@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.physics_dt > 0:
         raise CliError(f"--physics-dt {args.physics_dt}: must be > 0 s")
     if args.eds is not None:
-        from drivers.eds_check import EdsError, check_eds
+        from drivers.can.files.eds import EdsError, check_eds
 
         try:
             check_eds(args.eds, simulated=True)
@@ -158,8 +158,8 @@ def _survey(args: argparse.Namespace) -> int:
 
     import scenarios
     from bench.rigs.base import rig_for
-    from drivers.can.channel import ChannelError
-    from drivers.can.survey import KINDS, survey_channel
+    from drivers.can.bus.channel import ChannelError
+    from drivers.can.master.survey import KINDS, survey_channel
 
     if not args.scenario:
         raise CliError("--survey: needs --scenario (the robot whose axes the drives must match)")

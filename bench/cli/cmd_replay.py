@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from bench.cli import CliError
+from bench.cli.paths import bus_log_path
 
 NAME = "replay"
 HELP = "replay a recorded CAN setpoint stream in the simulator and report the difference"
@@ -23,30 +24,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", default=None, help="also write the report as JSON here")
 
 
-def _log_path(arg: str) -> Path:
-    """A log file, or the bus.log of a run folder (a run folder, runs/<scenario>, latest)."""
-    p = Path(arg)
-    if p.is_file():
-        return p
-    if p.is_dir() or arg == "latest":
-        from bench.run.folder import RunFolderError, resolve_run
-
-        try:
-            run = resolve_run(arg)
-        except RunFolderError as exc:
-            raise CliError(f"{arg}: a folder, and not a run folder; give a bus log or a CAN run's folder") from exc
-        if not (run / "bus.log").is_file():
-            raise CliError(f"{arg}: run {run.name} has no bus.log (a --driver sim run); replay needs a CAN run")
-        return run / "bus.log"
-    raise CliError(f"{arg}: no such log")
-
-
 def run(args: argparse.Namespace) -> int:
-    from drivers.can.layout import BusLayout
-    from drivers.dbc_import import DbcLayoutError, layout_from_dbc
-    from drivers.replay import ReplayError, replay_log
+    from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
+    from drivers.can.pdo.layout import BusLayout
+    from drivers.can.tools.replay import ReplayError, replay_log
 
-    log = _log_path(args.log)
+    log = bus_log_path(args.log)
     try:
         layout = BusLayout.load(args.layout) if args.layout else layout_from_dbc(args.dbc) if args.dbc else None
     except DbcLayoutError as exc:          # names the file and what is missing already

@@ -41,7 +41,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import scenarios
-    from bench.cli.cmd_replay import _log_path
+    from bench.cli.paths import bus_log_path
     from bench.review.bus_review import LogReviewError
     from bench.review.levels_csv import LevelsCsvError, read_levels_csv
     from bench.review.log_review import ReviewRequest, write_review
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("--nodes: only with --eds (a layout file or DBC names the nodes itself)")
     if scenario_args.given(args) and not args.scenario:
         raise CliError("--set / --speed-scale: only with --scenario")
-    log = _log_path(args.log)
+    log = bus_log_path(args.log)
     sc = scenarios.load(args.scenario, scenario_args.overrides(args)) if args.scenario else None
     try:
         levels = None if args.levels is None else read_levels_csv(args.levels, args.levels_time_unit,

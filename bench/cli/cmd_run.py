@@ -17,6 +17,8 @@ from pathlib import Path
 
 import scenarios
 from bench.cli import CliError, scenario_args
+from bench.cli.bus_args import add_bus_arguments
+from drivers.registry import BACKENDS
 
 NAME = "run"
 HELP = "run a scenario headless into runs/<scenario>/<run id>/ and judge its [accept] gates"
@@ -26,25 +28,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", nargs="?", default="water_tank",
                    help="scenario name shipped in scenarios/ (e.g. water_tank) or a path to a .toml file")
     scenario_args.add_arguments(p)
-    p.add_argument("--driver", choices=["sim", "can"], default="sim", help="drive layer (default sim)")
-    p.add_argument("--channel", default=None, help="CAN channel for --driver can (vcan0, or virtual: the default)")
-    p.add_argument("--drives", choices=["local", "remote"], default=None,
-                   help="--driver can: 'local' starts the simulated CiA 402 drives on this run's plant; 'remote' "
-                        "drives whatever answers on --channel (bench drives --scenario in another process, or "
-                        "real drives) and records only what crosses the bus (default local)")
-    p.add_argument("--recording-id", default=None,
-                   help="--driver can: rerun recording id, shared with `bench drives --scenario` so both sides merge")
-    p.add_argument("--hardware", action="store_true",
-                   help="--driver can: allow a CAN channel that is neither vcan* nor virtual (real drives may move)")
-    p.add_argument("--inject", metavar="FAULT[:PARAM]", default=None,
-                   help="--driver can: inject a bus fault between the drives and the master (drop:0.01, delay:5, "
-                        "duplicate:0.1, reorder, heartbeat:NODE, emcy:NODE, error:N, busoff); see docs/faults.md")
-    p.add_argument("--eds", metavar="FILE", default=None,
-                   help="--driver can: the drives' EDS (a vendor's); the master's object dictionaries, and with "
-                        "--drives local the simulated drives', come from it (default drivers/cia402_csp_drive.eds)")
-    p.add_argument("--accept-survey", default=None, metavar="KIND[,KIND...]",
-                   help="--hardware: drive-survey mismatches to accept (e.g. software_limits), or 'all'; the "
-                        "survey runs before bring-up and refuses to enable otherwise (bench drives --survey)")
+    p.add_argument("--driver", choices=sorted(BACKENDS), default="sim",
+                   help="drive layer: " + "; ".join(f"{n}: {b.help}" for n, b in BACKENDS.items()) + " (default sim)")
+    add_bus_arguments(p)
     p.add_argument("--realtime", action="store_true", help="pace the bench clock to the wall clock")
     p.add_argument("--hold", type=float, default=None, metavar="S",
                    help="after enable, hold the actual position S seconds (0..60) before the motion, checking "
@@ -79,13 +65,13 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     from drivers.registry import DriverOptionError
 
     t0 = time.perf_counter()
-    _refuse_bus_options_without_can(args)
+    _refuse_foreign_bus_options(args)
     if args.spawn:
         _check_display()
     out_root = _check_out(args.out)
     try:
         spec = _fault(args.inject)
-    except ValueError as exc:      # drivers.fault_injector.FaultSpecError
+    except ValueError as exc:      # drivers.can.devices.injector.FaultSpecError
         raise CliError(str(exc)) from None
     if spec is not None and args.drives == "remote":
         raise CliError(f"--inject {args.inject}: needs --drives local (the injector sits in front of the drives)")
@@ -121,7 +107,7 @@ def _fault(text: str | None):
     """The --inject spec; python-can (behind the injector) is imported only for a run that injects."""
     if text is None:
         return None
-    from drivers.fault_injector import parse_fault
+    from drivers.can.devices.injector import parse_fault
 
     return parse_fault(text)
 
@@ -197,19 +183,14 @@ def _print_summary(sc, s: dict) -> None:
           f"{s['loop_wall_time_s']:.2f} s{rtf}; {what}")
 
 
-def _refuse_bus_options_without_can(args: argparse.Namespace) -> None:
-    """--channel, --drives, --hardware, --inject, --eds, --recording-id apply to the CAN driver only: without
-    it, exit 2 naming them."""
-    if args.driver == "can":
-        return
-    given = [flag if v is True else f"{flag} {v}" for flag, v in (
-        ("--channel", args.channel), ("--drives", args.drives), ("--hardware", args.hardware),
-        ("--inject", args.inject), ("--eds", args.eds), ("--recording-id", args.recording_id),
-        ("--accept-survey", args.accept_survey))
-        if v not in (None, False)]
-    if given:
-        verb = "needs" if len(given) == 1 else "need"
-        raise CliError(f"{', '.join(given)}: {verb} --driver can (the simulator driver has no bus)")
+def _refuse_foreign_bus_options(args: argparse.Namespace) -> None:
+    """Bus options the chosen driver does not apply: exit 2 naming them (the registry says who takes each)."""
+    from drivers.registry import DriverOptionError, refuse_foreign_options
+
+    try:
+        refuse_foreign_options(args.driver, vars(args))
+    except DriverOptionError as exc:
+        raise CliError(str(exc)) from None
 
 
 def _check_out(out: str) -> Path:
@@ -232,7 +213,7 @@ def _check_eds(args: argparse.Namespace) -> None:
     """--eds: checked whole before anything is planned or started (local drives are built from it too)."""
     if args.eds is None:
         return
-    from drivers.eds_check import EdsError, check_eds
+    from drivers.can.files.eds import EdsError, check_eds
 
     try:
         check_eds(args.eds, simulated=args.drives != "remote")

@@ -18,14 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drivers import cia402 as c
 from drivers.base import AxisLimits
-from drivers.can.layout import SYNC_ID, TPDO_LEVELS, AxisBus, BusLayout, layout_path
-from drivers.can.log_decode import Cycle, decode_cycles
-from drivers.can.log_events import Emcy, StateChange, emcy_frames, state_changes, sync_stats
-from drivers.can.pdo_map import PdoMap
-from drivers.log_read import LogFrames, read_frames
-from drivers.sensor_node import SENSOR_NODE_ID
+from drivers.can import cia402 as c
+from drivers.can.devices.sensor import SENSOR_NODE_ID
+from drivers.can.files.log_decode import Cycle, decode_cycles
+from drivers.can.files.log_events import Emcy, StateChange, emcy_frames, state_changes, sync_stats
+from drivers.can.files.log_read import LogFrames, read_frames
+from drivers.can.pdo.layout import SYNC_ID, TPDO_LEVELS, AxisBus, BusLayout, layout_path
+from drivers.can.pdo.map import PdoMap
 
 PACED_TOLERANCE = 0.10     # a median SYNC period within 10 % of nominal: the stamps are the cycle
 
@@ -89,7 +89,7 @@ def choose_layout(log: Path, frames: LogFrames, robot_axes: tuple[AxisLimits, ..
                   layout_file: str | Path | None = None, dbc: str | Path | None = None,
                   eds: str | Path | None = None, nodes: list[int] | None = None) -> LayoutChoice:
     """The layout a log is decoded with, and what had to be assumed for it."""
-    from drivers.dbc_import import DbcLayoutError, layout_from_dbc
+    from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
 
     if eds is not None:
         if not nodes:
@@ -119,10 +119,10 @@ def choose_layout(log: Path, frames: LogFrames, robot_axes: tuple[AxisLimits, ..
 
 def _eds_layout(eds: Path, nodes: list[int], axes: tuple[AxisLimits, ...], frames: LogFrames) -> LayoutChoice:
     """PDOs and position scaling from the EDS defaults; the cycle from the log's SYNC stamps."""
-    from drivers.eds_check import EdsError, _import
+    from drivers.can.files.eds import EdsError, import_od
 
     try:
-        od = _import(eds, nodes[0])
+        od = import_od(eds, nodes[0])
         scaling = [od[i][s].default for i, s in c.POSITION_SCALING]
         cpu = [c.counts_per_unit(a.unit, *scaling) for a in axes]
         sensor = None       # the bench's level-sensor node, when its TPDO is on the bus
@@ -211,7 +211,7 @@ def review_frames(frames: LogFrames, choice: LayoutChoice) -> ReviewedLog:
 
 def review_log(log: str | Path, robot_axes: tuple[AxisLimits, ...] | None = None, **layout_args) -> ReviewedLog:
     """Read, choose the layout, decode: the whole review of a log but the outputs."""
-    from drivers.log_read import LogReadError
+    from drivers.can.files.log_read import LogReadError
 
     log = Path(log)
     try:

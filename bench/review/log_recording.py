@@ -15,7 +15,7 @@ from bench.record.recorder import TIMELINE, RerunRecorder
 from bench.record.views import scene_view, series_view
 from bench.review.beside_plan import SimBeside
 from bench.review.bus_review import ReviewedLog
-from drivers.can.log_events import STATE_LEVELS
+from drivers.can.files.log_events import STATE_LEVELS
 from robots.seam import Robot
 
 ROBOT_PREFIX = "robot"
@@ -120,7 +120,7 @@ def _axes(rec: RerunRecorder, rev: ReviewedLog, sim: SimBeside | None) -> None:
 
 def _states(rec: RerunRecorder, rev: ReviewedLog) -> None:
     """Each drive's state as a step series (the row of its state in CiA 402's list), NaN before it answered."""
-    from drivers.can.log_events import state_name
+    from drivers.can.files.log_events import state_name
 
     for k, nid in enumerate(rev.node_ids):
         sw = rev.statusword[:, k]

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from drivers.base import AxisLimits
-from drivers.registry import BACKENDS, DriverOptionError
+from drivers.registry import DriverOptionError, backend, refuse_foreign_options
 from drivers.start_check import HARDWARE_HOLD_S, StartCheck
 from scenarios.fields import UNIT_TO_SI
 
@@ -19,38 +19,25 @@ from scenarios.fields import UNIT_TO_SI
 @dataclass(frozen=True)
 class RunOptions:
     driver: str = "sim"                 # a name of drivers.registry.BACKENDS
-    channel: str | None = None          # CAN: vcan0, virtual, can0 (None: virtual)
-    drives: str | None = None           # CAN: "local" (simulated drives on this run's plant) | "remote"
-    hardware: bool = False              # CAN: allow a channel that may reach real drives
-    inject: object | None = None        # CAN, local drives: a drivers.fault_injector.FaultSpec
-    eds: Path | None = None             # CAN: the drives' EDS (a vendor's)
+    # the bus options (drivers.registry.BusOption.field): the backends that take each say what it means
+    channel: str | None = None          # vcan0, virtual, can0
+    drives: str | None = None           # "local" (simulated drives on this run's plant) | "remote"
+    hardware: bool = False              # allow a channel that may reach real drives
+    inject: object | None = None        # a drivers.can.devices.injector.FaultSpec
+    eds: Path | None = None             # the drives' EDS (a vendor's)
     realtime: bool = False              # pace the bench clock to the wall clock (always, on a real channel)
     recording_id: str | None = None     # rerun recording id shared with a remote plant's recording
     hold: float | None = None           # s holding the enabled position before the motion (None: 1 s with hardware)
     max_travel: tuple[str, ...] = ()    # caps on each axis's travel from the start (drivers.start_check)
-    accept_survey: tuple[str, ...] = ()  # CAN with hardware: drive-survey mismatch kinds accepted (drivers.can.survey)
+    accept_survey: tuple[str, ...] = ()  # with hardware: drive-survey mismatch kinds accepted
     start_check: StartCheck = field(init=False, repr=False, compare=False)  # the loop's, with this run's hold
 
     def __post_init__(self) -> None:
-        if self.driver not in BACKENDS:
-            raise DriverOptionError(f"driver = {self.driver!r}: must be one of {sorted(BACKENDS)}")
-        if self.drives not in (None, "local", "remote"):
-            raise DriverOptionError(f"drives = {self.drives!r}: must be 'local' or 'remote'")
-        if self.hardware and self.channel is not None and not self.realtime:
-            from drivers.can.channel import is_virtual_channel
-
-            if not is_virtual_channel(self.channel):   # real drives interpolate on their own clock: pace SYNC
-                object.__setattr__(self, "realtime", True)
-        if self.accept_survey and not self.hardware:
-            raise DriverOptionError(f"accept-survey {','.join(self.accept_survey)}: needs --hardware (the survey runs "
-                                    "before enabling hardware)")
-        if self.accept_survey:
-            from drivers.can.survey import check_kinds
-
-            try:
-                check_kinds(self.accept_survey)
-            except ValueError as exc:
-                raise DriverOptionError(str(exc).lstrip("-")) from None
+        values = {f: getattr(self, f) for f in self.__dataclass_fields__ if f != "start_check"}
+        refuse_foreign_options(self.driver, values)   # an unknown driver too: named here
+        for name, value in backend(self.driver).prepare(values).items():
+            if value != values[name]:
+                object.__setattr__(self, name, value)
         try:                        # the hold's range is StartCheck's own
             object.__setattr__(self, "start_check", StartCheck(hold_s=self.hold_s))
         except ValueError as exc:
@@ -67,7 +54,12 @@ class RunOptions:
 
     @property
     def remote(self) -> bool:
-        return self.driver == "can" and self.drives == "remote"
+        """The drives, and so the plant, are in another process (the backend's registry entry says when)."""
+        return backend(self.driver).is_remote(self.as_dict())
+
+    def shown(self) -> dict:
+        """The driver's own options as the summary shows them (what an option not given means)."""
+        return backend(self.driver).shown(self.as_dict())
 
     def as_dict(self) -> dict:
         """For summary.json: what this run was asked (the inject spec by its label, paths as text)."""

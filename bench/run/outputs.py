@@ -64,8 +64,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, 
     head = {
         "scenario": sc.name, "scenario_file": sc.file, "scenario_sha256": sc.sha256, "robot": sc.meta.robot,
         "overrides": list(sc.overrides),
-        "driver": opts.driver, "drives": (opts.drives or "local") if opts.driver == "can" else None,
-        "channel": (opts.channel or "virtual") if opts.driver == "can" else None, "options": opts.as_dict(),
+        "driver": opts.driver, "drives": None, "channel": None, **opts.shown(), "options": opts.as_dict(),
         "axes": [a.name for a in result.robot.axes],
         "duration_s": sim_time, "cycles": int(len(log.t)), "control_period_s": sc.bench.control_period,
         "physics_dt_s": sc.bench.physics_dt,
@@ -82,8 +81,8 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, 
     }
     doc = head | doc | tail | {"fault": None}
     if diag.bus_log is not None:
-        from drivers.can.faults import fault_report
-        from drivers.dry_run import dry_run_report
+        from drivers.can.master.faults import fault_report
+        from drivers.can.tools.dry_run import dry_run_report
 
         doc["bus_log"] = diag.bus_log.name
         doc["dry_run"] = dry_run_report(diag.bus_log)      # its layout says whether the run was paced

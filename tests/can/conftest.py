@@ -70,7 +70,7 @@ class Capture:
     """Every frame on a channel, read continuously by a bus of its own opened before anything is sent."""
 
     def __init__(self, channel: str) -> None:
-        from drivers.can.channel import open_bus
+        from drivers.can.bus.channel import open_bus
 
         self.bus = open_bus(channel, receive_buffer=8 << 20)
         self.frames: list[can.Message] = []

@@ -8,11 +8,11 @@ import can
 import numpy as np
 import pytest
 
-from drivers.bus_log import read_log
-from drivers.can.bench_clock import FILL, BenchClock
-from drivers.can.layout import SYNC_ID, BusLayout
-from drivers.can.log_decode import decode_cycles
-from drivers.dry_run import dry_run_report
+from drivers.can.bus.bench_clock import FILL, BenchClock
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.log_decode import decode_cycles
+from drivers.can.pdo.layout import SYNC_ID, BusLayout
+from drivers.can.tools.dry_run import dry_run_report
 
 CYCLE = 0.004
 

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from drivers import cia402 as c
 from drivers.base import DriveState as S
+from drivers.can import cia402 as c
 
 
 @pytest.mark.parametrize("state", list(S))

@@ -7,7 +7,7 @@ import pytest
 
 from bench.cli import main
 from bench.cli.cmd_drives import parse_nodes
-from drivers.can_driver import CanDriver
+from drivers.can.master.driver import CanDriver
 from tests.can.conftest import AXES, CYCLE, drives_command_in_thread, fresh_channel
 
 

@@ -7,10 +7,10 @@ import threading
 from pathlib import Path
 
 import pytest
+from drivers.sim.servo_plant import ServoPlant
 
-from drivers.can.cpu_pin import CpuPin
-from drivers.can_setup import local_can_pair
-from drivers.servo_plant import ServoPlant
+from drivers.can.master.cpu_pin import CpuPin
+from drivers.can.setup import local_can_pair
 from tests.can.conftest import AXES
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,

@@ -13,10 +13,10 @@ import pytest
 
 from bench.cli import main
 from drivers.base import AxisLimits
-from drivers.can.layout import AxisBus, BusLayout
-from drivers.dbc_export import dbc_text
-from drivers.dbc_import import DbcLayoutError, layout_from_dbc
-from drivers.replay import ReplayError
+from drivers.can.files.dbc_export import dbc_text
+from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
+from drivers.can.pdo.layout import AxisBus, BusLayout
+from drivers.can.tools.replay import ReplayError
 from tests.can.conftest import AXES
 from tests.test_fuzz_replay import recorded_log
 

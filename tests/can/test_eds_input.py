@@ -10,13 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from drivers.sim.servo_plant import ServoPlant
 
 from bench.cli import main
 from drivers.base import Feedback
-from drivers.can_driver import CanDriver
-from drivers.can_setup import local_can_pair
-from drivers.eds_check import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
-from drivers.servo_plant import ServoPlant
+from drivers.can.files.eds import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
+from drivers.can.master.driver import CanDriver
+from drivers.can.setup import local_can_pair
 from tests.can.conftest import AXES, CYCLE, START, drives_command_in_thread, fresh_channel
 
 SHIPPED = SHIPPED_EDS.read_text()
@@ -218,7 +218,7 @@ def test_a_drive_request_with_an_eds_builds_both_ends_of_the_local_pair_from_it(
 def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_read_again(tmp_path: Path) -> None:
     """load_eds parses a file once per text and node id (a bring-up asked twice per drive); every caller still
     gets its own dictionary, and a changed file is parsed anew."""
-    from drivers.eds_check import SHIPPED_EDS, load_eds
+    from drivers.can.files.eds import SHIPPED_EDS, load_eds
 
     p = tmp_path / "drive.eds"
     text = SHIPPED_EDS.read_text()

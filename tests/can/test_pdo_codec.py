@@ -13,10 +13,10 @@ from can.interfaces.virtual import VirtualBus
 from canopen.objectdictionary import ODVariable
 from canopen.profiles.p402 import BaseNode402
 
-from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values
-from drivers.can.virtual_bus import LeanVirtualBus
-from drivers.drive_node import DriveNode
-from drivers.eds_check import load_eds
+from drivers.can.bus.virtual_bus import LeanVirtualBus
+from drivers.can.devices.drive import DriveNode
+from drivers.can.files.eds import load_eds
+from drivers.can.pdo.codec import PdoCodec, cache_tpdo_values
 
 
 def _drive_maps() -> list[canopen.pdo.PdoMap]:

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 from canopen.sdo import SdoAbortedError
 
-from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.can.bringup import configure_pdos
-from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS
-from drivers.sensor_node import SENSOR_NODE_ID, sensor_object_dictionary
+from drivers.can import cia402 as c
+from drivers.can.devices.sensor import SENSOR_NODE_ID, sensor_object_dictionary
+from drivers.can.master.bringup import configure_pdos
+from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS
 from tests.can.master402 import PERIOD, SW, drive_and_master, statuswords, step, sync_index
 
 

@@ -1,4 +1,4 @@
-"""The drive survey before enable (drivers.can.survey): what each node says it is and how it is set, against the
+"""The drive survey before enable (drivers.can.master.survey): what each node says it is and how it is set, against the
 robot's axes and the expected dictionary; read only; `bench drives --survey` and `bench run --hardware`."""
 
 from __future__ import annotations
@@ -10,16 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from drivers.sim.servo_plant import ServoPlant
 
 import scenarios
 from bench.cli import main
 from bench.rigs.base import rig_for
-from drivers.can.channel import open_bus
-from drivers.can.survey import survey_channel
-from drivers.can_setup import open_local_pair
-from drivers.drive_rack import run_drive_rack
-from drivers.eds_check import SHIPPED_EDS
-from drivers.servo_plant import ServoPlant
+from drivers.can.bus.channel import open_bus
+from drivers.can.devices.rack import run_drive_rack
+from drivers.can.files.eds import SHIPPED_EDS
+from drivers.can.master.survey import survey_channel
+from drivers.can.setup import open_local_pair
 from tests.can.conftest import Capture, fresh_channel
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")

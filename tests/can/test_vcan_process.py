@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drivers.bus_log import read_log
-from drivers.can.layout import BusLayout, layout_path
-from drivers.can.log_decode import decode_cycles
-from drivers.can_driver import CanDriver
-from drivers.dry_run import dry_run_report
-from drivers.replay import replay_log
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.log_decode import decode_cycles
+from drivers.can.master.driver import CanDriver
+from drivers.can.pdo.layout import BusLayout, layout_path
+from drivers.can.tools.dry_run import dry_run_report
+from drivers.can.tools.replay import replay_log
 from tests.bench_process import BenchProcess
 from tests.can.conftest import AXES
 
@@ -65,7 +65,7 @@ def test_drives_in_a_second_process_and_the_log_of_the_run(drives_process, tmp_p
     # emulated guest (a sender descheduled between stamping and queueing); never by a sizeable part of a cycle, which
     # is what would confuse the per-SYNC decode checked above
     assert report["timestamps"]["max_backward_s"] <= CYCLE / 4, report["timestamps"]
-    # the master's own count and the log's tell the same story. The pacer (drivers/can/pacing.py) sends SYNC k at
+    # the master's own count and the log's tell the same story. The pacer (drivers/can/master/pacing.py) sends SYNC k at
     # its grid deadline plus a lateness in [0, one period) and moves the grid on by the periods it skipped, so
     # the first-to-last SYNC span in the log is (SYNCs - 1 + missed) periods within one period (plus the kernel's
     # stamping delay: 0.2 periods allowed). A per-gap rounding of the log's periods is no such invariant: it

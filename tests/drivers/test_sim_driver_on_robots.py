@@ -8,7 +8,7 @@ import numpy as np
 import scenarios
 from bench.planning.arm_plan import arm_robot
 from drivers.base import AxisLimits
-from drivers.sim import SimDriver
+from drivers.sim.driver import SimDriver
 from robots.upu.robot import UpuRobot
 from tests.drivers.contract import DriverContract
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import can
 import pytest
 
-from drivers.can.faults import BusMonitor
+from drivers.can.master.faults import BusMonitor
 
 TPDOS = {0x181: 1, 0x182: 2}
 

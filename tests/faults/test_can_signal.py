@@ -12,7 +12,7 @@ from pathlib import Path
 
 from rerun.chunk import RrdReader
 
-from drivers.bus_log import read_log
+from drivers.can.files.bus_log import read_log
 from scenarios.loader import SHIPPED
 
 NODES = range(1, 7)

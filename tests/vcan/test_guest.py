@@ -37,9 +37,9 @@ def test_remote_plant_bus_log_from_the_guest_reads_back_on_the_host(guest_run, s
     import cantools
 
     from bench.cli import main
-    from drivers.bus_log import read_log
-    from drivers.can.layout import BusLayout, layout_path
-    from drivers.can.log_decode import decode_cycles
+    from drivers.can.files.bus_log import read_log
+    from drivers.can.files.log_decode import decode_cycles
+    from drivers.can.pdo.layout import BusLayout, layout_path
 
     run = guest_run.results_dir / f"{scenario}_remote" / scenario / "latest"
     log = run / "bus.log"

@@ -3,14 +3,15 @@
 Written from the same `PdoSpec`s the master configures over SDO, with each drive's counts-per-unit as the
 signal factor: a decoded target or actual position reads in rad or m. Besides the PDOs: NMT, SYNC, EMCY and
 heartbeats. SDO frames are left out (multiplexed by index, not useful as signals). The comments carry the rest
-of the layout (cycle, physics step, each axis's limits), so `drivers.dbc_import` reads the whole layout back.
+of the layout (cycle, physics step, each axis's limits), so `drivers.can.files.dbc_import` reads the whole layout back.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from drivers.can.layout import (
+from drivers.can.devices.sensor import DECIMAL_DIGITS
+from drivers.can.pdo.layout import (
     DRIVE_RPDOS,
     DRIVE_TPDOS,
     NMT_ID,
@@ -21,7 +22,6 @@ from drivers.can.layout import (
     Entry,
     PdoSpec,
 )
-from drivers.sensor_node import DECIMAL_DIGITS
 
 NMT_STATES = {0: "boot-up", 4: "stopped", 5: "operational", 127: "pre-operational"}
 _SCALED = {0x607A: "", 0x6064: "", 0x60F4: "", 0x606C: "/s"}   # position-like: factor 1 / counts_per_unit
@@ -100,7 +100,7 @@ def dbc_text(layout: BusLayout) -> str:
 
 
 def axis_comment(a: AxisBus) -> str:
-    """The RPDO's comment: the axis, its counts per unit and its limits (`drivers.dbc_import` reads it back)."""
+    """The RPDO's comment: the axis, its counts per unit and its limits (`drivers.can.files.dbc_import` reads it back)."""
     ax, u = a.axis, a.axis.unit
     return (f"axis {ax.name}: {_fmt(a.counts_per_unit)} counts per {u}; limits [{_fmt(ax.lower)}, {_fmt(ax.upper)}] "
             f"{u}; max velocity {_fmt(ax.max_velocity)} {u}/s; max acceleration {_fmt(ax.max_acceleration)} {u}/s^2; "

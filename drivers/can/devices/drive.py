@@ -4,7 +4,7 @@ The drive keeps its own 402 state machine, checks the target against its softwar
 its max profile velocity (0x607F), monitors the following error window (0x6065), ramps down on quick stop (0x6085)
 and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs and runs the fault
 reaction 0x605E in FAULT REACTION ACTIVE before FAULT. TPDOs go out by their CiA 301 transmission type on the
-drive's own clock (drivers/pdo_timing.py). Bus quantities
+drive's own clock (drivers/can/pdo/timing.py). Bus quantities
 are encoder counts; the drive converts them once, with its own scaling (0x608F, 0x6091, 0x6092, 0x60A8), to the
 SI units of the plant. The plant itself is stepped by the `DriveRack`, which calls `begin_cycle` and `end_cycle`
 of every drive on each SYNC.
@@ -20,12 +20,13 @@ from pathlib import Path
 import canopen
 from canopen.sdo import SdoAbortedError
 
-from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.can.pdo_codec import PdoCodec, codec_or_none, read_mapped, write_mapped
-from drivers.pdo_timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
+from drivers.can import cia402 as c
+from drivers.can.files.eds import SHIPPED_EDS, load_eds
+from drivers.can.pdo.codec import PdoCodec, codec_or_none, read_mapped, write_mapped
+from drivers.can.pdo.timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
-EDS_PATH = Path(__file__).with_name("cia402_csp_drive.eds")
+EDS_PATH = SHIPPED_EDS
 ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
 _PARAMS = {c.SI_UNIT_POSITION, c.ENCODER_RESOLUTION, c.GEAR_RATIO, c.FEED_CONSTANT, c.FOLLOWING_ERROR_WINDOW,
            c.FOLLOWING_ERROR_TIMEOUT, c.SOFTWARE_POSITION_LIMIT, c.MAX_PROFILE_VELOCITY, c.QUICK_STOP_DECELERATION,
@@ -41,7 +42,6 @@ class DriveNode:
                  eds: str | Path | None = None) -> None:
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
-        from drivers.eds_check import load_eds  # the shipped EDS unless a vendor's is given; checked (EdsError)
 
         self.node = canopen.LocalNode(node_id, load_eds(eds or EDS_PATH, node_id, simulated=True))
         self.id = node_id

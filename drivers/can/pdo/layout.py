@@ -105,7 +105,7 @@ class BusLayout:
 
     @property
     def clock(self) -> str:
-        """Whose time the log's stamps are: "wall" (paced), "bench" (unpaced: drivers.can.bench_clock), "unknown"."""
+        """Whose time the log's stamps are: "wall" (paced), "bench" (unpaced: drivers.can.bus.bench_clock), "unknown"."""
         return {True: "wall", False: "bench", None: "unknown"}[self.paced]
 
     def node(self, node_id: int) -> AxisBus:

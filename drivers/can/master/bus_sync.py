@@ -15,8 +15,8 @@ from collections.abc import Callable
 import can
 
 from drivers.base import DriverError
-from drivers.can.channel import open_bus
-from drivers.can.layout import SYNC_ID
+from drivers.can.bus.channel import open_bus
+from drivers.can.pdo.layout import SYNC_ID
 
 
 class BusTimedSync:

@@ -2,7 +2,7 @@
 
 Two analogue input channels, INTEGER32 process values in 0x9130 sub 1 and 2, physical unit m (0x6131, CiA 303-2
 code 0x00010000) with 6 decimal digits (0x6132): the integer is the level in um. TPDO1 (0x180 + id) maps both and
-is sent on every SYNC as the bench configures it (any CiA 301 transmission type: drivers/pdo_timing.py). The
+is sent on every SYNC as the bench configures it (any CiA 301 transmission type: drivers/can/pdo/timing.py). The
 object dictionary is built here (both ends use it), not shipped as an EDS.
 """
 
@@ -12,8 +12,8 @@ import canopen
 from canopen import objectdictionary as od
 from canopen.sdo import SdoAbortedError
 
-from drivers.can.pdo_codec import PdoCodec, codec_or_none, write_mapped
-from drivers.pdo_timing import TPDO_TYPES, TpdoClock, transmit_due
+from drivers.can.pdo.codec import PdoCodec, codec_or_none, write_mapped
+from drivers.can.pdo.timing import TPDO_TYPES, TpdoClock, transmit_due
 from drivers.plant import LevelSource
 
 LEVEL_PV = 0x9130          # AI input process value, INTEGER32
@@ -91,7 +91,7 @@ def decode_level(value: int) -> float:
 
 class SensorNode:
     """The sensor as a canopen `LocalNode`; `on_sync` samples the source and sends TPDO1 when OPERATIONAL and
-    its transmission type says so (drivers/pdo_timing.py). Its clock: one cycle per SYNC, the communication
+    its transmission type says so (drivers/can/pdo/timing.py). Its clock: one cycle per SYNC, the communication
     cycle period 0x1006 if a master wrote it, else the cycle the rack passes."""
 
     def __init__(self, source: LevelSource, node_id: int = SENSOR_NODE_ID) -> None:

@@ -1,15 +1,15 @@
 """`CanDriver`: the `Driver` seam over a CANopen bus of CiA 402 drives in cyclic synchronous position mode.
 
 Construction validates and builds the object dictionaries, nothing more. Bring-up (`configure()`): NMT
-pre-operational, SDO configuration of every drive and the level sensor with read-back (`drivers.can.bringup`),
+pre-operational, SDO configuration of every drive and the level sensor with read-back (`drivers.can.master.bringup`),
 a heartbeat from every node, NMT start, first SYNC. `enable()` walks the 402 state
 machine (Shutdown 0x06, Switch on 0x07, Enable operation 0x0F) one SYNC per step with the statusword checked,
 after setting each target 0x607A to the drive's own 0x6064. Each cycle `write()` sends one RPDO per axis
 (controlword + target in counts) and `sync()` sends SYNC and waits, bounded, for every node's TPDOs of that cycle.
 A fault anywhere sends quick stop (0x02) to every other drive at once. SI inside; counts only in the PDOs.
 Real time (`realtime=True`): SYNC on the kernel's timer on SocketCAN, `sync()` then waits for it instead of
-sending it (`drivers/can/bus_sync.py`); the Python pacer on `virtual` (`drivers/can/pacing.py`); the process
-pinned to one CPU for the run (`drivers/can/cpu_pin.py`).
+sending it (`drivers/can/master/bus_sync.py`); the Python pacer on `virtual` (`drivers/can/master/pacing.py`); the process
+pinned to one CPU for the run (`drivers/can/master/cpu_pin.py`).
 """
 
 from __future__ import annotations
@@ -27,21 +27,21 @@ import canopen
 import numpy as np
 from canopen.profiles.p402 import BaseNode402
 
-from drivers import cia402 as c
 from drivers.base import AxisLimits, Diagnostics, Driver, DriverError, DriveState, Feedback
-from drivers.bus_log import BusLog
-from drivers.can.bringup import configure_drive, configure_sensor, wait_for_node
-from drivers.can.bus_sync import BusTimedSync
-from drivers.can.channel import is_python_virtual, open_bus
-from drivers.can.cpu_pin import CpuPin
-from drivers.can.faults import BusMonitor, fault_lines
-from drivers.can.layout import MASTER_ID, RPDO_CONTROL, SYNC_ID, AxisBus, BusLayout, dbc_path, layout_path
-from drivers.can.pacing import SyncPacer
-from drivers.can.pdo_codec import PdoCodec, cache_tpdo_values, read_mapped
-from drivers.can.survey import Survey, check_kinds, require_accepted, survey_nodes
-from drivers.dbc_export import export_dbc
-from drivers.eds_check import load_eds
-from drivers.sensor_node import decode_level, sensor_object_dictionary
+from drivers.can import cia402 as c
+from drivers.can.bus.channel import is_python_virtual, open_bus
+from drivers.can.devices.sensor import decode_level, sensor_object_dictionary
+from drivers.can.files.bus_log import BusLog
+from drivers.can.files.dbc_export import export_dbc
+from drivers.can.files.eds import load_eds
+from drivers.can.master.bringup import configure_drive, configure_sensor, wait_for_node
+from drivers.can.master.bus_sync import BusTimedSync
+from drivers.can.master.cpu_pin import CpuPin
+from drivers.can.master.faults import BusMonitor, fault_lines
+from drivers.can.master.pacing import SyncPacer
+from drivers.can.master.survey import Survey, check_kinds, require_accepted, survey_nodes
+from drivers.can.pdo.codec import PdoCodec, cache_tpdo_values, read_mapped
+from drivers.can.pdo.layout import MASTER_ID, RPDO_CONTROL, SYNC_ID, AxisBus, BusLayout, dbc_path, layout_path
 from robots.seam import SetpointGuard
 
 SYNC_TIMERS = ("auto", "pacer", "bus")
@@ -78,7 +78,7 @@ class CanDriver(Driver):
         self.transitions: list[tuple[float, int, str, str]] = []  # (bench time, node, from, to)
         self._owned = list(owned)
         self.injector = injector
-        # a drive survey before the bring-up writes anything (drivers.can.survey): None, or the accepted kinds
+        # a drive survey before the bring-up writes anything (drivers.can.master.survey): None, or the accepted kinds
         self._survey_accept = None if survey is None else check_kinds(survey)
         self.survey: Survey | None = None
         self._closed = False
@@ -97,7 +97,7 @@ class CanDriver(Driver):
             raise ValueError(f"sync_timer = {sync_timer!r}: must be one of {SYNC_TIMERS}")
         self._rx = threading.Condition()
         # real time: SYNC on the bus's own timer (the kernel's broadcast manager on SocketCAN) and the cycle run
-        # on each SYNC received (drivers/can/bus_sync.py), or on the Python pacer; 'auto': the bus's timer where
+        # on each SYNC received (drivers/can/master/bus_sync.py), or on the Python pacer; 'auto': the bus's timer where
         # it is the kernel's
         bus_timed = realtime and (sync_timer == "bus" or (sync_timer == "auto" and not is_python_virtual(channel)))
         self._pacer = SyncPacer(cycle_time) if realtime and not bus_timed else None
@@ -147,13 +147,6 @@ class CanDriver(Driver):
         except BaseException:
             self.close()
             raise
-
-    @classmethod
-    def from_request(cls, request) -> CanDriver:
-        """From a `drivers.registry.DriveRequest` (local pair or master alone, `drivers.can_setup`)."""
-        from drivers.can_setup import can_from_request
-
-        return can_from_request(request)
 
     # --- bring-up -----------------------------------------------------------------------------------------------
     @property

@@ -14,9 +14,9 @@ import canopen
 from canopen.pdo import PdoMap
 from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
-from drivers import cia402 as c
 from drivers.base import AxisLimits, DriverError
-from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
+from drivers.can import cia402 as c
+from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 
 INT32 = (-(2**31), 2**31 - 1)
 UINT32 = (0, 2**32 - 1)

@@ -1,7 +1,7 @@
-"""The bus layout read back from a DBC (one `drivers.dbc_export` wrote, maybe edited by hand), via cantools.
+"""The bus layout read back from a DBC (one `drivers.can.files.dbc_export` wrote, maybe edited by hand), via cantools.
 
 `bench replay LOG --dbc FILE` decodes a log with it instead of the `.layout.json`. The DBC must describe what the
-replay decodes, as the bench's master maps it (`drivers.can.layout`): per drive node N, RxPDO1 0x200+N with
+replay decodes, as the bench's master maps it (`drivers.can.pdo.layout`): per drive node N, RxPDO1 0x200+N with
 Controlword_N (0|16 unsigned) and TargetPosition_N (16|32 signed), TxPDO1 0x180+N with Statusword_N and
 PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N with VelocityActual_N (and FollowingErrorActual_N), all
 little-endian. Each position signal has factor 1 / counts per unit and the axis's unit (rad or m; the velocity
@@ -20,7 +20,9 @@ import re
 from pathlib import Path
 
 from drivers.base import AxisLimits
-from drivers.can.layout import (
+from drivers.can.devices.sensor import DECIMAL_DIGITS
+from drivers.can.files.input_file import parse_quietly, read_text
+from drivers.can.pdo.layout import (
     MASTER_ID,
     RPDO_CONTROL,
     SYNC_ID,
@@ -31,9 +33,7 @@ from drivers.can.layout import (
     BusLayout,
     PdoSpec,
 )
-from drivers.input_file import parse_quietly, read_text
-from drivers.replay import ReplayError
-from drivers.sensor_node import DECIMAL_DIGITS
+from drivers.can.tools.replay import ReplayError
 
 NUM = r"[-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?|inf|nan)"
 AXIS_COMMENT = re.compile(
@@ -146,7 +146,7 @@ def _axis(db, path: Path, node_id: int) -> AxisBus:
     if m is None:
         raise DbcLayoutError(f"{label}: comment {comment!r} must read 'axis NAME: C counts per UNIT; limits [LO, "
                              "HI] UNIT; max velocity V UNIT/s; max acceleration A UNIT/s^2; following error window "
-                             "W UNIT' (as drivers/dbc_export.py writes it)")
+                             "W UNIT' (as drivers/can/files/dbc_export.py writes it)")
     cpu = _number(label, "counts per unit", m["cpu"])
     if not cpu > 0:
         raise DbcLayoutError(f"{label}: {m['cpu']} counts per {m['unit']}: must be > 0")
@@ -187,7 +187,7 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     label = f"{path}: {_msg_label(sync.frame_id, sync.name)}"
     m = CYCLE_COMMENT.search(sync.comment if isinstance(sync.comment, str) else "")
     if m is None:
-        raise DbcLayoutError(f"{label}: its comment must give the cycle, 'cycle T s' (as drivers/dbc_export.py "
+        raise DbcLayoutError(f"{label}: its comment must give the cycle, 'cycle T s' (as drivers/can/files/dbc_export.py "
                              "writes it)")
     cycle = _number(label, "cycle", m["cycle"])
     physics_dt = _number(label, "physics step", m["dt"]) if m["dt"] is not None else None

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import can
 
-from drivers.can.bench_clock import BenchClock
-from drivers.can.channel import open_bus
+from drivers.can.bus.bench_clock import BenchClock
+from drivers.can.bus.channel import open_bus
 
 #: s a frame is held before it is written, so that frames reach the file in the order of their timestamps
 REORDER_WINDOW = 0.25
@@ -32,7 +32,7 @@ class BusLog:
     to a GIL switch later than a newer one. A reorder buffer of `REORDER_WINDOW` s puts them back in order;
     equal stamps keep their arrival order.
 
-    `bench_cycle` (an unpaced run): the file is stamped on the bench's clock (`drivers.can.bench_clock`), so the
+    `bench_cycle` (an unpaced run): the file is stamped on the bench's clock (`drivers.can.bus.bench_clock`), so the
     log shows the planned cycle; the run's bus layout says so (`paced` false)."""
 
     def __init__(self, channel: str, path: str | Path, bench_cycle: float | None = None) -> None:

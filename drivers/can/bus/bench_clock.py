@@ -15,7 +15,7 @@ import bisect
 
 import can
 
-from drivers.can.layout import SYNC_ID
+from drivers.can.pdo.layout import SYNC_ID
 
 #: a cycle that took longer than the bench cycle is compressed to this share of it
 FILL = 0.999

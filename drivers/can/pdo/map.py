@@ -14,13 +14,12 @@ from pathlib import Path
 
 from canopen.objectdictionary import datatypes
 
-from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, BusLayout, Entry, PdoSpec
-from drivers.eds_check import _BITS_TYPE, EdsError, _import, _variable
-from drivers.eds_check import _default as _checked_default
+from drivers.can.files.eds import BITS_TYPE, EdsError, checked_default, import_od, od_variable
+from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, BusLayout, Entry, PdoSpec
 
 COB_VALID_BIT = 1 << 31        # CiA 301 0x1400/0x1800 sub 1 bit 31: 1 = PDO does not exist (not valid)
-#: CiA 301 data type -> (bits, signed) of a PDO entry: the integers `drivers.eds_check` knows, and BOOLEAN
-_SIZES = {t: bits for bits, t in _BITS_TYPE.items()} | {datatypes.BOOLEAN: (8, False)}
+#: CiA 301 data type -> (bits, signed) of a PDO entry: the integers `drivers.can.files.eds` knows, and BOOLEAN
+_SIZES = {t: bits for bits, t in BITS_TYPE.items()} | {datatypes.BOOLEAN: (8, False)}
 
 
 class PdoMapError(ValueError):
@@ -52,7 +51,7 @@ class PdoMap:
         path, node_ids = Path(eds), list(node_ids)      # iterated twice: a generator must not run dry
         frames: dict[int, PdoFrame] = {}
         for nid in node_ids:
-            od = _import(path, nid)
+            od = import_od(path, nid)
             for spec, cob in _node_pdos(od, path):
                 if cob in frames:
                     raise PdoMapError(f"{path}: node {nid}'s {spec.direction.upper()}PDO{spec.number} uses COB-ID "
@@ -94,13 +93,13 @@ def _node_pdos(od, path: Path) -> list[tuple[PdoSpec, int]]:
 
 def _default(od, path: Path, index: int, sub: int) -> int:
     what = f"0x{index:04X}:{sub}"
-    return _checked_default(_variable(od, path, index, sub, what), path, index, sub, what)
+    return checked_default(od_variable(od, path, index, sub, what), path, index, sub, what)
 
 
 def _signed(od, path: Path, index: int, sub: int, bits: int) -> bool:
     """Signedness from the mapped object's data type; its size must be what the mapping says."""
     try:
-        size = _SIZES[_variable(od, path, index, sub, "a PDO-mapped object").data_type]
+        size = _SIZES[od_variable(od, path, index, sub, "a PDO-mapped object").data_type]
     except (EdsError, KeyError):
         raise PdoMapError(f"{path}: a PDO maps 0x{index:04X}:{sub}, which the EDS does not describe as an "
                           "integer object") from None
@@ -110,4 +109,4 @@ def _signed(od, path: Path, index: int, sub: int, bits: int) -> bool:
 
 
 def _name(od, path: Path, index: int, sub: int) -> str:
-    return str(_variable(od, path, index, sub, "a PDO-mapped object").name)
+    return str(od_variable(od, path, index, sub, "a PDO-mapped object").name)

@@ -45,7 +45,7 @@ def open_bus(channel: str, *, receive_buffer: int | None = None, send_only: bool
     kwargs = bus_kwargs(channel) | extra
     try:
         if kwargs["interface"] == "virtual":
-            from drivers.can.virtual_bus import LeanVirtualBus
+            from drivers.can.bus.virtual_bus import LeanVirtualBus
 
             bus = LeanVirtualBus(send_only=send_only, **{k: v for k, v in kwargs.items() if k != "interface"})
         else:

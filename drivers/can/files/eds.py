@@ -25,10 +25,10 @@ import canopen
 from canopen.objectdictionary import ODArray, ODRecord, ODVariable, datatypes
 from canopen.objectdictionary.eds import import_eds
 
-from drivers import cia402 as c
 from drivers.base import DriverError
-from drivers.can.layout import DRIVE_RPDOS, DRIVE_TPDOS
-from drivers.input_file import parse_quietly, read_text
+from drivers.can import cia402 as c
+from drivers.can.files.input_file import parse_quietly, read_text
+from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS
 
 SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
 
@@ -36,7 +36,7 @@ U8, U16, U32 = datatypes.UNSIGNED8, datatypes.UNSIGNED16, datatypes.UNSIGNED32
 I8, I16, I32 = datatypes.INTEGER8, datatypes.INTEGER16, datatypes.INTEGER32
 _TYPE_NAMES = {U8: "UNSIGNED8", U16: "UNSIGNED16", U32: "UNSIGNED32", I8: "INTEGER8", I16: "INTEGER16",
                I32: "INTEGER32"}
-_BITS_TYPE = {(8, False): U8, (16, False): U16, (32, False): U32, (8, True): I8, (16, True): I16, (32, True): I32}
+BITS_TYPE = {(8, False): U8, (16, False): U16, (32, False): U32, (8, True): I8, (16, True): I16, (32, True): I32}
 
 
 class EdsError(DriverError):
@@ -80,7 +80,7 @@ def _needs() -> tuple[Need, ...]:
     ]
     for specs, access in ((DRIVE_RPDOS, "w"), (DRIVE_TPDOS, "r")):
         for spec in specs:
-            needs += [Need(e.index, e.subindex, _BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
+            needs += [Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
                       for e in spec.entries]
     return tuple(needs)
 
@@ -99,10 +99,10 @@ def _where(index: int, subindex: int) -> str:
     return f"0x{index:04X}" + (f":{subindex}" if subindex else "")
 
 
-def _import(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
+def import_od(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
     """canopen's EDS import with every failure of the file named: the root where malformed input is caught
     (canopen logs what it skips; the check below names what matters, in one line). Unchecked: for reading a
-    foreign EDS's PDO defaults (drivers.can.pdo_map)."""
+    foreign EDS's PDO defaults (drivers.can.pdo.map)."""
     return _parse(path, read_text(path, "EDS", EdsError), node_id)
 
 
@@ -110,7 +110,7 @@ def _parse(path: Path, text: str, node_id: int | None) -> canopen.ObjectDictiona
     return parse_quietly(path, "EDS", EdsError, _eds_log, lambda: import_eds(io.StringIO(text), node_id))
 
 
-def _variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
+def od_variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
     if index not in od:
         raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing")
     obj = od[index]
@@ -152,7 +152,7 @@ def _check_var(var: ODVariable, path: Path, index: int, subindex: int, what: str
         raise EdsError(f"{where}: PDOMapping=0, the bench maps it into a PDO")
 
 
-def _default(var: ODVariable, path: Path, index: int, subindex: int, what: str) -> int:
+def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what: str) -> int:
     where = f"{path}: object {_where(index, subindex)} ({what})"
     if not isinstance(var.default, int) or isinstance(var.default, bool):
         raise EdsError(f"{where}: no usable DefaultValue (a simulated drive starts from it)")
@@ -181,29 +181,29 @@ def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> No
             if n >= 4 and entries is None:
                 continue   # no pre-defined COB-ID: the master leaves these alone
             for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
-                var = _variable(od, path, com + n, sub, f"{name} {what}")
+                var = od_variable(od, path, com + n, sub, f"{name} {what}")
                 _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
-            var = _variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
+            var = od_variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
             _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, "rw")
             for sub in range(1, (entries or 0) + 1):
                 what = f"{name} mapped object {sub}"
-                var = _variable(od, path, mapping + n, sub, what)
+                var = od_variable(od, path, mapping + n, sub, what)
                 _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
             if simulated:
                 for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
-                    _default(_variable(od, path, com + n, sub, what), path, com + n, sub, what)
+                    checked_default(od_variable(od, path, com + n, sub, what), path, com + n, sub, what)
 
 
 def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
     """What a simulated drive reads from its own defaults before (or without) the master writing them."""
     def default(index: int, sub: int, what: str) -> int:
-        return _default(_variable(od, path, index, sub, what), path, index, sub, what)
+        return checked_default(od_variable(od, path, index, sub, what), path, index, sub, what)
 
     for need in NEEDS:
         if not need.pdo:
             default(need.index, need.subindex, need.what)
     for need in SIMULATED_NEEDS:
-        var = _variable(od, path, need.index, need.subindex, need.what)
+        var = od_variable(od, path, need.index, need.subindex, need.what)
         _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access)
     reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
     if reaction not in c.FAULT_REACTIONS:
@@ -241,7 +241,7 @@ def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool 
         if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
             kind = "a record" if isinstance(obj, ODRecord) else "an array"
             raise EdsError(f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a variable")
-        var = _variable(od, path, need.index, need.subindex, need.what)
+        var = od_variable(od, path, need.index, need.subindex, need.what)
         _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo)
     _check_pdos(od, path, simulated)
     if simulated:

@@ -15,13 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from drivers.base import AxisLimits, DriverError
-from drivers.bus_log import BusLog
-from drivers.can.channel import is_virtual_channel, open_bus
-from drivers.can_driver import CanDriver
-from drivers.drive_rack import DriveRack, run_drive_rack
-from drivers.eds_check import EdsError, check_eds, load_eds
+from drivers.can.bus.channel import is_virtual_channel, open_bus
+from drivers.can.devices.rack import DriveRack, run_drive_rack
+from drivers.can.devices.sensor import SENSOR_NODE_ID
+from drivers.can.files.bus_log import BusLog
+from drivers.can.files.eds import EdsError, check_eds, load_eds
+from drivers.can.master.driver import CanDriver
 from drivers.plant import JointPlant, LevelSource
-from drivers.sensor_node import SENSOR_NODE_ID
 
 _pairs = itertools.count(1)
 
@@ -56,8 +56,8 @@ def check_eds_scaling(eds: str | Path, axes: Sequence[AxisLimits], node_ids: Seq
     """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults); every axis's limits
     must then fit the data types the bring-up writes them in. `EdsError` naming the file, before any bus opens
     (not a `DriverError` half-way through a bring-up)."""
-    from drivers import cia402
-    from drivers.can.bringup import axis_parameters
+    from drivers.can import cia402
+    from drivers.can.master.bringup import axis_parameters
 
     for node_id, axis in zip(node_ids, axes, strict=True):
         od = load_eds(eds, node_id, simulated=True)
@@ -77,7 +77,7 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
 
     `channel` defaults to a new 'virtual:…' name; give 'vcan0' to run both ends over SocketCAN instead.
     `eds`: both ends build the drives' object dictionaries from it (default the shipped EDS), checked first.
-    `inject`: a `drivers.fault_injector.FaultSpec` put between the rack and the master ('emcy:N' makes drive N
+    `inject`: a `drivers.can.devices.injector.FaultSpec` put between the rack and the master ('emcy:N' makes drive N
     fault when the injector arms). `driver_kwargs` go to `CanDriver` (realtime, heartbeat_ms, guard, ...).
     """
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
@@ -90,7 +90,7 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
     rack_bus = open_bus(channel)
     injector = None
     if inject is not None:
-        from drivers.fault_injector import FaultInjector, FaultSpecError
+        from drivers.can.devices.injector import FaultInjector, FaultSpecError
 
         if inject.kind in ("emcy", "heartbeat") and int(inject.param) not in ids:
             rack_bus.shutdown()
@@ -155,7 +155,8 @@ def open_master(axes: Sequence[AxisLimits], cycle_time: float, channel: str, *, 
 
 
 def can_from_request(req) -> CanDriver:
-    """`CanDriver.from_request`: a `drivers.registry.DriveRequest` -> the local pair or the master alone."""
+    """The CAN entry of `drivers.registry`: a `DriveRequest` -> the local pair or the master alone (not yet
+    configured)."""
     channel = req.channel or "virtual"
     drives = req.drives or "local"
     log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
@@ -178,3 +179,10 @@ def can_from_request(req) -> CanDriver:
                            channel=None if channel == "virtual" else channel, log_path=log_path, eds=req.eds,
                            inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False,
                            survey=req.survey)
+
+
+def injected_can_pair(spec, plant, axes, cycle_time: float, level_source=None, **kwargs):
+    """`open_local_pair` with a FaultInjector on the rack's bus: (driver, rack, injector); closing the driver
+    closes the rack and the injector."""
+    driver = open_local_pair(plant, axes, cycle_time, level_source, inject=spec, **kwargs)
+    return driver, driver.rack, driver.injector

@@ -10,9 +10,9 @@ from dataclasses import dataclass
 import can
 import numpy as np
 
-from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.cia402 import StatuswordError
+from drivers.can import cia402 as c
+from drivers.can.cia402 import StatuswordError
 
 EMCY_BASE = 0x080        # EMCY COB-ID = 0x80 + node id (pre-defined connection set; 0x80 itself is SYNC)
 

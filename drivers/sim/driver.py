@@ -42,17 +42,6 @@ class SimDriver(Driver):
         self._target = self._demand.copy()
         self._v = np.zeros(self.n_axes)             # the demand's velocity over the last cycle
 
-    @classmethod
-    def from_request(cls, request) -> SimDriver:
-        """From a `drivers.registry.DriveRequest`: the simulator drives the request's plant; bus options refused."""
-        from drivers.registry import DriverOptionError
-
-        if given := request.given_bus_options():
-            raise DriverOptionError(f"{', '.join(given)}: need --driver can (the simulator driver has no bus)")
-        if request.plant is None:
-            raise DriverOptionError("the simulator driver needs the run's plant (it has no remote drives)")
-        return cls(request.plant, request.axes, request.cycle_time, levels=request.levels, guard=request.guard)
-
     def configure(self) -> None:
         """The simulator's servo loops need no bring-up."""
 
@@ -143,3 +132,13 @@ class SimDriver(Driver):
         """CiA 402 fault reset (controlword bit 7): FAULT -> SWITCH_ON_DISABLED, faults cleared."""
         self._faults.clear()
         self._states = [DriveState.SWITCH_ON_DISABLED if s is DriveState.FAULT else s for s in self._states]
+
+
+def open_request(request) -> SimDriver:
+    """From a `drivers.registry.DriveRequest`: the simulator drives the request's plant; bus options refused."""
+    from drivers.registry import DriverOptionError, refuse_foreign_options
+
+    refuse_foreign_options("sim", vars(request))
+    if request.plant is None:
+        raise DriverOptionError("the simulator driver needs the run's plant (it has no remote drives)")
+    return SimDriver(request.plant, request.axes, request.cycle_time, levels=request.levels, guard=request.guard)

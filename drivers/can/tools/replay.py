@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from drivers.base import SetpointError
-from drivers.bus_log import read_log
-from drivers.can.layout import BusLayout, layout_path
-from drivers.can.log_decode import decode_cycles
-from drivers.servo_plant import ServoPlant
-from drivers.sim import SimDriver
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.log_decode import decode_cycles
+from drivers.can.pdo.layout import BusLayout, layout_path
+from drivers.sim.driver import SimDriver
+from drivers.sim.servo_plant import ServoPlant
 
 
 class ReplayError(ValueError):

@@ -166,12 +166,3 @@ class FaultInjector(can.BusABC):
     def shutdown(self) -> None:
         super().shutdown()
         self._bus.shutdown()
-
-
-def injected_can_pair(spec: FaultSpec, plant, axes, cycle_time: float, level_source=None, **kwargs):
-    """`open_local_pair` with a FaultInjector on the rack's bus: (driver, rack, injector); closing the driver
-    closes the rack and the injector."""
-    from drivers.can_setup import open_local_pair
-
-    driver = open_local_pair(plant, axes, cycle_time, level_source, inject=spec, **kwargs)
-    return driver, driver.rack, driver.injector

@@ -17,10 +17,10 @@ import can
 import canopen
 import numpy as np
 
-from drivers.drive_node import DriveNode
-from drivers.eds_check import check_eds
+from drivers.can.devices.drive import DriveNode
+from drivers.can.devices.sensor import SENSOR_NODE_ID, SensorNode
+from drivers.can.files.eds import check_eds
 from drivers.plant import JointPlant, LevelSource
-from drivers.sensor_node import SENSOR_NODE_ID, SensorNode
 
 log = logging.getLogger(__name__)
 

@@ -20,8 +20,8 @@ from dataclasses import asdict, dataclass, field
 import canopen
 from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
-from drivers import cia402 as c
 from drivers.base import AxisLimits, DriverError
+from drivers.can import cia402 as c
 
 #: mismatch kinds, each with what it means
 KINDS: dict[str, str] = {
@@ -198,8 +198,8 @@ def check_kinds(accepted: Sequence[str]) -> list[str]:
 def survey_channel(channel: str, node_ids: Sequence[int], axes: Sequence[AxisLimits], *, eds=None,
                    sdo_timeout: float = 1.0) -> Survey:
     """Survey the drives answering on `channel` (nothing is sent but SDO uploads: no NMT, no writes)."""
-    from drivers.can.channel import open_bus
-    from drivers.eds_check import load_eds
+    from drivers.can.bus.channel import open_bus
+    from drivers.can.files.eds import load_eds
 
     if len(node_ids) != len(axes):
         raise ValueError(f"{len(node_ids)} node IDs for {len(axes)} axes: give one node per axis")

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 import can
 import canopen
 
-from drivers import cia402 as c
 from drivers.base import AxisLimits, Diagnostics, DriveState
+from drivers.can import cia402 as c
 from drivers.fault_codes import Fault, FaultCode
 
 #: the CiA 402 EMCY codes the simulated drives send, as the bench's fault codes

@@ -13,11 +13,11 @@ from dataclasses import dataclass, field
 import can
 import numpy as np
 
-from drivers import cia402 as c
 from drivers.base import DriveState
-from drivers.can.layout import SYNC_ID, TPDO_LEVELS, BusLayout
-from drivers.can.pdo_map import PdoMap
-from drivers.sensor_node import decode_level
+from drivers.can import cia402 as c
+from drivers.can.devices.sensor import decode_level
+from drivers.can.pdo.layout import SYNC_ID, TPDO_LEVELS, BusLayout
+from drivers.can.pdo.map import PdoMap
 
 LEVEL_1, LEVEL_2 = (e.key for e in TPDO_LEVELS.entries)    # the sensor's two process values
 
@@ -39,7 +39,7 @@ class Cycle:
 
     def enabled(self) -> bool:
         """Every drive commanded 0x0F and reporting operation enabled (a statusword matching no CiA 402 state
-        raises `drivers.cia402.StatuswordError`)."""
+        raises `drivers.can.cia402.StatuswordError`)."""
         return bool(np.all(self.controlword == c.CW_ENABLE_OPERATION)) and all(
             sw >= 0 and c.decode_statusword(int(sw)) is DriveState.OPERATION_ENABLED for sw in self.statusword)
 

@@ -2,7 +2,7 @@
 against the limits, timestamp order, and every CiA 402 state transition with its time (from the statuswords).
 
 SYNC period, jitter and missed cycles are measured only where the layout says the run was paced (or does not
-say): an unpaced run's log is stamped on the bench clock (`drivers.can.bench_clock`), whose periods are the
+say): an unpaced run's log is stamped on the bench clock (`drivers.can.bus.bench_clock`), whose periods are the
 nominal cycle by construction."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from drivers import cia402 as c
-from drivers.bus_log import read_log
-from drivers.can.layout import SYNC_ID, BusLayout, layout_path
-from drivers.can.log_decode import decode_cycles
+from drivers.can import cia402 as c
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.log_decode import decode_cycles
+from drivers.can.pdo.layout import SYNC_ID, BusLayout, layout_path
 
 UNPACED_NOTE = ("unpaced run: the log is stamped on the bench clock (SYNC k at the first SYNC + (k - 1) x "
                 "nominal_period), not the host's; period, jitter and missed cycles are for --realtime runs only")
