@@ -1,6 +1,6 @@
 """Real-time factor of the water_tank run with recording on, on one core, and its peak memory.
 
-Goals (issue #6): real-time factor >= 50x, peak resident memory <= 500 MB. Three figures, measured in one
+Targets: real-time factor >= 50x, peak resident memory <= 500 MB. Three figures, measured in one
 run (best of --repeat): the loop alone (physics 1 kHz + liquid plant + sensors + driver), the loop plus the
 rerun recording, and everything `bench run` does (plan, loop, recording, CSV, PNG plots, summary).
 Two floors, from the same run, say what any design of this loop must spend: the PyBullet world alone (the

@@ -1,6 +1,6 @@
 """Campaign cost and scaling, and what one `bench run water_tank` costs beyond its loop; all measured in one run.
 
-Goals (issue #17):
+Targets:
 - overhead: wall time of the 24-run example on 2 workers / (sum of the runs' loop times / 2) <= 1.5;
 - scaling: the same campaign on 2 workers vs 1 worker >= 1.7x;
 - `bench run water_tank` (recording on): (wall - the unavoidable imports, timed here) / its loop time <= 2;
@@ -102,7 +102,7 @@ def _warm_up() -> float:
     import bench.rigs.arm  # noqa: F401
     import bench.run.outputs  # noqa: F401
     import bench.run.pipeline  # noqa: F401
-    import planner.min_time  # noqa: F401
+    import planner.min_time.polyline  # noqa: F401
 
     return time.perf_counter() - t0
 

@@ -23,12 +23,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from drivers.sim.servo_plant import ServoPlant  # noqa: E402
-
 from drivers.base import AxisLimits  # noqa: E402
 from drivers.can.master.cpu_pin import CpuPin  # noqa: E402
 from drivers.can.master.driver import CanDriver  # noqa: E402
 from drivers.can.setup import local_can_pair  # noqa: E402
+from drivers.sim.servo_plant import ServoPlant  # noqa: E402
 
 AXES = tuple(AxisLimits(f"j{k + 1}", unit, -1.0, 1.0, 2.0, 20.0, 0.5)
              for k, unit in enumerate(("rad", "rad", "rad", "m", "m", "m")))

@@ -20,13 +20,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from drivers.sim.servo_plant import ServoPlant  # noqa: E402
-
 from bench.run.loop import run_setpoints  # noqa: E402
 from drivers.base import AxisLimits  # noqa: E402
 from drivers.can.bus.channel import open_bus  # noqa: E402
 from drivers.can.devices.injector import parse_fault
 from drivers.can.setup import injected_can_pair  # noqa: E402
+from drivers.sim.servo_plant import ServoPlant  # noqa: E402
 
 AXES = tuple(AxisLimits(f"j{k + 1}", unit, -1.0, 1.0, 2.0, 20.0, 0.5)
              for k, unit in enumerate(("rad", "rad", "rad", "m", "m", "m")))

@@ -1,5 +1,5 @@
 """Tables 1-2 of the paper for our planner, the optimum ratios, the model's singular margin over the workspace,
-Figs. 8-10 analogues, and issue #5's convergence study (ablation, readings, stop rules, common targets).
+Figs. 8-10 analogues, and the convergence study (ablation, readings, stop rules, common targets).
 Writes benchmarks/path_tables.md, path_results.json and benchmarks/figures/path_*.png.
 
     OMP_NUM_THREADS=1 .venv/bin/python benchmarks/path_tables.py [--seeds 10] [--workers 2]
@@ -20,7 +20,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bench.record.path_plots import plot_paths, plot_tilt  # noqa: E402
-from planner.path.convergence import (  # noqa: E402
+from planner.studies.convergence import (  # noqa: E402
     ABLATION,
     READINGS,
     Job,
@@ -31,7 +31,10 @@ from planner.path.convergence import (  # noqa: E402
     stop_rules,
     stop_window,
 )
-from planner.path.experiments import DELTAS, delta1_optimum, lattice_for, run_seeds  # noqa: E402
+from planner.studies.path_cases import DELTAS, delta1_optimum, lattice_for, run_seeds  # noqa: E402
+from robots.upu.singularity import UpuSingularSet  # noqa: E402
+
+UPU = UpuSingularSet()   # the model's singular set, for the cases without a synthetic band
 from planner.path.layout import CROSSING_CASE, DEG, MM, PAPER_CASE, PlannerParams  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -47,7 +50,7 @@ def ms(st, name: str, fmt: str = ".1f") -> str:
 
 def model_margin_min() -> float:
     """Smallest 4-UPU singularity margin over the paper's workspace at gamma <= 20 deg, 1 mm x 0.5 deg grid."""
-    from planner.path.singular import model_margin
+    from robots.upu.singularity import singularity_margin as model_margin
 
     ox = np.arange(-150, -49) * MM
     oz = np.arange(-825, -424) * MM
@@ -64,8 +67,8 @@ def _reach(runs, target: float) -> tuple[str, list[int | None]]:
 
 
 def convergence(seeds: tuple[int, ...], workers: int, lattice: float) -> tuple[list[str], dict]:
-    """Issue #5: ablation, readings of the paper, stop-rule sensitivity and common fitness targets, paper case,
-    delta = 0.5; every run to 1000 iterations, stop rules applied to its record afterwards (exact)."""
+    """The convergence study: ablation, readings of the paper, stop-rule sensitivity and common fitness targets,
+    paper case, delta = 0.5; every run to 1000 iterations, stop rules applied to its record afterwards (exact)."""
     base = PlannerParams()
     jobs = {name: Job(v) for name, v in ABLATION.items()}
     jobs |= {name: Job(v) for name, v in READINGS.items()}
@@ -73,7 +76,7 @@ def convergence(seeds: tuple[int, ...], workers: int, lattice: float) -> tuple[l
                                                           replace(base, reduce_every=e)) for e in (1, 2, 10)}
     jobs |= sched
     jobs["PSO with n = 60 control points from the start"] = Job(None, n=60)
-    runs = run_jobs(PAPER_CASE, jobs, seeds, workers)
+    runs = run_jobs(PAPER_CASE, jobs, seeds, workers, mechanism=UPU)
     pso_runs, ga_runs = runs["PSO (eqs. 9-12)"], runs["IPSO + GA + reduction = GA-IPSO"]
     w50 = lambda r: stop_window(r.history, base.stall_window)  # noqa: E731
     pso_final = float(np.mean(apply_rule(pso_runs, w50).fitness))
@@ -82,7 +85,7 @@ def convergence(seeds: tuple[int, ...], workers: int, lattice: float) -> tuple[l
     head = ("| variant | best G at 1000 | stop W = 50: iterations / G | "
             + " | ".join(f"first reach {k} = {v:.2f}" for k, v in targets.items())
             + " | best improvements (of them not at a reduction step) |")
-    md = ["## Convergence: issue #5 (does GA-IPSO need fewer iterations than PSO?)", "",
+    md = ["## Convergence (does GA-IPSO need fewer iterations than PSO?)", "",
           f"Case `paper`, delta = 0.5, seeds {seeds[0]}..{seeds[-1]}, mean over seeds. Every run goes to 1000 "
           "iterations and each stop rule is applied to its record afterwards: exact, since a stop rule only reads "
           "the history (the stopped run is the full run cut short). 'first reach' = the first iteration whose best "
@@ -215,15 +218,15 @@ def main() -> int:
                "|---|---|---|---|---|---|---|---|"]
         runs_by_delta = {}
         for d in DELTAS:
-            st, runs = run_seeds(case, "gaipso", d, seeds)
+            st, runs = run_seeds(case, "gaipso", d, seeds, mechanism=UPU)
             runs_by_delta[d] = runs
             c["table1"][str(d)] = asdict(st)
             pi, pt, pf = PAPER_T1[d]
             md.append(f"| {d:g} | {ms(st, 'iterations')} | {ms(st, 'cpu', '.3f')} | {ms(st, 'fitness', '.2f')} | "
                       f"{ms(st, 'path_cost', '.2f')} | {np.mean(st.length) / MM:.2f} | {ms(st, 'tilt_steps')} | "
                       f"{pi} / {pt} / {pf} |")
-        pso_st, pso_runs = run_seeds(case, "pso", 0.5, seeds)
-        ga_st, ga_runs = run_seeds(case, "gaipso", 0.5, seeds)
+        pso_st, pso_runs = run_seeds(case, "pso", 0.5, seeds, mechanism=UPU)
+        ga_st, ga_runs = run_seeds(case, "gaipso", 0.5, seeds, mechanism=UPU)
         reach = [next((i + 1 for i, h in enumerate(g.swarm.history) if h <= q.swarm.best_cost), None)
                  for g, q in zip(ga_runs, pso_runs, strict=True)]
         c["table2"] = {"pso": asdict(pso_st), "gaipso": asdict(ga_st)}
@@ -238,9 +241,9 @@ def main() -> int:
         no_worse = np.mean(ga_st.fitness) <= np.mean(pso_st.fitness)
         no_worse_path = np.mean(ga_st.path_cost) <= np.mean(pso_st.path_cost)
         t0 = time.time()
-        lat = lattice_for(case, 0.5)
+        lat = lattice_for(case, 0.5, UPU)
         t_lat = time.time() - t0
-        phi_min = lattice_for(case, 0.0).tilt_steps
+        phi_min = lattice_for(case, 0.0, UPU).tilt_steps
         lower = 0.5 * opt1.length / MM + 0.5 * phi_min      # each term at its own minimum: a lower bound
         g1 = np.asarray(c["table1"]["1.0"]["path_cost"])
         f1 = np.asarray(c["table1"]["1.0"]["fitness"])

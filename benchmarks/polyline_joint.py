@@ -14,15 +14,16 @@ import time
 
 import numpy as np
 
-from planner.min_time import plan_min_time
-from planner.min_time_bound import slosh_lower_bound
-from planner.min_time_pair_bound import paired_slosh_bound
-from planner.min_time_path import _shortest, plan_path_min_time
-from planner.min_time_path_bound import kinematic_bound, local_bound
-from planner.min_time_phases import plan_phased
-from planner.min_time_segment import Limits
-from planner.path_geometry import PathGeometry
-from planner.plane_curve import Polyline
+from planner.curves.geometry import PathGeometry
+from planner.curves.plane import Polyline
+from planner.min_time.bound import slosh_lower_bound
+from planner.min_time.kinematic_bound import kinematic_bound
+from planner.min_time.pair_bound import paired_slosh_bound
+from planner.min_time.path import plan_path_min_time, shortest
+from planner.min_time.path_bound import local_bound
+from planner.min_time.phases import plan_phased
+from planner.min_time.polyline import plan_min_time
+from planner.min_time.segment import Limits
 from planner.slosh.params import paper_params
 
 LENGTHS, ANGLES = [0.103, 0.014, 0.016, 0.044], [1.221, 1.954, 0.139, 0.872]
@@ -48,7 +49,7 @@ def main() -> None:
     props = np.array([0.3815, 0.144, 0.199, 0.275])
     for r in [props] + [rng.dirichlet(props * 40) for _ in range(40)]:
         try:
-            t = _shortest(p, geom, None, lim, best.budget, lim.phi_res, best.nominal, kb.duration, best.duration,
+            t = shortest(p, geom, None, lim, best.budget, lim.phi_res, best.nominal, kb.duration, best.duration,
                           0.02, 72, 2e-3, {}, best.phases.with_ratios(r))[0]
         except RuntimeError:
             continue

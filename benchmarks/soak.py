@@ -21,10 +21,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from drivers.sim.servo_plant import ServoPlant  # noqa: E402
-
 from benchmarks.can_cycle import AXES, _Levels  # noqa: E402  (the same 6 axes and flat levels as can_cycle)
 from drivers.can.setup import local_can_pair  # noqa: E402
+from drivers.sim.servo_plant import ServoPlant  # noqa: E402
 
 
 def rss_bytes() -> int:

@@ -1,9 +1,9 @@
 """Benchmark: min-time planning time on one core.
 
-Default: one slosh-constrained plan of the water-tank path segment by segment (goal <= 0.5 s; the LTV planner with
-its eq.-18 check takes ~0.17 s, was ~3 s, see docs/slosh_and_timing.md sec. 5). `--path`: one whole-path plan of
+Default: one slosh-constrained plan of the water-tank path segment by segment (target <= 0.5 s; the LTV planner with
+its eq.-18 check takes ~0.17 s, see docs/slosh_and_timing.md sec. 5). `--path`: one whole-path plan of
 the water tank along the GA-IPSO path (`water_tank_smooth`, the arm's axes included) and of the ladle along it
-(`pouring`, tilt and legs) (issue #16's goal: <= 1 s; sec. 6); their geometry and IK samples are built once per
+(`pouring`, tilt and legs) (target <= 1 s; sec. 6); their geometry and IK samples are built once per
 case (they are the path's, not the plan's).
 
 Run: .venv/bin/python benchmarks/timing.py [--path] [--repeat 5]. Pins the process to one CPU and BLAS to one
@@ -46,8 +46,8 @@ def timed(plan: Callable, repeat: int):
 
 
 def segment(name: str, repeat: int) -> float:
-    from planner.min_time import plan_min_time
-    from planner.timing_study import StudyConfig
+    from planner.min_time.polyline import plan_min_time
+    from planner.studies.timing import StudyConfig
 
     cfg = StudyConfig.from_scenario(scenarios.load(name))
     plan, med, lo, hi = timed(lambda: plan_min_time(cfg.params, cfg.lengths, cfg.angles, cfg.limits), repeat)
@@ -58,7 +58,7 @@ def segment(name: str, repeat: int) -> float:
 
 def whole_path(repeat: int) -> float:
     from bench.planning.timing_table import curve_case
-    from planner.min_time_phases import plan_curve
+    from planner.min_time.phases import plan_curve
 
     worst = 0.0
     for name in ("water_tank_smooth", "pouring"):

@@ -1,7 +1,7 @@
 """4-UPU benchmarks: vectorised IK throughput, singularity measure on a 100^3 grid, FK, strokes, PyBullet path.
 
 Run: `.venv/bin/python benchmarks/upu.py` (one core: BLAS threads are pinned to 1 before numpy loads).
-Goals (issue #3): IK >= 1e6 poses/s; singularity measure over 100 x 100 x 100 (ox, oz, gamma) <= 2 s.
+Targets: IK >= 1e6 poses/s; singularity measure over 100 x 100 x 100 (ox, oz, gamma) <= 2 s.
 """
 
 from __future__ import annotations

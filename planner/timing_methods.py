@@ -7,8 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from planner.paper_profiles import slosh_limited_profiles
-from planner.quintic import QuinticRestToRest
+from planner.profiles.quintic import QuinticRestToRest
 from planner.slosh.params import SloshParams, container_params, paper_params
 from planner.trajectory import Trajectory, polyline_trajectory
 
@@ -34,18 +33,29 @@ def quintic(sc) -> Trajectory:
                           in zip(sc.path.segment_lengths, sc.timing.segment_peak_acceleration, strict=True)])
 
 
+def _piecewise(sc, unit=None) -> list:
+    """The paper's piecewise plan (eqs. 33-37) on the scenario's segments at its [timing] stage
+    accelerations, with the paper's unit profile or `unit`."""
+    from planner.paper.profiles import piecewise_profile
+
+    return [piecewise_profile(float(length), float(a), unit) for length, a in
+            zip(sc.path.segment_lengths, sc.timing.segment_peak_acceleration, strict=True)]
+
+
 def paper_piecewise(sc) -> Trajectory:
     """Eqs. 33-37 as printed, at the scenario's stage accelerations (overshoots each corner by 1.2 %)."""
-    return _polyline(sc, slosh_limited_profiles(sc))
+    return _polyline(sc, _piecewise(sc))
 
 
 def paper_piecewise_corrected(sc) -> Trajectory:
-    """The same intent without the overshoot (monotone degree-8 unit profile)."""
-    return _polyline(sc, slosh_limited_profiles(sc, corrected=True))
+    """The same intent without the overshoot (the monotone degree-8 unit profile), at the same accelerations."""
+    from planner.paper.corrected import corrected_piecewise_unit
+
+    return _polyline(sc, _piecewise(sc, corrected_piecewise_unit()))
 
 
 def min_time(sc) -> Trajectory:
-    from planner.min_time import min_time_trajectory  # scipy.optimize (0.25 s to import): only this method
+    from planner.min_time.polyline import min_time_trajectory  # scipy.optimize (0.25 s to import): only this method
 
     t = sc.timing
     traj = min_time_trajectory(sc, phi_max=t.phi_max, phi_res=t.phi_res, a_max=t.a_max, j_max=t.j_max,

@@ -1,6 +1,6 @@
 """One `bench run SCENARIO --driver sim|can` (CAN: `--channel virtual`) per test session, scenario and driver,
 for the modules that read a run's folder or record (test_can_run, test_log_review, test_pouring_run,
-test_bench_run, test_bench_clock): a full pouring run costs ~10-15 s, and those modules ran eight runs, now four.
+test_bench_run, test_bench_clock): a full pouring run costs ~10-15 s, so each run is shared (four runs, not eight).
 The run goes through the CLI (`bench.cli.main`, exit 0 asserted); the `RunResult` the pipeline gave the CLI is
 kept beside the folder for the tests that compare records in memory."""
 

@@ -7,7 +7,7 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from planner.quintic import QuinticRestToRest
+from planner.profiles.quintic import QuinticRestToRest
 from robots.arm.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics
 from robots.arm.pybullet_arm import PHYSICS_STEP, PyBulletArm

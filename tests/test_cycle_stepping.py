@@ -1,4 +1,4 @@
-"""One PyBullet call per control cycle (issue #6): the sub-steps are the physics steps, a velocity-motor cycle
+"""One PyBullet call per control cycle: the sub-steps are the physics steps, a velocity-motor cycle
 tracks like the step-by-step position motor, and the liquid plant's split steps are exact."""
 
 from __future__ import annotations

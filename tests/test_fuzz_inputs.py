@@ -14,7 +14,6 @@ from pathlib import Path
 
 import pytest
 from canopen.profiles.p402 import BaseNode402
-from drivers.sim.servo_plant import ServoPlant
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -25,6 +24,7 @@ from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
 from drivers.can.files.eds import SHIPPED_EDS, EdsError, load_eds
 from drivers.can.pdo.layout import BusLayout
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, fresh_channel
 from tests.test_fuzz_replay import mutate, recorded_log
 

@@ -10,12 +10,12 @@ import itertools
 from pathlib import Path
 
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, fresh_channel
 
 CASES = 40        # the benchmark (benchmarks/fuzz.py) runs many more

@@ -8,7 +8,6 @@ import math
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 import scenarios
 from bench.run.options import RunOptions
@@ -19,6 +18,7 @@ from drivers.can.devices.rack import run_drive_rack
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import open_local_pair
 from drivers.sim.driver import SimDriver
+from drivers.sim.servo_plant import ServoPlant
 from robots.errors import SingularPoseError
 from robots.upu.kinematics import inverse_kinematics
 from robots.upu.robot import SingularBandGuard, UpuRobot, check_singular_band

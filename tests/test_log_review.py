@@ -26,9 +26,9 @@ from drivers.can.pdo.map import PdoMap
 EDS = Path("drivers/can/files/cia402_csp_drive.eds")
 
 
-def _run(out: Path, *extra: str) -> Path:
-    code = main(["run", "water_tank", "--driver", "can", "--channel", "virtual", "--out", str(out), *extra])
-    assert code in (0, 1)
+def _run(out: Path, *extra: str, code: int) -> Path:
+    got = main(["run", "water_tank", "--driver", "can", "--channel", "virtual", "--out", str(out), *extra])
+    assert got == code
     return out / "water_tank" / "latest"
 
 
@@ -39,7 +39,14 @@ def can_run(run_of) -> Path:
 
 @pytest.fixture(scope="module")
 def fault_run(tmp_path_factory) -> Path:
-    return _run(tmp_path_factory.mktemp("fault"), "--inject", "emcy:2")
+    """The injected EMCY quick-stops the drives 0.1 s into the motion: exit 1, no_fault failed naming it, and the
+    container left behind the plan (0.77 mm, beyond tracking_error's 0.1 mm); the other gates hold."""
+    folder = _run(tmp_path_factory.mktemp("fault"), "--inject", "emcy:2", code=1)
+    summary = json.loads((folder / "summary.json").read_text())
+    failed = {g["gate"]: g["note"] for g in summary["verdict"]["gates"] if not g["passed"]}
+    assert set(failed) == {"no_fault", "tracking_error"}, failed
+    assert summary["faults"] == [failed["no_fault"]] and "(node 2): EMCY 0x2310" in failed["no_fault"]
+    return folder
 
 
 @pytest.fixture(scope="module")
@@ -202,14 +209,20 @@ def _rewrite(src: Path, dst: Path, keep) -> None:
     shutil.copy(src.with_name("bus.layout.json"), dst.with_name(dst.stem + ".layout.json"))
 
 
-def test_a_node_that_never_answers_is_named_and_the_rest_reviewed(can_run, tmp_path, capsys) -> None:
+def test_a_node_that_never_answers_is_named_and_the_rest_reviewed(can_run, beside, tmp_path, capsys) -> None:
     log = tmp_path / "silent.log"
     _rewrite(can_run / "bus.log", log, lambda m: m.arbitration_id not in (0x183, 0x283))
     code = main(["review", str(log), "--out", str(tmp_path / "out")])
     out = capsys.readouterr().out
     assert code == 1 and "node 3 (elbow_joint) never answered" in out
     doc = json.loads((tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text())
-    assert doc["warnings"] and doc["peak_following_error"]["shoulder_pan_joint"]["value"] is not None
+    [warning] = doc["warnings"]
+    assert warning.startswith("node 3 (elbow_joint) never answered: no TPDO with its statusword"), warning
+    # node 3 has no figure; every other axis has exactly the figure of the whole log's review
+    whole = np.nanmax(np.abs(beside[0].following_error), axis=0)
+    got = {name: v["value"] for name, v in doc["peak_following_error"].items()}
+    assert got == {a.name: None if a.name == "elbow_joint" else float(v) for a, v in zip(beside[0].axes, whole,
+                                                                                        strict=True)}, got
     assert (tmp_path / "out" / "review_water_tank" / "latest" / doc["recording"]).is_file()
 
 

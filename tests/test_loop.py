@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-from drivers.sim.servo_plant import ServoPlant
 
 from bench.run.loop import run_setpoints
 from drivers.base import AxisLimits
 from drivers.sim.driver import SimDriver
+from drivers.sim.servo_plant import ServoPlant
 
 
 def _driver(window: float) -> SimDriver:

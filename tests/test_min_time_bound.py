@@ -3,10 +3,10 @@ feasible plan, a looser limit never raises it, and a free corner state only lowe
 
 from __future__ import annotations
 
-from planner.min_time import plan_min_time
-from planner.min_time_bound import segment_bound, slosh_lower_bound
-from planner.min_time_segment import Limits
-from planner.ruckig_baseline import ruckig_profile
+from planner.min_time.bound import segment_bound, slosh_lower_bound
+from planner.min_time.polyline import plan_min_time
+from planner.min_time.segment import Limits
+from planner.profiles.ruckig import ruckig_profile
 from planner.slosh import paper_params
 
 P = paper_params()
@@ -51,10 +51,10 @@ def test_the_paired_bound_lies_between_the_slosh_free_time_and_a_real_plan() -> 
 
     import numpy as np
 
-    from planner.min_time_pair_bound import pair_bound
-    from planner.min_time_phases import plan_phased
-    from planner.path_geometry import PathGeometry
-    from planner.plane_curve import Polyline
+    from planner.curves.geometry import PathGeometry
+    from planner.curves.plane import Polyline
+    from planner.min_time.pair_bound import pair_bound
+    from planner.min_time.phases import plan_phased
 
     p, lim = paper_params(), Limits(1.39, 52.3, 0.08, 0.04)
     lengths, angles = [0.05, 0.03], [0.0, math.pi]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 import scenarios
-from planner.robot_envelope import scenario_envelope
-from planner.ruckig_baseline import ruckig_profile
+from bench.planning.arm_envelope import scenario_envelope
+from planner.profiles.ruckig import ruckig_profile
 from planner.trajectory import polyline_trajectory
 from robots.arm.axes import ARM_MAX_ACCELERATION
 from robots.arm.container import ContainerGeometry

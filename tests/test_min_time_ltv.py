@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from planner.min_time_ltv import jerk_steps, simulate_ltv
-from planner.min_time_segment import segment_step
+from planner.min_time.ltv import jerk_steps, simulate_ltv
+from planner.min_time.segment import segment_step
 from planner.slosh import Excitation, paper_params, simulate_linear
 
 P = paper_params()

@@ -1,4 +1,4 @@
-"""The whole-path min-time planner (planner/min_time_path.py) and its bounds.
+"""The whole-path min-time planner (planner/min_time/path.py) and its bounds.
 
 Facts checked: on one straight segment it solves the segment planner's problem, so both find the same time; on a
 curved, tilting path its plan, rebuilt as the bench's Trajectory and re-simulated by an independent integrator
@@ -14,11 +14,12 @@ import math
 import numpy as np
 import pytest
 
-from planner.min_time import plan_min_time
-from planner.min_time_path import plan_path_min_time
-from planner.min_time_path_bound import kinematic_bound, local_bound
-from planner.min_time_segment import Limits
-from planner.path_geometry import AxisMap, PathGeometry, straight_geometry
+from planner.curves.geometry import AxisMap, PathGeometry, straight_geometry
+from planner.min_time.kinematic_bound import kinematic_bound
+from planner.min_time.path import plan_path_min_time
+from planner.min_time.path_bound import local_bound
+from planner.min_time.polyline import plan_min_time
+from planner.min_time.segment import Limits
 from planner.slosh.excitation import Excitation
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.nonlinear import simulate_nonlinear
@@ -88,7 +89,7 @@ def test_the_plan_is_within_3_percent_of_its_local_bound(ladle_plan) -> None:
 
 
 def test_trajectory_is_the_chain_rule_of_the_geometry() -> None:
-    from planner.quintic import QuinticRestToRest
+    from planner.profiles.quintic import QuinticRestToRest
 
     geom = tilted_arc()
     prof = QuinticRestToRest.from_peak_acceleration(geom.length, 0.5)  # any rest-to-rest s(t) will do
@@ -124,8 +125,8 @@ def test_pinned_corners_plan_the_segments_jointly_no_slower_than_one_after_anoth
     """Two segments of the paper's polyline (0.014 m up-left, then 0.016 m nearly level): the greedy segment
     planner's plan, at rest at the corner, is one the joint LP may choose, so the joint plan with its share of
     time searched is no slower (to the grids' 0.5 %), and it meets the limits in eq. 18."""
-    from planner.min_time_phases import plan_phased
-    from planner.plane_curve import Polyline
+    from planner.curves.plane import Polyline
+    from planner.min_time.phases import plan_phased
 
     p, lengths, angles = paper_params(), [0.014, 0.016], [1.954, 0.139]
     greedy = plan_min_time(p, lengths, angles, LIM)
@@ -143,8 +144,8 @@ def test_a_tight_arc_is_met_on_its_own_steps_and_saves_the_stop() -> None:
     """The same two segments joined by a 1.49 mm-radius arc (2.7 mm long): with the arc's ends pinned the plan
     settles, passes the arc no faster than its centripetal limit sqrt(a_max r) allows, meets every limit in an
     independent simulation (DOP853 through the bench's Trajectory), and beats stopping at the sharp corner."""
-    from planner.min_time_phases import plan_curve
-    from planner.plane_curve import ArcPolyline
+    from planner.curves.plane import ArcPolyline
+    from planner.min_time.phases import plan_curve
 
     p, lengths, angles = paper_params(), [0.014, 0.016], [1.954, 0.139]
     geom = PathGeometry(ArcPolyline.build(lengths, angles, 0.0027), np.zeros(3), name="one arc")

@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from planner.corrected_profiles import (
+from planner.paper.corrected import (
     WATER_TANK_CORNER_TIMES,
     corner_fractions,
     corrected_piecewise_unit,
     water_tank_global_unit,
 )
-from planner.paper_profiles import (
+from planner.paper.profiles import (
     EQ35_PRINTED,
     EQ36_AMAX_PRINTED,
     eq33_duration,

@@ -11,18 +11,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planner.path.convergence import WINDOWS, full_run, improvements, stop_each, stop_window
-from planner.path.experiments import run_seeds
 from planner.path.gaipso import Variant
 from planner.path.layout import PAPER_CASE, PlannerParams
+from planner.studies.convergence import WINDOWS, full_run, improvements, stop_each, stop_window
+from planner.studies.path_cases import run_seeds
+from robots.upu.singularity import UpuSingularSet
+
+UPU = UpuSingularSet()
 
 SEEDS = (0, 1, 2)
 
 
 @pytest.fixture(scope="module")
 def runs():
-    _, pso = run_seeds(PAPER_CASE, "pso", 0.5, SEEDS)
-    _, gai = run_seeds(PAPER_CASE, "gaipso", 0.5, SEEDS)
+    _, pso = run_seeds(PAPER_CASE, "pso", 0.5, SEEDS, mechanism=UPU)
+    _, gai = run_seeds(PAPER_CASE, "gaipso", 0.5, SEEDS, mechanism=UPU)
     return pso, gai
 
 
@@ -34,8 +37,9 @@ def test_gaipso_reaches_pso_quality_sooner_and_ends_no_worse(runs) -> None:
 
 
 def test_gaipso_does_not_stop_sooner_than_pso_on_any_window(runs) -> None:
-    """The issue's goal, as stated, is not met. Windows <= 50 are read off the W = 50 runs: the best never
-    worsens, so a shorter window (or 'each of c steps' with c <= 50) fires at or before the W = 50 stop."""
+    """GA-IPSO never stops in fewer iterations than PSO (the paper's claim). Windows <= 50 are read off the W = 50
+    runs: the best never worsens, so a shorter window (or 'each of c steps' with c <= 50) fires at or before the
+    W = 50 stop."""
     pso, gai = runs
     assert PlannerParams().stall_window == 50
     for p, g in zip(pso, gai, strict=True):
@@ -60,7 +64,7 @@ def test_ipso_gains_alone_end_worse_than_standard_pso(runs) -> None:
     p = PlannerParams(max_iter=400)
     for seed, ps in zip(SEEDS, runs[0], strict=True):
         assert stop_window(ps.swarm.history, p.stall_window, p.stall_tol) == ps.swarm.iterations  # PSO: the rule
-        r = full_run(PAPER_CASE, ipso, seed, p)
+        r = full_run(PAPER_CASE, ipso, seed, p, mechanism=UPU)
         k = stop_window(r.history, p.stall_window, p.stall_tol)
         assert k < len(r.history), (seed, k)               # IPSO stopped by the rule, not by max_iter
         assert r.history[k - 1] > ps.swarm.best_cost, (seed, k, r.history[k - 1], ps.swarm.best_cost)
@@ -68,6 +72,6 @@ def test_ipso_gains_alone_end_worse_than_standard_pso(runs) -> None:
 
 def test_ablation_without_components_is_standard_pso_bit_for_bit() -> None:
     p = PlannerParams(max_iter=30)
-    a = full_run(PAPER_CASE, None, 4, p)
-    b = full_run(PAPER_CASE, Variant(gains=False, ga=False, reduce=False), 4, p)
+    a = full_run(PAPER_CASE, None, 4, p, mechanism=UPU)
+    b = full_run(PAPER_CASE, Variant(gains=False, ga=False, reduce=False), 4, p, mechanism=UPU)
     assert a.history == b.history and a.mean_history == b.mean_history and np.array_equal(a.best, b.best)

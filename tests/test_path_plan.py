@@ -10,19 +10,22 @@ from planner.path.layout import CROSSING_CASE, PAPER_CASE, TILT_STEP, PlannerPar
 from planner.path.optimum import shortest_around_cup
 from planner.path.plan import plan
 from planner.path.singular import case_predicate
+from robots.upu.singularity import UpuSingularSet
+
+UPU = UpuSingularSet()   # the paper's case has no synthetic band: the model's singular set
 
 QUICK = PlannerParams(max_iter=120)
 
 
 @pytest.fixture(scope="module", params=[PAPER_CASE, CROSSING_CASE], ids=lambda c: c.name)
 def result(request):
-    return request.param, plan(request.param, QUICK, "gaipso", seed=11)
+    return request.param, plan(request.param, QUICK, "gaipso", seed=11, mechanism=UPU)
 
 
 def test_every_output_point_is_clear(result):
     case, res = result
     p = res.path
-    pred = case_predicate(case)
+    pred = case_predicate(case, UPU)
     assert not np.any(pred(p.xz[:, 0], p.xz[:, 1], p.tilt)) and not p.unrepaired.any()
     assert np.all(clearance(p.xz, case.cup) >= case.r) and np.all(p.clearance >= 0)
     assert np.all(p.tilt <= case.gamma0) and np.all(p.tilt >= case.gamma_min)
@@ -48,7 +51,7 @@ def test_crossing_case_exercises_the_angle_observer(result):
     gamma0), the paper's case does not (the model's set is never met, so no tilt at all)."""
     case, res = result
     p = res.path
-    need = np.asarray(case_predicate(case)(p.xz[:, 0], p.xz[:, 1], np.full(len(p.tilt), case.gamma0)), dtype=bool)
+    need = np.asarray(case_predicate(case, UPU)(p.xz[:, 0], p.xz[:, 1], np.full(len(p.tilt), case.gamma0)), dtype=bool)
     tilted = p.tilt != case.gamma0
     first = int(np.argmax(need)) if need.any() else len(need)
     assert not tilted[:first].any()                                         # no tilt before it is needed

@@ -1,4 +1,4 @@
-"""Path -> Trajectory timing (planner/path_timing.py): the chain rule is consistent with finite differences, the
+"""Path -> Trajectory timing (planner/path/timing.py): the chain rule is consistent with finite differences, the
 ladle ends at rest on the goal, the tilt follows the path's, and the peak path acceleration is the one asked."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from planner.path_timing import arc_profile, time_path
+from planner.path.timing import arc_profile, time_path
 
 R = 0.30          # m: the test path is an arc of this radius
 LENGTH = 0.20     # m

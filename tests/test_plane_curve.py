@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from planner.plane_curve import ArcPolyline
+from planner.curves.plane import ArcPolyline
 
 LENGTHS, ANGLES = [0.103, 0.014, 0.016, 0.044], [1.221, 1.954, 0.139, 0.872]
 
@@ -19,7 +19,7 @@ def test_arcs_keep_the_polyline_s_ends_and_total_the_given_length() -> None:
     x, d1, d2 = c.geometry(s)
     assert x[-1] == pytest.approx(end, abs=1e-12)
     turn = sum(abs(b - a) for a, b in zip(ANGLES, ANGLES[1:], strict=False))
-    assert c.radius == pytest.approx(0.005 / turn, rel=1e-12)            # ~1.52 mm, as the issue says
+    assert c.radius == pytest.approx(0.005 / turn, rel=1e-12)            # ~1.52 mm: 5 mm of arc over the turns
     arc_len = sum(pc[2] for pc in c.pieces if pc[0] == "arc")
     assert arc_len == pytest.approx(0.005, rel=1e-12)
     # unit speed, continuous position and tangent (chord lengths sum to the arclength)

@@ -8,7 +8,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from planner.polynomial import IllConditionedWarning, con, monomial_condition, solve
+from planner.profiles.polynomial import IllConditionedWarning, con, monomial_condition, solve
 
 
 def test_quintic_rest_to_rest_is_exact() -> None:

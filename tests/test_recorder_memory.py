@@ -1,6 +1,6 @@
 """A process that writes many recordings (a campaign's worker) does not grow with them: rerun keeps a dropped
 stream's native side until it is cleaned, and its blueprint stream until it is disconnected (0.7 MB a
-recording for this blueprint, 21 MB over 30, before the recorder did both)."""
+recording for this blueprint, 21 MB over 30, when neither is done)."""
 
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ import math
 import tomllib
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import scenarios
@@ -113,11 +113,18 @@ def test_mutated_scenarios_raise_only_the_named_error(data: st.DataObject) -> No
 
 @settings(max_examples=100, deadline=None)
 @given(st.binary(max_size=200))
+@example(b"")                                   # valid TOML, no [scenario]: a missing required key
+@example(b"\xff\xfe[scenario")                  # not TOML at all
+@example(b"[nonsense]\nx = 1")                  # TOML, an unknown section
 def test_garbage_bytes_raise_only_the_named_error(blob: bytes) -> None:
+    """Whatever the bytes, the loader raises ScenarioError (nothing else) and its message starts with the file."""
+    text = blob.decode("utf-8", "replace")
     try:
-        scenarios.loads(blob.decode("utf-8", "replace"), "garbage.toml")
-    except ScenarioError:
-        pass
+        sc = scenarios.loads(text, "garbage.toml")
+    except ScenarioError as exc:
+        assert str(exc).startswith("garbage.toml: "), str(exc)
+    else:   # bytes that happen to be a whole scenario ([scenario] name, robot, duration: ~40 bytes) load as one
+        assert sc.file == "garbage.toml" and sc.meta.duration > 0 and sc.meta.robot in ("arm", "upu"), text
 
 
 def _dump(doc: dict) -> str:

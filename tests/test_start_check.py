@@ -68,10 +68,14 @@ def test_bench_run_refuses_a_plan_beyond_max_travel_and_writes_nothing(tmp_path:
     assert not (tmp_path / "water_tank").exists()
 
 
-def test_bench_run_holds_then_moves_as_without_the_hold(tmp_path: Path) -> None:
+def test_bench_run_holds_then_moves_as_without_the_hold(tmp_path: Path, capsys) -> None:
     def run(*extra: str) -> dict:
-        assert main(["run", "water_tank", "--quiet", "--out", str(tmp_path), "--max-travel", "90deg", *extra]) in (0, 1)
-        return json.loads((tmp_path / "water_tank" / "latest" / "summary.json").read_text())
+        # the plan stays within 90 deg of its start, the start check passes at enable, every gate holds: exit 0
+        code = main(["run", "water_tank", "--quiet", "--out", str(tmp_path), "--max-travel", "90deg", *extra])
+        assert code == 0, capsys.readouterr().err
+        summary = json.loads((tmp_path / "water_tank" / "latest" / "summary.json").read_text())
+        assert summary["verdict"]["passed"] is True and summary["faults"] == []
+        return summary
 
     plain, held = run(), run("--hold", "0.5")
     assert plain["options"]["hold_s"] == 0.0 and held["options"]["hold_s"] == 0.5

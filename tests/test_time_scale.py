@@ -12,7 +12,7 @@ import scenarios
 from bench.cli import main
 from bench.planning.arm_plan import plan_arm
 from drivers.trajectory_check import check_setpoint_stream
-from planner.quintic import QuinticRestToRest
+from planner.profiles.quintic import QuinticRestToRest
 from planner.time_scale import time_scaled
 from planner.trajectory import polyline_trajectory
 
@@ -80,10 +80,13 @@ def _axes():
     return arm_robot(scenarios.load("water_tank")).axes
 
 
-def test_bench_run_at_half_speed_records_the_scale_and_sloshes_less(tmp_path: Path) -> None:
+def test_bench_run_at_half_speed_records_the_scale_and_sloshes_less(tmp_path: Path, capsys) -> None:
     def run(*extra: str) -> dict:
-        assert main(["run", "water_tank", "--quiet", "--out", str(tmp_path), *extra]) in (0, 1)
-        return json.loads((tmp_path / "water_tank" / "latest" / "summary.json").read_text())
+        # water_tank's gates (tracking, following error, spill margin, no fault) hold at either speed: exit 0
+        assert main(["run", "water_tank", "--quiet", "--out", str(tmp_path), *extra]) == 0, capsys.readouterr().err
+        summary = json.loads((tmp_path / "water_tank" / "latest" / "summary.json").read_text())
+        assert summary["verdict"]["passed"] is True and summary["faults"] == []
+        return summary
 
     full, half = run(), run("--speed-scale", "0.5")
     assert full["speed_scale"] == 1.0 and half["speed_scale"] == 0.5

@@ -42,6 +42,6 @@ def test_plan_timing_of_a_curved_path_ranks_every_method_in_one_model(tmp_path: 
     assert all(r["duration"] >= ours["duration"] for r in feasible)
     assert rows["kinematic bound"]["duration"] <= rows["local slosh bound"]["duration"] <= ours["duration"]
     assert all(r["margin_mm"] > 50.0 for r in feasible)     # 100 mm of freeboard, a few cm of slosh
-    goal = next(g for g in doc["goals"] if g["what"] == "water tank smooth: ours / local slosh bound")
-    assert goal["met"] and goal["value"] == ours["duration"] / rows["local slosh bound"]["duration"]
+    fig = next(f for f in doc["figures"] if f["what"] == "water tank smooth: ours / local slosh bound")
+    assert fig["value"] <= 1.03 and fig["value"] == ours["duration"] / rows["local slosh bound"]["duration"]
     assert (tmp_path / "table.md").read_text().count("\n") == len(doc["rows"]) + 2

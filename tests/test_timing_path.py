@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from planner.corners import split_at_corners
-from planner.paper_profiles import piecewise_profile
-from planner.tilt_profile import TiltProfile, path_parameter, with_tilt
+from planner.curves.corners import split_at_corners
+from planner.paper.profiles import piecewise_profile
+from planner.profiles.tilt import TiltProfile, path_parameter, with_tilt
 from planner.trajectory import polyline_trajectory
 
 LENGTHS = (0.103, 0.014, 0.016, 0.044)

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from planner.jerk_profile import PiecewiseJerkProfile
-from planner.min_time import lower_bound, plan_min_time, verify
-from planner.min_time_segment import Limits
-from planner.ruckig_baseline import ruckig_limits_factory, ruckig_profile
-from planner.segment_search import search_segment
-from planner.shapers import ShapedProfile, shaped_factory, shaper
+from planner.min_time.polyline import lower_bound, plan_min_time, verify
+from planner.min_time.segment import Limits
+from planner.paper.search import search_segment
+from planner.profiles.jerk import PiecewiseJerkProfile
+from planner.profiles.ruckig import ruckig_limits_factory, ruckig_profile
+from planner.profiles.shapers import ShapedProfile, shaped_factory, shaper
 from planner.slosh import SloshParams, paper_params
 from planner.slosh.path import segment_response
 
@@ -97,7 +97,7 @@ def test_a_scenarios_min_time_plan_is_remembered_only_for_the_same_inputs() -> N
     """Campaign points that share a plan's inputs share the plan; a point whose pendulum differs (the container's
     own mode at another fill depth) gets its own."""
     import scenarios
-    from planner.min_time import _scenario_plan
+    from planner.min_time.polyline import _scenario_plan
     from planner.timing_methods import plan_timing
 
     base = ["timing.method=min_time", "timing.slosh_params=container"]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from planner.paper_profiles import piecewise_profile
-from planner.segment_search import search_path, search_segment
+from planner.paper.profiles import piecewise_profile
+from planner.paper.search import search_path, search_segment
 from planner.slosh import paper_params
 from planner.slosh.path import path_response, segment_response
 

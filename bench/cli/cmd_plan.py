@@ -51,21 +51,22 @@ def _limit_overrides(args: argparse.Namespace) -> dict[str, float]:
 
 
 def run_table(args: argparse.Namespace, names: tuple[tuple[str, str], ...] | None = None) -> int:
-    """The four-case table (or one curved case): rows, ratios and the issue's goals, written and printed."""
-    from bench.planning.timing_table import CASES, goals, markdown, ratios, table
+    """The four-case table (or one curved case): rows, ratios and the figures read from them, written and
+    printed."""
+    from bench.planning.timing_table import CASES, figures, markdown, ratios, table
 
     names = names or CASES
     rows = table(names, _limit_overrides(args))
     out = Path(args.out or ("runs/plan-timing" if len(names) > 1 else f"runs/{Path(names[0][1]).stem}/plan-timing"))
     out.mkdir(parents=True, exist_ok=True)
     doc = {"cases": [n for _, n in names], "rows": [r.as_dict() for r in rows], "ratios": ratios(rows),
-           "goals": goals(rows)}
+           "figures": figures(rows)}
     (out / "timing.json").write_text(json.dumps(_clean(doc), indent=2) + "\n")
     text = markdown(rows)
     (out / "table.md").write_text(text)
     print(text)
-    for g in doc["goals"]:
-        print(f"goal {'met' if g['met'] else 'NOT met'}: {g['what']} = {g['value']:.3f} (goal {g['goal']})")
+    for f in doc["figures"]:
+        print(f"{f['what']} = {f['value']:.3f}" + (f" {f['unit']}" if f["unit"] else ""))
     print(f"wrote {out / 'timing.json'}, {out / 'table.md'}")
     return 0
 
@@ -73,8 +74,8 @@ def run_table(args: argparse.Namespace, names: tuple[tuple[str, str], ...] | Non
 def run_timing(args: argparse.Namespace) -> int:
     import scenarios
     from bench.record.timing_plots import write_all
-    from planner.min_time import plan_min_time
-    from planner.timing_study import StudyConfig, comparison, experiment_53, table_markdown
+    from planner.min_time.polyline import plan_min_time
+    from planner.studies.timing import StudyConfig, comparison, experiment_53, table_markdown
 
     if args.scenario is None:
         return run_table(args)

@@ -15,7 +15,7 @@ from robots.arm.robot import ArmRobot
 from scenarios import Scenario
 
 if TYPE_CHECKING:  # the whole-path planner is imported for curved paths only (container_motion)
-    from planner.min_time_path import PathPlan
+    from planner.min_time.path import PathPlan
 
 
 def container_geometry(sc: Scenario) -> ContainerGeometry:
@@ -46,7 +46,7 @@ def container_motion(sc: Scenario, robot: ArmRobot) -> tuple[Trajectory, PathPla
         return plan_timing(sc), None
     # the whole-path planner (scipy's HiGHS) is imported for curved paths only: a polyline run never loads it
     from bench.planning.scenario_path import arm_geometry, time_curve
-    from planner.min_time_segment import Limits
+    from planner.min_time.segment import Limits
 
     geom = arm_geometry(sc)
     t = sc.timing

@@ -18,7 +18,7 @@ import numpy as np
 from planner.path.layout import CROSSING_CASE, PAPER_CASE, PathCase, PlannerParams, catalogue_cup
 from planner.path.optimum import shortest_around_cup
 from planner.path.plan import plan
-from planner.path.singular import model_predicate
+from robots.upu.singularity import UpuSingularSet
 
 BUILTIN = {"paper": PAPER_CASE, "crossing": CROSSING_CASE}
 
@@ -58,7 +58,7 @@ def case_and_params(section: Any) -> tuple[PathCase, PlannerParams, str, int, An
                     cup=catalogue_cup(tuple(corner)) if corner is not None else None)
     names = {f.name for f in fields(PlannerParams)}
     params = PlannerParams(**{k: getattr(section, k) for k in names if section is not None and hasattr(section, k)})
-    return case, params, get("method", "gaipso"), int(get("seed", 0)), model_predicate(get("singular_band", None))
+    return case, params, get("method", "gaipso"), int(get("seed", 0)), UpuSingularSet(get("singular_band", None)).predicate
 
 
 def run_path(args: Any) -> int:
@@ -81,7 +81,7 @@ def run_path(args: Any) -> int:
     out = FsPath(args.out) if args.out else FsPath("runs") / name / "plan-path"
     out.mkdir(parents=True, exist_ok=True)
     bar = ProgressBar(params.max_iter, "GA-IPSO" if method == "gaipso" else "PSO")
-    res = plan(case, params, method, seed, predicate=predicate, progress=bar)
+    res = plan(case, params, method, seed, predicate=predicate, progress=bar, mechanism=UpuSingularSet())
     bar.close()
     opt = shortest_around_cup(case)
     doc = {"scenario": name, "method": method, "seed": seed, "iterations": res.swarm.iterations,

@@ -7,13 +7,13 @@ import functools
 
 import numpy as np
 
-from planner.min_time_path import PathPlan
-from planner.min_time_phases import plan_curve
-from planner.min_time_segment import Limits
+from planner.curves.geometry import AxisMap, PathGeometry
+from planner.curves.plane import ArcPolyline, SplineCurve
+from planner.min_time.path import PathPlan
+from planner.min_time.phases import plan_curve
+from planner.min_time.segment import Limits
 from planner.path.curve import Path
-from planner.path_geometry import AxisMap, PathGeometry
-from planner.path_timing import PathCurve
-from planner.plane_curve import ArcPolyline, SplineCurve
+from planner.path.timing import PathCurve
 from planner.slosh.params import SloshParams
 from planner.trajectory import Trajectory
 from scenarios import Scenario

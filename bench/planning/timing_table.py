@@ -60,14 +60,14 @@ def _margin(model: tuple, traj: Trajectory) -> float:
 
 def polyline_rows(case: str, sc) -> list[TableRow]:
     from bench.rigs.arm import ArmRig
-    from planner.corrected_profiles import corrected_piecewise_unit
-    from planner.min_time import plan_min_time
-    from planner.min_time_bound import slosh_lower_bound
-    from planner.min_time_pair_bound import paired_slosh_bound
-    from planner.paper_profiles import piecewise_profile
-    from planner.ruckig_baseline import ruckig_limits_factory
-    from planner.shapers import shaped_factory
-    from planner.timing_study import StudyConfig, _per_segment, evaluate, fitted, jerk_capped
+    from planner.min_time.bound import slosh_lower_bound
+    from planner.min_time.pair_bound import paired_slosh_bound
+    from planner.min_time.polyline import plan_min_time
+    from planner.paper.corrected import corrected_piecewise_unit
+    from planner.paper.profiles import piecewise_profile
+    from planner.profiles.ruckig import ruckig_limits_factory
+    from planner.profiles.shapers import shaped_factory
+    from planner.studies.timing import StudyConfig, evaluate, fitted, jerk_capped, per_segment
     from planner.trajectory import polyline_trajectory
 
     cfg = StudyConfig.from_scenario(sc, sc.timing.phi_max, sc.timing.phi_res)
@@ -78,12 +78,12 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     makers = {
         "paper-piecewise (stated)": lambda: evaluate(cfg, "", [piecewise_profile(L, a) for L, a in zip(
             cfg.lengths, cfg.stage_acc, strict=True)], "eqs. 33-37 at the paper's stage accelerations, not searched"),
-        "paper-piecewise": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+        "paper-piecewise": lambda: fitted(cfg, "", lambda f, r: per_segment(
             cfg, jerk_capped(piecewise_profile, lim.j_max), f, r), "eq. 34, the paper's search per segment"),
-        "paper-piecewise (corrected monotone)": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+        "paper-piecewise (corrected monotone)": lambda: fitted(cfg, "", lambda f, r: per_segment(
             cfg, jerk_capped(lambda length, a: piecewise_profile(length, a, unit), lim.j_max), f, r),
             "degree-8 monotone unit profile, searched per segment"),
-        "ruckig+zv": lambda: fitted(cfg, "", lambda f, r: _per_segment(
+        "ruckig+zv": lambda: fitted(cfg, "", lambda f, r: per_segment(
             cfg, shaped_factory(rk, "zv", p.omega_n, p.zeta), f, r), "shaped and searched per segment"),
         "ours (min-time, per segment)": lambda: evaluate(cfg, "", plan_min_time(
             p, cfg.lengths, cfg.angles, lim).profiles, "LP per segment on the LTV pendulum, eq.-18 checked"),
@@ -110,17 +110,17 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
 def _joint_polyline(case: str, sc, cfg, rig, model: tuple) -> TableRow:
     """The polyline planned as one path with its corners pinned (at rest) and the shares of time searched
     (`min_time_phases`): all segments in one LP, instead of one after the other."""
-    from planner.min_time_phases import plan_curve
-    from planner.path_geometry import AxisMap, PathGeometry
-    from planner.path_timing_study import CurveCase, _row
-    from planner.plane_curve import Polyline
+    from planner.curves.geometry import AxisMap, PathGeometry
+    from planner.curves.plane import Polyline
+    from planner.min_time.phases import plan_curve
+    from planner.studies.path_timing import CurveCase, row
 
     start = np.asarray(sc.path.start, dtype=float)
     geom = PathGeometry(Polyline.build(cfg.lengths, cfg.angles, start[[0, 2]]), np.array([0.0, start[1], 0.0]),
                         name="polyline")
     cc = CurveCase(sc.name, cfg.params, geom, cfg.limits, AxisMap.of_robot(rig.robot, geom))
     plan, sec = _timed(lambda: plan_curve(cc.params, geom, cc.limits, cc.axes))
-    r = _row(cc, "ours (min-time, whole path, corners pinned)", plan.profile, sec,
+    r = row(cc, "ours (min-time, whole path, corners pinned)", plan.profile, sec,
              f"one LP over the four segments, at rest at the corners, time shares searched; {plan.lp_solves} LPs")
     margin = _margin(model, geom.trajectory(plan.profile, MARGIN_DT, plan.duration + TAIL))
     return TableRow(case, r.name, r.duration, r.peak, r.residual, margin, sec, r.feasible, r.note)
@@ -129,9 +129,9 @@ def _joint_polyline(case: str, sc, cfg, rig, model: tuple) -> TableRow:
 def curve_case(sc):
     """(CurveCase, rig, geometry) of a curved-path scenario (arm) or of the pouring task (ladle)."""
     from bench.estimates.ladle_slosh import ladle_mode_params
-    from planner.min_time_segment import Limits
-    from planner.path_geometry import AxisMap
-    from planner.path_timing_study import CurveCase
+    from planner.curves.geometry import AxisMap
+    from planner.min_time.segment import Limits
+    from planner.studies.path_timing import CurveCase
 
     if sc.meta.robot == "upu":
         from bench.rigs.upu import UpuRig
@@ -152,7 +152,7 @@ def curve_case(sc):
 
 
 def curve_rows(case: str, sc) -> list[TableRow]:
-    from planner.path_timing_study import comparison
+    from planner.studies.path_timing import comparison
 
     cc, rig, geom = curve_case(sc)
     model = rig.spill_model()
@@ -184,7 +184,7 @@ def table(names: tuple[tuple[str, str], ...] = CASES, limits: dict[str, float] |
 
 
 def ratios(rows: list[TableRow]) -> dict[str, dict[str, float]]:
-    """Per case: ours over each baseline and over the bound (the issue's goals are read from these)."""
+    """Per case: ours over each baseline and over each bound (ours: the fastest feasible min-time row)."""
     out: dict[str, dict[str, float]] = {}
     for case in dict.fromkeys(r.case for r in rows):
         by = {r.name: r for r in rows if r.case == case}
@@ -197,40 +197,45 @@ def ratios(rows: list[TableRow]) -> dict[str, dict[str, float]]:
     return out
 
 
-def goals(rows: list[TableRow]) -> list[dict]:
-    """The issue's goals (#16) that these rows can judge, each with its measured value."""
+def figures(rows: list[TableRow]) -> list[dict]:
+    """The figures these rows give (ours against the paper's plans, Ruckig + ZV and the bounds; the plans'
+    margins and planning times), each with its value and unit."""
     by = {(r.case, r.name): r for r in rows}
     out = []
 
-    def goal(what: str, value: float, limit: float, op: str = "<=") -> None:
+    def figure(what: str, value: float, unit: str = "") -> None:
         if np.isfinite(value):
-            out.append({"what": what, "value": value, "goal": f"{op} {limit:g}",
-                        "met": bool(value <= limit if op == "<=" else value >= limit)})
+            out.append({"what": what, "value": value, "unit": unit})
 
     def get(case: str, name: str) -> TableRow | None:
         return by.get((case, name))
 
+    def feasible(case: str, name: str) -> TableRow | None:
+        r = get(case, name)
+        return r if r is not None and r.feasible else None
+
     poly, smooth, ladle = "water tank (polyline)", "water tank (smooth)", "ladle (GA-IPSO path)"
     if (o := get(smooth, "ours (min-time, whole path)")) is not None:
         if (pp := get(poly, "paper-piecewise")) is not None:
-            goal("water tank smooth: ours / paper-piecewise searched on the polyline", o.duration / pp.duration, 0.35)
-        if (ps := get(smooth, "paper-piecewise")) is not None and ps.feasible:
-            goal("water tank smooth: ours / paper-piecewise searched along the smooth path",
-                 o.duration / ps.duration, 0.35)
-        goal("water tank smooth: ours / local slosh bound", o.duration / get(smooth, "local slosh bound").duration,
-             1.03)
-        goal("water tank smooth: planning CPU s", o.plan_seconds, 1.0)
+            figure("water tank smooth: ours / paper-piecewise searched on the polyline", o.duration / pp.duration)
+        if (ps := feasible(smooth, "paper-piecewise")) is not None:
+            figure("water tank smooth: ours / paper-piecewise searched along the smooth path", o.duration / ps.duration)
+        if (zv := feasible(smooth, "ruckig+zv")) is not None:
+            figure("water tank smooth: ours / ruckig+zv", o.duration / zv.duration)
+        figure("water tank smooth: ours / local slosh bound", o.duration / get(smooth, "local slosh bound").duration)
+        figure("water tank smooth: ours' planning CPU", o.plan_seconds, "s")
     for name in ("ours (min-time, per segment)", "ours (min-time, whole path, corners pinned)"):
         if (o := get(poly, name)) is not None:
             for bound in ("slosh lower bound", "paired slosh bound"):
                 if (b := get(poly, bound)) is not None:
-                    goal(f"water tank polyline: {name} / {bound}", o.duration / b.duration, 1.03)
+                    figure(f"water tank polyline: {name} / {bound}", o.duration / b.duration)
     if (o := get(ladle, "ours (min-time, whole path)")) is not None:
-        pp = get(ladle, "paper-piecewise")
-        if pp is not None and pp.feasible:
-            goal("ladle: ours / paper-piecewise searched (ladle's own model)", o.duration / pp.duration, 0.5)
-        goal("ladle: ours' min spill margin, mm", o.margin_mm, 0.0, ">=")
-        goal("ladle: planning CPU s", o.plan_seconds, 1.0)
+        if (pp := feasible(ladle, "paper-piecewise")) is not None:
+            figure("ladle: ours / paper-piecewise searched (ladle's own model)", o.duration / pp.duration)
+        if (zv := feasible(ladle, "ruckig+zv")) is not None:
+            figure("ladle: ours / ruckig+zv", o.duration / zv.duration)
+        figure("ladle: ours' min spill margin", o.margin_mm, "mm")
+        figure("ladle: ours' planning CPU", o.plan_seconds, "s")
     return out
 
 

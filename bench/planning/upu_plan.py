@@ -9,12 +9,12 @@ import numpy as np
 from bench.estimates.ladle_slosh import ladle_mode_params
 from bench.planning.path_case import case_and_params
 from bench.planning.scenario_path import tilted_geometry, time_curve
-from planner.min_time_path import PathPlan
-from planner.min_time_segment import Limits
+from planner.min_time.path import PathPlan
+from planner.min_time.segment import Limits
 from planner.path.curve import Path
 from planner.path.layout import PathCase
 from planner.path.plan import plan
-from planner.path_timing import PathCurve, time_path
+from planner.path.timing import PathCurve, time_path
 from planner.time_scale import time_scaled
 from planner.trajectory import Trajectory
 from robots.upu.robot import UpuRobot

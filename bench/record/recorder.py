@@ -156,7 +156,7 @@ class RerunRecorder:
     def close(self) -> None:
         """Flush everything to the file and detach, so the .rrd is complete when this returns; then free the
         stream's native side. A dropped `RecordingStream` stays in rerun's orphan list until something cleans it
-        (`rr.init` does): a campaign's worker grew by 3 MB a run, 1.6 GB over 500 runs, until this."""
+        (`rr.init` does): without this a campaign's worker grows by 3 MB a run, 1.6 GB over 500 runs."""
         import rerun_bindings
 
         rec, self.rec = self.rec, None

@@ -13,9 +13,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bench.record.plot_common import legend_below  # noqa: E402
-from planner.corrected_profiles import corrected_piecewise_unit, water_tank_global_unit  # noqa: E402
-from planner.paper_profiles import paper_global_unit, paper_piecewise_unit  # noqa: E402
-from planner.timing_study import Row  # noqa: E402
+from planner.paper.corrected import corrected_piecewise_unit, water_tank_global_unit  # noqa: E402
+from planner.paper.profiles import paper_global_unit, paper_piecewise_unit  # noqa: E402
+from planner.studies.timing import Row  # noqa: E402
 
 TAU = np.linspace(0.0, 1.0, 2001)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # the planner (scipy's HiGHS) is imported by the runs that use it, not by every summary
-    from planner.min_time_path import PathPlan
+    from planner.min_time.path import PathPlan
 
 
 def min_time_summary(plan: PathPlan | None) -> dict | None:

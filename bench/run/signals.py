@@ -21,8 +21,8 @@ EXIT_CODES = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 class RunInterrupted(BaseException):
     """A run stopped by a signal; `signum` says which. A BaseException, as KeyboardInterrupt is: raised wherever
-    the main thread is, it must not be swallowed by a library's `except Exception` (an optional import's guard,
-    now that a run imports lazily, lost a SIGINT that way: the run went on to exit 0)."""
+    the main thread is, it must not be swallowed by a library's `except Exception` (an optional import's guard
+    inside a lazily imported module would lose a SIGINT that way, and the run would go on to exit 0)."""
 
     def __init__(self, signum: int) -> None:
         super().__init__(f"interrupted by {signal.Signals(signum).name}")

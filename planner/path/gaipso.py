@@ -7,7 +7,7 @@ from the sign of successive cosines toward x_ideal (eq. 15 for pb, the second eq
 `reduce_every` iterations one random block of control points n1..n2 deleted from every array (eq. 16) until
 n_min remain, so the swarm stays aligned (pb, gb, V, Delta, x_ideal lose the same points).
 
-`Variant` switches the parts off for the ablation of issue #5 (planner.path.convergence); all off is standard
+`Variant` switches the parts off for the convergence study's ablation (planner.studies.convergence); all off is standard
 PSO bit for bit. On the paper's case every improvement of the global best comes from the reduction step.
 """
 

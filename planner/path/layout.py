@@ -11,18 +11,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robots.upu.geometry import WORKSPACE
-
 MM = 1e-3                   # m per mm: the only place millimetres are converted
 DEG = math.pi / 180.0       # rad per degree: the only place degrees are converted
 LENGTH_STEP = 1.0 * MM      # one path-length step of the cost (paper: distance increment 1 mm)
 TILT_STEP = 0.1 * DEG       # one tilt step of the cost and of the angle observer (paper: 0.1 deg)
 GRID = 1.0 * MM             # control points are rounded to whole mm (paper sec. 4c)
 
-# Paper sec. 2 workspace, from the 4-UPU model (-150 <= ox <= -50 mm, -825 <= oz <= -425 mm, -28 <= gamma <= 62 deg).
-OX_RANGE = (WORKSPACE.ox.lo, WORKSPACE.ox.hi)
-OZ_RANGE = (WORKSPACE.oz.lo, WORKSPACE.oz.hi)
-GAMMA_RANGE = (WORKSPACE.gamma.lo, WORKSPACE.gamma.hi)
+# Paper sec. 2 workspace (-150 <= ox <= -50 mm, -825 <= oz <= -425 mm, -28 <= gamma <= 62 deg): the box the
+# planner searches. The 4-UPU model states the same ranges (robots/upu/geometry.py WORKSPACE; a test holds both).
+OX_RANGE = (-150 * MM, -50 * MM)
+OZ_RANGE = (-825 * MM, -425 * MM)
+GAMMA_RANGE = (-28 * DEG, 62 * DEG)
 
 # Sprue cup: Sefu Ceramic "Pouring cup for casting" catalogue, specification 0202 (pot-shaped cup for
 # medium castings, set on the mould): A = 200 mm (top diameter), B = 92 mm (bottom hole), C = 205 mm (height).
@@ -105,7 +104,7 @@ class PathCase:
     oz_range: tuple[float, float] = OZ_RANGE
     r: float = SAFETY_R
     cup: Cup | None = None
-    band: PlaneBand | None = None      # None: the 4-UPU model's singular band (planner.path.singular)
+    band: PlaneBand | None = None      # None: the mechanism's singular set, given by the caller
 
     def __post_init__(self) -> None:
         _check("PathCase.r", self.r, 0.0, 2.0, lo_open=True)

@@ -12,7 +12,7 @@ from planner.path.gaipso import gaipso
 from planner.path.layout import TILT_STEP, PathCase, PlannerParams
 from planner.path.problem import PathProblem
 from planner.path.pso import pso
-from planner.path.singular import Predicate, case_margin, case_predicate
+from planner.path.singular import Predicate, SingularSet, case_margin, case_predicate
 from planner.path.swarm import Progress, SwarmResult
 
 METHODS = {"gaipso": gaipso, "pso": pso}
@@ -28,17 +28,19 @@ class PlanResult:
 
 
 def plan(case: PathCase, params: PlannerParams, method: str = "gaipso", seed: int = 0,
-         predicate: Predicate | None = None, progress: Progress | None = None) -> PlanResult:
-    """Run `method` ("gaipso" or "pso") on the case; the predicate defaults to the case's singular set."""
+         predicate: Predicate | None = None, progress: Progress | None = None,
+         mechanism: SingularSet | None = None) -> PlanResult:
+    """Run `method` ("gaipso" or "pso") on the case; the predicate defaults to the case's singular set (its
+    synthetic band, else `mechanism`'s)."""
     if method not in METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
-    pred = case_predicate(case) if predicate is None else predicate
+    pred = case_predicate(case, mechanism) if predicate is None else predicate
     problem = PathProblem.from_params(case, pred, params)
     t0 = time.process_time()
     res = METHODS[method](problem, params, seed, progress=progress)
     cpu = time.process_time() - t0
     polygon = problem.polygon(res.best[None])[0]
-    path = fit_path(case, pred, case_margin(case) if predicate is None else _no_margin(pred), problem.levels,
+    path = fit_path(case, pred, case_margin(case, mechanism) if predicate is None else _no_margin(pred), problem.levels,
                     polygon, params.delta, TILT_STEP)
     return PlanResult(path, res, cpu, method, seed)
 

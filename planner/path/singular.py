@@ -1,12 +1,14 @@
 """Singularity predicates for the planner: `(ox, oz, gamma) -> bool array "is singular"`, SI, broadcasting.
 
 The planner only ever sees such a callable. Two sources: a synthetic plane band (known shape, for tests and the
-crossing case) and the 4-UPU model's band from robots.upu (the one wiring point is `model_predicate`).
+crossing case) and a mechanism's own singular set, handed in by the caller as a `SingularSet` (the 4-UPU's:
+`robots.upu.singularity.UpuSingularSet`), so the planner imports no robot.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 
@@ -30,36 +32,29 @@ def never(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
     return np.zeros(np.broadcast_shapes(np.shape(ox), np.shape(oz), np.shape(gamma)), dtype=bool)
 
 
-# ---- WIRING to the 4-UPU model (issue #3): the only place robots.upu is imported by the path planner. ----
-def model_predicate(band: float | None = None) -> Predicate:
-    """robots.upu.singularity.in_singular_band at `band` (default its DEFAULT_BAND)."""
-    from robots.upu.singularity import DEFAULT_BAND, in_singular_band
+class SingularSet(Protocol):
+    """A mechanism's singular set: which poses are singular, and a margin to it (0 on the set)."""
 
-    b = DEFAULT_BAND if band is None else float(band)
+    def predicate(self, ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray: ...
 
-    def predicate(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-        return in_singular_band(ox, oz, gamma, b)
-
-    return predicate
+    def margin(self, ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray: ...
 
 
-def model_margin(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-    """The model's normalised singularity margin in [0, 1] (0 on the singular set)."""
-    from robots.upu.singularity import singularity_margin
-
-    return singularity_margin(ox, oz, gamma)
-# ---- end of wiring ----
+def _mechanism(case: PathCase, mechanism: SingularSet | None) -> SingularSet:
+    if mechanism is None:
+        raise ValueError(f"path case {case.name!r} has no synthetic band: give the mechanism's singular set")
+    return mechanism
 
 
-def case_predicate(case: PathCase) -> Predicate:
-    """The case's singular set: its synthetic band if it has one, else the 4-UPU model's."""
-    return plane_band(case.band) if case.band is not None else model_predicate()
+def case_predicate(case: PathCase, mechanism: SingularSet | None = None) -> Predicate:
+    """The case's singular set: its synthetic band if it has one, else the mechanism's."""
+    return plane_band(case.band) if case.band is not None else _mechanism(case, mechanism).predicate
 
 
-def case_margin(case: PathCase) -> Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
-    """A margin in the case's own units: rad to the band edge (synthetic) or the model's normalised margin."""
+def case_margin(case: PathCase, mechanism: SingularSet | None = None) -> Predicate:
+    """A margin in the case's own units: rad to the band edge (synthetic) or the mechanism's margin."""
     if case.band is None:
-        return model_margin
+        return _mechanism(case, mechanism).margin
     b = case.band
 
     def margin(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:

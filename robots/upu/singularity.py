@@ -70,3 +70,17 @@ def in_singular_band(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray, band: fl
     if not (0.0 < float(band) <= 1.0):
         raise KinematicsError(f"band = {band}: must be in (0, 1] (a sine of the governing angle)")
     return np.asarray(singularity_margin(ox, oz, gamma) < band)
+
+
+class UpuSingularSet:
+    """The 4-UPU's singular set as a path planner takes it (`planner.path.singular.SingularSet`): poses within
+    `band` of the margin are singular; the margin is `singularity_margin`."""
+
+    def __init__(self, band: float | None = None) -> None:
+        self.band = DEFAULT_BAND if band is None else float(band)
+
+    def predicate(self, ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
+        return in_singular_band(ox, oz, gamma, self.band)
+
+    def margin(self, ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
+        return singularity_margin(ox, oz, gamma)

@@ -1,8 +1,8 @@
 """[ladle]: how the 4-UPU times the planned path and what liquid rides in its ladle (bench/upu_run.py).
 
-The path is timed rest to rest along its whole length: by the min-time planner (planner/min_time_path.py, the
+The path is timed rest to rest along its whole length: by the min-time planner (planner/min_time/path.py, the
 legs' speed and acceleration limits through the IK included) or by one monotone profile at a stated peak
-acceleration (planner/path_timing.py). The
+acceleration (planner/path/timing.py). The
 liquid plant is the bench's upright-cylinder `MultiModeSlosh`, so the ladle's frustum (0.47 / 0.52 m across)
 is stood for by a cylinder of the paper's mean width B1 = 0.486 m (radius 0.243 m) at the paper's fill d1.
 """

@@ -10,13 +10,13 @@ from contextlib import contextmanager
 import canopen
 import numpy as np
 from canopen.profiles.p402 import BaseNode402
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.base import DriveState
 from drivers.can import cia402 as c
 from drivers.can.bus.channel import open_bus
 from drivers.can.devices.rack import run_drive_rack
 from drivers.can.files.eds import load_eds
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import Capture, Levels, fresh_channel
 
 PERIOD = 0.010          # s: SYNC period, and the drive's interpolation period 0x60C2 = 10 * 10^-3 s

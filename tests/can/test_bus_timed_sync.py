@@ -10,13 +10,13 @@ import time
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.can.files.bus_log import read_log
 from drivers.can.files.log_decode import decode_cycles
 from drivers.can.pdo.layout import BusLayout, layout_path
 from drivers.can.setup import local_can_pair
 from drivers.can.tools.dry_run import dry_run_report, late_rpdo_syncs
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, START, fresh_channel, miss_next_sync
 
 # a cycle long enough that the simulated drives, Python threads of this (test) process beside the python-can

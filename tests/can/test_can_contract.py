@@ -4,10 +4,10 @@ virtual bus, the ideal servo plant behind the simulated drives; and over SocketC
 from __future__ import annotations
 
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import CYCLE, START, axes_with_window, fresh_channel, heartbeat_ms
 from tests.drivers.contract import DriverContract
 

@@ -9,10 +9,10 @@ import time
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.can.pdo.layout import TPDO_LEVELS, TPDO_MOTION, TPDO_STATUS
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can import frames as F
 from tests.can.conftest import CYCLE, START, Levels, axes_with_window, heartbeat_ms
 

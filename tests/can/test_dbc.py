@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.can.files.dbc_export import dbc_text
 from drivers.can.pdo.layout import dbc_path
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
 from tests.can.dbc_grammar import DbcError, parse_dbc
 

@@ -8,7 +8,6 @@ import time
 import numpy as np
 import pytest
 from canopen.sdo import SdoAbortedError
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.base import AxisLimits, DriverError, DriveState
 from drivers.can.bus.channel import open_bus
@@ -16,6 +15,7 @@ from drivers.can.devices.rack import run_drive_rack
 from drivers.can.devices.sensor import SensorError, encode_level
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
 
 

@@ -10,13 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from bench.cli import main
 from drivers.base import Feedback
 from drivers.can.files.eds import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, drives_command_in_thread, fresh_channel
 
 SHIPPED = SHIPPED_EDS.read_text()

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.can.files.bus_log import read_log
 from drivers.can.files.log_decode import decode_cycles
@@ -13,6 +12,7 @@ from drivers.can.pdo.layout import BusLayout, layout_path
 from drivers.can.setup import local_can_pair
 from drivers.can.tools.dry_run import dry_run_report
 from drivers.can.tools.replay import ReplayError, replay_log
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, Levels, fresh_channel
 
 DELTA = np.array([0.3, 0.1])

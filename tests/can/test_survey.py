@@ -10,7 +10,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 import scenarios
 from bench.cli import main
@@ -20,6 +19,7 @@ from drivers.can.devices.rack import run_drive_rack
 from drivers.can.files.eds import SHIPPED_EDS
 from drivers.can.master.survey import survey_channel
 from drivers.can.setup import open_local_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import Capture, fresh_channel
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
@@ -132,9 +132,10 @@ def test_bench_run_on_hardware_refuses_unsurveyed_mismatches_and_runs_once_accep
     assert main([*base, "--accept-survey", "nonsense"]) == 2
     assert "unknown kind" in capsys.readouterr().err
     code = main([*base, "--quiet", "--accept-survey", "software_limits,max_velocity,following_window"])
-    assert code in (0, 1), capsys.readouterr().err
+    # the accepted mismatches are the shipped drives' factory defaults, not faults: the run passes every gate
+    assert code == 0, capsys.readouterr().err
     s = json.loads((tmp_path / "water_tank" / "latest" / "summary.json").read_text())
-    assert s["options"]["hold_s"] == 1.0 and s["faults"] == []
+    assert s["options"]["hold_s"] == 1.0 and s["faults"] == [] and s["verdict"]["passed"] is True
     assert {m["kind"] for n in s["survey"]["nodes"] for m in n["mismatches"]} == {"software_limits", "max_velocity",
                                                                                   "following_window"}
     assert main(["run", "water_tank", "--accept-survey", "all", "--out", str(tmp_path)]) == 2   # sim driver

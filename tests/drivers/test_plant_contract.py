@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 import scenarios
 from bench.planning.arm_plan import arm_robot
+from drivers.sim.servo_plant import ServoPlant
 from robots.upu.kinematics import forward_kinematics, inverse_kinematics
 from robots.upu.robot import UpuRobot
 from tests.drivers.test_sim_driver_on_robots import UPU_START

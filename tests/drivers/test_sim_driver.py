@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from drivers.sim.servo_plant import ServoPlant
 
 from drivers.base import AxisLimits
 from drivers.sim.driver import SimDriver
+from drivers.sim.servo_plant import ServoPlant
 from tests.drivers.contract import DriverContract
 
 AXES = (

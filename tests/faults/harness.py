@@ -6,12 +6,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from drivers.sim.servo_plant import ServoPlant
 
 from bench.run.loop import CycleLog, run_setpoints
 from drivers.can.devices.injector import parse_fault
-from drivers.can.setup import injected_can_pair
 from drivers.can.master.driver import CanDriver
+from drivers.can.setup import injected_can_pair
+from drivers.sim.servo_plant import ServoPlant
 from tests.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
 from tests.can.frames import texts
 

@@ -16,7 +16,7 @@ import numpy as np
 from scipy.special import j1, jnp_zeros
 
 
-def _need(name: str, value: float, ok: bool, allowed: str) -> None:
+def need(name: str, value: float, ok: bool, allowed: str) -> None:
     if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and ok):
         raise ValueError(f"{name} = {value!r}: must be {allowed}")
 
@@ -40,8 +40,8 @@ class CylinderModes:
 
     @classmethod
     def build(cls, radius: float, depth: float, n: int) -> CylinderModes:
-        _need("radius", radius, radius > 0, "> 0 m")
-        _need("depth", depth, depth > 0, "> 0 m")
+        need("radius", radius, radius > 0, "> 0 m")
+        need("depth", depth, depth > 0, "> 0 m")
         if not (isinstance(n, (int, np.integer)) and 1 <= n <= 20000):
             raise ValueError(f"n_modes = {n!r}: must be an integer in [1, 20000]")
         xi = jnp_zeros(1, int(n))

@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 from bench.plant.liquid.base import G0, LiquidState
 from bench.plant.liquid.damping import DAMPING_LAWS, empirical_scale
 from bench.plant.liquid.damping import damping_ratio as estimated_damping
-from bench.plant.liquid.modes import CylinderModes, _need
+from bench.plant.liquid.modes import CylinderModes, need
 
 _POINT_SETS = 32   # point sets whose tables are kept (the bench asks for the same few every sample)
 
@@ -38,10 +38,10 @@ class MultiModeSlosh:
                  density: float = 998.2, damping_ratio: float | Sequence[float] | None = None,
                  static_correction: bool = True, n_tail: int = 64, g_rtol: float = 1e-4, g_ref: float = G0,
                  damping: str = "boundary_layer") -> None:
-        _need("nu", nu, nu > 0, "> 0 m^2/s")
-        _need("density", density, density > 0, "> 0 kg/m^3")
-        _need("g_rtol", g_rtol, 0 <= g_rtol <= 1e-2, "in [0, 1e-2]")
-        _need("g_ref", g_ref, g_ref > 0, "> 0 m/s^2")
+        need("nu", nu, nu > 0, "> 0 m^2/s")
+        need("density", density, density > 0, "> 0 kg/m^3")
+        need("g_rtol", g_rtol, 0 <= g_rtol <= 1e-2, "in [0, 1e-2]")
+        need("g_ref", g_ref, g_ref > 0, "> 0 m/s^2")
         if damping not in DAMPING_LAWS:
             raise ValueError(f"damping = {damping!r}: must be one of {', '.join(DAMPING_LAWS)}")
         if not (isinstance(n_tail, int) and 0 <= n_tail <= 10000):

@@ -13,16 +13,19 @@ from dataclasses import replace
 import numpy as np
 
 from bench.replication import Entry, Pin, compare, count, cpu_time, exact, given, seeded
-from planner.path.convergence import READINGS, first_reach, full_run, improvements, stop_each, stop_window
-from planner.path.experiments import DELTAS, delta1_optimum, run_seeds
 from planner.path.layout import DEG, MM, PAPER_CASE, TILT_STEP, PlannerParams
+from planner.studies.convergence import READINGS, first_reach, full_run, improvements, stop_each, stop_window
+from planner.studies.path_cases import DELTAS, delta1_optimum, run_seeds
+from robots.upu.singularity import UpuSingularSet
+
+UPU = UpuSingularSet()   # the paper's case has no synthetic band: the model's singular set
 
 PAPER_T1 = {1.0: (553, 1182, 178), 0.8: (488, 1022, 149), 0.5: (413, 926, 132), 0.2: (387, 774, 110),
             0.0: (321, 664, 80)}
 PAPER_T2 = {"pso": (791, 1673, 141), "gaipso": (413, 926, 132)}
 SEEDS = (0, 1)
 TIME_NOTE = ("CPU seconds of one run, ours numpy on one core, the paper's MATLAB cputime on a Xeon E5 2.10 GHz: "
-             "not expected to agree (the goal was <= 1 s)")
+             "not expected to agree (ours: <= 1 s a run)")
 SEEDS_NOTE = f"mean of seeds {SEEDS} (benchmarks/path_tables.md: 10 seeds)"
 
 
@@ -122,7 +125,7 @@ def _table1(t1: dict, opt_mm: float) -> list[Entry]:
 def entries() -> list[Entry]:
     out: list[Entry] = []
     case = PAPER_CASE
-    both = {m: run_seeds(case, m, 0.5, SEEDS) for m in ("pso", "gaipso")}
+    both = {m: run_seeds(case, m, 0.5, SEEDS, mechanism=UPU) for m in ("pso", "gaipso")}
     t2 = {m: v[0] for m, v in both.items()}
     for m, st in t2.items():
         it, t, f = PAPER_T2[m]
@@ -139,7 +142,7 @@ def entries() -> list[Entry]:
         out.append(compare(f"table2.{m}.time", f"{name} CPU time, delta = 0.5", t, np.mean(st.cpu), "s",
                            rel_tol=0.5, pin=cpu_time(), note=f"{SEEDS_NOTE}; {TIME_NOTE}"))
     out += _claim(both)
-    t1 = {d: t2["gaipso"] if d == 0.5 else run_seeds(case, "gaipso", d, SEEDS)[0] for d in DELTAS}
+    t1 = {d: t2["gaipso"] if d == 0.5 else run_seeds(case, "gaipso", d, SEEDS, mechanism=UPU)[0] for d in DELTAS}
     out += _table1(t1, delta1_optimum(case).length / MM)
     p = PlannerParams()
     out.append(given("sec4.zeta_plus", "gain increase factor zeta+", 0.8, p.zeta_plus, "1", pin=exact(),
@@ -147,7 +150,7 @@ def entries() -> list[Entry]:
                      "1/0.8 so one grow and one shrink cancel. Either way the gains do not adapt: successive "
                      "cosines agree in sign almost always, so ours sit at the 1.6 cap and the printed ones at 0 "
                      "(sec4.zeta_printed.gaipso_iterations runs the printed pair)"))
-    printed = [full_run(case, READINGS["printed zeta (0.8, 0.2), Delta unbounded"], s, replace(p, max_iter=300))
+    printed = [full_run(case, READINGS["printed zeta (0.8, 0.2), Delta unbounded"], s, replace(p, max_iter=300), mechanism=UPU)
                for s in SEEDS]
     stops = [stop_window(r.history, p.stall_window) for r in printed]
     out.append(compare("sec4.zeta_printed.gaipso_iterations", "GA-IPSO iterations with the printed zeta (0.8, 0.2), "

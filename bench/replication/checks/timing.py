@@ -7,8 +7,8 @@ from fractions import Fraction
 from functools import cache
 
 from bench.replication import Entry, compare, count, exact, solver
-from planner.corrected_profiles import corner_fractions, corrected_piecewise_unit, water_tank_global_unit
-from planner.paper_profiles import (
+from planner.paper.corrected import corner_fractions, corrected_piecewise_unit, water_tank_global_unit
+from planner.paper.profiles import (
     EQ32_FRACTIONS,
     EQ35_PRINTED,
     EQ36_AMAX_PRINTED,
@@ -18,8 +18,8 @@ from planner.paper_profiles import (
     piecewise_constraints,
     piecewise_profile,
 )
-from planner.polynomial import solve
-from planner.segment_search import search_path
+from planner.paper.search import search_path
+from planner.profiles.polynomial import solve
 
 LENGTHS = (0.103, 0.014, 0.016, 0.044)
 ANGLES = (1.221, 1.954, 0.139, 0.872)
@@ -37,7 +37,7 @@ MIN_TIME = solver(2e-3, "min-time bisection on each segment's duration, rel_tol 
 @cache
 def _study():
     import scenarios
-    from planner.timing_study import StudyConfig, comparison, experiment_53
+    from planner.studies.timing import StudyConfig, comparison, experiment_53
 
     cfg = StudyConfig.from_scenario(scenarios.load("water_tank"))
     return cfg, experiment_53(cfg), {r.name: r for r in comparison(cfg)}
@@ -186,7 +186,7 @@ def _experiment() -> list[Entry]:
     ]
     pw, bound = rows["paper-piecewise"], rows["slosh lower bound"]
     out += [
-        Entry("goal.min_time_vs_piecewise", "issue #4 goal: ours <= 0.4 x the paper's piecewise time (searched)",
+        Entry("goal.min_time_vs_piecewise", "ours <= 0.4 x the paper's piecewise time (searched)",
               "<= 0.4", ours.duration / pw.duration, "1", ours.duration <= 0.4 * pw.duration,
               f"the slosh lower bound ({bound.duration:.3f} s) is {bound.duration / pw.duration:.3f} x: no plan that "
               "stops at the corners (the path's corners are sharp) can meet 0.4 x at these limits", pin=MIN_TIME),

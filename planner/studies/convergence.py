@@ -16,7 +16,7 @@ from planner.path.gaipso import Variant, gaipso
 from planner.path.layout import PathCase, PlannerParams
 from planner.path.problem import PathProblem
 from planner.path.pso import pso
-from planner.path.singular import case_predicate
+from planner.path.singular import SingularSet, case_predicate
 from planner.path.swarm import SwarmResult
 
 # The ablation, in the order components are added; "pso" is planner.path.pso itself (eqs. 9-12).
@@ -39,10 +39,11 @@ WINDOWS = (2, 5, 10, 20, 50)
 
 
 def full_run(case: PathCase, variant: Variant | None, seed: int, params: PlannerParams | None = None,
-             n: int | None = None) -> SwarmResult:
-    """One run to max_iter of PSO (variant None) or a GA-IPSO variant on the case (delta from params)."""
+             n: int | None = None, mechanism: SingularSet | None = None) -> SwarmResult:
+    """One run to max_iter of PSO (variant None) or a GA-IPSO variant on the case (delta from params;
+    `mechanism`: the singular set of a case without a synthetic band)."""
     p = replace(params or PlannerParams(), stall_tol=0.0)
-    problem = PathProblem.from_params(case, case_predicate(case), p)
+    problem = PathProblem.from_params(case, case_predicate(case, mechanism), p)
     if variant is None:
         return pso(problem, p, seed, n=n)
     return gaipso(problem, p, seed, n=n, variant=variant)
@@ -58,7 +59,7 @@ def stop_window(history: Sequence[float], window: int, tol: float = 1.0) -> int:
 
 
 def stop_each(history: Sequence[float], count: int, tol: float = 1.0) -> int:
-    """The issue's text read per step: the best improved by < tol in each of `count` successive iterations."""
+    """The paper's stop rule read per step: the best improved by < tol in each of `count` successive iterations."""
     small = -np.diff(np.asarray(history)) < tol       # small[i]: step from iteration i+1 to i+2
     run = 0
     for i, s in enumerate(small):
@@ -130,15 +131,15 @@ class Job:
     n: int | None = None
 
 
-def _one(args: tuple[PathCase, Job, int]) -> SwarmResult:
-    case, job, seed = args
-    return full_run(case, job.variant, seed, job.params, job.n)
+def _one(args: tuple[PathCase, Job, int, SingularSet | None]) -> SwarmResult:
+    case, job, seed, mechanism = args
+    return full_run(case, job.variant, seed, job.params, job.n, mechanism)
 
 
-def run_jobs(case: PathCase, jobs: dict[str, Job], seeds: Sequence[int], workers: int = 1
-             ) -> dict[str, list[SwarmResult]]:
+def run_jobs(case: PathCase, jobs: dict[str, Job], seeds: Sequence[int], workers: int = 1,
+             mechanism: SingularSet | None = None) -> dict[str, list[SwarmResult]]:
     """Full runs of every job over the seeds (in worker processes if workers > 1; same results either way)."""
-    todo = [(case, job, s) for job in jobs.values() for s in seeds]
+    todo = [(case, job, s, mechanism) for job in jobs.values() for s in seeds]
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
 

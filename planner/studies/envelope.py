@@ -1,4 +1,5 @@
-"""The Cartesian speed / acceleration envelope the arm allows along a fixed path (upright container, translation).
+"""The Cartesian speed / acceleration envelope a robot allows along a fixed path (the carried frame translating,
+its orientation fixed; the robot's kinematics are the caller's).
 
 Why: the min-time plans were limited to the paper's own peak (1.39 m/s^2, 52.3 m/s^3), a choice, not a robot
 limit. With the orientation fixed the flange only translates, so along segment direction u
@@ -74,20 +75,3 @@ def envelope(gains: list[tuple[np.ndarray, np.ndarray]], lengths, qd_max: np.nda
     if not best[0] > 0.0:
         raise ValueError(f"the joints cannot accelerate at v_max = {v_max:.3f} m/s: lower the speed bound")
     return Envelope(v_max, best[0], rest, max(float(np.max(np.abs(g))) for g, _ in gains), best[1], best[2])
-
-
-def scenario_envelope(sc, qdd_max: float | None = None) -> Envelope:
-    """The envelope of a [path] scenario's arm (UR5e: 180 deg/s every joint; the bench's 15 rad/s^2)."""
-    from robots.arm.axes import ARM_MAX_ACCELERATION
-    from robots.arm.container import ContainerGeometry
-    from robots.arm.kinematics import ArmKinematics
-
-    c = sc.container
-    geom = ContainerGeometry(inner_radius=c.inner_radius, inner_height=c.inner_height,
-                             wall_thickness=c.wall_thickness, fill_depth=c.fill_depth,
-                             sensor_spacing=c.sensor_spacing)
-    kin = ArmKinematics()
-    pts = path_points(sc.path.start, sc.path.segment_lengths, sc.path.segment_angles)
-    gains = joint_gains(kin, geom, np.asarray(sc.arm.ik_seed), pts, sc.path.segment_angles)
-    return envelope(gains, sc.path.segment_lengths, kin.spec.max_velocity,
-                    ARM_MAX_ACCELERATION if qdd_max is None else qdd_max)

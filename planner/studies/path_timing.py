@@ -18,15 +18,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from planner.corrected_profiles import corrected_piecewise_unit
-from planner.min_time_path import Truth, truth
-from planner.min_time_path_bound import kinematic_bound, local_bound
-from planner.min_time_phases import plan_curve
-from planner.min_time_segment import Limits
-from planner.paper_profiles import piecewise_profile
-from planner.path_geometry import AxisMap, PathGeometry
-from planner.ruckig_baseline import ruckig_limits_factory
-from planner.shapers import shaped_factory
+from planner.curves.geometry import AxisMap, PathGeometry
+from planner.min_time.kinematic_bound import kinematic_bound
+from planner.min_time.path import Truth, truth
+from planner.min_time.path_bound import local_bound
+from planner.min_time.phases import plan_curve
+from planner.min_time.segment import Limits
+from planner.paper.corrected import corrected_piecewise_unit
+from planner.paper.profiles import piecewise_profile
+from planner.profiles.ruckig import ruckig_limits_factory
+from planner.profiles.shapers import shaped_factory
 from planner.slosh.params import SloshParams
 from planner.trajectory import SegmentProfile
 
@@ -81,7 +82,7 @@ def judge(case: CurveCase, prof: SegmentProfile) -> tuple[Truth, bool]:
     return tr, ok
 
 
-def _row(case: CurveCase, name: str, prof: SegmentProfile | None, seconds: float, note: str) -> CurveRow:
+def row(case: CurveCase, name: str, prof: SegmentProfile | None, seconds: float, note: str) -> CurveRow:
     if prof is None:
         return CurveRow(name, math.nan, math.nan, math.nan, math.nan, False, seconds, note)
     tr, ok = judge(case, prof)
@@ -121,23 +122,23 @@ def comparison(case: CurveCase) -> list[CurveRow]:
     if case.stated_acceleration is not None:
         t0 = time.process_time()
         prof = piecewise_profile(case.geom.length, case.stated_acceleration, corrected_piecewise_unit())
-        rows.append(_row(case, "paper-piecewise (stated)", prof, time.process_time() - t0,
+        rows.append(row(case, "paper-piecewise (stated)", prof, time.process_time() - t0,
                          f"corrected unit profile at the stated {case.stated_acceleration:g} m/s^2 "
                          f"({case.stated_source}), not searched"))
     else:
-        rows.append(_row(case, "paper-piecewise (stated)", None, 0.0, "none stated: the paper's stage "
+        rows.append(row(case, "paper-piecewise (stated)", None, 0.0, "none stated: the paper's stage "
                          "accelerations are one per straight segment, and this path is timed as a whole"))
     for name, (make, what) in families(case).items():
         t0 = time.process_time()
         prof, a = search(case, make)
-        rows.append(_row(case, name, prof, time.process_time() - t0,
+        rows.append(row(case, name, prof, time.process_time() - t0,
                          f"{what}; largest A found = {a:.4g} m/s^2 (scan + bisection)"))
     t0 = time.process_time()
     plan = plan_curve(case.params, case.geom, case.limits, case.axes)
     sec = time.process_time() - t0
     pinned = "" if plan.phases is None or plan.phases.count == 1 else \
         f", {plan.phases.count} phases pinned at the curvature steps, shares searched"
-    rows.append(_row(case, "ours (min-time, whole path)", plan.profile, sec,
+    rows.append(row(case, "ours (min-time, whole path)", plan.profile, sec,
                      f"LP on the LTV pendulum along the path{pinned}, {plan.fixed_point_iterations} schedule "
                      f"updates, {plan.lp_solves} LPs" + ("" if plan.settled else
                                                          f", not settled (T spread {100 * plan.spread:.2f} %)")))

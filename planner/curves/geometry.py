@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import make_interp_spline
 
-from planner.plane_curve import PlaneCurve
+from planner.curves.plane import PlaneCurve
 from planner.trajectory import SegmentProfile, Trajectory
 
 CURVATURE_SAMPLES = 8001
@@ -132,7 +132,7 @@ class AxisMap:
 
 def straight_geometry(length: float, angle: float, origin=(0.0, 0.0, 0.0)) -> PathGeometry:
     """One straight segment at theta_a from +x toward +z: the whole-path planner's degenerate case."""
-    from planner.plane_curve import Polyline
+    from planner.curves.plane import Polyline
 
     return PathGeometry(Polyline.build([length], [angle]), np.asarray(origin, float), name="line")
 

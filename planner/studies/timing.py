@@ -3,7 +3,7 @@
 Every method is judged in the same model: eq. 18 with the consistent signs (the vertical acceleration kept: on
 this steep path a_z reaches 13 % of g), the paper's l_f and eq.-21 zeta; the eq.-19 figures are kept beside it.
 Same actuator envelope for all (`envelope` "paper": a_max, j_max the largest the paper's own plan commands on this
-path; "robot": the UR5e's a_max along the path, `robot_envelope`, with the paper's j_max since the robot states
+path; "robot": the robot's a_max along the path, `planner.studies.envelope`, with the paper's j_max since the robot states
 no jerk limit) and the same slosh limits (phi_max while moving, phi_res after arrival). Methods with one free speed
 parameter get it by the paper's search (per segment, carried slosh) or one common value (`search_common`); those
 searches run on eq. 19, so each is repeated with its phi limits scaled down by the eq.-18 excess until it meets
@@ -19,17 +19,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from planner.corrected_profiles import WATER_TANK_CORNER_TIMES, optimise_corner_times, water_tank_global_unit
-from planner.min_time import plan_min_time
-from planner.min_time_bound import slosh_lower_bound
-from planner.min_time_ltv import nonlinear_path_response
-from planner.min_time_segment import Limits
-from planner.paper_profiles import global_profiles, paper_envelope, piecewise_profile
-from planner.ruckig_baseline import ruckig_limits_factory, ruckig_path
-from planner.segment_search import search_common, search_path
-from planner.shapers import shaped_factory
+from planner.min_time.bound import slosh_lower_bound
+from planner.min_time.ltv import nonlinear_path_response
+from planner.min_time.polyline import plan_min_time
+from planner.min_time.segment import Limits
+from planner.paper.corrected import WATER_TANK_CORNER_TIMES, optimise_corner_times, water_tank_global_unit
+from planner.paper.profiles import global_profiles, paper_envelope, piecewise_profile
+from planner.paper.search import search_common, search_path
+from planner.profiles.ruckig import ruckig_limits_factory, ruckig_path
+from planner.profiles.shapers import shaped_factory
 from planner.slosh.params import SloshParams, paper_params
 from planner.slosh.path import PathRun, path_response
+from planner.studies.envelope import Envelope
 from planner.trajectory import SegmentProfile
 
 PAPER_PHI_MAX = 0.08  # rad: the paper's maximum slosh angle (sec. 5.3)
@@ -51,18 +52,20 @@ class StudyConfig:
 
     @classmethod
     def from_scenario(cls, scenario, phi_max: float = PAPER_PHI_MAX, phi_res: float | None = None,
-                      params: SloshParams | None = None, envelope: str = "paper") -> StudyConfig:
+                      params: SloshParams | None = None, envelope: str = "paper",
+                      robot: Envelope | None = None) -> StudyConfig:
+        """`envelope` "robot" takes the robot's Cartesian envelope along the path as `robot` (its kinematics
+        are the caller's: the planner imports no robot)."""
         if envelope not in ENVELOPES:
             raise ValueError(f"envelope = {envelope!r}: must be one of {ENVELOPES}")
+        if envelope == "robot" and robot is None:
+            raise ValueError("envelope = 'robot': give the robot's envelope along the path (robot=)")
         lengths = tuple(float(x) for x in scenario.path.segment_lengths)
         acc = tuple(float(x) for x in scenario.timing.segment_peak_acceleration)
         a_max, j_max = paper_envelope(lengths, acc)
         v_max = Limits.v_max
         if envelope == "robot":
-            from planner.robot_envelope import scenario_envelope  # the arm's kinematics: only when asked
-
-            env = scenario_envelope(scenario)
-            a_max, v_max = env.a_max, env.v_max
+            a_max, v_max = robot.a_max, robot.v_max
         lim = Limits(a_max, j_max, phi_max, phi_max if phi_res is None else phi_res, v_max)
         return cls(lengths, tuple(float(x) for x in scenario.path.segment_angles), acc, lim,
                    params or paper_params(), envelope=envelope)
@@ -149,7 +152,7 @@ def jerk_capped(make, j_max: float):
     return capped
 
 
-def _per_segment(cfg: StudyConfig, make, phi_max: float, phi_res: float):
+def per_segment(cfg: StudyConfig, make, phi_max: float, phi_res: float):
     s = search_path(cfg.params, make, cfg.lengths, cfg.angles, phi_max, phi_res, a_hi=cfg.limits.a_max, dt=cfg.dt)
     return s.profiles, s.a_max
 
@@ -160,7 +163,8 @@ def _common(cfg: StudyConfig, make, phi_max: float, phi_res: float):
 
 
 def comparison(cfg: StudyConfig) -> list[Row]:
-    """The table's rows, in the issue's order, plus the paper's plan as printed and the lower bound.
+    """The table's rows (the paper's plans, the Ruckig baselines, ours), plus the paper's plan as printed and the
+    lower bound.
 
     A pure function of the frozen config (~8 s), so computed once per process for each config: `bench plan
     timing` and the replication's timing check ask for the same study (and do so in one test session)."""
@@ -173,28 +177,28 @@ def _comparison(cfg: StudyConfig) -> tuple[Row, ...]:
     rows = [evaluate(cfg, "paper-piecewise (stated accelerations)",
                      [piecewise_profile(L, a) for L, a in zip(cfg.lengths, cfg.stage_acc, strict=True)],
                      "eq. 33-37 at 1.39/1.07/0.24/0.36 m/s^2, not searched", cfg.stage_acc)]
-    rows.append(fitted(cfg, "paper-piecewise", lambda f, r: _per_segment(
+    rows.append(fitted(cfg, "paper-piecewise", lambda f, r: per_segment(
         cfg, jerk_capped(piecewise_profile, lim.j_max), f, r), "eq. 34 plan, paper's search per segment"))
     times = WATER_TANK_CORNER_TIMES if cfg.lengths == (0.103, 0.014, 0.016, 0.044) else \
         optimise_corner_times(cfg.lengths)
     unit = water_tank_global_unit() if times is WATER_TANK_CORNER_TIMES else None
     if unit is None:
-        from planner.corrected_profiles import global_unit
+        from planner.paper.corrected import global_unit
         unit = global_unit(cfg.lengths, times)
     rows.append(fitted(cfg, "paper-global", lambda f, r: _common(
         cfg, jerk_capped(lambda a: global_profiles(cfg.lengths, a, unit, times), lim.j_max), f, r),
         "eqs. 29-32, corrected corners (printed one swings to s = -3785), one a for the path"))
     rk = ruckig_limits_factory(lim.a_max, lim.j_max, lim.v_max)
-    rows.append(fitted(cfg, "ruckig (per segment)", lambda f, r: _per_segment(cfg, rk, f, r),
+    rows.append(fitted(cfg, "ruckig (per segment)", lambda f, r: per_segment(cfg, rk, f, r),
                        "searched per segment"))
     rows.append(fitted(cfg, "ruckig (whole path)", lambda f, r: _common(
         cfg, lambda a: ruckig_path(cfg.lengths, a, lim.j_max, lim.v_max), f, r), "one a_max for all segments"))
     for kind in ("zv", "zvd"):
         make = shaped_factory(rk, kind, p.omega_n, p.zeta)
-        rows.append(fitted(cfg, f"ruckig+{kind}", lambda f, r, make=make: _per_segment(cfg, make, f, r),
+        rows.append(fitted(cfg, f"ruckig+{kind}", lambda f, r, make=make: per_segment(cfg, make, f, r),
                            "shaped per segment, searched per segment"))
     lin = plan_min_time(p, cfg.lengths, cfg.angles, lim, model="linear")
-    rows.append(evaluate(cfg, "ours, planned on eq. 19", lin.profiles, "the previous planner: LP on eq. 19 only"))
+    rows.append(evaluate(cfg, "ours, planned on eq. 19", lin.profiles, "LP on eq. 19 only, not checked in eq. 18"))
     plan = plan_min_time(p, cfg.lengths, cfg.angles, lim)
     rows.append(evaluate(cfg, "ours (min-time)", plan.profiles,
                          f"LP per segment on the LTV pendulum, eq.-18 checked (budget x {plan.budget:.4f}); gap "
@@ -261,35 +265,3 @@ def experiment_53(cfg: StudyConfig, window: float = 5.0) -> dict:
         out["stated"][f"nonlinear_{variant}"] = {"peak_motion": float(np.max(np.abs(r.phi[moving]))),
                                                  "peak_after": float(np.max(np.abs(r.phi[~moving])))}
     return out
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """`python -m planner.timing_study [scenario] --envelope paper|robot`: the table at one envelope, printed and
-    written to runs/<scenario>/plan-timing/table_<envelope>.md (the bench CLI writes the paper one as table.md)."""
-    import argparse
-    from pathlib import Path
-
-    import scenarios
-
-    ap = argparse.ArgumentParser(description=main.__doc__)
-    ap.add_argument("scenario", nargs="?", default="water_tank")
-    ap.add_argument("--envelope", choices=ENVELOPES, default="robot")
-    args = ap.parse_args(argv)
-    sc = scenarios.load(args.scenario)
-    cfg = StudyConfig.from_scenario(sc, envelope=args.envelope)
-    rows = comparison(cfg)
-    by = {r.name: r for r in rows}
-    ours = by["ours (min-time)"].duration
-    text = table_markdown(rows, cfg) + (
-        f"\nours / paper-piecewise (searched) = {ours / by['paper-piecewise'].duration:.3f}, ours / stated = "
-        f"{ours / by['paper-piecewise (stated accelerations)'].duration:.3f}, ours / ruckig+zv = "
-        f"{ours / by['ruckig+zv'].duration:.3f}\n")
-    out = Path(f"runs/{sc.name}/plan-timing")
-    out.mkdir(parents=True, exist_ok=True)
-    (out / f"table_{args.envelope}.md").write_text(text)
-    print(text)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

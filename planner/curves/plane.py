@@ -1,6 +1,6 @@
 """Smooth planar paths in the world XZ plane, parametrised by a path coordinate s: X(s), X'(s), X''(s).
 
-The paths the whole-path min-time planner times (planner/min_time_path.py):
+The paths the whole-path min-time planner times (planner/min_time/path.py):
 * `ArcPolyline`: the paper's straight segments with each corner replaced by a tangent circular arc; the arcs
   share one radius chosen so that their total length is given (the paper's 0.005 m of arcs that its sec. 5.3
   gave "straight-line processing"). Exact unit-speed arclength.

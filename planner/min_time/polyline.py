@@ -28,10 +28,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from planner.jerk_profile import PiecewiseJerkProfile
-from planner.min_time_ltv import ltv_segment_end, nonlinear_check, nonlinear_path_response, schedule_from
-from planner.min_time_segment import Limits, min_time_segment
-from planner.ruckig_baseline import ruckig_profile
+from planner.min_time.ltv import ltv_segment_end, nonlinear_check, nonlinear_path_response, schedule_from
+from planner.min_time.segment import Limits, min_time_segment
+from planner.profiles.jerk import PiecewiseJerkProfile
+from planner.profiles.ruckig import ruckig_profile
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.params import SloshParams, paper_params
 from planner.slosh.path import PathRun, path_response
@@ -224,7 +224,7 @@ def min_time_trajectory(scenario, phi_max: float = 0.08, phi_res: float | None =
     Defaults: the paper's pendulum (l_f = 0.04 m, eq. 21 zeta); a_max and j_max the largest the paper's own plan
     commands on this path (`paper_envelope`); phi_res = phi_max; dt the scenario's physics step.
     """
-    from planner.paper_profiles import paper_envelope  # local: paper_profiles is a sibling, not a dependency
+    from planner.paper.profiles import paper_envelope  # local: paper_profiles is a sibling, not a dependency
 
     path, timing = scenario.path, scenario.timing
     env_a, env_j = paper_envelope(path.segment_lengths, timing.segment_peak_acceleration)

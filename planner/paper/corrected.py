@@ -17,8 +17,8 @@ from functools import cache
 
 import numpy as np
 
-from planner.paper_profiles import ACCEL_SHARE, global_constraints, piecewise_constraints
-from planner.polynomial import Poly, con, solve
+from planner.paper.profiles import ACCEL_SHARE, global_constraints, piecewise_constraints
+from planner.profiles.polynomial import Poly, con, solve
 
 # Corner times found by `optimise_corner_times` for the water-tank lengths (0.103, 0.014, 0.016, 0.044 m).
 WATER_TANK_CORNER_TIMES = (0.3131, 0.5350, 0.7625)

@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
-from planner.min_time_ltv import jerk_steps
-from planner.min_time_segment import Limits, Schedule, SegmentLP, octagon_rows, segment_step
-from planner.ruckig_baseline import ruckig_profile
+from planner.min_time.ltv import jerk_steps
+from planner.min_time.segment import Limits, Schedule, SegmentLP, octagon_rows, segment_step
+from planner.profiles.ruckig import ruckig_profile
 from planner.slosh.params import SloshParams
 
 

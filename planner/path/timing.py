@@ -20,11 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline, make_splprep
 
-from planner.corrected_profiles import corrected_piecewise_unit
-from planner.paper_profiles import piecewise_profile
+from planner.paper.corrected import corrected_piecewise_unit
+from planner.paper.profiles import piecewise_profile
 from planner.path.curve import Path
-from planner.quintic import QuinticRestToRest
-from planner.tilt_profile import TiltProfile
+from planner.profiles.quintic import QuinticRestToRest
+from planner.profiles.tilt import TiltProfile
 from planner.trajectory import SegmentProfile, Trajectory
 
 TIMINGS = ("paper_piecewise_corrected", "quintic")

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.linalg import expm
 from scipy.optimize import linprog
 
-from planner.min_time_ltv import jerk_steps
+from planner.min_time.ltv import jerk_steps
 from planner.slosh.params import SloshParams
 
 try:  # HiGHS itself (scipy's binding): ranged rows and a warm-start basis, which linprog cannot pass
@@ -109,7 +109,7 @@ def octagon_rows(p: SloshParams) -> np.ndarray:
     return np.column_stack([dirs[:, 0] + dirs[:, 1] * zw / wd, dirs[:, 1] / wd])
 
 
-def _octagon(p: SloshParams, radius: float) -> tuple[np.ndarray, float]:
+def octagon(p: SloshParams, radius: float) -> tuple[np.ndarray, float]:
     """Rows (on phi, phi') of the octagon inscribed in the residual circle, and its bound."""
     rows = octagon_rows(p)
     return np.vstack([rows, -rows]), radius * math.cos(math.pi / 8.0) * (1.0 - 1e-4)  # strictly inside
@@ -130,7 +130,7 @@ def solve_segment(p: SloshParams, cos_th: float, duration: float, n: int, lim: L
     margin = (w2_max * lim.phi_max + abs(cos_th) * lim.a_max / p.length) * h * h / 8.0
     pb = lim.phi_max - margin
     knots = g[::sub]
-    oct_rows, oct_b = _octagon(p, residual)
+    oct_rows, oct_b = octagon(p, residual)
     if _highs is None:
         return _solve_linprog(g, f, knots, pb, n, lim, oct_rows, oct_b, length)
     # the same LP as two-sided rows: |phi| <= pb, |a| <= a_max, 0 <= v <= v_max, the octagon, v(T) = a(T) = 0,
@@ -143,13 +143,13 @@ def solve_segment(p: SloshParams, cos_th: float, duration: float, n: int, lim: L
     hi = np.concatenate([pb - f[1:, 3], np.full(n, lim.a_max), np.full(n, lim.v_max), oct_b - oct_f,
                          [0.0, 0.0, s_hi]])
     cost = -g[-1, 0] if length is None else np.zeros(n)
-    x = _highs_solve(a_rows, lo, hi, cost, lim.j_max, warm)
+    x = highs_solve(a_rows, lo, hi, cost, lim.j_max, warm)
     if x is None:
         return float("nan"), None
     return float(g[-1, 0] @ x), x
 
 
-def _highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.ndarray,
+def highs_solve(a_rows: np.ndarray, lo: np.ndarray, hi: np.ndarray, cost: np.ndarray,
                  bound: float | tuple[np.ndarray, np.ndarray], warm: dict | None) -> np.ndarray | None:
     """min cost x subject to lo <= A x <= hi, |x| <= bound, by HiGHS' dual simplex without presolve (the rows are
     dense), started from the last optimal basis of an LP of the same shape in `warm` (the neighbouring T of the

@@ -10,7 +10,7 @@ from planner.path.lattice import LatticePath, lattice_optimum
 from planner.path.layout import DEG, MM, PathCase, PlannerParams
 from planner.path.optimum import DiskPath, shortest_around_cup
 from planner.path.plan import PlanResult, plan
-from planner.path.singular import case_predicate
+from planner.path.singular import SingularSet, case_predicate
 
 DELTAS = (1.0, 0.8, 0.5, 0.2, 0.0)
 
@@ -36,10 +36,12 @@ class Stats:
 
 
 def run_seeds(case: PathCase, method: str, delta: float, seeds: tuple[int, ...],
-              params: PlannerParams | None = None) -> tuple[Stats, list[PlanResult]]:
-    """Plan once per seed; return the summary and the runs."""
+              params: PlannerParams | None = None,
+              mechanism: SingularSet | None = None) -> tuple[Stats, list[PlanResult]]:
+    """Plan once per seed; return the summary and the runs (`mechanism`: the singular set of a case without
+    a synthetic band)."""
     p = replace(params or PlannerParams(), delta=delta)
-    runs = [plan(case, p, method, s) for s in seeds]
+    runs = [plan(case, p, method, s, mechanism=mechanism) for s in seeds]
     st = Stats(case.name, method, delta, tuple(seeds), [r.swarm.iterations for r in runs], [r.cpu_time for r in runs],
                [r.swarm.best_cost for r in runs], [r.path.cost for r in runs], [r.path.length for r in runs],
                [r.path.tilt_steps for r in runs])
@@ -51,9 +53,9 @@ def delta1_optimum(case: PathCase) -> DiskPath:
     return shortest_around_cup(case)
 
 
-def lattice_for(case: PathCase, delta: float) -> LatticePath:
+def lattice_for(case: PathCase, delta: float, mechanism: SingularSet | None = None) -> LatticePath:
     """The lattice optimum at the resolution we use for each case: 1 mm without a singular band (one tilt
     level is enough), 2.5 mm x 0.1 deg over 10 deg of tilt with the synthetic band (about 3e5 nodes)."""
     if case.band is None:
-        return lattice_optimum(case, case_predicate(case), delta, h=1 * MM, span=0.0)
+        return lattice_optimum(case, case_predicate(case, mechanism), delta, h=1 * MM, span=0.0)
     return lattice_optimum(case, case_predicate(case), delta, h=2.5 * MM, span=10 * DEG)

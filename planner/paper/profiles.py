@@ -16,7 +16,7 @@ from functools import cache
 
 import numpy as np
 
-from planner.polynomial import Constraint, Poly, con, solve
+from planner.profiles.polynomial import Constraint, Poly, con, solve
 
 # Eq. 35 as printed: acceleration of the unit piecewise plan, t^5 .. t^1 (no constant term).
 EQ35_PRINTED = (1235.294, -3829.412, 4249.412, -1951.765, 296.471)
@@ -168,15 +168,3 @@ def paper_envelope(lengths: Sequence[float], accelerations: Sequence[float]) -> 
     profs = [piecewise_profile(float(length), float(a)) for length, a in zip(lengths, accelerations, strict=True)]
     jerk = max(peak_abs(pr.unit, 3) * pr.length / pr.duration**3 for pr in profs)
     return float(max(accelerations)), float(jerk)
-
-
-def slosh_limited_profiles(scenario, corrected: bool = False) -> list[UnitPolyProfile]:
-    """The paper's piecewise plan (eqs. 33-37) on the scenario's segments at its [timing] stage accelerations.
-
-    corrected=True uses the monotone degree-8 variant (no overshoot at the corner) at the same accelerations.
-    """
-    from planner.corrected_profiles import corrected_piecewise_unit  # local: corrected imports this module
-
-    unit = corrected_piecewise_unit() if corrected else None
-    return [piecewise_profile(float(length), float(a), unit) for length, a in
-            zip(scenario.path.segment_lengths, scenario.timing.segment_peak_acceleration, strict=True)]

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
-from planner.jerk_profile import PiecewiseJerkProfile
+from planner.profiles.jerk import PiecewiseJerkProfile
 
 
 def ruckig_profile(length: float, a_max: float, j_max: float, v_max: float = 10.0) -> PiecewiseJerkProfile:

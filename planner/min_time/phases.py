@@ -17,9 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.min_time_path import Budget, Nominal, PathPlan, Phases, _shortest, plan_path_min_time
-from planner.min_time_segment import Limits
-from planner.path_geometry import AxisMap, PathGeometry
+from planner.curves.geometry import AxisMap, PathGeometry
+from planner.min_time.path import Budget, Nominal, PathPlan, Phases, plan_path_min_time, shortest
+from planner.min_time.segment import Limits
 from planner.slosh.params import SloshParams
 
 STEP0 = 0.3         # first compass step in log-share
@@ -45,7 +45,7 @@ def search_shares(p: SloshParams, geom: PathGeometry, lim: Limits, phases: Phase
         key = tuple(np.round(z, 6))
         if key not in cache:
             try:
-                cache[key] = _shortest(p, geom, axes, lim, budget, lim.phi_res * budget.phi, nominal, t_lower,
+                cache[key] = shortest(p, geom, axes, lim, budget, lim.phi_res * budget.phi, nominal, t_lower,
                                        t_guess, h_target, n_max, 2e-3, warm, phases.with_ratios(np.exp(z)))[0]
             except RuntimeError:
                 cache[key] = math.inf
@@ -74,7 +74,7 @@ def plan_phased(p: SloshParams, geom: PathGeometry, lim: Limits, cuts: np.ndarra
                 ratios: np.ndarray | None = None, axes: AxisMap | None = None, max_evals: int = 80) -> PhasedPlan:
     """The min-time plan with the crossing time of every cut pinned (at rest at the cuts with `rest`), the shares
     searched. ratios: the first shares (default: the kinematic bound's own)."""
-    from planner.min_time_path_bound import kinematic_bound
+    from planner.min_time.kinematic_bound import kinematic_bound
 
     cuts = np.asarray(cuts, dtype=float)
     kb = kinematic_bound(geom, lim, axes, rest_at=cuts[1:-1] if rest else None)

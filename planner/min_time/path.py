@@ -36,10 +36,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from planner.jerk_profile import PiecewiseJerkProfile
-from planner.min_time_ltv import jerk_steps
-from planner.min_time_segment import Limits, _highs_solve, _octagon, illinois
-from planner.path_geometry import AxisMap, PathGeometry
+from planner.curves.geometry import AxisMap, PathGeometry
+from planner.min_time.ltv import jerk_steps
+from planner.min_time.segment import Limits, highs_solve, illinois, octagon
+from planner.profiles.jerk import PiecewiseJerkProfile
 from planner.slosh.excitation import Excitation
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.nonlinear import simulate_nonlinear
@@ -298,7 +298,7 @@ class PathLP:
         ang = np.arange(DIRECTIONS) * math.pi / DIRECTIONS
         rows_tn = np.cos(ang)[None, :, None] * tang[:, None, :] + np.sin(ang)[None, :, None] * norm[:, None, :]
         add(rows_tn.reshape(-1, nc), -a_lim, a_lim)
-        oct_rows, oct_b = _octagon(p, residual)
+        oct_rows, oct_b = octagon(p, residual)
         add(oct_rows[:4] @ ph[-1], -oct_b, oct_b)
         add(np.vstack([V[-1], A[-1]]), 0.0, 0.0)
         # each cut reached at its time: s(t_k) = mu s_k (mu = 1 at the root), at rest where the phases say
@@ -319,7 +319,7 @@ class PathLP:
         cost = np.zeros(n + 1)
         if not meet:
             cost[n] = -1.0
-        return _highs_solve(self.rows, self.lo, self.hi, cost, (lower, upper), warm)
+        return highs_solve(self.rows, self.lo, self.hi, cost, (lower, upper), warm)
 
 
 def _window_max(geom: PathGeometry, s0: np.ndarray, half: float) -> np.ndarray:
@@ -331,16 +331,16 @@ def _window_max(geom: PathGeometry, s0: np.ndarray, half: float) -> np.ndarray:
     return np.array([kap[a:max(b, a + 1)].max() for a, b in zip(lo, hi, strict=True)])
 
 
-def _intervals(duration: float, h_target: float, n_max: int) -> int:
+def intervals(duration: float, h_target: float, n_max: int) -> int:
     return int(min(max(math.ceil(duration / h_target), 24), n_max))
 
 
-def _shortest(p, geom, axes, lim, budget, residual, nominal, t_lower, t_guess, h_target, n_max, rel_tol, warm,
+def shortest(p, geom, axes, lim, budget, residual, nominal, t_lower, t_guess, h_target, n_max, rel_tol, warm,
               phases: Phases | None = None):
     """The shortest T (Illinois on (mu(T) - 1) L) whose LP reaches every cut on this nominal: (T, the plan, LPs)."""
     length = geom.length
     solves = 0
-    n = _intervals(t_guess, h_target, n_max)
+    n = intervals(t_guess, h_target, n_max)
 
     def lp(t: float) -> PathLP:
         return PathLP.build(p, geom, axes, lim, budget, residual, nominal, t, n, phases)
@@ -397,7 +397,7 @@ def plan_path_min_time(p: SloshParams, geom: PathGeometry, lim: Limits, axes: Ax
     phases: cuts whose crossing times are pinned at fixed shares of T (default: none; `min_time_phases` searches
     the shares); nominal: the first schedule (default: the kinematic bound's).
     """
-    from planner.min_time_path_bound import kinematic_bound  # the bound uses this module's geometry only
+    from planner.min_time.kinematic_bound import kinematic_bound
 
     phases = phases or Phases.whole(geom.length)
     if t_lower is None or nominal is None:
@@ -413,7 +413,7 @@ def plan_path_min_time(p: SloshParams, geom: PathGeometry, lim: Limits, axes: Ax
         weight, settled = 1.0, False
         for _ in range(FIXED_POINT_ITER):
             iters += 1
-            duration, prof, k = _shortest(p, geom, axes, lim, budget, lim.phi_res * budget.phi, nominal,
+            duration, prof, k = shortest(p, geom, axes, lim, budget, lim.phi_res * budget.phi, nominal,
                                           t_lower * (1.0 - 1e-9), t_guess, h_target, n_max, rel_tol, warm, phases)
             solves += k
             cut_t = np.concatenate([[0.0], np.cumsum(phases.ratios)]) * duration

@@ -26,9 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
-from planner.min_time_bound import feasible_bracket, segment_bound, segment_responses
-from planner.min_time_segment import Limits, octagon_rows
-from planner.ruckig_baseline import ruckig_profile
+from planner.min_time.bound import feasible_bracket, segment_bound, segment_responses
+from planner.min_time.segment import Limits, octagon_rows
+from planner.profiles.ruckig import ruckig_profile
 from planner.slosh.params import SloshParams
 
 SUB = 3

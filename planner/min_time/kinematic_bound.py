@@ -1,18 +1,12 @@
-"""How far a whole-path plan is from the fastest possible: a hard kinematic bound and a local slosh bound.
+"""A hard lower bound on the time of a whole-path plan: the kinematic bound (slosh and jerk ignored).
 
-* `kinematic_bound` (rigorous, slosh ignored, jerk ignored): the classic time-optimal path parametrisation in
-  (s, x = s'^2), the form TOPP-RA solves. Only the tangential part of the frame's acceleration is kept,
-  |X'| s'' + (X' . X'') / |X'| x, bounded by a_max (|a| is at least that), x <= v_max^2, the normal part
-  |X' x X''| / |X'| x <= a_max, the axes' speed and acceleration (q' s'' + q'' x). Forward then backward pass with
-  s'' constant per grid interval and the constraints evaluated at its start; the time is
-  sum 2 ds / (sqrt x_i + sqrt x_{i+1}). Any plan under the same limits takes at least this long (to the grid's
-  resolution, given by the second, coarser grid).
-* `local_bound` (an estimate, said so where it is printed): the planner's own LP at the plan's converged
-  schedule with the whole limits (no safety room, no budget) at N and 2N intervals, extrapolated to N -> inf as
-  the polyline's slosh bound is (2 T(2N) - T(N)). It bounds every plan that shares the plan's schedule for the
-  geometry (the linearisation is exact there), i.e. it measures what the discretisation and the safety budget
-  cost; a plan on another schedule could in principle be faster. The slosh makes the exact problem non-convex,
-  and no global bound short of a global search is known to us.
+The classic time-optimal path parametrisation in
+(s, x = s'^2), the form TOPP-RA solves. Only the tangential part of the frame's acceleration is kept,
+|X'| s'' + (X' . X'') / |X'| x, bounded by a_max (|a| is at least that), x <= v_max^2, the normal part
+|X' x X''| / |X'| x <= a_max, the axes' speed and acceleration (q' s'' + q'' x). Forward then backward pass with
+s'' constant per grid interval and the constraints evaluated at its start; the time is
+sum 2 ds / (sqrt x_i + sqrt x_{i+1}). Any plan under the same limits takes at least this long (to the grid's
+resolution, given by the second, coarser grid).
 """
 
 from __future__ import annotations
@@ -21,10 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.min_time_path import Budget, PathPlan, _intervals, _shortest
-from planner.min_time_segment import Limits
-from planner.path_geometry import AxisMap, PathGeometry
-from planner.slosh.params import SloshParams
+from planner.curves.geometry import AxisMap, PathGeometry
+from planner.min_time.segment import Limits
 
 
 @dataclass(frozen=True)
@@ -81,24 +73,3 @@ def kinematic_bound(geom: PathGeometry, lim: Limits, axes: AxisMap | None = None
     t, s, v = _topp(geom, lim, axes, n, rest_at)
     t_coarse, _, _ = _topp(geom, lim, axes, n // 2, rest_at)
     return KinematicBound(t, t_coarse, s, v)
-
-
-@dataclass(frozen=True)
-class LocalBound:
-    duration: float        # s: extrapolated, 2 T(2N) - T(N)
-    coarse: float          # s at N
-    fine: float            # s at 2N
-    n: int
-
-
-def local_bound(p: SloshParams, geom: PathGeometry, lim: Limits, plan: PathPlan, axes: AxisMap | None = None,
-                h_target: float = 0.02, n_max: int = 72, rel_tol: float = 5e-4) -> LocalBound:
-    """The LP optimum about the plan's own schedule, no safety room, at the plan's N and at 2N (extrapolated)."""
-    n = _intervals(plan.duration, h_target, n_max)
-    out = []
-    for k in (n, 2 * n):
-        h = plan.duration / k * (1.0 + 1e-9)
-        t, _, _ = _shortest(p, geom, axes, lim, Budget(), lim.phi_res, plan.nominal, 0.5 * plan.duration,
-                            plan.duration, h, k, rel_tol, {}, plan.phases)
-        out.append(t)
-    return LocalBound(min(2.0 * out[1] - out[0], out[1]), out[0], out[1], n)
