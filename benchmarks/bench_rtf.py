@@ -76,7 +76,7 @@ def world_alone(result, urdf: Path) -> float:
     q = result.plan.q
     world = ArmWorld(urdf, q[0], result.scenario.bench.physics_dt)
     try:
-        motion = CycleMotion(world.client, world.arm.body, world.arm.link_index("container"))
+        motion = CycleMotion(world.link_reader("container"))
         steps = result.scenario.bench.steps_per_control
         span = steps * world.physics_dt
         t0 = time.perf_counter()

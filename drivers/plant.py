@@ -1,6 +1,6 @@
 """What a driver (or a simulated drive) needs of the plant behind it. Defined here, implemented by the bench,
 so `drivers` never imports `bench`. `interpolate_cycle`, the step-by-step
-reference of `move_cycle`, lives with the worlds in `robots/stepping.py`."""
+reference of `move_cycle`, lives with the worlds in `robots/physics/stepping.py`."""
 
 from __future__ import annotations
 

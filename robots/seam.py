@@ -2,7 +2,7 @@
 
 A run hands the planner's sampled motion of the carried frame (the container's bottom centre for the arm, the
 ladle's tilt centre for the 4-UPU) to `joint_stream`, checks the whole stream against `axes`, gives the drivers
-`setpoint_guard()` to check every cycle again, and builds the PyBullet world with `open_world`. A master that
+`setpoint_guard()` to check every cycle again, and builds the physics world with `open_world`. A master that
 has only the bus (remote drives) turns actual axis positions back into the carried frame with `carried_pose`.
 Both robots implement it: `robots.arm.robot.ArmRobot` (UR5e + water-tank container) and
 `robots.upu.robot.UpuRobot` (4-UPU + ladle).
@@ -10,6 +10,7 @@ Both robots implement it: `robots.arm.robot.ArmRobot` (UR5e + water-tank contain
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Protocol
 
@@ -17,6 +18,7 @@ import numpy as np
 
 from robots.axes import AxisLimits
 from robots.errors import KinematicsError
+from robots.physics.engine import LinkReading
 
 
 class SetpointGuard(Protocol):
@@ -28,15 +30,24 @@ class SetpointGuard(Protocol):
 
 
 class RobotWorld(Protocol):
-    """The robot's PyBullet world as a `drivers.plant.JointPlant`, with observers riding on its clock."""
+    """The robot's physics world as a `drivers.plant.JointPlant`, with observers riding on its clock. Bench code
+    reads the world through this alone (never an engine's ids or calls: robots/physics/)."""
 
-    client: int | None
     observers: list
     physics_dt: float
     time: float
+    steps: int
 
     def carried_frame(self) -> np.ndarray:
-        """(4, 4) world transform of the carried frame, from PyBullet (the actual motion)."""
+        """(4, 4) world transform of the carried frame, from the engine (the actual motion)."""
+        ...
+
+    def link_reader(self, link: str) -> Callable[[], LinkReading]:
+        """A zero-argument read of a link's frame and velocities, cheap enough for every physics step."""
+        ...
+
+    def joint_values(self) -> dict[str, float]:
+        """Every moving URDF joint's actual value (a closed-loop mechanism's passive joints too)."""
         ...
 
     def close(self) -> None: ...
@@ -67,7 +78,7 @@ class Robot(Protocol):
     def write_urdf(self, path: Path) -> Path: ...
 
     def open_world(self, q0: np.ndarray, physics_dt: float) -> RobotWorld:
-        """The PyBullet world at rest at axis positions `q0`."""
+        """The physics world at rest at axis positions `q0`."""
         ...
 
     def setpoint_guard(self, q0: np.ndarray) -> SetpointGuard | None:

@@ -8,22 +8,36 @@ import pybullet as pb
 import pytest
 
 from planner.profiles.quintic import QuinticRestToRest
+from robots.arm.body import PHYSICS_STEP, ArmBody
 from robots.arm.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics
-from robots.arm.pybullet_arm import PHYSICS_STEP, PyBulletArm
 from robots.arm.ur5e import UR5E
 from robots.arm.urdf import ARM_LINKS, TOOL_LINKS
+from robots.physics.pybullet.engine import PyBulletEngine
 
 KIN = ArmKinematics()
 
 
+class Arm:
+    """The arm body with the PyBullet ids these tests read PyBullet with."""
+
+    def __init__(self, engine: PyBulletEngine, **kwargs) -> None:
+        self.arm = ArmBody(engine, **kwargs)
+        self.client, self.body = engine.client, self.arm.body.id
+        self.joint_index, self.link_index = self.arm.body.joint_index, self.arm.body.link_index
+        self.joint_indices = self.arm.joints.indices
+
+    def __getattr__(self, name: str):
+        return getattr(self.arm, name)
+
+
 @pytest.fixture()
 def arm():
-    client = pb.connect(pb.DIRECT)
+    engine = PyBulletEngine(PHYSICS_STEP)
     try:
-        yield PyBulletArm(client)
+        yield Arm(engine)
     finally:
-        pb.disconnect(client)
+        engine.close()
 
 
 def _angle(r1: np.ndarray, r2: np.ndarray) -> float:
@@ -132,9 +146,10 @@ def test_without_collision_shapes_the_motion_is_bit_for_bit_the_same(tmp_path):
     q0 = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
     finals = []
     for shapes in (True, False):
-        client = pb.connect(pb.DIRECT)
+        engine = PyBulletEngine(PHYSICS_STEP)
+        client = engine.client
         try:
-            arm = PyBulletArm(client, DEFAULT_URDF_PATH, collision_shapes=shapes)
+            arm = Arm(engine, urdf_path=DEFAULT_URDF_PATH, collision_shapes=shapes)
             n_shapes = sum(len(pb.getCollisionShapeData(arm.body, link, physicsClientId=client))
                            for link in range(-1, pb.getNumJoints(arm.body, physicsClientId=client)))
             assert (n_shapes > 0) is shapes
@@ -148,6 +163,6 @@ def test_without_collision_shapes_the_motion_is_bit_for_bit_the_same(tmp_path):
             arm.step(200)
             finals.append(np.concatenate(arm.joint_states()))
         finally:
-            pb.disconnect(client)
+            engine.close()
     assert np.abs(finals[0][:6] - q0).max() > 0.1   # it did move
     np.testing.assert_array_equal(finals[0], finals[1])

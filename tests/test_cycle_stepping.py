@@ -9,7 +9,7 @@ from bench.plant.liquid.base import G0
 from bench.plant.liquid.multimode import MultiModeSlosh
 from robots.arm.urdf import DEFAULT_URDF_PATH
 from robots.arm.world import ArmWorld
-from robots.stepping import interpolate_cycle
+from robots.physics.stepping import interpolate_cycle
 
 Q0 = np.array([0.0, -1.2, 1.5, -1.9, -1.57, 0.0])
 

@@ -1,6 +1,6 @@
 """The 4-UPU's loop closures in their file (MJCF welds beside the URDF): the shipped file is the generator's, the
 closures hold on the closed-form leg solution at every probed pose, bad files are refused by name, and the
-PyBullet model takes its constraints from the file."""
+closed-loop model takes its welds from the file."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import robots.upu.pybullet_model as pm
+import robots.upu.model as pm
 from robots.upu.geometry import WORKSPACE
 from robots.upu.loops import LOOPS_PATH, LoopFileError, loops_text, read_loops
 from robots.upu.urdf import URDF_PATH
@@ -54,11 +54,11 @@ def test_a_bad_loop_file_is_refused_naming_the_field(tmp_path: Path, edit, messa
         read_loops(_write(tmp_path, edit(loops_text())), links)
 
 
-def test_the_pybullet_model_takes_its_constraints_from_the_file(tmp_path: Path, monkeypatch) -> None:
+def test_the_model_takes_its_welds_from_the_file(tmp_path: Path, monkeypatch) -> None:
     text = "\n".join(line for line in loops_text().splitlines() if "leg4_closure" not in line) + "\n"
     monkeypatch.setattr(pm, "LOOPS_PATH", _write(tmp_path, text))
     with pm.load(WORKSPACE.centre, gravity=False) as sim:
-        assert len(sim.constraints) == 2                           # leg 4 left open: two constraints only
+        assert len(sim.welds) == 2                                 # leg 4 left open: two welds only
     monkeypatch.setattr(pm, "LOOPS_PATH", LOOPS_PATH)
     with pm.load(WORKSPACE.centre, gravity=False) as sim:
-        assert len(sim.constraints) == 3
+        assert len(sim.welds) == 3

@@ -1,7 +1,7 @@
-"""The container's actual motion, read from PyBullet every physics step, for the liquid plant.
+"""The container's actual motion, read from the world every physics step (or cycle), for the liquid plant.
 
-PyBullet gives the link's world velocity and angular velocity (of its centre of mass); the container frame's
-velocity is v_com + omega x (p_frame - p_com). Accelerations are velocity differences over a window of
+The world's link reader (`robots.physics.engine.LinkReading`) gives the container frame's position, rotation,
+velocity and angular velocity. Accelerations are velocity differences over a window of
 `window` physics steps. Why a window: a CSP drive that interpolates linearly within its cycle moves at constant
 velocity inside the cycle and steps the velocity at the cycle boundary, so the one-step difference is a train
 of spikes (4x the mean at a 4 ms cycle). Averaged over one control cycle the acceleration is the smooth mean
@@ -12,11 +12,12 @@ slosh mode's input by sinc(6 Hz x 4 ms) = 0.9996.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from robots.pybullet_quiet import pb
+from robots.physics.engine import LinkReading
 
 
 @dataclass
@@ -30,27 +31,20 @@ class ContainerKinematics:
 
 
 class ContainerMotion:
-    """Reads one link of one body every `dt` and differences its velocities over `window` reads."""
+    """Reads one link every `dt` and differences its velocities over `window` reads."""
 
-    def __init__(self, client: int, body: int, link: int, dt: float, window: int = 1) -> None:
+    def __init__(self, read: Callable[[], LinkReading], dt: float, window: int = 1) -> None:
         if window < 1:
             raise ValueError(f"window = {window}: must be >= 1 read")
-        self.client, self.body, self.link, self.dt = client, body, link, float(dt)
+        self.read, self.dt = read, float(dt)
         p, rot, v, w = self._read()
         self._history: deque[tuple[np.ndarray, np.ndarray]] = deque([(v, w)] * (window + 1), maxlen=window + 1)
         self._span = window * self.dt
         self.state = ContainerKinematics(p, rot, v, w, np.zeros(3), np.zeros(3))
 
     def _read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        s = pb.getLinkState(self.body, self.link, computeLinkVelocity=1, computeForwardKinematics=1,
-                            physicsClientId=self.client)
-        (cx, cy, cz), frame, quat, (vx, vy, vz), w = s[0], s[4], s[5], s[6], s[7]
-        rot = np.array(pb.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        rx, ry, rz = frame[0] - cx, frame[1] - cy, frame[2] - cz
-        wx, wy, wz = w
-        # v_com + omega x r written out on floats: numpy's per-call cost on 3-vectors is most of a read
-        v = np.array([vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx])
-        return np.array(frame), rot, v, np.array(w)
+        frame, rot, v, w = self.read()
+        return np.array(frame), np.array(rot).reshape(3, 3), np.array(v), np.array(w)
 
     def update(self, span: float | None = None) -> ContainerKinematics:
         """Call once every `dt` (after the physics step that ends it). With window 1, `span` (s) is the time
@@ -72,20 +66,14 @@ class CycleMotion:
     the rig's time. `state` builds the numpy `ContainerKinematics` on demand.
     """
 
-    def __init__(self, client: int, body: int, link: int) -> None:
-        self.client, self.body, self.link = client, body, link
+    def __init__(self, read: Callable[[], LinkReading]) -> None:
+        self.read = read
         self._read()
         self.acceleration = self.alpha = (0.0, 0.0, 0.0)
 
     def _read(self) -> None:
-        s = pb.getLinkState(self.body, self.link, computeLinkVelocity=1, computeForwardKinematics=1,
-                            physicsClientId=self.client)
-        (cx, cy, cz), frame, quat, (vx, vy, vz), w = s[0], s[4], s[5], s[6], s[7]
-        rx, ry, rz = frame[0] - cx, frame[1] - cy, frame[2] - cz
-        wx, wy, wz = w
-        self.position, self.omega = frame, w
-        self.rotation = pb.getMatrixFromQuaternion(quat)      # row-major world_from_container, 9 floats
-        self.velocity = (vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx)
+        # rotation: row-major world_from_container, 9 floats
+        self.position, self.rotation, self.velocity, self.omega = self.read()
 
     def update(self, span: float) -> None:
         """Read now; `span` (s) is the time since the last read."""

@@ -13,7 +13,7 @@ from bench.plant.liquid.base import container_inputs
 from bench.plant.liquid.multimode import MultiModeSlosh
 from bench.plant.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid, surface_snapshots
 from bench.plant.spill_margin import Vessel, vessel_margin
-from robots.stepping import GRAVITY
+from robots.physics.stepping import GRAVITY
 from robots.upu.ladle import LADLE
 from robots.upu.world import LADLE_LINK, UpuWorld
 from scenarios import Scenario
@@ -25,9 +25,9 @@ class OffsetLinkMotion(ContainerMotion):
     """ContainerMotion of a point fixed on a link at `offset` (link frame): the equivalent cylinder's bottom
     centre, the origin the liquid plant's inputs refer to (bench/liquid/base.py)."""
 
-    def __init__(self, client: int, body: int, link: int, dt: float, offset: np.ndarray, window: int = 1) -> None:
+    def __init__(self, read, dt: float, offset: np.ndarray, window: int = 1) -> None:
         self.offset = np.asarray(offset, dtype=float)
-        super().__init__(client, body, link, dt, window)
+        super().__init__(read, dt, window)
 
     def _read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         frame, rot, v, w = super()._read()
@@ -61,8 +61,7 @@ class LadleLiquid:
         self._record_every = clock.steps_per_sensor
         self._physics_dt = clock.physics_dt
         self.offset = LADLE.cavity_bottom
-        self.motion = OffsetLinkMotion(world.client, world.sim.body, world.link_index(LADLE_LINK),
-                                       clock.physics_dt * self.every, self.offset,
+        self.motion = OffsetLinkMotion(world.link_reader(LADLE_LINK), clock.physics_dt * self.every, self.offset,
                                        window=clock.steps_per_control // self.every)
         rot = self.motion.state.rotation
         f0 = rot.T @ np.array([0.0, 0.0, GRAVITY])

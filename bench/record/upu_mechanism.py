@@ -16,7 +16,7 @@ import rerun as rr
 import rerun.urdf as rru
 
 from robots.upu.demo_path import demo_path
-from robots.upu.pybullet_model import UpuSim
+from robots.upu.model import UpuSim
 from robots.upu.sim_checks import track_path
 from robots.upu.urdf import URDF_PATH
 

@@ -14,7 +14,7 @@ from bench.record.timing_summary import min_time_summary
 from bench.record.upu_recording import VIEW_NAMES, record_upu_run
 from bench.rigs.upu import UpuRun
 from planner.slosh.params import cylinder_omega, paper_params
-from robots.stepping import GRAVITY
+from robots.physics.stepping import GRAVITY
 from robots.upu.geometry import ACTUATORS
 from robots.upu.urdf import URDF_PATH
 

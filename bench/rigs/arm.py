@@ -60,7 +60,7 @@ class ArmRun:
 def liquid_rig(sc: Scenario, world: ArmWorld, plan: ArmPlan) -> LiquidRig:
     """The liquid plant and level sensors of the scenario, reading the container link of the world."""
     # One read per control cycle (window 1): the liquid rig steps the plant once per cycle with its mean acceleration.
-    motion = CycleMotion(world.client, world.arm.body, world.arm.link_index("container"))
+    motion = CycleMotion(world.link_reader("container"))
     s = sc.sensors
     spec = LevelSensorSpec(sample_rate=sc.bench.sensor_rate, noise_std=s.noise_std, resolution=s.resolution,
                            latency_samples=s.latency_samples, transduction=s.transduction,

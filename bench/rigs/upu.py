@@ -67,17 +67,17 @@ class UpuPlant:
         self.world = robot.open_world(plan.q[0], sc.bench.physics_dt)
         self.liquid = LadleLiquid(sc, self.world)
         self.world.observers.append(self.liquid)
-        self.names = tuple(self.world.sim.joints)
+        self.names = tuple(self.world.joint_values())
         self.pose, self.off = np.empty((rows, 4)), np.empty(rows)
         self.loop = np.empty((rows, 2))
         self.frames, self.joints = np.empty((rows, 4, 4)), np.empty((rows, len(self.names)))
 
     def sample(self, k: int, _fb: Feedback) -> None:
-        sim = self.world.sim
-        self.pose[k], self.off[k] = sim.platform_pose()
-        self.loop[k] = sim.loop_closure_error()
-        self.frames[k] = self.world.carried_frame()
-        values = sim.joint_values()
+        world = self.world
+        self.pose[k], self.off[k] = world.platform_pose()
+        self.loop[k] = world.loop_closure_error()
+        self.frames[k] = world.carried_frame()
+        values = world.joint_values()
         self.joints[k] = [values[j] for j in self.names]
 
     def finish(self, log: CycleLog, urdf_text: str, peaks: dict[str, np.ndarray], driver: str,

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from robots.stepping import interpolate_cycle
+from robots.physics.stepping import interpolate_cycle
 
 
 class ServoPlant:

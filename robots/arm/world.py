@@ -1,10 +1,10 @@
-"""The arm's PyBullet world, seen by the drivers as a `JointPlant` (drivers/plant.py).
+"""The arm's world, seen by the drivers as a `JointPlant` (drivers/plant.py).
 
-It owns the PyBullet client (DIRECT, headless) and the arm body; observers (the liquid plant, the level sensors)
-ride on the clock so that they see the container's actual motion, not the plan.
+It owns the engine's world (headless) and the arm body; observers (the liquid plant, the level sensors) ride on
+the clock so that they see the container's actual motion, not the plan.
 
-A control cycle is ONE PyBullet call of `steps` 1 ms sub-steps (`SteppedWorld.batched`). Linear CSP interpolation
-is a constant velocity over the cycle, so the drive becomes PyBullet's velocity motor (the same force-limited
+A control cycle is ONE engine call of `steps` 1 ms sub-steps (`SteppedWorld.batched`). Linear CSP interpolation
+is a constant velocity over the cycle, so the drive becomes the engine's velocity motor (the same force-limited
 velocity constraint its position motor solves every sub-step) on v = (end - start)/T + K e0: the cycle's
 feed-forward plus the position error at the cycle's start, e0 = start - q, times the gain the position motor had,
 K = POSITION_GAIN / physics_dt (50 1/s). Only the position correction is sampled per cycle instead of per
@@ -17,21 +17,22 @@ from pathlib import Path
 
 import numpy as np
 
-from robots.arm.pybullet_arm import PyBulletArm
-from robots.pybullet_quiet import pb
-from robots.stepping import SteppedWorld
+from robots.arm.body import ArmBody
+from robots.physics import open_engine
+from robots.physics.engine import LinkReading
+from robots.physics.stepping import SteppedWorld
 
 
 class ArmWorld(SteppedWorld):
-    """PyBullet DIRECT world with the arm at `initial_q`, stepped at `physics_dt`, one call per cycle."""
+    """The arm at `initial_q` in a new world of `engine`, stepped at `physics_dt`, one call per cycle."""
 
     batched = True
 
-    def __init__(self, urdf_path: Path, initial_q: np.ndarray, physics_dt: float = 1e-3) -> None:
+    def __init__(self, urdf_path: Path, initial_q: np.ndarray, physics_dt: float = 1e-3,
+                 engine: str = "pybullet") -> None:
         super().__init__(physics_dt)
-        self.client = pb.connect(pb.DIRECT)
-        self.arm = PyBulletArm(self.client, urdf_path, collision_shapes=False)   # it touches nothing
-        pb.setTimeStep(physics_dt, physicsClientId=self.client)
+        self.engine = open_engine(engine, physics_dt)
+        self.arm = ArmBody(self.engine, urdf_path, collision_shapes=False)   # it touches nothing
         self.arm.reset(initial_q)
         self.arm.set_position_targets(np.asarray(initial_q, dtype=float))
         self._state_at = -1     # the clock's step at which `_state` was read (-1: not yet)
@@ -65,7 +66,13 @@ class ArmWorld(SteppedWorld):
         """(4, 4) world transform of the container frame."""
         return self.arm.link_transform("container")
 
-    def close(self) -> None:
-        if self.client is not None and pb.isConnected(self.client):
-            pb.disconnect(self.client)
-        self.client = None
+    def link_reader(self, link: str):
+        """A zero-argument read of the link's frame and velocities (`robots.physics.engine.LinkReading`)."""
+        return self.arm.body.link_reader(link)
+
+    def joint_values(self) -> dict[str, float]:
+        q, _ = self.joint_state()
+        return dict(zip(self.arm.spec.joint_names, q.tolist(), strict=True))
+
+
+__all__ = ["ArmWorld", "LinkReading"]

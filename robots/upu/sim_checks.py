@@ -1,4 +1,4 @@
-"""What the PyBullet model must show: it tracks the IK along a path, and its mobility is 3T1R.
+"""What the closed-loop model must show in its engine: it tracks the IK along a path, and its mobility is 3T1R.
 
 Both return plain numbers (SI) so the tests, the benchmark and the recording print the same quantities.
 """
@@ -12,7 +12,7 @@ import numpy as np
 
 from robots.upu.demo_path import demo_path
 from robots.upu.kinematics import actuation_jacobian, inverse_kinematics
-from robots.upu.pybullet_model import PHYSICS_HZ, UpuSim, load
+from robots.upu.model import PHYSICS_HZ, UpuSim, load
 
 
 @dataclass(frozen=True)

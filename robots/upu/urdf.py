@@ -3,7 +3,7 @@
 URDF cannot express closed loops, so the tree is base -> leg 1 (r1 about Y, r2 about x, p along -z, r4 about
 x, r5 about Y) -> platform -> ladle -> melt, and legs 2-4 are complete five-joint chains hanging from the base
 whose last link (leg{i}_l5, at the platform U centre, carrying the platform's orientation) is fixed rigidly to
-the platform by a PyBullet constraint (robots/upu/pybullet_model.py). Every inertial frame sits at its link
+the platform by a weld of the physics engine (robots/upu/model.py). Every inertial frame sits at its link
 origin (rpy 0) except where `INERTIAL_OFFSET` says, so constraint frames are plain geometry.
 robots/urdf/upu_ladle.urdf is this module's output; tests/test_upu_urdf.py checks that they are equal.
 """

@@ -1,7 +1,7 @@
-"""The 4-UPU's closed-loop PyBullet model, seen by the drivers as a `JointPlant` over its four actuators.
+"""The 4-UPU's closed-loop model, seen by the drivers as a `JointPlant` over its four actuators.
 
 The axes are the actuators of `robots.upu.geometry.ACTUATORS` (prismatics of legs 1-3 in m, the base revolute
-of leg 4 in rad); every passive joint is free and the loops are closed by constraints (robots/upu/pybullet_model).
+of leg 4 in rad); every passive joint is free and the loops are closed by welds (robots/upu/model.py).
 Per-physics-step observers (the liquid plant in the ladle) ride on `step()`, so they see the ladle's actual
 motion, not the plan.
 """
@@ -10,17 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from robots.pybullet_quiet import pb
-from robots.stepping import SteppedWorld
-from robots.upu.geometry import ACTUATORS
+from robots.physics.stepping import SteppedWorld
 from robots.upu.kinematics import inverse_kinematics
-from robots.upu.pybullet_model import UpuSim, load
+from robots.upu.model import UpuSim, load
 
 LADLE_LINK = "ladle"  # URDF link at the tilt centre o_r = o, z up the ladle axis (fixed to the platform)
 
 
 class UpuWorld(SteppedWorld):
-    """PyBullet DIRECT world with the mechanism assembled at `initial_pose` [ox, oy, oz, gamma], at rest.
+    """A world of `engine` with the mechanism assembled at `initial_pose` [ox, oy, oz, gamma], at rest.
 
     `settle` s of physics run first with the actuators holding the IK of the pose, before the clock starts and
     before any observer rides on it: assembled exactly at the IK pose, the closed loops give way under the ladle's
@@ -28,13 +26,11 @@ class UpuWorld(SteppedWorld):
     bench is at rest in that sagged state before a run begins.
     """
 
-    def __init__(self, initial_pose: np.ndarray, physics_dt: float = 1e-3, settle: float = 0.0) -> None:
+    def __init__(self, initial_pose: np.ndarray, physics_dt: float = 1e-3, settle: float = 0.0,
+                 engine: str = "pybullet") -> None:
         super().__init__(physics_dt)
-        self.sim: UpuSim = load(np.asarray(initial_pose, dtype=float))
-        self.client = self.sim.client
-        pb.setTimeStep(physics_dt, physicsClientId=self.client)
-        self.sim.dt = float(physics_dt)
-        self._joint_ids = [self.sim.joints[a] for a in ACTUATORS]
+        self.sim: UpuSim = load(np.asarray(initial_pose, dtype=float), engine=engine, physics_dt=physics_dt)
+        self.engine = self.sim.engine
         self.sim.command(inverse_kinematics(initial_pose))
         self.sim.step(int(round(settle / self._dt)))
 
@@ -46,8 +42,7 @@ class UpuWorld(SteppedWorld):
         self.sim.command(q)
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
-        states = pb.getJointStates(self.sim.body, self._joint_ids, physicsClientId=self.client)
-        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        return self.sim.actuator_state()
 
     # --- for the recorder and the liquid plant ------------------------------------------------------------
     def carried_frame(self) -> np.ndarray:
@@ -57,8 +52,16 @@ class UpuWorld(SteppedWorld):
         out[:3, :3], out[:3, 3] = rot, o
         return out
 
-    def link_index(self, name: str) -> int:
-        return self.sim.links[name]
+    def link_reader(self, link: str):
+        """A zero-argument read of the link's frame and velocities (`robots.physics.engine.LinkReading`)."""
+        return self.sim.body.link_reader(link)
 
-    def close(self) -> None:
-        self.sim.close()
+    def joint_values(self) -> dict[str, float]:
+        """Every leg joint's value (the passive ones too): what the recording animates."""
+        return self.sim.joint_values()
+
+    def platform_pose(self) -> tuple[np.ndarray, float]:
+        return self.sim.platform_pose()
+
+    def loop_closure_error(self) -> tuple[float, float]:
+        return self.sim.loop_closure_error()

@@ -1,6 +1,6 @@
 """`pybullet`, imported without its build-time banner: the C extension prints it on stderr at import, which
-would land in every CLI run, log and `--json` consumer's stream. Import it from here: `from robots.pybullet_quiet
-import pb`."""
+would land in every CLI run, log and `--json` consumer's stream. Import it from here: `from
+robots.physics.pybullet.quiet import pb`."""
 
 from __future__ import annotations
 

@@ -1,10 +1,10 @@
-"""What every PyBullet world of the bench shares as a `JointPlant`: one fixed-step clock and the observers (the
+"""What every bench world shares as a `JointPlant`: one fixed-step clock on an engine, and the observers (the
 liquid plant, the level sensors) that must see the actual motion.
 
 Observers are called after every advance of the clock and read `world.steps` to know how far it went. A world
-whose `batched` is True advances a whole cycle (or hold) in ONE `stepSimulation` with PyBullet sub-steps of
-`physics_dt` each (the Python per physics step, not the physics, was the bench's cost), so its observers see
-one call per cycle; otherwise each physics step is its own call.
+whose `batched` is True advances a whole cycle (or hold) in ONE engine call with sub-steps of `physics_dt` each
+(the Python per physics step, not the physics, was the bench's cost), so its observers see one call per cycle;
+otherwise each physics step is its own call.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from robots.pybullet_quiet import pb
+from robots.physics.engine import Engine
 
 #: m/s^2 along -z of every bench world (the arm's, the 4-UPU's) and of the liquid plants riding on them. The
 #: planner's pendulum uses the paper's g (`planner.slosh.params.G`), an input of the paper with the same value.
@@ -22,16 +22,15 @@ GRAVITY = 9.81
 
 
 class SteppedWorld:
-    """Subclasses set `client` and implement `set_joint_targets`, `joint_state` and `_servo_on(q)`; batched ones
+    """Subclasses set `engine` and implement `set_joint_targets`, `joint_state` and `_servo_on(q)`; batched ones
     also `_velocity_cycle`."""
 
-    client: int | None
+    engine: Engine
     batched: bool = False
 
     def __init__(self, physics_dt: float) -> None:
         self._dt = float(physics_dt)
         self._steps = 0
-        self._substeps = 1
         self.observers: list[Callable[[SteppedWorld], None]] = []
 
     @property
@@ -57,11 +56,8 @@ class SteppedWorld:
         self._advance(n)
 
     def _advance(self, n: int) -> None:
-        """n physics steps of physics_dt in one PyBullet call, then every observer once."""
-        if n != self._substeps:
-            pb.setPhysicsEngineParameter(fixedTimeStep=n * self._dt, numSubSteps=n, physicsClientId=self.client)
-            self._substeps = n
-        pb.stepSimulation(physicsClientId=self.client)
+        """n physics steps of physics_dt in one engine call, then every observer once."""
+        self.engine.advance(n)
         self._steps += n
         for observe in self.observers:
             observe(self)
@@ -89,6 +85,9 @@ class SteppedWorld:
     def _velocity_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
         """Command the whole cycle at once (batched worlds): the motors' targets constant over its sub-steps."""
         raise NotImplementedError
+
+    def close(self) -> None:
+        self.engine.close()
 
 
 class _Steppable(Protocol):
