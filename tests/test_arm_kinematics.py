@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from robots.arm.container import DEFAULT_CONTAINER
+from robots.tank.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics, wrap_to_pi
 from robots.arm.ur5e import UR5E
 from robots.errors import JointLimitError, KinematicsError, SingularPoseError, UnreachablePoseError

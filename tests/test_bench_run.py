@@ -76,7 +76,7 @@ def test_formula38_as_printed_reads_twice_the_two_point_slope(water_run) -> None
 
 
 def test_free_sloshing_after_arrival_is_the_containers_first_mode(water_run) -> None:
-    from robots.arm.container import ContainerGeometry
+    from robots.tank.container import ContainerGeometry
 
     s, arrival = water_run.slosh, water_run.plan.trajectory.arrival
     after = s.t > arrival + 0.2

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.special import jnp_zeros
 
-from robots.arm.container import DEFAULT_CONTAINER, XI_11, ContainerGeometry
+from robots.tank.container import DEFAULT_CONTAINER, XI_11, ContainerGeometry
 
 C = DEFAULT_CONTAINER
 

@@ -9,7 +9,7 @@ from bench.planning.arm_envelope import scenario_envelope
 from planner.profiles.ruckig import ruckig_profile
 from planner.trajectory import polyline_trajectory
 from robots.arm.axes import ARM_MAX_ACCELERATION
-from robots.arm.container import ContainerGeometry
+from robots.tank.container import ContainerGeometry
 from robots.arm.kinematics import ArmKinematics
 
 

@@ -16,7 +16,7 @@ from bench.plant.liquid import MultiModeSlosh
 from bench.plant.spill_margin import SpillRefused, Vessel, check_plan, evaluate_plan
 from planner.timing_methods import plan_timing
 from planner.trajectory import Trajectory
-from robots.arm.container import ContainerGeometry
+from robots.tank.container import ContainerGeometry
 from scenarios.loader import SHIPPED
 
 

@@ -7,7 +7,7 @@ import numpy as np
 
 from planner.studies.envelope import Envelope, envelope, joint_gains, path_points
 from robots.arm.axes import ARM_MAX_ACCELERATION
-from robots.arm.container import ContainerGeometry
+from robots.tank.container import ContainerGeometry
 from robots.arm.kinematics import ArmKinematics
 
 

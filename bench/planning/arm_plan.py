@@ -10,7 +10,7 @@ import numpy as np
 from planner.time_scale import time_scaled
 from planner.timing_methods import plan_timing, slosh_params
 from planner.trajectory import Trajectory
-from robots.arm.container import ContainerGeometry
+from robots.tank.container import ContainerGeometry
 from robots.arm.robot import ArmRobot
 from scenarios import Scenario
 

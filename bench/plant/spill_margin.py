@@ -23,7 +23,7 @@ import numpy as np
 
 from bench.plant.liquid import G0, MultiModeSlosh, container_inputs
 from planner.trajectory import Trajectory
-from robots.arm.container import ContainerGeometry
+from robots.tank.container import ContainerGeometry
 from robots.upu.ladle import Ladle
 
 WALL_POINTS = 72   # azimuths on the wall (5 deg): mode 3's wall pattern cos(t) is resolved to 0.1 %

@@ -22,9 +22,9 @@ import math
 
 import numpy as np
 
-from robots.arm.container import ContainerGeometry
 from robots.arm.ur5e import UR5E, ArmSpec
 from robots.errors import JointLimitError, KinematicsError, SingularPoseError, UnreachablePoseError
+from robots.tank.container import ContainerGeometry
 
 TWO_PI = 2.0 * math.pi
 _ALPHAS_UR = (math.pi / 2, 0.0, 0.0, math.pi / 2, -math.pi / 2, 0.0)

@@ -12,13 +12,13 @@ from pathlib import Path
 import numpy as np
 
 from robots.arm.axes import arm_axes
-from robots.arm.container import ContainerGeometry
 from robots.arm.kinematics import ArmKinematics
 from robots.arm.urdf import arm_urdf, write_arm_urdf
 from robots.arm.world import ArmWorld
 from robots.axes import AxisLimits
 from robots.errors import KinematicsError
 from robots.seam import stream_error
+from robots.tank.container import ContainerGeometry
 
 
 def container_poses(position: np.ndarray, tilt: np.ndarray) -> np.ndarray:

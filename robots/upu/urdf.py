@@ -5,7 +5,7 @@ x, r5 about Y) -> platform -> ladle -> melt, and legs 2-4 are complete five-join
 whose last link (leg{i}_l5, at the platform U centre, carrying the platform's orientation) is fixed rigidly to
 the platform by a weld of the physics engine (robots/upu/model.py). Every inertial frame sits at its link
 origin (rpy 0) except where `INERTIAL_OFFSET` says, so constraint frames are plain geometry.
-robots/urdf/upu_ladle.urdf is this module's output; tests/test_upu_urdf.py checks that they are equal.
+robots/upu/upu_ladle.urdf is this module's output; tests/test_upu_urdf.py checks that they are equal.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 from robots.upu.geometry import GEOMETRY, STROKE, UpuGeometry
 from robots.upu.ladle import LADLE, Ladle
 
-URDF_PATH = Path(__file__).resolve().parents[1] / "urdf" / "upu_ladle.urdf"
+URDF_PATH = Path(__file__).resolve().with_name("upu_ladle.urdf")
 LEG_LINKS = ("l1", "l2", "l3", "l4", "l5")
 LEG_JOINTS = ("r1", "r2", "p", "r4", "r5")
 TUBE = 0.40  # length of the outer tube and of the inner rod (m): visual only

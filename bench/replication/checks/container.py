@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from bench.replication import Entry, compare, exact
-from robots.arm.container import DEFAULT_CONTAINER, XI_11
+from robots.tank.container import DEFAULT_CONTAINER, XI_11
 
 PAPER_L_F = 0.04  # m, sec. 5.1 (with L_f = 0.1 m and L_f / l_f = 2.5)
 PAPER_G = 9.81  # m/s^2, the paper's value of g
