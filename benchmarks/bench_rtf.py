@@ -27,7 +27,8 @@ def main() -> None:
     args = ap.parse_args()
     os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})   # one core
     import scenarios
-    from bench.record.arm_recording import record_arm_run
+    from bench.rigs.arm.rig import CAMERA
+    from bench.rigs.tank.recording import record_tank_run
     from bench.run.folder import staged_run_folder
     from bench.run.outputs import write_outputs
     from bench.run.pipeline import run_scenario
@@ -43,9 +44,9 @@ def main() -> None:
             t1 = time.perf_counter()
             urdf = Path(tmp) / "arm.urdf"
             urdf.write_text(result.urdf_text)
-            record_arm_run(result, Path(tmp) / f"r{i}.rrd", urdf)
+            record_tank_run(result, Path(tmp) / f"r{i}.rrd", urdf, CAMERA)
             t2 = time.perf_counter()
-            with staged_run_folder(Path(tmp), sc.name) as (stage, stamp):
+            with staged_run_folder(Path(tmp), sc.name, f"rtf-{i}") as (stage, stamp):
                 write_outputs(whole, stage, stamp, t1 - t0)
             t3 = time.perf_counter()
             best["loop"] = min(best["loop"], result.log.wall_time)

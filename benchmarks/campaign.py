@@ -98,8 +98,8 @@ def _warm_up() -> float:
     import pybullet  # noqa: F401
 
     import bench.cli.cmd_run  # noqa: F401
-    import bench.record.arm_outputs  # noqa: F401
-    import bench.rigs.arm  # noqa: F401
+    import bench.rigs.tank.outputs  # noqa: F401
+    import bench.rigs.tank.rig  # noqa: F401
     import bench.run.outputs  # noqa: F401
     import bench.run.pipeline  # noqa: F401
     import planner.min_time.polyline  # noqa: F401

@@ -57,12 +57,12 @@ def segment(name: str, repeat: int) -> float:
 
 
 def whole_path(repeat: int) -> float:
-    from bench.planning.timing_table import curve_case
+    from bench.rigs.base import rig_for
     from planner.min_time.phases import plan_curve
 
     worst = 0.0
     for name in ("water_tank_smooth", "pouring"):
-        case, _, _ = curve_case(scenarios.load(name))
+        case, _ = rig_for(scenarios.load(name)).curve_case()
         plan, med, lo, hi = timed(lambda c=case: plan_curve(c.params, c.geom, c.limits, c.axes), repeat)
         worst = max(worst, med / PATH_GOAL_S)
         print(f"{name}: motion {plan.duration:.3f} s, {plan.lp_solves} LPs, {plan.fixed_point_iterations} schedule "

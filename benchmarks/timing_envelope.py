@@ -1,5 +1,5 @@
 """The timing comparison of one [path] scenario at the paper's or the robot's envelope (the UR5e's a_max along
-the path, `bench.planning.arm_envelope`).
+the path, `bench.rigs.arm.envelope`).
 
     python benchmarks/timing_envelope.py [scenario] [--envelope paper|robot]
 """
@@ -14,7 +14,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import scenarios  # noqa: E402
-from bench.planning.arm_envelope import scenario_envelope  # noqa: E402
+from bench.rigs.arm.envelope import scenario_envelope  # noqa: E402
 from planner.studies.timing import ENVELOPES, StudyConfig, comparison, table_markdown  # noqa: E402
 
 

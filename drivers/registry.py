@@ -35,6 +35,9 @@ class Backend:
     help: str
     options_module: str | None = None       # module with OPTIONS (BusOption, ...) and prepare(values) -> values
     remote_when: tuple[str, object] | None = None   # (field, value): the drives are in another process
+    bus: bool = False                       # what the master reads (positions, levels) was decoded off a bus
+    report: str | None = None               # "module:function": Diagnostics -> the summary's bus keys
+    campaign_args: tuple[str, ...] = ()     # what a campaign's point adds to its `bench run` for this driver
 
     @property
     def options(self) -> tuple[BusOption, ...]:
@@ -53,6 +56,13 @@ class Backend:
             return values
         return importlib.import_module(self.options_module).prepare(values)
 
+    def run_report(self, diagnostics) -> dict:
+        """The summary keys of this backend's own files (a bus log's dry-run report, the fault block)."""
+        if self.report is None:
+            return {}
+        module, _, func = self.report.partition(":")
+        return getattr(importlib.import_module(module), func)(diagnostics)
+
     def is_remote(self, values: Mapping) -> bool:
         return self.remote_when is not None and values.get(self.remote_when[0]) == self.remote_when[1]
 
@@ -65,7 +75,8 @@ class Backend:
 BACKENDS: dict[str, Backend] = {
     "sim": Backend("drivers.sim.driver:open_request", "the simulator: each axis servoed in the plant"),
     "can": Backend("drivers.can.setup:can_from_request", "CiA 402 drives over a CAN bus (SocketCAN, virtual)",
-                   options_module="drivers.can.options", remote_when=("drives", "remote")),
+                   options_module="drivers.can.options", remote_when=("drives", "remote"), bus=True,
+                   report="drivers.can.report:run_report", campaign_args=("--channel", "virtual")),
 }
 
 

@@ -76,8 +76,8 @@ METHODS: dict[str, Callable[..., Trajectory]] = {
 
 def plan_timing(sc) -> Trajectory:
     """The polyline's timing. A curved path ("min_time_path") is timed with the robot's axes, by
-    `bench.planning.arm_plan.container_motion`."""
+    `bench.rigs.tank.plan.container_motion`."""
     if sc.timing.method not in METHODS:
         raise ValueError(f"timing.method = {sc.timing.method!r}: times a curved path with the robot's axes "
-                         "(bench.planning.arm_plan.container_motion), not the polyline")
+                         "(bench.rigs.tank.plan.container_motion), not the polyline")
     return METHODS[sc.timing.method](sc)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from scenarios.errors import ScenarioError
 from scenarios.fields import Where, build_section
+from scenarios.robots import ROBOTS
 from scenarios.schema import SECTIONS, Scenario
 
 SHIPPED = Path(__file__).resolve().parent
@@ -64,10 +65,10 @@ def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> S
 def _check_whole(sc: Scenario) -> None:
     """Checks that span sections: what a robot needs must be there, lists must agree."""
     f = sc.file
-    if sc.meta.robot == "arm":
-        for table in ("container", "path", "timing", "arm"):
-            if getattr(sc, table) is None:
-                raise ScenarioError(f"{f}: [{table}]: missing section (scenario.robot = 'arm' needs it)")
+    for table in ROBOTS[sc.meta.robot]:
+        if getattr(sc, table) is None:
+            raise ScenarioError(f"{f}: [{table}]: missing section (scenario.robot = {sc.meta.robot!r} needs it)")
+    if sc.path is not None and sc.timing is not None:
         if sc.path.source == "path_plan" and sc.path_plan is None:
             raise ScenarioError(f"{f}: [path_plan]: missing section (path.source = 'path_plan' plans the path)")
         method = sc.timing.method

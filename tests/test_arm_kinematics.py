@@ -7,10 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from robots.tank.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics, wrap_to_pi
 from robots.arm.ur5e import UR5E
 from robots.errors import JointLimitError, KinematicsError, SingularPoseError, UnreachablePoseError
+from robots.tank.container import DEFAULT_CONTAINER
 
 KIN = ArmKinematics()
 GENERIC_Q = np.array([[0.3, -1.2, 1.4, -1.0, 1.2, 0.5],

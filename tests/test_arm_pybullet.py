@@ -9,11 +9,11 @@ import pytest
 
 from planner.profiles.quintic import QuinticRestToRest
 from robots.arm.body import PHYSICS_STEP, ArmBody
-from robots.tank.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics
 from robots.arm.ur5e import UR5E
 from robots.arm.urdf import ARM_LINKS, TOOL_LINKS
 from robots.physics.pybullet.engine import PyBulletEngine
+from robots.tank.container import DEFAULT_CONTAINER
 
 KIN = ArmKinematics()
 

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from rerun.urdf import UrdfTree
 
-from robots.tank.container import DEFAULT_CONTAINER
 from robots.arm.kinematics import ArmKinematics
 from robots.arm.ur5e import UR5E
 from robots.arm.urdf import ARM_LINKS, DEFAULT_URDF_PATH, TOOL_LINKS, arm_urdf, write_arm_urdf
+from robots.tank.container import DEFAULT_CONTAINER
 
 KIN = ArmKinematics()
 ROOT = ET.fromstring(arm_urdf())

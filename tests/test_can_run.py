@@ -29,7 +29,7 @@ def pouring_runs(run_of):
 
 def test_can_and_sim_runs_give_the_same_slosh(water_runs) -> None:
     sim, can, _ = water_runs
-    assert can.driver == "can" and not can.log.faults
+    assert can.levels_over_bus and not sim.levels_over_bus and not can.log.faults
     ps, pc = sim.slosh.peaks(sim.plan.trajectory.arrival), can.slosh.peaks(can.plan.trajectory.arrival)
     for name in ("model", "formula38", "two_point", "true"):
         for what in ("peak", "residual"):
@@ -46,7 +46,7 @@ def test_the_pouring_run_over_can_tracks_and_sloshes_as_over_the_simulator(pouri
     (the drives' 1-count rounding is 1e-8 m, the rest is PyBullet's loop-closure solver on a 3-cycle-shifted
     clock); the final pose within 0.05 mm / 1e-4 rad."""
     sim, can, whole = pouring_runs
-    assert can.driver == "can" and not can.log.faults
+    assert whole.diagnostics.bus_log is not None and not can.log.faults     # it ran over the bus
     assert len(whole.diagnostics.transitions) >= 4 * 3       # every drive walked the CiA 402 state machine
     ps, pc = sim.slosh.peaks(sim.plan.trajectory.arrival), can.slosh.peaks(can.plan.trajectory.arrival)
     for name in ("model", "ladle_mode", "true"):

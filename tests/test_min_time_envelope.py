@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 import scenarios
-from bench.planning.arm_envelope import scenario_envelope
+from bench.rigs.arm.envelope import scenario_envelope
 from planner.profiles.ruckig import ruckig_profile
 from planner.trajectory import polyline_trajectory
 from robots.arm.axes import ARM_MAX_ACCELERATION
-from robots.tank.container import ContainerGeometry
 from robots.arm.kinematics import ArmKinematics
+from robots.tank.container import ContainerGeometry
 
 
 def test_ruckig_at_the_robot_envelope_stays_inside_the_joint_limits() -> None:

@@ -55,7 +55,7 @@ def test_kinematic_bound_of_a_straight_line_is_bang_bang() -> None:
 
 @pytest.fixture(scope="module")
 def ladle_plan():
-    from bench.estimates.ladle_slosh import ladle_mode_params
+    from bench.rigs.upu.ladle_slosh import ladle_mode_params
     from robots.upu.robot import UpuRobot
 
     geom = tilted_arc()

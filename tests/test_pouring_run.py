@@ -12,7 +12,7 @@ import pytest
 from rerun.chunk import RrdReader
 
 import scenarios
-from bench.record.upu_recording import UPU_PREFIX, WORLD_ENTITIES
+from bench.rigs.upu.recording import UPU_PREFIX, WORLD_ENTITIES
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.upu.urdf import LEG_JOINTS
 from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verify_rrd

@@ -11,9 +11,9 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 import scenarios
-from bench.planning.arm_plan import container_geometry
 from bench.plant.liquid import MultiModeSlosh
 from bench.plant.spill_margin import SpillRefused, Vessel, check_plan, evaluate_plan
+from bench.rigs.tank.plan import container_geometry
 from planner.timing_methods import plan_timing
 from planner.trajectory import Trajectory
 from robots.tank.container import ContainerGeometry

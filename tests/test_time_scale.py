@@ -10,7 +10,7 @@ import pytest
 
 import scenarios
 from bench.cli import main
-from bench.planning.arm_plan import plan_arm
+from bench.rigs.arm.rig import ArmRig
 from drivers.trajectory_check import check_setpoint_stream
 from planner.profiles.quintic import QuinticRestToRest
 from planner.time_scale import time_scaled
@@ -64,8 +64,8 @@ def test_the_joint_stream_is_checked_at_the_scaled_speed() -> None:
     """The whole-stream check sees the slower stream: joint velocity peaks x s, accelerations x s^2 (to the
     control grid's finite differences)."""
     s = 0.5
-    base = plan_arm(scenarios.load("water_tank"))
-    slow = plan_arm(scenarios.load("water_tank", [f"bench.speed_scale={s}"]))
+    base = ArmRig(scenarios.load("water_tank")).plan()
+    slow = ArmRig(scenarios.load("water_tank", [f"bench.speed_scale={s}"])).plan()
     pb = check_setpoint_stream(base.control_t, base.q, _axes())
     ps = check_setpoint_stream(slow.control_t, slow.q, _axes())
     moving = pb["peak_velocity"] > 1e-3
@@ -75,7 +75,7 @@ def test_the_joint_stream_is_checked_at_the_scaled_speed() -> None:
 
 
 def _axes():
-    from bench.planning.arm_plan import arm_robot
+    from bench.rigs.arm.rig import arm_robot
 
     return arm_robot(scenarios.load("water_tank")).axes
 

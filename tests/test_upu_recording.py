@@ -8,7 +8,7 @@ from pathlib import Path
 
 from rerun.chunk import RrdReader
 
-from bench.record.upu_mechanism import PREFIX, record_upu
+from bench.rigs.upu.mechanism import PREFIX, record_upu
 from robots.upu.urdf import LEG_JOINTS
 
 

@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from drivers.registry import BACKENDS
+
 OPTION_AXES = {"driver": "--driver", "inject": "--inject", "eds": "--eds"}
 NO_FAULT = "none"
 
@@ -134,8 +136,9 @@ def _argv(scenario: str, values: dict[str, Any], gates: dict[str, Any]) -> tuple
         else:
             out += ["--set", f"{key}={_text(v)}"]
     out += [a for k, v in gates.items() for a in ("--set", f"accept.{k}={_text(v)}")]
-    if values.get("driver") == "can":
-        out += ["--channel", "virtual"]
+    entry = BACKENDS.get(str(values.get("driver")))   # (an unknown driver is refused with the point's options)
+    if entry is not None:     # the driver's registry entry says what a point adds (CAN: its bus in-process)
+        out += list(entry.campaign_args)
     return tuple(out)
 
 

@@ -74,13 +74,14 @@ def run_table(args: argparse.Namespace, names: tuple[tuple[str, str], ...] | Non
 def run_timing(args: argparse.Namespace) -> int:
     import scenarios
     from bench.record.timing_plots import write_all
+    from bench.rigs.base import rig_for
     from planner.min_time.polyline import plan_min_time
     from planner.studies.timing import StudyConfig, comparison, experiment_53, table_markdown
 
     if args.scenario is None:
         return run_table(args)
     sc = scenarios.load(args.scenario)
-    if sc.meta.robot == "upu" or (sc.path is not None and sc.path.curved):
+    if rig_for(sc).timed_as_curve:
         from bench.planning.timing_table import CASES
 
         label = next((case for case, name in CASES if name == sc.name), sc.name)

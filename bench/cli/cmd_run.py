@@ -168,7 +168,7 @@ class _NothingToKeep(Exception):
 
 def _print_summary(sc, s: dict) -> None:
     """One line from the summary the outputs returned (nothing is re-read)."""
-    where = f" over {s['channel']} ({s['drives']} drives)" if s["driver"] == "can" else ""
+    where = f" over {s['channel']} ({s['drives']} drives)" if s.get("channel") is not None else ""
     if "peak_container_error_m" in s:
         what = f"peak {s['review']['carried_frame']} tracking error {s['peak_container_error_m'] * 1e3:.3f} mm"
     else:

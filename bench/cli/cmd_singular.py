@@ -18,7 +18,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bench.cli import CliError
-    from bench.planning.singular_maps import write_maps
+    from bench.rigs.upu.singular_maps import write_maps
     from robots.upu.singularity import DEFAULT_BAND
 
     band = DEFAULT_BAND if args.band is None else args.band

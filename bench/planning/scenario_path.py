@@ -44,8 +44,8 @@ def tilted_geometry(path: Path, tilt_degree: int, name: str = "ladle path") -> P
                         lambda s: (poly(s), d1(s), d2(s)), name=name)
 
 
-def arm_geometry(sc: Scenario) -> PathGeometry | None:
-    """The container's curved path in the arm's base frame, upright; None for the sharp polyline."""
+def upright_geometry(sc: Scenario) -> PathGeometry | None:
+    """The container's curved path in the robot's base frame, upright; None for the sharp polyline."""
     path = sc.path
     start = np.asarray(path.start, dtype=float)
     if path.source == "path_plan":

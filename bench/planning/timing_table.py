@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 import scenarios
-from bench.planning.scenario_path import arm_geometry, planned_path, tilted_geometry
 from bench.plant.spill_margin import evaluate_plan
+from bench.rigs.base import rig_for
 from planner.trajectory import Trajectory
 
 CASES = (("water tank (polyline)", "water_tank"), ("water tank (arcs)", "water_tank_arcs"),
@@ -58,8 +58,7 @@ def _margin(model: tuple, traj: Trajectory) -> float:
     return evaluate_plan(traj, vessel, plant, offset=offset, every=10).minimum * 1e3
 
 
-def polyline_rows(case: str, sc) -> list[TableRow]:
-    from bench.rigs.arm import ArmRig
+def polyline_rows(case: str, sc, rig) -> list[TableRow]:
     from planner.min_time.bound import slosh_lower_bound
     from planner.min_time.pair_bound import paired_slosh_bound
     from planner.min_time.polyline import plan_min_time
@@ -71,7 +70,7 @@ def polyline_rows(case: str, sc) -> list[TableRow]:
     from planner.trajectory import polyline_trajectory
 
     cfg = StudyConfig.from_scenario(sc, sc.timing.phi_max, sc.timing.phi_res)
-    lim, p, rig = cfg.limits, cfg.params, ArmRig(sc)
+    lim, p = cfg.limits, cfg.params
     model = rig.spill_model()
     unit = corrected_piecewise_unit()
     rk = ruckig_limits_factory(lim.a_max, lim.j_max, lim.v_max)
@@ -126,35 +125,11 @@ def _joint_polyline(case: str, sc, cfg, rig, model: tuple) -> TableRow:
     return TableRow(case, r.name, r.duration, r.peak, r.residual, margin, sec, r.feasible, r.note)
 
 
-def curve_case(sc):
-    """(CurveCase, rig, geometry) of a curved-path scenario (arm) or of the pouring task (ladle)."""
-    from bench.estimates.ladle_slosh import ladle_mode_params
-    from planner.curves.geometry import AxisMap
-    from planner.min_time.segment import Limits
-    from planner.studies.path_timing import CurveCase
-
-    if sc.meta.robot == "upu":
-        from bench.rigs.upu import UpuRig
-
-        lm, rig = sc.ladle, UpuRig(sc)
-        geom = tilted_geometry(planned_path(sc), lm.tilt_degree)
-        lim = Limits(lm.a_max, lm.j_max, lm.phi_max, lm.phi_res)
-        return CurveCase(sc.name, ladle_mode_params(lm.inner_radius_equivalent, lm.fill_depth), geom, lim,
-                         AxisMap.of_robot(rig.robot, geom), lm.peak_path_acceleration,
-                         "[ladle] peak_path_acceleration, a bench choice"), rig, geom
-    from bench.rigs.arm import ArmRig
-    from planner.timing_methods import slosh_params
-
-    rig, t = ArmRig(sc), sc.timing
-    geom = arm_geometry(sc)
-    return CurveCase(sc.name, slosh_params(sc), geom, Limits(t.a_max, t.j_max, t.phi_max, t.phi_res),
-                     AxisMap.of_robot(rig.robot, geom)), rig, geom
-
-
-def curve_rows(case: str, sc) -> list[TableRow]:
+def curve_rows(case: str, rig) -> list[TableRow]:
+    """The whole-path comparison of a rig whose motion is a curve (`rig.curve_case()`)."""
     from planner.studies.path_timing import comparison
 
-    cc, rig, geom = curve_case(sc)
+    cc, geom = rig.curve_case()
     model = rig.spill_model()
     rows = []
     for r in comparison(cc):
@@ -167,10 +142,10 @@ def curve_rows(case: str, sc) -> list[TableRow]:
 
 
 def load_case(name: str, limits: dict[str, float] | None = None):
-    """The scenario with slosh limits set on the section that holds them ([ladle] for the 4-UPU, else [timing])."""
+    """The scenario with slosh limits set on the section its rig reads them from (`slosh_limits_section`)."""
     sc = scenarios.load(name)
     if limits:
-        section = "ladle" if sc.meta.robot == "upu" else "timing"
+        section = rig_for(sc).slosh_limits_section
         sc = scenarios.load(name, [f"{section}.{k}={v!r}" for k, v in limits.items()])
     return sc
 
@@ -178,8 +153,8 @@ def load_case(name: str, limits: dict[str, float] | None = None):
 def table(names: tuple[tuple[str, str], ...] = CASES, limits: dict[str, float] | None = None) -> list[TableRow]:
     out = []
     for case, name in names:
-        sc = load_case(name, limits)
-        out += curve_rows(case, sc) if (sc.meta.robot == "upu" or sc.path.curved) else polyline_rows(case, sc)
+        rig = rig_for(load_case(name, limits))
+        out += curve_rows(case, rig) if rig.timed_as_curve else polyline_rows(case, rig.scenario, rig)
     return out
 
 

@@ -22,8 +22,8 @@ from bench.plant.container_motion import CycleMotion
 from bench.plant.level_sensors import LevelSensorPair, LevelSensorSpec
 from bench.plant.liquid.multimode import MultiModeSlosh
 from bench.plant.spill_margin import Vessel, vessel_margin
-from robots.tank.container import ContainerGeometry
 from robots.physics.stepping import GRAVITY
+from robots.tank.container import ContainerGeometry
 
 # Surface snapshots for the 3D view: a polar grid of the free surface, at this rate.
 SURFACE_RATE = 25.0  # Hz

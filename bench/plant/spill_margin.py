@@ -18,15 +18,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from bench.plant.liquid import G0, MultiModeSlosh, container_inputs
 from planner.trajectory import Trajectory
-from robots.tank.container import ContainerGeometry
-from robots.upu.ladle import Ladle
 
 WALL_POINTS = 72   # azimuths on the wall (5 deg): mode 3's wall pattern cos(t) is resolved to 0.1 %
+
+
+class Cylinder(Protocol):
+    """An upright cylindrical vessel (m)."""
+
+    inner_radius: float
+    inner_height: float
+    fill_depth: float
 
 
 @dataclass(frozen=True)
@@ -48,14 +55,16 @@ class Vessel:
                 raise ValueError(f"Vessel.{name} = {getattr(self, name)!r}: must be {allowed}")
 
     @classmethod
-    def of_container(cls, c: ContainerGeometry) -> Vessel:
+    def of_container(cls, c: Cylinder) -> Vessel:
+        """An upright cylinder (the water tank): its wall, rim and fill."""
         return cls(c.inner_radius, c.inner_height, c.fill_depth)
 
     @classmethod
-    def of_ladle(cls, ladle: Ladle, plant_radius: float, fill_depth: float | None = None) -> Vessel:
-        """The ladle's rim (cavity height) over the plant's equivalent cylinder; the wall leans as the frustum."""
-        lean = math.atan2(0.5 * (ladle.top_diameter - ladle.bottom_diameter), ladle.height)
-        return cls(plant_radius, ladle.height, ladle.fill_depth if fill_depth is None else fill_depth, lean)
+    def of_frustum(cls, top_diameter: float, bottom_diameter: float, height: float, plant_radius: float,
+                   fill_depth: float) -> Vessel:
+        """A frustum's rim (its height) over the plant's equivalent cylinder; the wall leans as the frustum's."""
+        lean = math.atan2(0.5 * (top_diameter - bottom_diameter), height)
+        return cls(plant_radius, height, fill_depth, lean)
 
     def wall_points(self, n: int = WALL_POINTS) -> tuple[np.ndarray, np.ndarray]:
         """Azimuths (n,) and wall points (n, 2) just inside the wall (the plant refuses points beyond R)."""

@@ -30,8 +30,8 @@ def write_master_outputs(result, stage: Path, stamp: str) -> dict:
     header = (["t_s"] + [f"{a.name}_cmd_{a.unit}" for a in robot.axes] + [f"{a.name}_act_{a.unit}" for a in robot.axes]
               + [f"{robot.carried_link}_x_m", f"{robot.carried_link}_y_m", f"{robot.carried_link}_z_m"])
     slosh, per = None, {}
-    if result.levels is not None:
-        bp = sc.container.sensor_spacing
+    if result.levels is not None and result.sensor_spacing is not None:
+        bp = result.sensor_spacing
         phi38 = phi_formula38(result.levels[:, 0], result.levels[:, 1], bp)
         phi2 = phi_two_point(result.levels[:, 0], result.levels[:, 1], bp)
         rec.log_scalars("plots/slosh/formula38_bus", log.t, phi38, name="formula 38 from the bus levels [rad]")

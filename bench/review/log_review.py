@@ -24,7 +24,6 @@ from bench.review.log_recording import record_review, shown_slosh, view_names
 from scenarios import Scenario
 
 EPOCH_LIKE = 1e8        # s: a time this large is a wall-clock stamp (1973 on), not a time since a start
-SHIPPED_FOR = {"arm": "water_tank", "upu": "pouring"}
 
 
 @dataclass(frozen=True)
@@ -42,12 +41,13 @@ class ReviewRequest:
 
 def _robot_scenario(req: ReviewRequest, axis_names: list[str] | None) -> tuple[Scenario, str | None]:
     """The scenario whose robot decodes the log: the one given, else a shipped one whose robot has these axes."""
-    from bench.rigs.base import rig_for
+    from bench.rigs.base import RIGS, rig_for, rig_module
     from scenarios.loader import load
 
     if req.scenario is not None:
         return req.scenario, None
-    for robot, name in SHIPPED_FOR.items():
+    for robot in RIGS:
+        name = rig_module(robot).SHIPPED_SCENARIO     # each rig names the scenario its logs are read with
         sc = load(name)
         axes = [a.name for a in rig_for(sc).robot.axes]
         if (axis_names is not None and axes == axis_names) or (axis_names is None and len(axes) == len(req.nodes)):
@@ -74,7 +74,8 @@ def review(req: ReviewRequest) -> tuple[ReviewedLog, Scenario, dict, SimBeside |
         rev.assumed.append(note)
     if req.levels is not None:
         _take_csv(rev, req.levels, req.levels_offset)
-    slosh = measured_slosh(rev, sc.container.sensor_spacing) if sc.meta.robot == "arm" else None
+    spacing = rig_for(sc).sensor_spacing        # None: the rig has no level sensors
+    slosh = measured_slosh(rev, spacing) if spacing is not None else None
     if rev.levels is not None and slosh is None:
         rev.assumed.append("levels shown, no slosh angle: this robot's scenario has no level-sensor spacing")
     sim = None

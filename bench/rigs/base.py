@@ -2,8 +2,8 @@
 
 A `Rig` plans the scenario for its robot (the planner stage and the robot's IK) and opens its `Plant` (the
 robot's PyBullet world with the liquid riding on it and the level sensors, if any). The plant samples the world
-once per cycle and finally turns the loop's log into the robot's record (`ArmRun`, `UpuRun`). `RunOutputs`
-writes a finished record into a run folder. The arm (`bench.rigs.arm`) and the 4-UPU (`bench.rigs.upu`) each
+once per cycle and finally turns the loop's log into the robot's record (`TankRun`, `UpuRun`). `RunOutputs`
+writes a finished record into a run folder. The arm (`bench.rigs.tank.rig`) and the 4-UPU (`bench.rigs.upu.rig`) each
 implement all three.
 """
 
@@ -77,7 +77,11 @@ class RunOutputs(Protocol):
 
 
 #: scenario.robot -> module with `rig(scenario) -> Rig` and `outputs() -> RunOutputs`
-RIGS = {"arm": "bench.rigs.arm", "upu": "bench.rigs.upu"}
+RIGS = {
+    "arm": "bench.rigs.arm.rig",
+    "upu": "bench.rigs.upu.rig",
+    "stage": "bench.rigs.stage.rig",
+}
 
 
 def rig_module(robot: str):

@@ -14,6 +14,7 @@ from pathlib import Path
 from bench.rigs.base import rig_module
 from bench.run.pipeline import RunResult
 from bench.run.verdict import verdict
+from drivers.registry import backend
 
 
 def versions() -> dict[str, str]:
@@ -80,13 +81,7 @@ def write_outputs(result: RunResult, stage: Path, stamp: str, wall_time: float, 
         "versions": versions(),
     }
     doc = head | doc | tail | {"fault": None}
-    if diag.bus_log is not None:
-        from drivers.can.master.faults import fault_report
-        from drivers.can.tools.dry_run import dry_run_report
-
-        doc["bus_log"] = diag.bus_log.name
-        doc["dry_run"] = dry_run_report(diag.bus_log)      # its layout says whether the run was paced
-        doc["fault"] = fault_report(diag)
+    doc |= backend(opts.driver).run_report(diag)      # the driver's own files (a bus log: dry run, faults)
     if diag.pacing is not None:
         doc["pacing"] = diag.pacing       # --realtime: which timer sent SYNC, which CPU the run was pinned to
     if diag.survey is not None:

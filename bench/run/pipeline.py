@@ -28,7 +28,7 @@ from bench.run.loop import CycleLog, run_setpoints, stream_rows
 from bench.run.options import RunOptions, max_travel_caps
 from bench.run.signals import hold_signals
 from drivers.base import Diagnostics
-from drivers.registry import DriveRequest, open_driver
+from drivers.registry import DriveRequest, backend, open_driver
 from drivers.start_check import check_travel
 from drivers.trajectory_check import check_setpoint_stream
 from robots.seam import Robot
@@ -44,9 +44,10 @@ class RunResult:
     log: CycleLog                  # on the driver's clock (a CAN bring-up's cycles included)
     levels: np.ndarray | None      # (M, 2) m: the level sensors as the driver delivered them, per cycle
     stream_peaks: dict[str, np.ndarray]
-    record: Any | None             # the robot's record with plant truth (ArmRun, UpuRun); None: remote drives
+    record: Any | None             # the rig's record with plant truth (TankRun, UpuRun); None: remote drives
     diagnostics: Diagnostics
     planned_spill: Any = None      # bench.plant.spill_margin.SpillMargin of the plan in the liquid's model
+    sensor_spacing: float | None = None   # m between the rig's level sensors (formula 38's Bp); None: none
 
     @property
     def bus_log(self) -> Path | None:
@@ -96,6 +97,8 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
             plant.close()
     got = None if levels is None else levels[: len(log.t)]
     with hold_signals(held_signals if held_signals is not None else []):
-        record = None if plant is None else plant.finish(log, robot.urdf_text(), peaks, options.driver, got)
+        over_bus = backend(options.driver).bus
+        record = None if plant is None else plant.finish(log, robot.urdf_text(), peaks, over_bus, got)
     return RunResult(scenario=sc, options=options, robot=robot, plan=plan, log=log, levels=got, stream_peaks=peaks,
-                     record=record, diagnostics=diagnostics, planned_spill=planned_spill)
+                     record=record, diagnostics=diagnostics, planned_spill=planned_spill,
+                     sensor_spacing=rig.sensor_spacing)

@@ -5,12 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from scenarios.fields import Where, spec
+from scenarios.robots import ROBOTS
 
 
 @dataclass(frozen=True, kw_only=True)
 class Meta:
     name: str = spec(doc="scenario name; the run folder is runs/<name>/")
-    robot: str = spec(choices=("arm", "upu"), doc="which robot carries the liquid")
+    robot: str = spec(choices=tuple(ROBOTS), doc="which robot carries the liquid")
     duration: float = spec(unit="s", lo=0.0, hi=600.0, lo_open=True,
                            doc="simulated time of the run, motion plus free sloshing after arrival")
     description: str = spec("", doc="one line for reports")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import scenarios
-from bench.planning.arm_plan import arm_robot
+from bench.rigs.arm.rig import arm_robot
 from drivers.sim.servo_plant import ServoPlant
 from robots.upu.kinematics import forward_kinematics, inverse_kinematics
 from robots.upu.robot import UpuRobot

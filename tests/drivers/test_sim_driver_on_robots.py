@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 import scenarios
-from bench.planning.arm_plan import arm_robot
+from bench.rigs.arm.rig import arm_robot
 from drivers.base import AxisLimits
 from drivers.sim.driver import SimDriver
 from robots.upu.robot import UpuRobot

@@ -43,9 +43,9 @@ SCALE = ["--speed-scale", "0.5"]
 def scaled_cycles(path: Path) -> int:
     """The cycles of the short scenario at half speed, from its plan (setpoint k+1 ends cycle k)."""
     import scenarios
-    from bench.planning.arm_plan import plan_arm
+    from bench.rigs.base import rig_for
 
-    return len(plan_arm(scenarios.load(str(path), ["bench.speed_scale=0.5"])).q) - 1
+    return len(rig_for(scenarios.load(str(path), ["bench.speed_scale=0.5"])).plan().q) - 1
 
 
 # The pouring scenario shortened by overrides both processes take (the scenario's one validator): 25 Hz control on a
@@ -62,7 +62,7 @@ POURING_SET = [arg for o in POURING_OVERRIDES for arg in ("--set", o)]
 def pouring_cycles() -> int:
     """The cycles of the short pouring run, from its plan."""
     import scenarios
-    from bench.planning.upu_plan import plan_upu
+    from bench.rigs.upu.plan import plan_upu
 
     return len(plan_upu(scenarios.load("pouring", POURING_OVERRIDES)).q) - 1
 

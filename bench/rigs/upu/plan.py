@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.estimates.ladle_slosh import ladle_mode_params
 from bench.planning.path_case import case_and_params
 from bench.planning.scenario_path import tilted_geometry, time_curve
+from bench.rigs.upu.ladle_slosh import ladle_mode_params
 from planner.min_time.path import PathPlan
 from planner.min_time.segment import Limits
 from planner.path.curve import Path

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.estimates.ladle_slosh import ladle_mode_params
 from bench.record.timing_summary import min_time_summary
-from bench.record.upu_recording import VIEW_NAMES, record_upu_run
-from bench.rigs.upu import UpuRun
+from bench.rigs.upu.ladle_slosh import ladle_mode_params
+from bench.rigs.upu.recording import VIEW_NAMES, record_upu_run
+from bench.rigs.upu.run import UpuRun
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.physics.stepping import GRAVITY
 from robots.upu.geometry import ACTUATORS
@@ -111,7 +111,7 @@ class UpuOutputs:
         record_upu_run(run, stage / f"{stamp}.rrd")
         write_actuator_csv(stage / "actuator_trajectory.csv", run)
         if plots:
-            from bench.record.upu_plots import plot_acceleration, plot_path_xz, plot_slosh, plot_tilt
+            from bench.rigs.upu.plots import plot_acceleration, plot_path_xz, plot_slosh, plot_tilt
 
             plot_path_xz(run, stage / "path_xz.png")
             plot_slosh(run, stage / "slosh_phi.png")

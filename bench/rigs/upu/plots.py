@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bench.record.plot_common import legend_below, plot_planned_vs_actual_acceleration  # noqa: E402
-from bench.rigs.upu import UpuRun  # noqa: E402
+from bench.rigs.upu.run import UpuRun  # noqa: E402
 
 MM = 1e3  # mm per m, for axis labels
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.plant.ladle_liquid import LadleLiquidRecord
+from bench.rigs.upu.ladle_liquid import LadleLiquidRecord
 from planner.slosh.excitation import Excitation
 from planner.slosh.linear import simulate_linear
 from planner.slosh.params import SloshParams, cylinder_omega, paper_params

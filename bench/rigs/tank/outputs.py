@@ -1,5 +1,6 @@
-"""The arm's `RunOutputs`: the rerun recording, the joint CSV, the plots and the arm's summary keys of a finished
-run, written into the run's staging folder (`bench.run.outputs` adds the keys every run has and summary.json)."""
+"""The tank rigs' `RunOutputs`: the rerun recording, the joint CSV, the plots and the summary keys of a finished
+run of any robot carrying the water tank, written into the run's staging folder (`bench.run.outputs` adds the
+keys every run has and summary.json)."""
 
 from __future__ import annotations
 
@@ -8,31 +9,28 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.slosh_estimates import slosh_labels
-from bench.record.arm_recording import VIEW_NAMES, record_arm_run
 from bench.record.timing_summary import min_time_summary
-from bench.rigs.arm import ArmRun
-from robots.arm.ur5e import UR5E
+from bench.rigs.tank.recording import Camera, record_tank_run, view_names
+from bench.rigs.tank.run import TankRun
 
 
-def write_joint_csv(path: Path, run: ArmRun) -> None:
-    names = list(UR5E.joint_names)
-    header = ["t_s"] + [f"{n}_cmd_rad" for n in names] + [f"{n}_act_rad" for n in names] + \
-        ["container_x_m", "container_y_m", "container_z_m"]
+def write_joint_csv(path: Path, run: TankRun) -> None:
+    axes = run.robot.axes
+    header = (["t_s"] + [f"{a.name}_cmd_{a.unit}" for a in axes] + [f"{a.name}_act_{a.unit}" for a in axes]
+              + ["container_x_m", "container_y_m", "container_z_m"])
     data = np.column_stack([run.log.t, run.log.demand, run.log.position, run.container_actual[:, :3, 3]])
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
-def summary(run: ArmRun, wall_time: float) -> dict:
-    sc, log = run.scenario, run.log
+def summary(run: TankRun, wall_time: float) -> dict:
+    sc = run.scenario
     slosh = run.slosh.peaks(run.plan.trajectory.arrival)
     return {
         "motion_start_s": run.plan.trajectory.motion_start,
         "arrival_s": run.plan.trajectory.arrival,
         "peak_container_error_m": float(run.container_error.max()),
         "final_container_error_m": float(run.container_error[-1]),
-        "peak_following_error_rad": [float(v) for v in np.abs(log.following_error).max(axis=0)],
-        "peak_setpoint_velocity_rad_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
-        "peak_setpoint_acceleration_rad_s2": [float(v) for v in run.setpoint_peaks["peak_acceleration"]],
+        **axis_peaks(run),
         "slosh_rad": slosh,
         "slosh_labels": slosh_labels(sc),
         "peak_phi_model_rad": slosh["model"]["peak"],
@@ -43,16 +41,29 @@ def summary(run: ArmRun, wall_time: float) -> dict:
         "motion_time_s": run.plan.trajectory.arrival - run.plan.trajectory.motion_start,
         "min_time_plan": min_time_summary(run.plan.timing),
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
-        "review": {"root_frame": "base_link", "carried_frame": "container",
+        "review": {"root_frame": run.robot.root_frame, "carried_frame": run.robot.carried_link,
                    "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
-                   "views": list(VIEW_NAMES)},
+                   "views": list(view_names(run.robot))},
         "sensor_rate_hz": sc.bench.sensor_rate,
         "slosh_from_bus_rad": _bus_slosh(run),
         "liquid_model_invalid": run.liquid.invalid_reason or None,
     }
 
 
-def _bus_slosh(run: ArmRun) -> dict[str, float] | None:
+def axis_peaks(run: TankRun) -> dict[str, list[float]]:
+    """Per axis: peak following error, setpoint velocity and acceleration, keyed with the axes' unit (rad for
+    revolute axes, m for linear ones; a robot with both would need one key per unit, none has)."""
+    units = {a.unit for a in run.robot.axes}
+    if len(units) != 1:
+        raise ValueError(f"axes of {run.robot.name} mix units {sorted(units)}: one key per unit is not written")
+    u = units.pop()
+    log = run.log
+    return {f"peak_following_error_{u}": [float(v) for v in np.abs(log.following_error).max(axis=0)],
+            f"peak_setpoint_velocity_{u}_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
+            f"peak_setpoint_acceleration_{u}_s2": [float(v) for v in run.setpoint_peaks["peak_acceleration"]]}
+
+
+def _bus_slosh(run: TankRun) -> dict[str, float] | None:
     """Formula 38 from the levels the CAN master decoded: what the master alone would report."""
     phi = run.bus_formula38
     if phi is None:
@@ -62,20 +73,21 @@ def _bus_slosh(run: ArmRun) -> dict[str, float] | None:
             "formula38_residual": float(np.max(np.abs(phi[~moving]))) if (~moving).any() else 0.0}
 
 
-class ArmOutputs:
-    def write(self, run: ArmRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
+class TankOutputs:
+    def __init__(self, camera: Camera) -> None:
+        self.camera = camera    # the robot's view of its tank in the recording's 3D scene
+
+    def write(self, run: TankRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
         """Recording, CSV and (with `plots`: matplotlib is imported only then) plots of `run` into `stage`;
-        returns the arm's summary keys."""
+        returns the tank rig's summary keys."""
         (stage / f"{run.scenario.name}.urdf").write_text(run.urdf_text)
-        record_arm_run(run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf")
+        record_tank_run(run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf", self.camera)
         write_joint_csv(stage / "joint_trajectory.csv", run)
         if plots:
-            from bench.record.arm_plots import plot_acceleration, plot_container_tracking, plot_slosh
+            from bench.rigs.tank.plots import plot_acceleration, plot_container_tracking, plot_slosh
 
             plot_container_tracking(run, stage / "container_tracking.png")
             plot_slosh(run, stage / "slosh_phi.png")
             plot_acceleration(run, stage / "acceleration.png")
         return summary(run, wall_time)
 
-
-OUTPUTS = ArmOutputs()

@@ -1,5 +1,5 @@
-"""The 4-UPU's rig: the pouring mechanism carrying the ladle, the ladle's liquid riding on its PyBullet world,
-and the run's record (`UpuRun`). The shared pipeline (`bench.run.pipeline`) drives it; nothing is written here.
+"""The 4-UPU's rig: the pouring mechanism carrying the ladle, the ladle's liquid riding on its world, and the
+run's record (`UpuRun`). The shared pipeline (`bench.run.pipeline`) drives it; nothing is written here.
 The ladle has no level sensors in the paper, so the plant's mean surface tilt (least-squares plane) is compared
 with the planner's pendulum directly, and no sensor node is on its bus.
 """
@@ -8,53 +8,20 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from bench.estimates.ladle_slosh import LadleSlosh, ladle_slosh
-from bench.planning.upu_plan import UpuPlan, plan_upu
-from bench.plant.ladle_liquid import LadleLiquid, LadleLiquidRecord
+from bench.rigs.upu.ladle_liquid import LadleLiquid
+from bench.rigs.upu.ladle_slosh import ladle_slosh
+from bench.rigs.upu.plan import UpuPlan, plan_upu
+from bench.rigs.upu.run import UpuRun
 from bench.run.loop import CycleLog
 from drivers.base import Feedback
 from robots.upu.robot import UpuRobot
 from scenarios import Scenario
 
-
-@dataclass(frozen=True)
-class UpuRun:
-    scenario: Scenario
-    plan: UpuPlan
-    log: CycleLog
-    pose_actual: np.ndarray    # (M, 4) platform [ox, oy, oz, gamma] from PyBullet at the end of each cycle
-    off_axis: np.ndarray       # (M,) rad: platform rotation about any axis but y
-    loop_closure: np.ndarray   # (M, 2) worst loop mismatch: position m, rotation rad
-    ladle_frames: np.ndarray   # (M, 4, 4) the ladle link's world transform
-    joint_values: np.ndarray   # (M, J) every tree joint, for the recording
-    joint_names: tuple[str, ...]
-    setpoint_peaks: dict[str, np.ndarray]
-    liquid: LadleLiquidRecord
-    slosh: LadleSlosh
-    driver: str = "sim"
-
-    @property
-    def carried_frames(self) -> np.ndarray:
-        """(M, 4, 4) the carried frame (the ladle) from PyBullet per cycle, as every robot's record has it."""
-        return self.ladle_frames
-
-    @property
-    def pose_demand(self) -> np.ndarray:
-        """(M, 4): the pose whose IK each cycle's setpoint is (the planned pose at the cycle's end)."""
-        return self.plan.pose[1:len(self.log.t) + 1]
-
-    @property
-    def position_error(self) -> np.ndarray:
-        return np.linalg.norm(self.pose_actual[:, :3] - self.pose_demand[:, :3], axis=1)
-
-    @property
-    def tilt_error(self) -> np.ndarray:
-        return np.abs(self.pose_actual[:, 3] - self.pose_demand[:, 3])
+SHIPPED_SCENARIO = "pouring"      # the scenario a log of this robot is reviewed against by default
 
 
 class UpuPlant:
@@ -80,7 +47,7 @@ class UpuPlant:
         values = world.joint_values()
         self.joints[k] = [values[j] for j in self.names]
 
-    def finish(self, log: CycleLog, urdf_text: str, peaks: dict[str, np.ndarray], driver: str,
+    def finish(self, log: CycleLog, urdf_text: str, peaks: dict[str, np.ndarray], levels_over_bus: bool,
                levels: np.ndarray | None) -> UpuRun:
         """On the plan's clock: a CAN bring-up's SYNC cycles before the first setpoint are taken out."""
         sc, plan = self.scenario, self.plan
@@ -97,7 +64,7 @@ class UpuPlant:
         return UpuRun(scenario=sc, plan=plan, log=log, pose_actual=self.pose[:m], off_axis=self.off[:m],
                       loop_closure=self.loop[:m], ladle_frames=self.frames[:m], joint_values=self.joints[:m],
                       joint_names=self.names, setpoint_peaks=peaks, liquid=rec,
-                      slosh=ladle_slosh(sc, plan.trajectory, rec), driver=driver)
+                      slosh=ladle_slosh(sc, plan.trajectory, rec))
 
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
         """The plant's own view (the ladle's surface tilt against the world horizontal) on the plant's clock."""
@@ -122,6 +89,8 @@ class UpuPlant:
 
 class UpuRig:
     has_level_sensors = False
+    slosh_limits_section = "ladle"      # where a scenario states phi_max / phi_res for this rig
+    sensor_spacing = None
 
     def __init__(self, sc: Scenario) -> None:
         self.scenario = sc
@@ -130,16 +99,33 @@ class UpuRig:
     def plan(self) -> UpuPlan:
         return plan_upu(self.scenario, self.robot)
 
+    timed_as_curve = True      # the GA-IPSO path is timed as a whole
+
+    def curve_case(self):
+        """(CurveCase, geometry) of the pouring task: the ladle's tilt centre along the planned path."""
+        from bench.planning.scenario_path import planned_path, tilted_geometry
+        from bench.rigs.upu.ladle_slosh import ladle_mode_params
+        from planner.curves.geometry import AxisMap
+        from planner.min_time.segment import Limits
+        from planner.studies.path_timing import CurveCase
+
+        sc, lm = self.scenario, self.scenario.ladle
+        geom = tilted_geometry(planned_path(sc), lm.tilt_degree)
+        lim = Limits(lm.a_max, lm.j_max, lm.phi_max, lm.phi_res)
+        return CurveCase(sc.name, ladle_mode_params(lm.inner_radius_equivalent, lm.fill_depth), geom, lim,
+                         AxisMap.of_robot(self.robot, geom), lm.peak_path_acceleration,
+                         "[ladle] peak_path_acceleration, a bench choice"), geom
+
     def spill_model(self):
         """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a motion needs."""
         from bench.plant.liquid import MultiModeSlosh
-        from bench.plant.spill_margin import Vessel
+        from bench.rigs.upu.ladle_liquid import ladle_vessel
         from robots.upu.ladle import LADLE
 
         sc, lm = self.scenario, self.scenario.ladle
         plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
                                density=lm.density, damping=sc.liquid.damping)
-        return Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant, LADLE.cavity_bottom
+        return ladle_vessel(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant, LADLE.cavity_bottom
 
     def check_spill(self, plan: UpuPlan):
         """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit) if it would spill."""
@@ -158,6 +144,6 @@ def rig(sc: Scenario) -> UpuRig:
 
 def outputs():
     """The rig's `RunOutputs` (imported on use: the recording and the plots need rerun and matplotlib)."""
-    from bench.record.upu_outputs import OUTPUTS
+    from bench.rigs.upu.outputs import OUTPUTS
 
     return OUTPUTS

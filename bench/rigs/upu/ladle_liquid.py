@@ -14,11 +14,17 @@ from bench.plant.liquid.multimode import MultiModeSlosh
 from bench.plant.liquid_rig import SURFACE_RATE, plane_fit_nodes, surface_grid, surface_snapshots
 from bench.plant.spill_margin import Vessel, vessel_margin
 from robots.physics.stepping import GRAVITY
-from robots.upu.ladle import LADLE
+from robots.upu.ladle import LADLE, Ladle
 from robots.upu.world import LADLE_LINK, UpuWorld
 from scenarios import Scenario
 
 G_RTOL = 1e-3         # re-discretise the plant when g_eff moves by 0.1 % (as bench/plant/liquid_rig.py)
+
+
+def ladle_vessel(ladle: Ladle, plant_radius: float, fill_depth: float | None = None) -> Vessel:
+    """The ladle's rim (cavity height) over the plant's equivalent cylinder; the wall leans as the frustum."""
+    return Vessel.of_frustum(ladle.top_diameter, ladle.bottom_diameter, ladle.height, plant_radius,
+                             ladle.fill_depth if fill_depth is None else fill_depth)
 
 
 class OffsetLinkMotion(ContainerMotion):
@@ -67,7 +73,7 @@ class LadleLiquid:
         f0 = rot.T @ np.array([0.0, 0.0, GRAVITY])
         self.plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
                                     density=lm.density, g_ref=float(f0[2]), g_rtol=G_RTOL, damping=sc.liquid.damping)
-        self.vessel = Vessel.of_ladle(LADLE, lm.inner_radius_equivalent, lm.fill_depth)
+        self.vessel = ladle_vessel(LADLE, lm.inner_radius_equivalent, lm.fill_depth)
         self._wall_az, self._wall_pts = self.vessel.wall_points()
         eq = -np.outer(f0[:2], self.plant.modes.c) / f0[2]   # static tilted plane: A = -c f / g_eff per family
         self.plant.set_modal_state(eq, np.zeros_like(eq))

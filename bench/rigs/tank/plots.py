@@ -1,4 +1,4 @@
-"""PNG plots of an arm run (matplotlib, Agg: headless)."""
+"""PNG plots of a run carrying the water tank (matplotlib, Agg: headless)."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from bench.record.plot_common import legend_below, plot_planned_vs_actual_acceleration  # noqa: E402
-from bench.rigs.arm import ArmRun  # noqa: E402
+from bench.rigs.tank.run import TankRun  # noqa: E402
 
 
-def plot_container_tracking(run: ArmRun, path: Path) -> None:
+def plot_container_tracking(run: TankRun, path: Path) -> None:
     """Planned vs actual container path in the XZ plane, and the tracking error over time."""
     traj = run.plan.trajectory
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -36,7 +36,7 @@ def plot_container_tracking(run: ArmRun, path: Path) -> None:
     plt.close(fig)
 
 
-def plot_slosh(run: ArmRun, path: Path) -> None:
+def plot_slosh(run: TankRun, path: Path) -> None:
     """Like the paper's Fig. 16: slosh angle over time, the planner's pendulum against the "measurement"."""
     s = run.slosh
     fig, ax = plt.subplots(figsize=(10, 4.2))
@@ -56,7 +56,7 @@ def plot_slosh(run: ArmRun, path: Path) -> None:
     plt.close(fig)
 
 
-def plot_acceleration(run: ArmRun, path: Path) -> None:
+def plot_acceleration(run: TankRun, path: Path) -> None:
     """Like the paper's Fig. 13: the container's acceleration along the path, planned and actual (PyBullet)."""
     plot_planned_vs_actual_acceleration(run.plan.trajectory, run.liquid,
                                         f"{run.scenario.name}: container acceleration (cf. the paper's Fig. 13)",

@@ -13,7 +13,7 @@ import rerun.blueprint as rrb
 from bench.record.recorder import RerunRecorder
 from bench.record.surface import log_surface_mesh
 from bench.record.views import scene_view, series_view
-from bench.rigs.upu import UpuRun
+from bench.rigs.upu.run import UpuRun
 from robots.upu.geometry import ACTUATORS
 from robots.upu.urdf import URDF_PATH
 

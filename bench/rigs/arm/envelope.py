@@ -7,8 +7,8 @@ import numpy as np
 
 from planner.studies.envelope import Envelope, envelope, joint_gains, path_points
 from robots.arm.axes import ARM_MAX_ACCELERATION
-from robots.tank.container import ContainerGeometry
 from robots.arm.kinematics import ArmKinematics
+from robots.tank.container import ContainerGeometry
 
 
 def scenario_envelope(sc, qdd_max: float | None = None) -> Envelope:

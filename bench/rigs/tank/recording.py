@@ -1,8 +1,10 @@
-"""The rerun recording of an arm run: the arm from its URDF animated per joint, the planned and the actual
-container path, and the time series a reviewer reads (tracking and following errors, planned acceleration)."""
+"""The rerun recording of a run carrying the water tank: the robot from its URDF animated per joint, the planned
+and the actual container path, the liquid surface, and the time series a reviewer reads (tracking and following
+errors, planned acceleration, slosh, levels, spill margin)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -11,25 +13,37 @@ import rerun.blueprint as rrb
 from bench.record.recorder import RerunRecorder
 from bench.record.surface import log_surface_mesh
 from bench.record.views import scene_view, series_view
-from bench.rigs.arm import ArmRun
-from robots.arm.ur5e import UR5E
-
-ARM_PREFIX = "arm"
-WORLD_FRAME = "base_link"   # the arm's base link is the world frame of the bench
+from bench.rigs.tank.run import TankRun
 
 
-VIEW_NAMES = ("3D scene", "slosh angle [rad]", "container acceleration [m/s^2]", "sensor levels [mm]",
-              "following errors [deg]", "container tracking error [mm]", "spill margin [mm]")
+@dataclass(frozen=True)
+class Camera:
+    """Where the 3D view looks from: `eye` (m) from the middle of the planned path (plus `lift` up)."""
+
+    eye: tuple[float, float, float]
+    lift: float = 0.05
 
 
-def default_blueprint(run: ArmRun) -> rrb.Blueprint:
-    """3D scene beside the plots; the camera looks at the middle of the path from the front, above. Each panel
-    holds one unit, its y range leaves room for the legend above the data."""
+def following_scale(robot) -> tuple[float, str]:
+    """How the following errors are shown: deg for revolute axes, mm for linear ones (one unit per robot)."""
+    return (180.0 / np.pi, "deg") if robot.axes[0].unit == "rad" else (1e3, "mm")
+
+
+def view_names(robot) -> tuple[str, ...]:
+    return ("3D scene", "slosh angle [rad]", "container acceleration [m/s^2]", "sensor levels [mm]",
+            f"following errors [{following_scale(robot)[1]}]", "container tracking error [mm]", "spill margin [mm]")
+
+
+def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
+    """3D scene beside the plots; the camera looks at the middle of the path from the robot's view point. Each
+    panel holds one unit, its y range leaves room for the legend above the data."""
     path = run.plan.trajectory.position
-    target = 0.5 * (path[0] + path[-1]) + np.array([0.0, 0.0, 0.05])
-    eye = rrb.EyeControls3D(position=target + np.array([0.55, -0.75, 0.35]), look_target=target,
+    target = 0.5 * (path[0] + path[-1]) + np.array([0.0, 0.0, camera.lift])
+    eye = rrb.EyeControls3D(position=target + np.array(camera.eye), look_target=target,
                             eye_up=[0.0, 0.0, 1.0])
     traj, liq = run.plan.trajectory, run.liquid
+    names = view_names(run.robot)
+    scale = following_scale(run.robot)[0]
     return rrb.Blueprint(
         rrb.Horizontal(
             scene_view(eye, spacing=0.1),
@@ -38,8 +52,8 @@ def default_blueprint(run: ArmRun) -> rrb.Blueprint:
                 series_view("container acceleration [m/s^2]", "/plots/acceleration",
                             [traj.acceleration[:, [0, 2]], liq.accel_world[:, [0, 2]]]),
                 series_view("sensor levels [mm]", "/plots/levels", [liq.levels * 1e3]),
-                series_view("following errors [deg]", "/plots/following_error",
-                            [np.degrees(run.log.following_error)], floor_span=1e-6),
+                series_view(names[4], "/plots/following_error", [scale * run.log.following_error],
+                            floor_span=1e-6),
                 series_view("container tracking error [mm]", "/plots/tracking_error", [run.container_error * 1e3],
                             floor_span=1e-6),
                 series_view("spill margin [mm]", "/plots/spill", [liq.spill_margin * 1e3]),
@@ -50,7 +64,7 @@ def default_blueprint(run: ArmRun) -> rrb.Blueprint:
     )
 
 
-def log_surface(rec: RerunRecorder, run: ArmRun) -> None:
+def log_surface(rec: RerunRecorder, run: TankRun) -> None:
     """The free surface as a mesh on the container's actual pose, coloured by height (full scale +-10 mm)."""
     liq = run.liquid
     idx = np.clip(np.searchsorted(run.log.t, liq.surface_t), 0, len(run.log.t) - 1)
@@ -58,7 +72,7 @@ def log_surface(rec: RerunRecorder, run: ArmRun) -> None:
                      run.plan.container.fill_depth, run.container_actual[idx], full_scale=0.01)
 
 
-def log_lip(rec: RerunRecorder, run: ArmRun, idx_of) -> None:
+def log_lip(rec: RerunRecorder, run: TankRun, idx_of) -> None:
     """The rim point nearest the surface at each sensor sample (where a spill would start), in the world."""
     from bench.plant.spill_margin import Vessel
 
@@ -70,15 +84,17 @@ def log_lip(rec: RerunRecorder, run: ArmRun, idx_of) -> None:
     rec.log_points_over_time("world/lowest_rim_point", liq.t, world, color=(255, 200, 0), radius=0.006)
 
 
-def record_arm_run(run: ArmRun, rrd_path: Path, urdf_path: Path) -> Path:
+def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camera) -> Path:
+    robot = run.robot
     rec = RerunRecorder(rrd_path, application_id="pourbench")
-    rec.log_blueprint(default_blueprint(run))
-    rec.log_urdf(urdf_path, ARM_PREFIX)
+    rec.log_blueprint(default_blueprint(run, camera))
+    rec.log_urdf(urdf_path, robot.name)
     t = run.log.t
-    rec.log_joint_columns(ARM_PREFIX, t, UR5E.joint_names, run.log.position)
+    names, joints = robot.urdf_joints(run.log.position)
+    rec.log_joint_columns(robot.name, t, names, joints)
     traj = run.plan.trajectory
     for entity in ("world/planned_path", "world/container_actual", "world/liquid_surface", "world/lowest_rim_point"):
-        rec.place_in_frame(entity, WORLD_FRAME)
+        rec.place_in_frame(entity, robot.root_frame)   # the robot's base link is the world frame
     rec.log_static_path("world/planned_path", traj.position, color=(200, 200, 200), radius=0.002)
     rec.log_points_over_time("world/container_actual", t, run.container_actual[:, :3, 3], color=(30, 120, 230),
                              radius=0.008)
@@ -103,8 +119,9 @@ def record_arm_run(run: ArmRun, rrd_path: Path, urdf_path: Path) -> Path:
     rec.log_scalars("plots/spill/margin", liq.t, liq.spill_margin * 1e3,
                     name="lowest freeboard along the wall (plant) [mm]")
     log_lip(rec, run, idx_of=lambda ts: np.clip(np.searchsorted(t, ts), 0, len(t) - 1))
-    for k, name in enumerate(UR5E.joint_names):
-        rec.log_scalars(f"plots/following_error/{name}", t, np.degrees(run.log.following_error[:, k]),
-                        name=f"{name} [deg]")
+    scale, unit = following_scale(robot)
+    for k, axis in enumerate(robot.axes):
+        rec.log_scalars(f"plots/following_error/{axis.name}", t, scale * run.log.following_error[:, k],
+                        name=f"{axis.name} [{unit}]")
     rec.close()
     return rrd_path
