@@ -25,15 +25,15 @@ from hypothesis import HealthCheck, given, settings
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.test_fuzz_cli import check_fault_text, check_run_argv, faults, options, scenario_names  # noqa: E402
-from tests.test_fuzz_inputs import (  # noqa: E402
+from tests.bench.test_fuzz_cli import check_fault_text, check_run_argv, faults, options, scenario_names  # noqa: E402
+from tests.bench.test_fuzz_inputs import (  # noqa: E402
     check_dbc_text,
     check_eds_bus,
     check_eds_text,
     check_replay_dbc,
     text_mutations,
 )
-from tests.test_fuzz_replay import check_replay, mutations, recorded_log  # noqa: E402
+from tests.bench.test_fuzz_replay import check_replay, mutations, recorded_log  # noqa: E402
 
 
 def run_property(name: str, cases: int, body, **strategies) -> dict:

@@ -1,6 +1,6 @@
 """The golden file: every entry's computed value, unit, verdict and pin as last accepted.
 
-A fresh `bench replicate` is compared with it entry by entry (tests/test_replication_golden.py); an entry has
+A fresh `bench replicate` is compared with it entry by entry (tests/bench/test_replication_golden.py); an entry has
 moved when its value leaves the golden pin, or its unit, verdict, paper value, input flag or pin rule changed,
 or it appeared or vanished. Rewriting the file (`bench replicate --update`) is the deliberate act that accepts
 a move; its commit message says why.

@@ -2,7 +2,7 @@
 sample step (so the inputs' kinks fall on step boundaries and the method keeps its 4th order), or scipy's DOP853
 as the reference. RK4 is the default: the timing study integrates eq. 18 some seventy times, and DOP853 through a
 Python right-hand side cost 1.2 s per run (80 of the study's 95 s); RK4 on precomputed stage inputs agrees with it
-to ~1e-10 rad at a tenth of the time (tests/test_slosh_model.py).
+to ~1e-10 rad at a tenth of the time (tests/planner/test_slosh_model.py).
 
 consistent (from the pendulum in an accelerating, turning frame, z up):
   l phi'' = -l 2 zeta w (phi' - eta') - (g + a_pz) sin phi - a_px cos phi

@@ -11,7 +11,7 @@ link frames as body frames and link names as body names, and a URDF extension el
 With MuJoCo: compile the URDF with `<compiler fusestatic="false"/>` (else the fixed platform body is merged
 into leg1_l5) and `<include file="upu_ladle_loops.xml"/>` in the resulting MJCF.
 
-The PyBullet model loads its constraints from this file (`read_loops`); tests/test_upu_loops.py checks that the
+The PyBullet model loads its constraints from this file (`read_loops`); tests/robots/test_upu_loops.py checks that the
 shipped file is `loops_text()`.
 """
 

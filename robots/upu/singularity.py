@@ -1,7 +1,7 @@
 """Signed singularity function and normalised margin of the 4-UPU, for the planner (oy = 0, SI, broadcasting).
 
 Both kinds reduce to a sine of one angle in the XZ plane (derived in robots/upu/screws.py, checked in
-tests/test_upu_singularity.py against the Jacobian determinant and the constraint-wrench rank):
+tests/robots/test_upu_singularity.py against the Jacobian determinant and the constraint-wrench rank):
 
 - actuation: det(d actuators / d pose) = -2 (M - m) f G / (d1 d2 d3), G = ox sin(gamma) + oz cos(gamma), so
   s_act = -G / |(ox, oz)|, the cosine of the angle between the XZ direction of legs 1-2 and the platform normal

@@ -66,7 +66,7 @@ def _load(path: Path):
 
     text = read_text(path, "DBC", DbcLayoutError)
     # cantools builds a Python list as long as a signal's start bit before it checks the signal fits its frame: a
-    # start of 10**9 took minutes and gigabytes (found by tests/test_fuzz_inputs.py); refused here, by name
+    # start of 10**9 took minutes and gigabytes (found by tests/bench/test_fuzz_inputs.py); refused here, by name
     for m in _SG_BITS.finditer(text):
         name, start, length = m.group(1), int(m.group(2)), int(m.group(3))
         if start >= _MAX_BITS or length > _MAX_BITS:

@@ -17,7 +17,7 @@ from drivers.can.pdo.layout import BusLayout, layout_path
 from drivers.can.tools.dry_run import dry_run_report
 from drivers.can.tools.replay import replay_log
 from tests.bench_process import BenchProcess
-from tests.can.conftest import AXES
+from tests.drivers.can.conftest import AXES
 
 pytestmark = pytest.mark.vcan
 CYCLE = 0.05            # 20 Hz real time: the TCG guest runs Python ~50x slower than a host (see docs/can_bus.md)

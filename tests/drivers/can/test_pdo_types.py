@@ -16,7 +16,7 @@ from drivers.can import cia402 as c
 from drivers.can.devices.sensor import SENSOR_NODE_ID, sensor_object_dictionary
 from drivers.can.master.bringup import configure_pdos
 from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS
-from tests.can.master402 import PERIOD, SW, drive_and_master, statuswords, step, sync_index
+from tests.drivers.can.master402 import PERIOD, SW, drive_and_master, statuswords, step, sync_index
 
 
 def test_base_node_402_enables_a_drive_on_the_eds_defaults() -> None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.faults.harness import NODES, SENSOR, controlwords, run_with_fault
+from tests.drivers.can.faults.harness import NODES, SENSOR, controlwords, run_with_fault
 
 QUICK_STOP, DISABLE_VOLTAGE = 0x0002, 0x0000
 

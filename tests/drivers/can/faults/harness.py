@@ -12,8 +12,8 @@ from drivers.can.devices.injector import parse_fault
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import injected_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
-from tests.can.frames import texts
+from tests.drivers.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
+from tests.drivers.can.frames import texts
 
 NODES = (1, 2)
 SENSOR = 0x20

@@ -20,7 +20,7 @@ from drivers.can.files.eds import SHIPPED_EDS
 from drivers.can.master.survey import survey_channel
 from drivers.can.setup import open_local_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import Capture, fresh_channel
+from tests.drivers.can.conftest import Capture, fresh_channel
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 AXES = rig_for(scenarios.load("water_tank")).robot.axes

@@ -17,7 +17,7 @@ from drivers.can.files.eds import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, drives_command_in_thread, fresh_channel
+from tests.drivers.can.conftest import AXES, CYCLE, START, drives_command_in_thread, fresh_channel
 
 SHIPPED = SHIPPED_EDS.read_text()
 

@@ -17,7 +17,7 @@ from drivers.can.bus.channel import open_bus
 from drivers.can.devices.rack import run_drive_rack
 from drivers.can.files.eds import load_eds
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import Capture, Levels, fresh_channel
+from tests.drivers.can.conftest import Capture, Levels, fresh_channel
 
 PERIOD = 0.010          # s: SYNC period, and the drive's interpolation period 0x60C2 = 10 * 10^-3 s
 SW = {s: c.encode_statusword(s) for s in DriveState}

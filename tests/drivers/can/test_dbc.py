@@ -10,8 +10,8 @@ from drivers.can.files.dbc_export import dbc_text
 from drivers.can.pdo.layout import dbc_path
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
-from tests.can.dbc_grammar import DbcError, parse_dbc
+from tests.drivers.can.conftest import AXES, CYCLE, START, Capture, Levels, fresh_channel
+from tests.drivers.can.dbc_grammar import DbcError, parse_dbc
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ import pytest
 from drivers.can.master.cpu_pin import CpuPin
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES
+from tests.drivers.can.conftest import AXES
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
                                 reason="needs Linux affinity and two CPUs")

@@ -8,7 +8,7 @@ import pytest
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import CYCLE, START, axes_with_window, fresh_channel, heartbeat_ms
+from tests.drivers.can.conftest import CYCLE, START, axes_with_window, fresh_channel, heartbeat_ms
 from tests.drivers.contract import DriverContract
 
 

@@ -1,14 +1,14 @@
 """Faults injected on a real SocketCAN vcan0 (the qemu guest): the same injector `bench run --inject` puts
 between master and drives, the same detection and reaction as over python-can's virtual bus. (`bench run
---inject` end to end is tests/faults/test_inject_cli.py, on the host: a water_tank run takes ~3 min in TCG.)"""
+--inject` end to end is tests/drivers/can/faults/test_inject_cli.py, on the host: a water_tank run takes ~3 min in TCG.)"""
 
 from __future__ import annotations
 
 import pytest
 
-from tests.can.conftest import heartbeat_ms
-from tests.faults.harness import run_with_fault
-from tests.faults.test_bus_faults import _assert_stopped
+from tests.drivers.can.conftest import heartbeat_ms
+from tests.drivers.can.faults.harness import run_with_fault
+from tests.drivers.can.faults.test_bus_faults import _assert_stopped
 
 pytestmark = pytest.mark.vcan
 

@@ -17,7 +17,7 @@ from drivers.can.pdo.layout import BusLayout, layout_path
 from drivers.can.setup import local_can_pair
 from drivers.can.tools.dry_run import dry_run_report, late_rpdo_syncs
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, START, fresh_channel, miss_next_sync
+from tests.drivers.can.conftest import AXES, START, fresh_channel, miss_next_sync
 
 # a cycle long enough that the simulated drives, Python threads of this (test) process beside the python-can
 # timer's, answer within it on a loaded host: a TPDO after the next SYNC is a bus fault here, as on a real bus

@@ -8,7 +8,7 @@ import pytest
 from bench.cli import main
 from bench.cli.cmd_drives import parse_nodes
 from drivers.can.master.driver import CanDriver
-from tests.can.conftest import AXES, CYCLE, drives_command_in_thread, fresh_channel
+from tests.drivers.can.conftest import AXES, CYCLE, drives_command_in_thread, fresh_channel
 
 
 def test_parse_nodes() -> None:

@@ -20,7 +20,7 @@ from drivers.can.pdo.layout import BusLayout, layout_path
 from drivers.can.setup import local_can_pair
 from drivers.can.tools.dry_run import dry_run_report, late_rpdo_syncs
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, START, miss_next_sync
+from tests.drivers.can.conftest import AXES, START, miss_next_sync
 
 pytestmark = pytest.mark.vcan
 CYCLE = 0.1             # 10 Hz: the TCG guest runs Python ~50x slower; the simulated drives must answer in a cycle

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from bench.cli import main
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
 
 CASES = 40        # the benchmark (benchmarks/fuzz.py) runs many more
 _cases = itertools.count()

@@ -22,8 +22,8 @@ from drivers.sim.servo_plant import ServoPlant
 from robots.errors import SingularPoseError
 from robots.upu.kinematics import inverse_kinematics
 from robots.upu.robot import SingularBandGuard, UpuRobot, check_singular_band
-from tests.can.conftest import AXES, CYCLE, START, Capture, fresh_channel
-from tests.can.frames import texts
+from tests.drivers.can.conftest import AXES, CYCLE, START, Capture, fresh_channel
+from tests.drivers.can.frames import texts
 
 # two 4-UPU poses 2 mm apart at 40 deg tilt: margin 0.1003 just outside the 0.1 band, 0.0970 inside it
 OUTSIDE = np.array([0.3, 0.0, -0.308, math.radians(40.0)])

@@ -24,7 +24,7 @@ from planner.slosh.excitation import Excitation
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.nonlinear import simulate_nonlinear
 from planner.slosh.params import paper_params
-from tests.test_path_timing import arc_path
+from tests.planner.test_path_timing import arc_path
 
 LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)
 

@@ -16,7 +16,7 @@ from drivers.base import DriveState
 from drivers.can import cia402 as c
 from drivers.can.master.bringup import configure_pdos
 from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS
-from tests.can.master402 import PERIOD, drive_and_master, statuswords, step
+from tests.drivers.can.master402 import PERIOD, drive_and_master, statuswords, step
 
 CPU = c.counts_per_unit("rad", 2**20, 1, 1, 1, 10000, 1)     # the shipped EDS's scaling, counts/rad
 V0 = 0.5                                                     # rad/s when the fault comes

@@ -131,7 +131,7 @@ def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path) -> 
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "bench", "campaign", str(c), "--out", str(out),
                              "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=Path(__file__).resolve().parents[1], env=os.environ | {"PYTHONUNBUFFERED": "1"})
+                            cwd=Path(__file__).resolve().parents[2], env=os.environ | {"PYTHONUNBUFFERED": "1"})
     rows = out / "small" / "rows.jsonl"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not (rows.is_file() and rows.read_text().count("\n") >= 2):

@@ -13,7 +13,7 @@ from drivers.can.setup import local_can_pair
 from drivers.can.tools.dry_run import dry_run_report
 from drivers.can.tools.replay import ReplayError, replay_log
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, Levels, fresh_channel
+from tests.drivers.can.conftest import AXES, CYCLE, START, Levels, fresh_channel
 
 DELTA = np.array([0.3, 0.1])
 N = 250                                        # 1 s quintic move at 4 ms

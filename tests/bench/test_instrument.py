@@ -14,7 +14,7 @@ import pytest
 
 from bench.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _summary(out: Path, name: str = "water_tank") -> dict:

@@ -13,8 +13,8 @@ import pytest
 from drivers.can.pdo.layout import TPDO_LEVELS, TPDO_MOTION, TPDO_STATUS
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can import frames as F
-from tests.can.conftest import CYCLE, START, Levels, axes_with_window, heartbeat_ms
+from tests.drivers.can import frames as F
+from tests.drivers.can.conftest import CYCLE, START, Levels, axes_with_window, heartbeat_ms
 
 
 def _pair(channel: str, window: float = 0.5, levels: Levels | None = None):

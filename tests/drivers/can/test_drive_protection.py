@@ -16,7 +16,7 @@ from drivers.can.devices.sensor import SensorError, encode_level
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
+from tests.drivers.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
 
 
 def _pair(**kw):
