@@ -174,7 +174,7 @@ def run_module_count(scenario: str = "water_tank") -> tuple[int, int]:
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         proc = subprocess.run(
             [sys.executable, "-X", "importtime", "-m", "bench", "run", scenario, "--no-plots",
-             "--runs", tmp],
+             "--out", tmp, "--quiet"],
             capture_output=True, text=True, cwd=ROOT, env=env, check=False)
     if proc.returncode != 0:
         raise SystemExit(f"bench run {scenario} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")

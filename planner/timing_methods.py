@@ -7,7 +7,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from planner.profiles.quintic import QuinticRestToRest
 from planner.slosh.params import SloshParams, container_params, paper_params
 from planner.trajectory import Trajectory, polyline_trajectory
 
@@ -29,6 +28,8 @@ def _polyline(sc, profiles) -> Trajectory:
 
 
 def quintic(sc) -> Trajectory:
+    from planner.profiles.quintic import QuinticRestToRest
+
     return _polyline(sc, [QuinticRestToRest.from_peak_acceleration(length, acc) for length, acc
                           in zip(sc.path.segment_lengths, sc.timing.segment_peak_acceleration, strict=True)])
 

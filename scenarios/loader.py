@@ -42,19 +42,20 @@ def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> S
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{file}: not valid TOML: {exc}") from None
-    from scenarios.overrides import apply_overrides
+    if overrides:
+        from scenarios.overrides import apply_overrides
 
-    data = apply_overrides(data, overrides)
+        data = apply_overrides(data, overrides)
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise ScenarioError(f"{file}: [{unknown[0]}]: unknown section; allowed sections are "
                             f"{', '.join(SECTIONS)}")
     built = {}
-    for table, (cls, required) in SECTIONS.items():
+    for table in SECTIONS:
         if table in data:
-            built[table] = build_section(cls, data[table], Where(file, table))
-        elif required or table in ("bench", "liquid", "sensors", "accept"):
-            built[table] = build_section(cls, {}, Where(file, table))
+            built[table] = build_section(SECTIONS[table][0], data[table], Where(file, table))
+        elif SECTIONS.required(table) or table in ("bench", "liquid", "sensors", "accept"):
+            built[table] = build_section(SECTIONS[table][0], {}, Where(file, table))
     meta = built.pop("scenario")
     digest = hashlib.sha256("\n".join([text, *overrides]).encode()).hexdigest()
     sc = Scenario(meta=meta, file=file, sha256=digest, overrides=tuple(overrides), **built)

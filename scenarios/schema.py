@@ -2,34 +2,59 @@
 
 from __future__ import annotations
 
+import importlib
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from scenarios.sections.accept import Accept
-from scenarios.sections.arm import Arm
-from scenarios.sections.clock import Clock
-from scenarios.sections.container import Container
-from scenarios.sections.ladle_motion import LadleMotion
-from scenarios.sections.liquid import Liquid, Sensors
-from scenarios.sections.meta import Meta
-from scenarios.sections.path_plan import PathPlan
-from scenarios.sections.segments import SegmentPath
-from scenarios.sections.timing import Timing
+if TYPE_CHECKING:
+    from scenarios.sections.accept import Accept
+    from scenarios.sections.arm import Arm
+    from scenarios.sections.clock import Clock
+    from scenarios.sections.container import Container
+    from scenarios.sections.ladle_motion import LadleMotion
+    from scenarios.sections.liquid import Liquid, Sensors
+    from scenarios.sections.meta import Meta
+    from scenarios.sections.path_plan import PathPlan
+    from scenarios.sections.segments import SegmentPath
+    from scenarios.sections.timing import Timing
 
-# TOML table name -> (section class, required). A new section is one class file plus one line here
+# TOML table name -> (module, section class, required). A new section is one class file plus one line here
 # and one attribute on Scenario.
-SECTIONS: dict[str, tuple[type, bool]] = {
-    "scenario": (Meta, True),
-    "bench": (Clock, False),
-    "container": (Container, False),
-    "path": (SegmentPath, False),
-    "timing": (Timing, False),
-    "arm": (Arm, False),
-    "path_plan": (PathPlan, False),
-    "liquid": (Liquid, False),
-    "sensors": (Sensors, False),
-    "ladle": (LadleMotion, False),
-    "accept": (Accept, False),
+_TABLES: dict[str, tuple[str, str, bool]] = {
+    "scenario": ("scenarios.sections.meta", "Meta", True),
+    "bench": ("scenarios.sections.clock", "Clock", False),
+    "container": ("scenarios.sections.container", "Container", False),
+    "path": ("scenarios.sections.segments", "SegmentPath", False),
+    "timing": ("scenarios.sections.timing", "Timing", False),
+    "arm": ("scenarios.sections.arm", "Arm", False),
+    "path_plan": ("scenarios.sections.path_plan", "PathPlan", False),
+    "liquid": ("scenarios.sections.liquid", "Liquid", False),
+    "sensors": ("scenarios.sections.liquid", "Sensors", False),
+    "ladle": ("scenarios.sections.ladle_motion", "LadleMotion", False),
+    "accept": ("scenarios.sections.accept", "Accept", False),
 }
+
+
+class _Sections(Mapping[str, tuple[type, bool]]):
+    """Table -> (section class, required), each class imported when first asked for: a run reads only the
+    sections its file has (and those built with defaults)."""
+
+    def __getitem__(self, table: str) -> tuple[type, bool]:
+        module, cls, required = _TABLES[table]
+        return getattr(importlib.import_module(module), cls), required
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(_TABLES)
+
+    def __len__(self) -> int:
+        return len(_TABLES)
+
+    def required(self, table: str) -> bool:
+        return _TABLES[table][2]
+
+
+SECTIONS = _Sections()
 
 
 @dataclass(frozen=True)

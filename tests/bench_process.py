@@ -16,7 +16,8 @@ import sys
 import time
 from pathlib import Path
 
-PRELOAD = ["bench.cli", "bench.cli.cmd_drives", "bench.cli.cmd_run", "bench.rigs.tank.rig", "bench.rigs.upu.rig", "rerun"]
+PRELOAD = ["bench.cli", "bench.cli.cmd_drives", "bench.cli.cmd_run", "bench.rigs.arm.rig", "bench.rigs.upu.rig",
+           "rerun"]
 _ctx = multiprocessing.get_context("forkserver")
 _ctx.set_forkserver_preload(PRELOAD)
 

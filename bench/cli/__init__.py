@@ -1,4 +1,4 @@
-"""`bench` command line: one module per subcommand, each with `NAME`, `HELP`, `add_arguments`, `run`."""
+"""`bench` command line: one module per subcommand, each with `add_arguments` and `run`, named in SUBCOMMANDS."""
 
 from __future__ import annotations
 
@@ -6,42 +6,66 @@ import argparse
 import importlib
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
-# One line per subcommand; the module does the rest.
-SUBCOMMANDS = [
-    "bench.cli.cmd_run",
-    "bench.cli.cmd_plan",
-    "bench.cli.cmd_singular",
-    "bench.cli.cmd_drives",
-    "bench.cli.cmd_replay",
-    "bench.cli.cmd_review",
-    "bench.cli.cmd_campaign",
-    "bench.cli.cmd_report",
-    "bench.cli.cmd_replicate",
-    "bench.cli.cmd_view",
-    "bench.cli.cmd_scenario",
-    "bench.cli.cmd_runs",
-    "bench.cli.cmd_clean",
-]
+#: name -> (module, one-line help). A subcommand is one module with `add_arguments` and `run`, plus one line here;
+#: only the dispatched one is imported (the help lines are here, so `bench --help` imports none).
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("bench.cli.cmd_run",
+        "run a scenario headless into runs/<scenario>/<run id>/ and judge its [accept] gates"),
+    "plan": ("bench.cli.cmd_plan",
+        "run the path planner (GA-IPSO) or the timing planner on a scenario and write its plots"),
+    "singular": ("bench.cli.cmd_singular",
+        "write singular-region maps of the 4-UPU mechanism (like the paper's Fig. 3 and 4) under runs/singular/"),
+    "drives": ("bench.cli.cmd_drives",
+        "run simulated CiA 402 drives (and the plant behind them) on a CAN channel"),
+    "replay": ("bench.cli.cmd_replay",
+        "replay a recorded CAN setpoint stream in the simulator and report the difference"),
+    "review": ("bench.cli.cmd_review",
+        "review a CAN log (candump .log, .asc, .blf, .trc) in rerun, beside its scenario's plan and simulated run"),
+    "campaign": ("bench.cli.cmd_campaign",
+        "run a campaign of scenario variations (axes, drivers, faults) on Dask workers into one table"),
+    "report": ("bench.cli.cmd_report",
+        "print the summary table of one run, or compare several runs"),
+    "replicate": ("bench.cli.cmd_replicate",
+        "recompute every number the paper prints that this project can check; write runs/replication/"),
+    "view": ("bench.cli.cmd_view",
+        "render a run's recording in the headless rerun viewer into RUN_DIR/views/*.png and check what it shows"),
+    "scenario": ("bench.cli.cmd_scenario",
+        "print a scenario resolved with every default (show), or the schema of every key (keys)"),
+    "runs": ("bench.cli.cmd_runs",
+        "list the run folders under runs/ (scenario, run id, driver, verdict, simulated time)"),
+    "clean": ("bench.cli.cmd_clean",
+        "remove all but the newest N runs of each scenario under runs/"),
+}
 
 
 class CliError(Exception):
     """A user-facing failure: printed as one line, exit code 2."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: Iterable[str] | None = None) -> argparse.ArgumentParser:
+    """The parser with the arguments of `commands` (None: every subcommand's), importing only their modules."""
+    wanted = set(SUBCOMMANDS) if commands is None else set(commands)
     parser = argparse.ArgumentParser(
         prog="bench",
-        description="HIL test bench for a foundry pouring robot (4-UPU ladle mechanism, 6-axis verification arm).",
+        description="HIL test bench for a foundry pouring robot (4-UPU ladle mechanism, 6-axis verification arm, "
+                    "linear stage).",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for modname in SUBCOMMANDS:
-        mod = importlib.import_module(modname)
-        p = sub.add_parser(mod.NAME, help=mod.HELP, description=mod.HELP)
-        mod.add_arguments(p)
-        p.set_defaults(_run=mod.run)
+    for name, (modname, text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=text, description=text)
+        if name in wanted:
+            mod = importlib.import_module(modname)
+            mod.add_arguments(p)
+            p.set_defaults(_run=mod.run)
     return parser
+
+
+def _command(argv: Sequence[str]) -> list[str]:
+    """The subcommand named on the command line (its first word that is not an option), if any."""
+    first = next((a for a in argv if not a.startswith("-")), None)
+    return [first] if first in SUBCOMMANDS else []
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -93,7 +117,8 @@ def _exit_130() -> None:
 def _dispatch(argv: Sequence[str] | None) -> int:
     from scenarios import ScenarioError  # the scenario layer's one named error
 
-    args = build_parser().parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(_command(words)).parse_args(words)
     try:
         return int(args._run(args))
     except (CliError, ScenarioError) as exc:

@@ -11,9 +11,6 @@ from pathlib import Path
 
 from bench.cli import CliError
 
-NAME = "campaign"
-HELP = "run a campaign of scenario variations (axes, drivers, faults) on Dask workers into one table"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("campaign", help="campaign TOML file (see campaigns/water_tank_fill.toml)")

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-NAME = "clean"
-HELP = "remove all but the newest N runs of each scenario under runs/"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--keep", type=int, required=True, help="runs to keep per scenario (>= 0)")

@@ -15,9 +15,6 @@ from pathlib import Path
 
 from bench.cli import CliError, scenario_args
 
-NAME = "drives"
-HELP = "run simulated CiA 402 drives (and the plant behind them) on a CAN channel"
-
 
 def _servo_plant(n_axes: int, physics_dt: float):
     from drivers.sim.servo_plant import ServoPlant

@@ -10,9 +10,6 @@ from pathlib import Path
 
 from bench.cli import CliError
 
-NAME = "plan"
-HELP = "run the path planner (GA-IPSO) or the timing planner on a scenario and write its plots"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("stage", choices=["path", "timing"], help="which planner stage")

@@ -9,9 +9,6 @@ from pathlib import Path
 from bench.cli import CliError
 from bench.cli.paths import bus_log_path
 
-NAME = "replay"
-HELP = "replay a recorded CAN setpoint stream in the simulator and report the difference"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("log", help="bus log (candump .log, .asc or .blf), or a CAN run's folder (its bus.log), "

@@ -15,9 +15,6 @@ from pathlib import Path
 from bench.replication import golden
 from bench.replication.registry import Entry, collect
 
-NAME = "replicate"
-HELP = "recompute every number the paper prints that this project can check; write runs/replication/"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="runs/replication", help="output folder")

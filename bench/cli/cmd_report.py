@@ -6,9 +6,6 @@ import argparse
 
 from bench.cli import CliError
 
-NAME = "report"
-HELP = "print the summary table of one run, or compare several runs"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dirs", nargs="*", help="run folders, files inside them, runs/<scenario> (its latest run) or "

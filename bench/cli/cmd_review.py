@@ -11,9 +11,6 @@ from pathlib import Path
 
 from bench.cli import CliError, scenario_args
 
-NAME = "review"
-HELP = "review a CAN log (candump .log, .asc, .blf, .trc) in rerun, beside its scenario's plan and simulated run"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("log", help="bus log, or a CAN run's folder (its bus.log), runs/<scenario> or latest")

@@ -20,9 +20,6 @@ from bench.cli import CliError, scenario_args
 from bench.cli.bus_args import add_bus_arguments
 from drivers.registry import BACKENDS
 
-NAME = "run"
-HELP = "run a scenario headless into runs/<scenario>/<run id>/ and judge its [accept] gates"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", nargs="?", default="water_tank",

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-NAME = "runs"
-HELP = "list the run folders under runs/ (scenario, run id, driver, verdict, simulated time)"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--root", default="runs", help="where the runs are (default runs/)")

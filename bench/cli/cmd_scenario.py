@@ -8,9 +8,6 @@ import dataclasses
 
 from bench.cli import scenario_args
 
-NAME = "scenario"
-HELP = "print a scenario resolved with every default (show), or the schema of every key (keys)"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("what", choices=["show", "keys"], help="show: one scenario resolved; keys: the schema")

@@ -5,9 +5,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-NAME = "singular"
-HELP = "write singular-region maps of the 4-UPU mechanism (like the paper's Fig. 3 and 4) under runs/singular/"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="runs/singular", help="output folder")

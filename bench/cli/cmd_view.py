@@ -6,9 +6,6 @@ import argparse
 
 from bench.cli import CliError
 
-NAME = "view"
-HELP = "render a run's recording in the headless rerun viewer into RUN_DIR/views/*.png and check what it shows"
-
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dir", nargs="?", default="latest",

@@ -12,9 +12,10 @@ import numpy as np
 
 from bench.estimates.formula38 import phi_formula38, phi_two_point
 from bench.record.recorder import RerunRecorder
+from bench.run.summary import MasterFigures
 
 
-def write_master_outputs(result, stage: Path, stamp: str) -> dict:
+def write_master_outputs(result, stage: Path, stamp: str) -> MasterFigures:
     """Recording, CSV of `result` (a remote `RunResult`) into `stage`; returns its summary keys."""
     sc, log, robot, plan = result.scenario, result.log, result.robot, result.plan
     urdf = robot.write_urdf(stage / f"{sc.name}.urdf")

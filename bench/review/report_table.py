@@ -6,8 +6,11 @@ import json
 from pathlib import Path
 from typing import Any
 
-# (label, summary key, scale, unit): the fixed rows, in reading order; a run without a key shows a dash. The slosh
-# rows come from each run's "slosh_rad" with the labels its summary gives them (model and equation named).
+from bench.run.summary import slosh_figure, spill_margins
+
+# (label, summary key, scale, unit): the fixed rows, in reading order; a run without a key shows a dash. The keys
+# are those of `bench.run.summary.Summary`. The slosh rows come from each run's "slosh_rad" with the labels its
+# summary gives them (model and equation named).
 HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
     ("robot", "robot", 1.0, ""),
     ("driver", "driver", 1.0, ""),
@@ -60,7 +63,7 @@ def _slosh_rows(summaries: list[tuple[str, dict[str, Any]]]) -> list[tuple[str, 
     for n in names:
         label = next((s.get("slosh_labels", {}).get(n) for _, s in summaries if s.get("slosh_labels", {}).get(n)), n)
         for what in ("peak", "residual"):
-            cells = [_cell(((s.get("slosh_rad") or {}).get(n) or {}).get(what), 1.0) for _, s in summaries]
+            cells = [_cell((slosh_figure(s, n) or {}).get(what), 1.0) for _, s in summaries]
             rows.append((f"{what} phi, {label} [rad]", cells))
     return rows
 
@@ -99,8 +102,7 @@ def render(summaries: list[tuple[str, dict[str, Any]]]) -> str:
         add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
     for label, cells in _slosh_rows(summaries):
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    add("min spill margin, plant at the wall", "mm",
-        [_cell((s.get("spill") or {}).get("min_margin_m"), 1e3) for _, s in summaries])
+    add("min spill margin, plant at the wall", "mm", [_cell(spill_margins(s)[0], 1e3) for _, s in summaries])
     for label, key, scale, unit in TAIL_ROWS:
         add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
     add("verdict ([accept] gates)", "", [_verdict(s) for _, s in summaries])

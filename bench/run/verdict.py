@@ -13,6 +13,14 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from bench.run.pipeline import RunResult
+from bench.run.summary import (
+    Summary,
+    bus_slosh,
+    carried_frame_error,
+    carried_frame_name,
+    slosh_figure,
+    spill_margins,
+)
 
 EXIT_PASS, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -61,15 +69,15 @@ def _eq18(result: RunResult) -> tuple[float, float]:
     return float(phi[moving].max()), float(phi[~moving].max()) if (~moving).any() else 0.0
 
 
-def _slosh(result: RunResult, summary: dict, estimate: str) -> tuple[tuple[float, float] | None, str, str]:
+def _slosh(result: RunResult, summary: Summary, estimate: str) -> tuple[tuple[float, float] | None, str, str]:
     if estimate == "pendulum_eq18":
         return _eq18(result), "pendulum eq. 18 (nonlinear, absolute angle), planned motion", ""
     series, label = SLOSH_SERIES[estimate]
-    slosh = summary.get("slosh_rad") or {}
-    if series in slosh:
-        return (slosh[series]["peak"], slosh[series]["residual"]), label, ""
-    if estimate in ("formula38", "two_point") and summary.get("slosh_from_bus_rad"):
-        bus = summary["slosh_from_bus_rad"]
+    figure = slosh_figure(summary, series)
+    if figure is not None:
+        return (figure["peak"], figure["residual"]), label, ""
+    bus = bus_slosh(summary)
+    if estimate in ("formula38", "two_point") and bus:
         key = "formula38_peak" if estimate == "formula38" else "two_point_peak"
         return (bus[key], bus.get(key.replace("peak", "residual"), np.nan)), label + " (from the bus)", ""
     why = "not measured in this run" + (" (remote drives: no plant here)" if result.record is None else
@@ -77,7 +85,7 @@ def _slosh(result: RunResult, summary: dict, estimate: str) -> tuple[tuple[float
     return None, label, why
 
 
-def verdict(result: RunResult, summary: dict) -> list[GateRow]:
+def verdict(result: RunResult, summary: Summary) -> list[GateRow]:
     acc = result.scenario.accept
     rows: list[GateRow] = []
     if acc is None:
@@ -92,8 +100,8 @@ def verdict(result: RunResult, summary: dict) -> list[GateRow]:
                 why = "the run ended before arrival" if k == 1 else "no samples while moving"
             rows.append(GateRow(gate, label, limit, got, "rad", got is not None and got <= limit, why))
     if acc.tracking_error is not None:
-        got = summary.get("peak_container_error_m", summary.get("peak_carried_frame_error_m"))
-        carried = summary.get("review", {}).get("carried_frame", "carried frame")
+        got = carried_frame_error(summary)
+        carried = carried_frame_name(summary)
         rows.append(GateRow("tracking_error", f"peak distance of the {carried} from the plan (PyBullet or FK of the "
                             "bus)", acc.tracking_error, got, "m", got is not None and got <= acc.tracking_error))
     if acc.following_error is not None:
@@ -102,11 +110,11 @@ def verdict(result: RunResult, summary: dict) -> list[GateRow]:
         rows.append(GateRow("following_error", "largest |demand - actual| / window 0x6065 over the axes",
                             acc.following_error, frac, "1", frac <= acc.following_error))
     if acc.spill_margin is not None:
-        spill = summary.get("spill") or {}
-        got, model = spill.get("min_margin_m"), "smallest freeboard along the wall (plant, all modes, actual tilt)"
-        if got is None and spill.get("planned_min_margin_m") is not None:   # remote drives: no plant here
-            got, model = spill["planned_min_margin_m"], ("smallest freeboard along the wall on the PLAN, in the "
-                                                         "plant's model (no plant in this process)")
+        got, planned = spill_margins(summary)
+        model = "smallest freeboard along the wall (plant, all modes, actual tilt)"
+        if got is None and planned is not None:   # remote drives: no plant here
+            got, model = planned, ("smallest freeboard along the wall on the PLAN, in the plant's model (no plant "
+                                   "in this process)")
         rows.append(GateRow("spill_margin", model, acc.spill_margin, got, "m",
                             got is not None and got >= acc.spill_margin, "" if got is not None else
                             "not measured in this run"))

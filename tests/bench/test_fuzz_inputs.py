@@ -25,8 +25,8 @@ from drivers.can.files.eds import SHIPPED_EDS, EdsError, load_eds
 from drivers.can.pdo.layout import BusLayout
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
 from tests.bench.test_fuzz_replay import mutate, recorded_log
+from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
 
 CASES = 40        # per property here (a few seconds); benchmarks/fuzz.py runs many more
 _cases = itertools.count()

@@ -9,7 +9,7 @@ import pytest
 
 import scenarios
 from bench.plant.liquid import DAMPING_LAWS, G0, MultiModeSlosh, empirical_damping
-from planner.slosh import cylinder_zeta
+from planner.slosh.params import cylinder_zeta
 from scenarios import ScenarioError
 from scenarios.loader import SHIPPED
 from scenarios.sections.liquid import Liquid

@@ -7,7 +7,7 @@ from planner.min_time.bound import segment_bound, slosh_lower_bound
 from planner.min_time.polyline import plan_min_time
 from planner.min_time.segment import Limits
 from planner.profiles.ruckig import ruckig_profile
-from planner.slosh import paper_params
+from planner.slosh.params import paper_params
 
 P = paper_params()
 LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)

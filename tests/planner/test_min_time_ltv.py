@@ -9,7 +9,9 @@ import pytest
 
 from planner.min_time.ltv import jerk_steps, simulate_ltv
 from planner.min_time.segment import segment_step
-from planner.slosh import Excitation, paper_params, simulate_linear
+from planner.slosh.excitation import Excitation
+from planner.slosh.linear import simulate_linear
+from planner.slosh.params import paper_params
 
 P = paper_params()
 

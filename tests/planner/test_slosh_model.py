@@ -8,18 +8,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from planner.slosh import (
-    Excitation,
-    SloshParams,
-    container_params,
-    cylinder_omega,
-    eq21_zeta,
-    paper_params,
-    residual_amplitude,
-    simulate_linear,
-    simulate_nonlinear,
-    state_space,
-)
+from planner.slosh.excitation import Excitation
+from planner.slosh.linear import simulate_linear, state_space
+from planner.slosh.metrics import residual_amplitude
+from planner.slosh.nonlinear import simulate_nonlinear
+from planner.slosh.params import SloshParams, container_params, cylinder_omega, eq21_zeta, paper_params
 
 
 def _excitation(amp: float = 0.3, n: int = 2001, dt: float = 1e-3) -> Excitation:

@@ -13,7 +13,7 @@ from planner.paper.search import search_segment
 from planner.profiles.jerk import PiecewiseJerkProfile
 from planner.profiles.ruckig import ruckig_limits_factory, ruckig_profile
 from planner.profiles.shapers import ShapedProfile, shaped_factory, shaper
-from planner.slosh import SloshParams, paper_params
+from planner.slosh.params import SloshParams, paper_params
 from planner.slosh.path import segment_response
 
 P = paper_params()

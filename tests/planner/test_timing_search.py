@@ -6,7 +6,7 @@ import pytest
 
 from planner.paper.profiles import piecewise_profile
 from planner.paper.search import search_path, search_segment
-from planner.slosh import paper_params
+from planner.slosh.params import paper_params
 from planner.slosh.path import path_response, segment_response
 
 P = paper_params()

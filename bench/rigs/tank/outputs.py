@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.slosh_estimates import slosh_labels
-from bench.record.timing_summary import min_time_summary
 from bench.rigs.tank.recording import Camera, record_tank_run, view_names
 from bench.rigs.tank.run import TankRun
+from bench.run.summary import RigFigures
 
 
 def write_joint_csv(path: Path, run: TankRun) -> None:
@@ -22,7 +22,7 @@ def write_joint_csv(path: Path, run: TankRun) -> None:
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
-def summary(run: TankRun, wall_time: float) -> dict:
+def summary(run: TankRun, wall_time: float) -> RigFigures:
     sc = run.scenario
     slosh = run.slosh.peaks(run.plan.trajectory.arrival)
     return {
@@ -39,7 +39,7 @@ def summary(run: TankRun, wall_time: float) -> dict:
         "residual_phi_true_rad": slosh["true"]["residual"],
         "timing_method": sc.timing.method,
         "motion_time_s": run.plan.trajectory.arrival - run.plan.trajectory.motion_start,
-        "min_time_plan": min_time_summary(run.plan.timing),
+        "min_time_plan": _min_time_plan(run),
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
         "review": {"root_frame": run.robot.root_frame, "carried_frame": run.robot.carried_link,
                    "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
@@ -48,6 +48,15 @@ def summary(run: TankRun, wall_time: float) -> dict:
         "slosh_from_bus_rad": _bus_slosh(run),
         "liquid_model_invalid": run.liquid.invalid_reason or None,
     }
+
+
+def _min_time_plan(run: TankRun) -> dict | None:
+    """The whole-path plan's figures (a curved path), or None: the planner's summary is loaded only then."""
+    if run.plan.timing is None:
+        return None
+    from bench.record.timing_summary import min_time_summary
+
+    return min_time_summary(run.plan.timing)
 
 
 def axis_peaks(run: TankRun) -> dict[str, list[float]]:

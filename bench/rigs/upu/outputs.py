@@ -13,6 +13,7 @@ from bench.record.timing_summary import min_time_summary
 from bench.rigs.upu.ladle_slosh import ladle_mode_params
 from bench.rigs.upu.recording import VIEW_NAMES, record_upu_run
 from bench.rigs.upu.run import UpuRun
+from bench.run.summary import RigFigures
 from planner.slosh.params import cylinder_omega, paper_params
 from robots.physics.stepping import GRAVITY
 from robots.upu.geometry import ACTUATORS
@@ -44,7 +45,7 @@ def write_actuator_csv(path: Path, run: UpuRun) -> None:
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
-def summary(run: UpuRun, wall_time: float) -> dict:
+def summary(run: UpuRun, wall_time: float) -> RigFigures:
     sc, log, traj, lm = run.scenario, run.log, run.plan.trajectory, run.scenario.ladle
     slosh = run.slosh.peaks(traj.arrival)
     goal = np.array([traj.position[-1, 0], traj.position[-1, 2], traj.tilt[-1]])
@@ -70,7 +71,7 @@ def summary(run: UpuRun, wall_time: float) -> dict:
                  "min_clearance_beyond_r_m": float(np.min(run.plan.path.clearance)),
                  "timed_curve_max_deviation_m": run.plan.path_smoothing_m},
         "peak_platform_error_m": float(run.position_error.max()),
-        "peak_container_error_m": float(run.position_error.max()),   # the arm run's key: the ladle's tilt centre
+        "peak_container_error_m": float(run.position_error.max()),   # the carried frame: the ladle's tilt centre
         "peak_platform_tilt_error_rad": float(run.tilt_error.max()),
         "peak_off_axis_rotation_rad": float(run.off_axis.max()),
         "final_goal_error_m": float(np.linalg.norm(final[:2] - goal[:2])),

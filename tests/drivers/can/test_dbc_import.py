@@ -17,8 +17,8 @@ from drivers.can.files.dbc_export import dbc_text
 from drivers.can.files.dbc_import import DbcLayoutError, layout_from_dbc
 from drivers.can.pdo.layout import AxisBus, BusLayout
 from drivers.can.tools.replay import ReplayError
-from tests.drivers.can.conftest import AXES
 from tests.bench.test_fuzz_replay import recorded_log
+from tests.drivers.can.conftest import AXES
 
 LAYOUTS = [
     BusLayout(0.004, (AxisBus(1, AXES[0], 166886.05360752725), AxisBus(2, AXES[1], 104857600.0)), 0x20, 0x7F, 1e-3),
