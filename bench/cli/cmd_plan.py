@@ -73,6 +73,7 @@ def run_timing(args: argparse.Namespace) -> int:
     from bench.record.timing_plots import write_all
     from bench.rigs.base import rig_for
     from planner.min_time.polyline import plan_min_time
+    from planner.paper.corrected import WATER_TANK_LENGTHS
     from planner.studies.timing import StudyConfig, comparison, experiment_53, table_markdown
 
     if args.scenario is None:
@@ -99,18 +100,19 @@ def run_timing(args: argparse.Namespace) -> int:
     ours = by["ours (min-time)"].duration
     ratios = {"ours_over_paper_piecewise_searched": ours / by["paper-piecewise"].duration,
               "ours_over_paper_piecewise_stated": ours / by["paper-piecewise (stated accelerations)"].duration,
-              "ours_over_paper_2_91_s": ours / 2.91,
               "ours_over_ruckig_zv": ours / by["ruckig+zv"].duration,
               "ours_over_slosh_lower_bound": ours / by["slosh lower bound"].duration,
               "slosh_lower_bound_over_paper_piecewise_searched": by["slosh lower bound"].duration
               / by["paper-piecewise"].duration}
+    if cfg.lengths == WATER_TANK_LENGTHS:      # the paper reports 2.91 s of motion on its own path only
+        ratios["ours_over_paper_2_91_s"] = ours / 2.91
     doc = {"scenario": sc.name, "model": {"omega_n": cfg.params.omega_n, "zeta": cfg.params.zeta,
                                           "pendulum_length": cfg.params.length, "reading": "consistent eq. 19"},
            "limits": vars(cfg.limits), "table": [r.as_dict() for r in rows], "ratios": ratios,
            "min_time_plan": {"segment_durations": [p.duration for p in plan.profiles], "duration": plan.duration,
                              "lower_bound": plan.lower_bound, "gap": plan.gap, "lp_solves": plan.lp_solves,
                              "corner_residual": plan.corner_residual, "plan_seconds": plan_s},
-           "experiment_53": experiment_53(cfg)}
+           "experiment_53": experiment_53(cfg) if cfg.lengths == WATER_TANK_LENGTHS else None}
     out.mkdir(parents=True, exist_ok=True)
     (out / "timing.json").write_text(json.dumps(_clean(doc), indent=2) + "\n")
     table = table_markdown(rows, cfg)

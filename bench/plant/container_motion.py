@@ -62,7 +62,7 @@ class CycleMotion:
 
     Same quantities as `ContainerMotion` with window 1 and the same formulas (v = v_com + omega x r, the
     acceleration as the velocity difference over the span since the last read), and the plant's inputs in the
-    container frame (bench/liquid/base.py `container_inputs`): numpy's per-call cost on 3-vectors was most of
+    container frame (bench/plant/liquid/base.py `container_inputs`): numpy's per-call cost on 3-vectors was most of
     the rig's time. `state` builds the numpy `ContainerKinematics` on demand.
     """
 

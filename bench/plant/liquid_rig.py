@@ -4,7 +4,7 @@ The plant sees the container's ACTUAL motion (PyBullet), never the plan: this is
 of a run an independent check of the planner's pendulum. Sampled at the sensor rate for the recorder.
 
 One call per advance of the world (a control cycle of CSP interpolation): the input is the cycle's mean
-acceleration (velocity difference over the cycle, see bench/container_motion.py), held over the cycle, so the
+acceleration (velocity difference over the cycle, see bench/plant/container_motion.py), held over the cycle, so the
 plant's exact zero-order-hold update covers the whole cycle in one step. A sensor or surface instant inside the
 cycle splits it: the plant is advanced exactly to the instant with the same held input, read, then on to the
 cycle's end (the ZOH solution over a + b equals the one over a, then over b). This is the state the former
@@ -48,7 +48,7 @@ class LiquidRecord:
     surface_points: np.ndarray  # (P, 2) m: container-frame grid points of the snapshots
     surface_height: np.ndarray  # (S, P) m: elevation above the still level
     invalid_reason: str = ""    # non-empty when the motion left the linear model's range (the plant froze)
-    spill_margin: np.ndarray | None = None   # (K,) m: lowest freeboard along the wall (bench/plant/spill_margin)
+    spill_margin: np.ndarray | None = None   # (K,) m: lowest freeboard along the wall (bench/plant/spill_margin.py)
     spill_azimuth: np.ndarray | None = None  # (K,) rad: where on the wall it is
 
 

@@ -20,6 +20,8 @@ import numpy as np
 from planner.paper.profiles import ACCEL_SHARE, global_constraints, piecewise_constraints
 from planner.profiles.polynomial import Poly, con, solve
 
+#: the paper's sec. 5.2.1 water-tank segments (m)
+WATER_TANK_LENGTHS = (0.103, 0.014, 0.016, 0.044)
 # Corner times found by `optimise_corner_times` for the water-tank lengths (0.103, 0.014, 0.016, 0.044 m).
 WATER_TANK_CORNER_TIMES = (0.3131, 0.5350, 0.7625)
 
@@ -55,6 +57,8 @@ def optimise_corner_times(lengths: Sequence[float], start: Sequence[float] | Non
     Default start: times in proportion to sqrt(length), the rest-to-rest time at equal peak acceleration.
     """
     lengths = list(lengths)
+    if len(lengths) < 2:       # one segment: no corner to place
+        return ()
     if start is None:
         r = np.sqrt(np.asarray(lengths, dtype=float))
         start = list(np.cumsum(r)[:-1] / r.sum())
@@ -74,5 +78,4 @@ def optimise_corner_times(lengths: Sequence[float], start: Sequence[float] | Non
 
 @cache
 def water_tank_global_unit() -> Poly:
-    lengths = (0.103, 0.014, 0.016, 0.044)
-    return global_unit(lengths, WATER_TANK_CORNER_TIMES)
+    return global_unit(WATER_TANK_LENGTHS, WATER_TANK_CORNER_TIMES)

@@ -1,4 +1,4 @@
-"""Issue #5's convergence question, measured: the GA-IPSO ablation, stop-rule readings and common targets.
+"""Does GA-IPSO converge faster than standard PSO, measured: the GA-IPSO ablation, stop-rule readings and common targets.
 
 Every run goes to max_iter (stall_tol = 0 never stops: the best never worsens), and the stop rules are applied
 afterwards to its record. That is exact: a stop rule only reads the history, so the run it would have stopped is

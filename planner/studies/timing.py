@@ -23,7 +23,12 @@ from planner.min_time.bound import slosh_lower_bound
 from planner.min_time.ltv import nonlinear_path_response
 from planner.min_time.polyline import plan_min_time
 from planner.min_time.segment import Limits
-from planner.paper.corrected import WATER_TANK_CORNER_TIMES, optimise_corner_times, water_tank_global_unit
+from planner.paper.corrected import (
+    WATER_TANK_CORNER_TIMES,
+    WATER_TANK_LENGTHS,
+    optimise_corner_times,
+    water_tank_global_unit,
+)
 from planner.paper.profiles import global_profiles, paper_envelope, piecewise_profile
 from planner.paper.search import search_common, search_path
 from planner.profiles.ruckig import ruckig_limits_factory, ruckig_path
@@ -176,10 +181,11 @@ def _comparison(cfg: StudyConfig) -> tuple[Row, ...]:
     lim, p = cfg.limits, cfg.params
     rows = [evaluate(cfg, "paper-piecewise (stated accelerations)",
                      [piecewise_profile(L, a) for L, a in zip(cfg.lengths, cfg.stage_acc, strict=True)],
-                     "eq. 33-37 at 1.39/1.07/0.24/0.36 m/s^2, not searched", cfg.stage_acc)]
+                     f"eq. 33-37 at {'/'.join(f'{a:g}' for a in cfg.stage_acc)} m/s^2, not searched",
+                     cfg.stage_acc)]
     rows.append(fitted(cfg, "paper-piecewise", lambda f, r: per_segment(
         cfg, jerk_capped(piecewise_profile, lim.j_max), f, r), "eq. 34 plan, paper's search per segment"))
-    times = WATER_TANK_CORNER_TIMES if cfg.lengths == (0.103, 0.014, 0.016, 0.044) else \
+    times = WATER_TANK_CORNER_TIMES if cfg.lengths == WATER_TANK_LENGTHS else \
         optimise_corner_times(cfg.lengths)
     unit = water_tank_global_unit() if times is WATER_TANK_CORNER_TIMES else None
     if unit is None:

@@ -5,7 +5,7 @@ x, r5 about Y) -> platform -> ladle -> melt, and legs 2-4 are complete five-join
 whose last link (leg{i}_l5, at the platform U centre, carrying the platform's orientation) is fixed rigidly to
 the platform by a weld of the physics engine (robots/upu/model.py). Every inertial frame sits at its link
 origin (rpy 0) except where `INERTIAL_OFFSET` says, so constraint frames are plain geometry.
-robots/upu/upu_ladle.urdf is this module's output; tests/test_upu_urdf.py checks that they are equal.
+robots/upu/upu_ladle.urdf is this module's output; tests/robots/physics/test_upu_pybullet.py checks that they are equal.
 """
 
 from __future__ import annotations

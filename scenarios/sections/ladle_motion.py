@@ -1,4 +1,4 @@
-"""[ladle]: how the 4-UPU times the planned path and what liquid rides in its ladle (bench/upu_run.py).
+"""[ladle]: how the 4-UPU times the planned path and what liquid rides in its ladle (bench/rigs/upu/rig.py).
 
 The path is timed rest to rest along its whole length: by the min-time planner (planner/min_time/path.py, the
 legs' speed and acceleration limits through the IK included) or by one monotone profile at a stated peak

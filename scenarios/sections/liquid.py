@@ -1,4 +1,4 @@
-"""[liquid] and [sensors]: the bench's liquid plant and its two level sensors (bench/liquid, bench/level_sensors)."""
+"""[liquid] and [sensors]: the bench's liquid plant and its two level sensors (bench/plant/liquid/, bench/plant/level_sensors.py)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue #5 measured (benchmarks/path_tables.md, "Convergence"): on the paper's case (delta = 0.5, same seeds)
+"""The convergence finding (benchmarks/path_tables.md, "Convergence"): on the paper's case (delta = 0.5, same seeds)
 GA-IPSO does NOT stop in fewer iterations than standard PSO under the sec. 4c stop rule, on any window; it reaches
 PSO's final fitness sooner and ends no worse; and every improvement of its global best comes from the random
 dimensionality reduction, not from the IPSO/GA moves (IPSO alone ends worse than PSO).

@@ -371,7 +371,7 @@ class GuestResult:
     release: str = ""
 
     def junit_counts(self) -> dict[str, int] | None:
-        """tests/passed/failures/errors/skipped from the guest pytest's junit report."""
+        """tests, passed, failures, errors and skipped from the guest pytest's junit report."""
         path = self.results_dir / "junit.xml"
         if not path.exists():
             return None

@@ -38,7 +38,7 @@ def _pin(values, resolution: float):
 
 
 def _claim(both: dict) -> list[Entry]:
-    """Issue #5: Table 2's claim that GA-IPSO needs fewer iterations than standard PSO, with a better fitness."""
+    """Table 2's claim that GA-IPSO needs fewer iterations than standard PSO, with a better fitness."""
     (ps, pr), (gs, gr) = both["pso"], both["gaipso"]
     it_p, it_g = np.mean(ps.iterations), np.mean(gs.iterations)
     reach = [first_reach(g.swarm.history, p.swarm.best_cost) for g, p in zip(gr, pr, strict=True)]

@@ -29,7 +29,7 @@ def ladle_vessel(ladle: Ladle, plant_radius: float, fill_depth: float | None = N
 
 class OffsetLinkMotion(ContainerMotion):
     """ContainerMotion of a point fixed on a link at `offset` (link frame): the equivalent cylinder's bottom
-    centre, the origin the liquid plant's inputs refer to (bench/liquid/base.py)."""
+    centre, the origin the liquid plant's inputs refer to (bench/plant/liquid/base.py)."""
 
     def __init__(self, read, dt: float, offset: np.ndarray, window: int = 1) -> None:
         self.offset = np.asarray(offset, dtype=float)

@@ -1,5 +1,5 @@
 """The rerun recording of a pouring run: the closed-loop 4-UPU and its ladle animated from PyBullet's joint
-values (every leg joint, as bench/upu_recording.py does, so all four legs close on the platform), the planned
+values (every leg joint, so all four legs close on the platform), the planned
 and the actual platform path, the pouring cup and its safety circle, the liquid surface riding on the ladle,
 and the time series a reviewer reads. Every world entity sits in the URDF's root frame `base` (= O-XYZ)."""
 
