@@ -27,6 +27,14 @@ class BusOption:
     choices: tuple[str, ...] | None = None
     switch: bool = False        # given or not, no value
     shown: object = None        # what the run's summary shows when it is not given (the backend's default)
+    parse: str | None = None    # "module:function": the flag's text -> the value (ValueError naming the flag)
+
+    def value(self, text):
+        """The option's value from its command-line text (None / False stay as they are)."""
+        if self.parse is None or text in (None, False):
+            return text
+        module, _, func = self.parse.partition(":")
+        return getattr(importlib.import_module(module), func)(text)
 
 
 @dataclass(frozen=True)
@@ -50,8 +58,7 @@ class Backend:
         for opt in self.options:
             v = values.get(opt.field)
             if opt.choices is not None and v is not None and v not in opt.choices:
-                raise DriverOptionError(f"{opt.flag.lstrip('-')} = {v!r}: must be one of "
-                                        f"{', '.join(map(repr, opt.choices))}")
+                raise DriverOptionError(f"{opt.flag} {v}: must be one of {', '.join(map(repr, opt.choices))}")
         if self.options_module is None:
             return values
         return importlib.import_module(self.options_module).prepare(values)

@@ -66,21 +66,12 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     if args.spawn:
         _check_display()
     out_root = _check_out(args.out)
-    try:
-        spec = _fault(args.inject)
-    except ValueError as exc:      # drivers.can.devices.injector.FaultSpecError
+    try:      # the driver's own options are parsed and checked by its registry entry, before any planning
+        opts = RunOptions(driver=args.driver, **bus_values(args), realtime=args.realtime, hold=args.hold,
+                          max_travel=tuple(args.max_travel))
+    except (DriverOptionError, ValueError) as exc:
         raise CliError(str(exc)) from None
-    if spec is not None and args.drives == "remote":
-        raise CliError(f"--inject {args.inject}: needs --drives local (the injector sits in front of the drives)")
-    _check_eds(args)
     sc = scenarios.load(args.scenario, scenario_args.overrides(args))
-    try:
-        opts = RunOptions(driver=args.driver, channel=args.channel, drives=args.drives, hardware=args.hardware,
-                          inject=spec, eds=Path(args.eds) if args.eds else None, realtime=args.realtime,
-                          recording_id=args.recording_id, hold=args.hold, max_travel=tuple(args.max_travel),
-                          accept_survey=tuple(k.strip() for k in (args.accept_survey or "").split(",") if k.strip()))
-    except DriverOptionError as exc:
-        raise CliError(f"--{exc}") from None
     rid = run_id({"scenario": sc.sha256, "options": opts.as_dict()})
     received: list[int] = []
     try:
@@ -100,13 +91,12 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     return code, s, run_dir
 
 
-def _fault(text: str | None):
-    """The --inject spec; python-can (behind the injector) is imported only for a run that injects."""
-    if text is None:
-        return None
-    from drivers.can.devices.injector import parse_fault
+def bus_values(args: argparse.Namespace) -> dict:
+    """The bus options given, each from its flag's text (`BusOption.value`: an EDS path, a fault spec, ...)."""
+    from drivers.registry import bus_options
 
-    return parse_fault(text)
+    given = {opt: getattr(args, opt.field) for opt in bus_options().values()}
+    return {opt.field: opt.value(text) for opt, text in given.items() if text not in (None, False)}
 
 
 class Say:
@@ -204,18 +194,6 @@ def _check_display() -> None:
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise CliError("--spawn: no display (DISPLAY / WAYLAND_DISPLAY unset); open the .rrd elsewhere, or render "
                        "pictures headless with `bench view`")
-
-
-def _check_eds(args: argparse.Namespace) -> None:
-    """--eds: checked whole before anything is planned or started (local drives are built from it too)."""
-    if args.eds is None:
-        return
-    from drivers.can.files.eds import EdsError, check_eds
-
-    try:
-        check_eds(args.eds, simulated=args.drives != "remote")
-    except EdsError as exc:
-        raise CliError(str(exc)) from None
 
 
 def _signal_exit(sc, log, received: list[int], t: float) -> int | None:

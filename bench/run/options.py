@@ -41,7 +41,7 @@ class RunOptions:
         try:                        # the hold's range is StartCheck's own
             object.__setattr__(self, "start_check", StartCheck(hold_s=self.hold_s))
         except ValueError as exc:
-            raise DriverOptionError(str(exc)) from None
+            raise DriverOptionError(f"--{exc}") from None
 
     @property
     def hold_s(self) -> float:

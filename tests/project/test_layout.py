@@ -51,7 +51,7 @@ def test_a_robot_is_its_folders_plus_one_registry_line_each() -> None:
     """Outside robots/stage/, bench/rigs/stage/ and its scenario, the stage is named by two registry lines."""
     own = ("robots/stage/", "bench/rigs/stage/")
     found = []
-    for name, path in MODULES.items():
+    for path in MODULES.values():
         rel = str(path.relative_to(ROOT))
         if rel.startswith(own):
             continue
