@@ -25,7 +25,8 @@ class SetpointGuard(Protocol):
     """A per-cycle interlock the drivers run after their limit checks (e.g. the 4-UPU's singular band)."""
 
     def __call__(self, setpoints: np.ndarray) -> None:
-        """Raise a `drivers.base.SetpointError` subclass naming why `setpoints` must not be sent."""
+        """Raise a `KinematicsError` naming why `setpoints` must not be sent (the drivers report it as a
+        setpoint refusal and send nothing)."""
         ...
 
 
@@ -97,4 +98,15 @@ def stream_error(exc: KinematicsError, t: np.ndarray, position: np.ndarray, tilt
         return StreamError(f"joint stream: {exc}")
     p = position[k]
     return StreamError(f"planned pose at t = {t[k]:.4f} s (x {p[0]:.4f}, y {p[1]:.4f}, z {p[2]:.4f} m, tilt "
-                       f"{np.degrees(tilt[k]):.3f} deg): {exc}")
+                       f"{np.degrees(tilt[k]):.3f} deg): {exc}", k)
+
+
+def check_finite(t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> None:
+    """A planned sample with a NaN or infinite coordinate is no pose at all: `StreamError` naming its time
+    (NaN compares False with every bound, so the range checks downstream would let it through)."""
+    ok = np.all(np.isfinite(position), axis=1) & np.isfinite(tilt)
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        k = int(bad[0])
+        raise StreamError(f"planned pose at t = {t[k]:.4f} s: position {np.asarray(position[k]).tolist()} m, tilt "
+                          f"{float(tilt[k])} rad: every coordinate must be finite", k)

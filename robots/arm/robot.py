@@ -17,7 +17,7 @@ from robots.arm.urdf import arm_urdf, write_arm_urdf
 from robots.arm.world import ArmWorld
 from robots.axes import AxisLimits
 from robots.errors import KinematicsError
-from robots.seam import stream_error
+from robots.seam import check_finite, stream_error
 from robots.tank.container import ContainerGeometry
 
 
@@ -44,6 +44,7 @@ class ArmRobot:
         self.axes: tuple[AxisLimits, ...] = arm_axes()
 
     def joint_stream(self, t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
+        check_finite(t, position, tilt)
         flange = self.kinematics.flange_pose_for_container(container_poses(position, tilt), self.container)
         try:
             return self.kinematics.joint_path(flange, self.ik_seed)
@@ -51,7 +52,8 @@ class ArmRobot:
             raise stream_error(exc, t, position, tilt) from None
 
     def carried_pose(self, q: np.ndarray) -> np.ndarray:
-        return self.kinematics.container_pose(np.asarray(q, dtype=float), self.container)
+        """(M, 4, 4) for axis rows (M, 6); one row (6,) gives (1, 4, 4), as every robot's."""
+        return self.kinematics.container_pose(np.atleast_2d(np.asarray(q, dtype=float)), self.container)
 
     def urdf_joints(self, q: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
         return tuple(a.name for a in self.axes), np.asarray(q, dtype=float)

@@ -2,7 +2,7 @@
 
 Bench choices, not a datasheet (the paper has no stage): a linear-motor table of 0.5 m stroke, 1.0 m/s and
 10 m/s^2, 200 N peak force, and a 2 kg aluminium carriage plate 250 x 200 x 15 mm whose deck is 0.1 m above the
-floor. The tank with 100 mm of water weighs 2.0 kg, so 4 kg move: 10 m/s^2 asks 40 N, a fifth of the force.
+floor. The tank with 100 mm of water weighs 2.07 kg, so 4.07 kg move: 10 m/s^2 asks 41 N, a fifth of the force.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from robots.axes import AxisLimits
-from robots.seam import StreamError
+from robots.seam import StreamError, check_finite
 from robots.stage.axes import stage_axes
 from robots.stage.geometry import STAGE, StageSpec
 from robots.stage.urdf import stage_urdf, write_stage_urdf
@@ -37,6 +37,7 @@ class StageRobot:
 
     def joint_stream(self, t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
         position, tilt = np.asarray(position, dtype=float), np.asarray(tilt, dtype=float)
+        check_finite(t, position, tilt)
         off = np.max(np.abs(position[:, 1:] - self.line[1:]), axis=1)
         bad = np.flatnonzero((off > OFF_LINE_TOLERANCE) | (np.abs(tilt) > OFF_LINE_TOLERANCE))
         if bad.size:

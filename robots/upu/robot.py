@@ -10,7 +10,7 @@ import numpy as np
 
 from robots.axes import AxisLimits
 from robots.errors import JointLimitError, KinematicsError, SingularPoseError
-from robots.seam import StreamError
+from robots.seam import StreamError, check_finite
 from robots.upu.axes import upu_axes
 from robots.upu.kinematics import forward_kinematics, inverse_kinematics, leg_joints
 from robots.upu.singularity import DEFAULT_BAND, singularity_margin
@@ -19,6 +19,10 @@ from robots.upu.world import LADLE_LINK, UpuWorld
 
 # s the mechanism rests under gravity, holding the start pose, before the clock starts (robots/upu/world.py)
 SETTLE = 2.0
+
+
+class SingularStreamError(StreamError, SingularPoseError):
+    """A planned sample inside the singular band: a stream error (time and pose named) of the singular kind."""
 
 
 class SingularSetpointError(SingularPoseError):
@@ -32,7 +36,7 @@ def check_singular_band(t: np.ndarray, pose: np.ndarray, band: float = DEFAULT_B
     bad = np.flatnonzero(margin < band)
     if bad.size:
         k = int(bad[0])
-        raise SingularPoseError(f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} m, "
+        raise SingularStreamError(f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} m, "
                                 f"gamma {math.degrees(pose[k, 3]):.3f} deg) has singularity margin {margin[k]:.4f} "
                                 f"< band {band}: {bad.size} poses inside the 4-UPU singular band; nothing was sent", k)
 
@@ -75,6 +79,7 @@ class UpuRobot:
         return np.column_stack([position, tilt])
 
     def joint_stream(self, t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
+        check_finite(t, position, tilt)
         pose = self.poses(position, tilt)
         check_singular_band(t, pose, self.band)
         q = inverse_kinematics(pose, limits=False)

@@ -22,7 +22,7 @@ class UpuWorld(SteppedWorld):
 
     `settle` s of physics run first with the actuators holding the IK of the pose, before the clock starts and
     before any observer rides on it: assembled exactly at the IK pose, the closed loops give way under the ladle's
-    weight (0.06 mm, mostly along y, the weakly sensed direction) and ring for about 1.5 s; a machine on the
+    weight (0.08 mm, mostly along y, the weakly sensed direction) and ring for about 1.5 s; a machine on the
     bench is at rest in that sagged state before a run begins.
     """
 

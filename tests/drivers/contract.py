@@ -23,6 +23,12 @@ class DriverContract:
     def make_driver(self, following_error_window: float = 0.5) -> Driver:
         raise NotImplementedError
 
+    def make_lagging_driver(self) -> Driver:
+        """A driver whose plant lags the contract's fast move beyond `tight_window` (the following-error tests).
+        Default: `make_driver` with that window. A plant that tracks the fast move to rounding (the stage's world,
+        whose motor has force to spare) overrides it with a drive too weak for the move."""
+        return self.make_driver(following_error_window=self.tight_window)
+
     @pytest.fixture
     def driver(self):
         d = self.make_driver()
@@ -149,7 +155,7 @@ class DriverContract:
         assert all(s is DriveState.QUICK_STOP_ACTIVE for s in ramp[-1].states)
 
     def test_following_error_beyond_the_window_faults_the_axis(self) -> None:
-        d = self.make_driver(following_error_window=self.tight_window)
+        d = self.make_lagging_driver()
         try:
             start = d.enable().position
             delta = self._small_delta(d, start, fraction=0.2)
@@ -167,7 +173,7 @@ class DriverContract:
             d.close()
 
     def test_fault_reset_clears_a_fault_and_the_drives_enable_again(self) -> None:
-        d = self.make_driver(following_error_window=self.tight_window)
+        d = self.make_lagging_driver()
         try:
             start = d.enable().position
             delta = self._small_delta(d, start, fraction=0.2)

@@ -1,6 +1,6 @@
 """The `JointPlant` contract (what a driver or a simulated drive needs of the plant), one class subclassed for
-the ideal servo plant and both robots' PyBullet worlds: the clock counts physics steps, a CSP cycle ends on its
-target, a held plant stays where it is."""
+the ideal servo plant and the robots' PyBullet worlds (arm, 4-UPU, linear stage): the clock counts physics steps,
+a CSP cycle ends on its target, a held plant stays where it is."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from bench.rigs.arm.rig import arm_robot
 from drivers.sim.servo_plant import ServoPlant
 from robots.upu.kinematics import forward_kinematics, inverse_kinematics
 from robots.upu.robot import UpuRobot
+from tests.drivers.stage_plant import STAGE_START, stage_robot
 from tests.drivers.test_sim_driver_on_robots import UPU_START
 
 
@@ -81,3 +82,15 @@ class TestUpuWorld(PlantContract):
     def delta(self, q0: np.ndarray) -> np.ndarray:
         """A 10 mm move of the platform in x, as leg lengths (a closed loop moves its legs together)."""
         return inverse_kinematics(forward_kinematics(q0) + np.array([0.01, 0.0, 0.0, 0.0])) - q0
+
+
+class TestStageWorld(PlantContract):
+    """The carriage 10 mm along the rail (the contract's default delta) from the linear_stage scenario's start."""
+
+    # Nothing loads the rail's axis (it is horizontal) and the ramp (10 mm in 0.4 s, peak 0.36 m/s^2) asks 1.5 N
+    # of the 200 N motor: the velocity motor makes each cycle's velocity in full, so every cycle ends on its target
+    # to rounding (measured: 1.4e-17 m off the target, held 0.0 m; 1e-12 m leaves room for the float sums' order).
+    reach_tolerance = 1e-12
+
+    def make_plant(self):
+        return stage_robot().open_world(STAGE_START, 1e-3)

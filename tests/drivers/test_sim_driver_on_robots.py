@@ -1,5 +1,5 @@
-"""The simulator driver held to the driver contract on both robots' PyBullet worlds (the plants a run uses),
-built through the robot seam: the UR5e with the water tank and the closed-loop 4-UPU."""
+"""The simulator driver held to the driver contract on the robots' PyBullet worlds (the plants a run uses),
+built through the robot seam: the UR5e with the water tank, the closed-loop 4-UPU and the linear stage."""
 
 from __future__ import annotations
 
@@ -9,8 +9,11 @@ import scenarios
 from bench.rigs.arm.rig import arm_robot
 from drivers.base import AxisLimits
 from drivers.sim.driver import SimDriver
+from robots.stage.geometry import STAGE
+from robots.stage.robot import StageRobot
 from robots.upu.robot import UpuRobot
 from tests.drivers.contract import DriverContract
+from tests.drivers.stage_plant import STAGE_START, WEAK_STAGE, stage_robot
 
 # a 4-UPU pose well inside the workspace and outside the singular band (the pouring path's start)
 UPU_START = np.array([-0.14, 0.0, -0.69, np.radians(20.0)])
@@ -56,3 +59,23 @@ class TestSimDriverOnThe4Upu(DriverContract):
 
         pose = forward_kinematics(start)
         return inverse_kinematics(pose + np.array([0.4, 0.0, 0.2, 0.0]) * fraction) - start
+
+
+class TestSimDriverOnTheStage(DriverContract):
+    """One prismatic axis, the carriage along the rail; the tank's 2.07 kg on the 2 kg carriage."""
+
+    # the horizontal rail loads nothing and the 200 N motor makes every cycle's velocity in full: the smooth move
+    # is tracked to rounding (measured 8.3e-17 m)
+    tracking_tolerance = 1e-12
+    tight_window = STAGE.following_error_window    # the stage's own 1 mm, exceeded by the 1 N drive (WEAK_STAGE)
+    robot = stage_robot()
+
+    def make_driver(self, following_error_window: float = 0.5, robot: StageRobot | None = None) -> SimDriver:
+        robot = robot or self.robot
+        world = robot.open_world(STAGE_START, 1e-3)
+        driver = SimDriver(world, _with_window(robot.axes, following_error_window), 0.004)
+        driver.close = world.close
+        return driver
+
+    def make_lagging_driver(self) -> SimDriver:
+        return self.make_driver(self.tight_window, stage_robot(WEAK_STAGE))

@@ -36,12 +36,30 @@ def without_collisions(urdf_path: Path, out_dir: Path) -> Path:
 
 
 class PyBulletJoints:
-    """A group of one body's joints; its index and gain lists are built once (the hot path is one call)."""
+    """A group of one body's joints; its index and gain lists are built once (the hot path is one call).
+
+    Force limits are per physics step: an engine call of n sub-steps (`PyBulletEngine.advance`) gives each
+    sub-step the impulse limit of the whole call's time step (maxForce x n dt), so a motor command's forces are
+    sent divided by the sub-step count, and sent again when the count changes."""
 
     def __init__(self, body: PyBulletBody, names: Sequence[str]) -> None:
         self.names = tuple(names)
         self._body, self._client = body.id, body.client
         self.indices = [body.joint_index(n) for n in self.names]
+        self._engine = body.engine
+        self._last: tuple | None = None          # (method, args) of the last motor command, forces unscaled
+        if self._engine is not None:
+            self._engine.groups.append(self)
+
+    def _forces(self, forces: Sequence[float]) -> list[float]:
+        n = 1 if self._engine is None else self._engine.substeps
+        return list(forces) if n == 1 else [f / n for f in forces]
+
+    def rescale(self) -> None:
+        """Send the last motor command again at the engine's new sub-step count."""
+        if self._last is not None:
+            method, args = self._last
+            method(*args)
 
     def reset(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         qd = np.zeros(len(self.indices)) if qd is None else np.asarray(qd, dtype=float)
@@ -58,30 +76,35 @@ class PyBulletJoints:
 
     def position_control(self, q: Sequence[float], qd: Sequence[float], forces: Sequence[float],
                          kp: Sequence[float], kd: Sequence[float]) -> None:
+        self._last = (self.position_control, (q, qd, forces, kp, kd))
         pb.setJointMotorControlArray(self._body, self.indices, pb.POSITION_CONTROL, targetPositions=q,
-                                     targetVelocities=qd, forces=forces, positionGains=kp, velocityGains=kd,
-                                     physicsClientId=self._client)
+                                     targetVelocities=qd, forces=self._forces(forces), positionGains=kp,
+                                     velocityGains=kd, physicsClientId=self._client)
 
     def position_control_capped(self, q: Sequence[float], qd: Sequence[float], forces: Sequence[float],
                                 kp: float, kd: float, max_velocity: Sequence[float]) -> None:
         """Position control with PyBullet's per-joint speed clamp (one call per joint: not the hot path)."""
+        self._last = (self.position_control_capped, (q, qd, forces, kp, kd, max_velocity))
+        scaled = self._forces(forces)
         for k, j in enumerate(self.indices):
             pb.setJointMotorControl2(self._body, j, pb.POSITION_CONTROL, targetPosition=q[k], targetVelocity=qd[k],
-                                     force=forces[k], positionGain=kp, velocityGain=kd, maxVelocity=max_velocity[k],
-                                     physicsClientId=self._client)
+                                     force=scaled[k], positionGain=kp, velocityGain=kd,
+                                     maxVelocity=max_velocity[k], physicsClientId=self._client)
 
     def velocity_control(self, qd: Sequence[float], forces: Sequence[float], kd: Sequence[float]) -> None:
+        self._last = (self.velocity_control, (qd, forces, kd))
         pb.setJointMotorControlArray(self._body, self.indices, pb.VELOCITY_CONTROL, targetVelocities=qd,
-                                     forces=forces, velocityGains=kd, physicsClientId=self._client)
+                                     forces=self._forces(forces), velocityGains=kd, physicsClientId=self._client)
 
     def release(self) -> None:
+        self._last = None
         for j in self.indices:
             pb.setJointMotorControl2(self._body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=self._client)
 
 
 class PyBulletBody:
-    def __init__(self, client: int, body: int) -> None:
-        self.client, self.id = client, body
+    def __init__(self, client: int, body: int, engine: PyBulletEngine | None = None) -> None:
+        self.client, self.id, self.engine = client, body, engine
         self._joints: dict[str, int] = {}
         self._links: dict[str, int] = {pb.getBodyInfo(body, physicsClientId=client)[0].decode(): -1}
         movable = []
@@ -164,7 +187,8 @@ class PyBulletEngine:
         pb.setGravity(0.0, 0.0, -gravity, physicsClientId=self.client)
         if solver_iterations is not None:
             pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=self.client)
-        self._substeps = 1
+        self.substeps = 1                        # physics steps per engine call (advance)
+        self.groups: list[PyBulletJoints] = []    # every joint group, re-commanded when `substeps` changes
 
     def load(self, urdf: Path, *, collisions: bool = True) -> PyBulletBody:
         if collisions:
@@ -172,7 +196,7 @@ class PyBulletEngine:
         else:
             with tempfile.TemporaryDirectory(prefix="pourbench-dyn-") as tmp:
                 body = self._load(without_collisions(Path(urdf), Path(tmp)))
-        out = PyBulletBody(self.client, body)
+        out = PyBulletBody(self.client, body, self)
         for link in out.link_names:
             idx = out.link_index(link)
             pb.changeDynamics(body, idx, linearDamping=0.0, angularDamping=0.0, physicsClientId=self.client)
@@ -198,10 +222,12 @@ class PyBulletEngine:
         return cid
 
     def advance(self, n: int) -> None:
-        if n != self._substeps:
+        if n != self.substeps:
             pb.setPhysicsEngineParameter(fixedTimeStep=n * self.physics_dt, numSubSteps=n,
                                          physicsClientId=self.client)
-            self._substeps = n
+            self.substeps = n
+            for group in self.groups:      # their force limits are per physics step
+                group.rescale()
         pb.stepSimulation(physicsClientId=self.client)
 
     @property
