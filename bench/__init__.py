@@ -1,4 +1,6 @@
-"""The bench: plant (PyBullet world, liquid, sensors), clock and loop, recorder, reports and the CLI.
+"""The bench: plant (PyBullet world, liquid, sensors), clock and loop, recorder, reports and the
+CLI.
 
-It composes every other package of the project and nothing imports it back (see docs/architecture.md).
+It composes every other package of the project and nothing imports it back (see
+docs/architecture.md).
 """

@@ -1,4 +1,5 @@
-"""Analytic UR5e IK throughput: poses solved per second (all eight solutions each), vectorised, on one core.
+"""Analytic UR5e IK throughput: poses solved per second (all eight solutions each), vectorised, on
+one core.
 
 Run: ``.venv/bin/python benchmarks/arm_ik.py [--batch N] [--repeats R]``. Goal: >= 50 000 poses/s.
 The process is pinned to one CPU and numpy's thread pools to one thread before numpy is imported.
@@ -38,11 +39,17 @@ def main() -> int:
         t0 = time.perf_counter()
         q, valid = kin.ik_all(poses)
         best = min(best, time.perf_counter() - t0)
-    err = np.abs(kin.fk(np.where(valid[..., None], q, 0.0)) - poses[:, None]).max(axis=(-1, -2))[valid].max()
+    err = (
+        np.abs(kin.fk(np.where(valid[..., None], q, 0.0)) - poses[:, None])
+        .max(axis=(-1, -2))[valid]
+        .max()
+    )
     rate = args.batch / best
-    print(f"analytic IK, {args.batch} poses per call, 1 core: {rate:,.0f} poses/s "
-          f"({8 * rate:,.0f} candidate solutions/s, {valid.mean() * 8:.2f} valid per pose), "
-          f"max |FK(IK) - T| = {err:.1e}; goal >= {GOAL:,}: {'met' if rate >= GOAL else 'NOT met'}")
+    print(
+        f"analytic IK, {args.batch} poses per call, 1 core: {rate:,.0f} poses/s "
+        f"({8 * rate:,.0f} candidate solutions/s, {valid.mean() * 8:.2f} valid per pose), "
+        f"max |FK(IK) - T| = {err:.1e}; goal >= {GOAL:,}: {'met' if rate >= GOAL else 'NOT met'}"
+    )
     return 0 if rate >= GOAL else 1
 
 

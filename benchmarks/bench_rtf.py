@@ -1,13 +1,13 @@
 """Real-time factor of the water_tank run with recording on, on one core, and its peak memory.
 
-Targets: real-time factor >= 50x, peak resident memory <= 500 MB. Three figures, measured in one
-run (best of --repeat): the loop alone (physics 1 kHz + liquid plant + sensors + driver), the loop plus the
-rerun recording, and everything `bench run` does (plan, loop, recording, CSV, PNG plots, summary).
-Two floors, from the same run, say what any design of this loop must spend: the PyBullet world alone (the
-same cycles through `ArmWorld.move_cycle` and one container read per cycle, at the scenario's 1 kHz physics,
-no driver, no liquid, no sensors, no records) and the recording alone; their sum bounds the real-time factor
-with recording from above, whatever the rest costs.
-Usage: .venv/bin/python benchmarks/bench_rtf.py [--repeat N]
+Targets: real-time factor >= 50x, peak resident memory <= 500 MB. Three figures, measured in one run
+(best of --repeat): the loop alone (physics 1 kHz + liquid plant + sensors + driver), the loop plus
+the rerun recording, and everything `bench run` does (plan, loop, recording, CSV, PNG plots,
+summary). Two floors, from the same run, say what any design of this loop must spend: the PyBullet
+world alone (the same cycles through `ArmWorld.move_cycle` and one container read per cycle, at the
+scenario's 1 kHz physics, no driver, no liquid, no sensors, no records) and the recording alone;
+their sum bounds the real-time factor with recording from above, whatever the rest costs. Usage:
+.venv/bin/python benchmarks/bench_rtf.py [--repeat N]
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scenario", default="water_tank")
     args = ap.parse_args()
-    os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})   # one core
+    os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
     import scenarios
     from bench.rigs.arm.rig import CAMERA
     from bench.rigs.tank.recording import record_tank_run
@@ -34,8 +34,13 @@ def main() -> None:
     from bench.run.pipeline import run_scenario
 
     sc = scenarios.load(args.scenario)
-    best = {"loop": float("inf"), "loop+rrd": float("inf"), "all": float("inf"), "world": float("inf"),
-            "rrd": float("inf")}
+    best = {
+        "loop": float("inf"),
+        "loop+rrd": float("inf"),
+        "all": float("inf"),
+        "world": float("inf"),
+        "rrd": float("inf"),
+    }
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeat):
             t0 = time.perf_counter()
@@ -56,21 +61,33 @@ def main() -> None:
             best["world"] = min(best["world"], world_alone(result, urdf))
     sim = float(result.log.t[-1])
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(f"scenario {sc.name}: {sim:.2f} s simulated, {len(result.log.t)} cycles, best of {args.repeat}, one core")
+    print(
+        f"scenario {sc.name}: {sim:.2f} s simulated, {len(result.log.t)} cycles, best of "
+        f"{args.repeat}, one core"
+    )
     print(f"real-time factor, loop only:                     {sim / best['loop']:6.1f}x")
-    print(f"real-time factor, loop + rerun recording:        {sim / best['loop+rrd']:6.1f}x (goal >= 50x)")
+    print(
+        f"real-time factor, loop + rerun recording:        {sim / best['loop+rrd']:6.1f}x (goal "
+        ">= 50x)"
+    )
     print(f"real-time factor, all of bench run (with plots): {sim / best['all']:6.1f}x")
     print(f"peak resident memory: {peak_mb:.0f} MB (goal <= 500 MB)")
     floor = best["world"] + best["rrd"]
-    print(f"floor: PyBullet world alone {best['world'] * 1e3:.1f} ms ({sim / best['world']:.1f}x), recording alone "
-          f"{best['rrd'] * 1e3:.1f} ms; with recording at most {sim / floor:.1f}x whatever the rest costs")
-    print(f"the world alone is {best['world'] / best['loop']:.0%} of the loop; the loop + recording spend "
-          f"{best['loop+rrd'] * 1e3:.1f} ms, the 50x goal allows {sim / 50 * 1e3:.1f} ms")
+    print(
+        f"floor: PyBullet world alone {best['world'] * 1e3:.1f} ms ({sim / best['world']:.1f}x), "
+        f"recording alone {best['rrd'] * 1e3:.1f} ms; with recording at most {sim / floor:.1f}x "
+        "whatever the rest costs"
+    )
+    print(
+        f"the world alone is {best['world'] / best['loop']:.0%} of the loop; the loop + recording "
+        f"spend {best['loop+rrd'] * 1e3:.1f} ms, the 50x goal allows {sim / 50 * 1e3:.1f} ms"
+    )
 
 
 def world_alone(result, urdf: Path) -> float:
-    """Wall time (s) of the run's cycles through the PyBullet world and nothing else: the same setpoints, the
-    same `move_cycle` per cycle, one container read per cycle (what the liquid plant needs)."""
+    """Wall time (s) of the run's cycles through the PyBullet world and nothing else: the same
+    setpoints, the same `move_cycle` per cycle, one container read per cycle (what the liquid
+    plant needs)."""
     from bench.plant.container_motion import CycleMotion
     from robots.arm.world import ArmWorld
 

@@ -1,11 +1,13 @@
-"""Campaign cost and scaling, and what one `bench run water_tank` costs beyond its loop; all measured in one run.
+"""Campaign cost and scaling, and what one `bench run water_tank` costs beyond its loop; all
+measured in one run.
 
 Targets:
 - overhead: wall time of the 24-run example on 2 workers / (sum of the runs' loop times / 2) <= 1.5;
 - scaling: the same campaign on 2 workers vs 1 worker >= 1.7x;
-- `bench run water_tank` (recording on): (wall - the unavoidable imports, timed here) / its loop time <= 2;
-- memory per worker stated; with --soak N, an N-run random campaign (fill depth sampled) on 2 workers reports
-  each worker's resident memory after every 50 rows, so growth is visible.
+- `bench run water_tank` (recording on): (wall - the unavoidable imports, timed here) / its loop
+  time <= 2;
+- memory per worker stated; with --soak N, an N-run random campaign (fill depth sampled) on 2
+  workers reports each worker's resident memory after every 50 rows, so growth is visible.
 Usage: .venv/bin/python benchmarks/campaign.py [--soak 1000] [--json FILE]
 """
 
@@ -38,22 +40,35 @@ def run_cost(repeat: int) -> dict:
         for name, extra in (("no_plots", ["--no-plots"]), ("with_plots", [])):
             walls, loops = [], []
             for _ in range(repeat):
-                walls.append(_wall([py, "-m", "bench", "run", "water_tank", "--out", tmp, "--quiet", *extra]))
+                walls.append(
+                    _wall([py, "-m", "bench", "run", "water_tank", "--out", tmp, "--quiet", *extra])
+                )
                 s = json.loads((Path(tmp) / "water_tank" / "latest" / "summary.json").read_text())
                 loops.append(s["loop_wall_time_s"])
             out[name] = {"wall_s": statistics.median(walls), "loop_s": statistics.median(loops)}
     # the floors end as `bench` ends (bench.cli._exit_now: atexit, then no module teardown), so the
-    # ratio compares like with like; the plain `python -c` floors (teardown included) are reported beside them
+    # ratio compares like with like; the plain `python -c` floors (teardown included) are reported
+    # beside them
     quick = "; import atexit, os; atexit._run_exitfuncs(); os._exit(0)"
-    base = statistics.median(_wall([py, "-c", "import numpy, pybullet, scipy.linalg" + quick]) for _ in range(repeat))
+    base = statistics.median(
+        _wall([py, "-c", "import numpy, pybullet, scipy.linalg" + quick]) for _ in range(repeat)
+    )
     rerun = statistics.median(_wall([py, "-c", "import rerun" + quick]) for _ in range(repeat))
     empty = statistics.median(_wall([py, "-c", "pass" + quick]) for _ in range(repeat))
-    plain = statistics.median(_wall([py, "-c", "import numpy, pybullet, scipy.linalg, rerun"]) for _ in range(repeat))
-    floor = base + rerun - empty          # one interpreter start, both import sets
+    plain = statistics.median(
+        _wall([py, "-c", "import numpy, pybullet, scipy.linalg, rerun"]) for _ in range(repeat)
+    )
+    floor = base + rerun - empty  # one interpreter start, both import sets
     for v in out.values():
         v["ratio"] = (v["wall_s"] - floor) / v["loop_s"]
-    return {"python_numpy_pybullet_scipy_linalg_s": base, "rerun_s": rerun - empty, "interpreter_s": empty,
-            "unavoidable_s": floor, "unavoidable_with_teardown_s": plain, **out}
+    return {
+        "python_numpy_pybullet_scipy_linalg_s": base,
+        "rerun_s": rerun - empty,
+        "interpreter_s": empty,
+        "unavoidable_s": floor,
+        "unavoidable_with_teardown_s": plain,
+        **out,
+    }
 
 
 def _rss() -> float:
@@ -63,7 +78,8 @@ def _rss() -> float:
 
 
 def campaign(workers: int, folder: Path) -> dict:
-    """The example on a fresh local cluster of `workers` (its start-up counted), the workers' RSS at the end."""
+    """The example on a fresh local cluster of `workers` (its start-up counted), the workers' RSS
+    at the end."""
     from distributed import Client
 
     from bench.campaign import engine
@@ -75,7 +91,7 @@ def campaign(workers: int, folder: Path) -> dict:
     t_cluster = time.perf_counter() - t0
     try:
         with Client(cluster) as client:
-            warm = max(client.run(_warm_up).values())      # each worker's imports, in parallel
+            warm = max(client.run(_warm_up).values())  # each worker's imports, in parallel
         t_ready = time.perf_counter() - t0
         res = engine.run_campaign(c, folder, scheduler=cluster.scheduler_address, progress=False)
         with Client(cluster) as client:
@@ -85,11 +101,21 @@ def campaign(workers: int, folder: Path) -> dict:
     wall = time.perf_counter() - t0
     loops = sum(r.get("loop_s") or 0.0 for r in res.rows)
     ideal = loops / workers
-    return {"workers": workers, "runs": len(res.rows), "ran": res.ran, "wall_s": wall, "sum_loop_s": loops,
-            "overhead": wall / ideal, "statuses": sorted({r["status"] for r in res.rows}),
-            "cluster_start_s": t_cluster, "worker_imports_s": warm, "ready_s": t_ready,
-            "overhead_floor": (t_ready + ideal) / ideal, "overhead_after_start": (wall - t_ready) / ideal,
-            "worker_rss_mb": sorted(rss.values())}
+    return {
+        "workers": workers,
+        "runs": len(res.rows),
+        "ran": res.ran,
+        "wall_s": wall,
+        "sum_loop_s": loops,
+        "overhead": wall / ideal,
+        "statuses": sorted({r["status"] for r in res.rows}),
+        "cluster_start_s": t_cluster,
+        "worker_imports_s": warm,
+        "ready_s": t_ready,
+        "overhead_floor": (t_ready + ideal) / ideal,
+        "overhead_after_start": (wall - t_ready) / ideal,
+        "worker_rss_mb": sorted(rss.values()),
+    }
 
 
 def _warm_up() -> float:
@@ -108,15 +134,18 @@ def _warm_up() -> float:
 
 
 def memory_soak(n: int, folder: Path) -> dict:
-    """N random fill depths on 2 workers; each worker's RSS (MB) sampled through Dask every 50 rows."""
+    """N random fill depths on 2 workers; each worker's RSS (MB) sampled through Dask every 50
+    rows."""
     from distributed import Client
 
     from bench.campaign import engine
     from bench.campaign.spec import load_campaign
 
     spec = folder / "soak.toml"
-    spec.write_text(f'[campaign]\nname = "soak"\nscenario = "water_tank"\nseed = 7\n\n[axes]\n'
-                    f'"container.fill_depth" = {{ low = "50mm", high = "150mm", samples = {n} }}\n')
+    spec.write_text(
+        f'[campaign]\nname = "soak"\nscenario = "water_tank"\nseed = 7\n\n[axes]\n'
+        f'"container.fill_depth" = {{ low = "50mm", high = "150mm", samples = {n} }}\n'
+    )
     c = load_campaign(spec)
     samples: list[dict] = []
     cluster = engine.local_cluster(2)
@@ -130,21 +159,28 @@ def memory_soak(n: int, folder: Path) -> dict:
             samples.append({"rows": count[0], "rss_mb": client.run(_rss)})
 
     try:
-        res = engine.run_campaign(c, folder / "soak", scheduler=cluster.scheduler_address, progress=True,
-                                  on_row=on_row)
+        res = engine.run_campaign(
+            c, folder / "soak", scheduler=cluster.scheduler_address, progress=True, on_row=on_row
+        )
     finally:
         client.close()
         cluster.close()
     first = {w: v for w, v in samples[1]["rss_mb"].items()} if len(samples) > 1 else {}
     last = samples[-1]["rss_mb"] if samples else {}
-    return {"runs": len(res.rows), "wall_s": res.wall_s, "samples": samples,
-            "growth_mb": {w: last[w] - first[w] for w in first if w in last}}
+    return {
+        "runs": len(res.rows),
+        "wall_s": res.wall_s,
+        "samples": samples,
+        "growth_mb": {w: last[w] - first[w] for w in first if w in last},
+    }
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--soak", type=int, default=0, help="also run an N-run random campaign and sample memory")
+    ap.add_argument(
+        "--soak", type=int, default=0, help="also run an N-run random campaign and sample memory"
+    )
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     out: dict = {"run_cost": run_cost(args.repeat)}
@@ -155,22 +191,30 @@ def main() -> None:
         if args.soak:
             out["soak"] = memory_soak(args.soak, Path(tmp))
     rc = out["run_cost"]
-    print(f"bench run water_tank: wall {rc['no_plots']['wall_s']:.2f} s (--no-plots), "
-          f"{rc['with_plots']['wall_s']:.2f} s (plots); unavoidable imports {rc['unavoidable_s']:.2f} s; "
-          f"loop {rc['no_plots']['loop_s']:.2f} s; ratio {rc['no_plots']['ratio']:.2f} (--no-plots), "
-          f"{rc['with_plots']['ratio']:.2f} (plots)   [goal <= 2]")
+    print(
+        f"bench run water_tank: wall {rc['no_plots']['wall_s']:.2f} s (--no-plots), "
+        f"{rc['with_plots']['wall_s']:.2f} s (plots); unavoidable imports "
+        f"{rc['unavoidable_s']:.2f} s; "
+        f"loop {rc['no_plots']['loop_s']:.2f} s; ratio {rc['no_plots']['ratio']:.2f} (--no-plots), "
+        f"{rc['with_plots']['ratio']:.2f} (plots)   [goal <= 2]"
+    )
     for k in ("campaign_2_workers", "campaign_1_worker"):
         c = out[k]
-        print(f"{c['runs']} runs on {c['workers']} worker(s): {c['wall_s']:.1f} s, sum of loops "
-              f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; cluster start "
-              f"{c['cluster_start_s']:.1f} s + worker imports {c['worker_imports_s']:.1f} s alone give "
-              f"{c['overhead_floor']:.2f}, after them {c['overhead_after_start']:.2f}; worker RSS "
-              f"{', '.join(f'{m:.0f}' for m in c['worker_rss_mb'])} MB")
+        print(
+            f"{c['runs']} runs on {c['workers']} worker(s): {c['wall_s']:.1f} s, sum of loops "
+            f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; "
+            f"cluster start {c['cluster_start_s']:.1f} s + worker imports "
+            f"{c['worker_imports_s']:.1f} s alone give {c['overhead_floor']:.2f}, after them "
+            f"{c['overhead_after_start']:.2f}; worker RSS "
+            f"{', '.join(f'{m:.0f}' for m in c['worker_rss_mb'])} MB"
+        )
     print(f"scaling 2 vs 1 worker: {out['scaling']:.2f}x   [goal >= 1.7x]")
     if "soak" in out:
         s = out["soak"]
-        print(f"soak: {s['runs']} runs in {s['wall_s']:.0f} s; worker RSS growth after the first 50 rows: "
-              f"{ {w.split(':')[-1]: round(g, 1) for w, g in s['growth_mb'].items()} } MB")
+        print(
+            f"soak: {s['runs']} runs in {s['wall_s']:.0f} s; worker RSS growth after the first 50 "
+            f"rows: { {w.split(':')[-1]: round(g, 1) for w, g in s['growth_mb'].items()} } MB"
+        )
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
 

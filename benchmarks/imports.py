@@ -1,9 +1,9 @@
-"""The project's import graph, read with `ast`: cycles (function-level imports included), private names
-imported across modules, CAN imports outside drivers/can/, and how many of the project's modules one
-`bench run water_tank --no-plots` imports (`python -X importtime`).
+"""The project's import graph, read with `ast`: cycles (function-level imports included), private
+names imported across modules, CAN imports outside drivers/can/, and how many of the project's
+modules one `bench run water_tank --no-plots` imports (`python -X importtime`).
 
-    python benchmarks/imports.py            # the figures, exit 1 if a cycle or a stray import is found
-    python benchmarks/imports.py --no-run   # the static figures only
+    python benchmarks/imports.py            # the figures, exit 1 if a cycle or a stray import is
+    found python benchmarks/imports.py --no-run   # the static figures only
 """
 
 from __future__ import annotations
@@ -78,8 +78,8 @@ def external_imports(path: Path) -> set[str]:
 
 
 def graph(modules: dict[str, Path]) -> dict[str, set[str]]:
-    """Module -> the project modules it imports. Importing `a.b.c` also runs `a` and `a.b`, so a package's
-    `__init__` is an edge too."""
+    """Module -> the project modules it imports. Importing `a.b.c` also runs `a` and `a.b`, so a
+    package's `__init__` is an edge too."""
     edges: dict[str, set[str]] = {m: set() for m in modules}
     for mod, path in modules.items():
         for target, _name, _line in imports_of(mod, path, modules):
@@ -158,7 +158,8 @@ def can_outside(modules: dict[str, Path]) -> list[str]:
 
 
 def pybullet_outside(modules: dict[str, Path]) -> list[str]:
-    """Modules outside robots/physics/pybullet/ that import pybullet: the physics seam's one engine folder."""
+    """Modules outside robots/physics/pybullet/ that import pybullet: the physics seam's one
+    engine folder."""
     out = []
     for mod, path in modules.items():
         if mod.startswith("robots.physics.pybullet"):
@@ -173,13 +174,32 @@ def run_module_count(scenario: str = "water_tank") -> tuple[int, int]:
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, PYTHONPATH=str(ROOT))
         proc = subprocess.run(
-            [sys.executable, "-X", "importtime", "-m", "bench", "run", scenario, "--no-plots",
-             "--out", tmp, "--quiet"],
-            capture_output=True, text=True, cwd=ROOT, env=env, check=False)
+            [
+                sys.executable,
+                "-X",
+                "importtime",
+                "-m",
+                "bench",
+                "run",
+                scenario,
+                "--no-plots",
+                "--out",
+                tmp,
+                "--quiet",
+            ],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            env=env,
+            check=False,
+        )
     if proc.returncode != 0:
         raise SystemExit(f"bench run {scenario} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
-    names = [line.rsplit("|", 1)[-1].strip() for line in proc.stderr.splitlines()
-             if line.startswith("import time:") and "|" in line]
+    names = [
+        line.rsplit("|", 1)[-1].strip()
+        for line in proc.stderr.splitlines()
+        if line.startswith("import time:") and "|" in line
+    ]
     names = [n for n in names if n and n != "package"]
     ours = {n for n in names if n.split(".")[0] in PACKAGES}
     return len(ours), len(set(names))
@@ -212,8 +232,10 @@ def main(argv: list[str] | None = None) -> int:
     bad = bool(found or private or stray or engine)
     if not args.no_run:
         ours, total = run_module_count()
-        print(f"modules imported by `bench run water_tank --no-plots`: {ours} of the project's "
-              f"({total} in all); limit {args.limit}")
+        print(
+            f"modules imported by `bench run water_tank --no-plots`: {ours} of the project's "
+            f"({total} in all); limit {args.limit}"
+        )
         bad = bad or ours > args.limit
     return 1 if bad else 0
 

@@ -1,8 +1,9 @@
-"""Steps per second of the liquid plant (goal: negligible against a 1 kHz physics loop, >= 100 000 steps/s).
+"""Steps per second of the liquid plant (goal: negligible against a 1 kHz physics loop, >= 100 000
+steps/s).
 
-Run: .venv/bin/python benchmarks/liquid_step.py [n_modes]
-Two cases: constant g_eff (the discretisation is reused) and a climbing path whose g_eff changes every step
-(the exact per-mode exponentials are recomputed each step, the worst case).
+Run: .venv/bin/python benchmarks/liquid_step.py [n_modes] Two cases: constant g_eff (the
+discretisation is reused) and a climbing path whose g_eff changes every step (the exact per-mode
+exponentials are recomputed each step, the worst case).
 """
 
 from __future__ import annotations
@@ -27,8 +28,10 @@ def rate(n_modes: int, vary_g: bool, steps: int = 100_000) -> float:
 
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    print(f"n_modes={n}: constant g_eff {rate(n, False):,.0f} steps/s; g_eff varying every step "
-          f"{rate(n, True, 20_000):,.0f} steps/s")
+    print(
+        f"n_modes={n}: constant g_eff {rate(n, False):,.0f} steps/s; g_eff varying every step "
+        f"{rate(n, True, 20_000):,.0f} steps/s"
+    )
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""The timing comparison of one [path] scenario at the paper's or the robot's envelope (the UR5e's a_max along
-the path, `bench.rigs.arm.envelope`).
+"""The timing comparison of one [path] scenario at the paper's or the robot's envelope (the UR5e's
+a_max along the path, `bench.rigs.arm.envelope`).
 
     python benchmarks/timing_envelope.py [scenario] [--envelope paper|robot]
 """
@@ -19,8 +19,9 @@ from planner.studies.timing import ENVELOPES, StudyConfig, comparison, table_mar
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """The table at one envelope, printed and written to runs/<scenario>/plan-timing/table_<envelope>.md (the
-    bench CLI writes the paper one as table.md)."""
+    """The table at one envelope, printed and written to
+    runs/<scenario>/plan-timing/table_<envelope>.md (the bench CLI writes the paper one as
+    table.md)."""
     ap = argparse.ArgumentParser(description=main.__doc__)
     ap.add_argument("scenario", nargs="?", default="water_tank")
     ap.add_argument("--envelope", choices=ENVELOPES, default="robot")
@@ -32,9 +33,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     by = {r.name: r for r in rows}
     ours = by["ours (min-time)"].duration
     text = table_markdown(rows, cfg) + (
-        f"\nours / paper-piecewise (searched) = {ours / by['paper-piecewise'].duration:.3f}, ours / stated = "
-        f"{ours / by['paper-piecewise (stated accelerations)'].duration:.3f}, ours / ruckig+zv = "
-        f"{ours / by['ruckig+zv'].duration:.3f}\n")
+        f"\nours / paper-piecewise (searched) = {ours / by['paper-piecewise'].duration:.3f}, ours "
+        f"/ stated = {ours / by['paper-piecewise (stated accelerations)'].duration:.3f}, ours / "
+        f"ruckig+zv = {ours / by['ruckig+zv'].duration:.3f}\n"
+    )
     out = Path(f"runs/{sc.name}/plan-timing")
     out.mkdir(parents=True, exist_ok=True)
     (out / f"table_{args.envelope}.md").write_text(text)

@@ -1,7 +1,8 @@
-"""4-UPU benchmarks: vectorised IK throughput, singularity measure on a 100^3 grid, FK, strokes, PyBullet path.
+"""4-UPU benchmarks: vectorised IK throughput, singularity measure on a 100^3 grid, FK, strokes,
+PyBullet path.
 
-Run: `.venv/bin/python benchmarks/upu.py` (one core: BLAS threads are pinned to 1 before numpy loads).
-Targets: IK >= 1e6 poses/s; singularity measure over 100 x 100 x 100 (ox, oz, gamma) <= 2 s.
+Run: `.venv/bin/python benchmarks/upu.py` (one core: BLAS threads are pinned to 1 before numpy
+loads). Targets: IK >= 1e6 poses/s; singularity measure over 100 x 100 x 100 (ox, oz, gamma) <= 2 s.
 """
 
 from __future__ import annotations
@@ -58,21 +59,29 @@ def main() -> dict:
     pose = np.stack([ox, np.zeros_like(ox), oz, g], axis=-1).reshape(-1, 4)
     out["screw_rank_50cubed_s"] = best_of(lambda: constraint_rank(pose), 2)
 
-    grid = np.stack(np.meshgrid(*[np.linspace(*WORKSPACE[k], 21) for k in WORKSPACE.fields], indexing="ij"),
-                    axis=-1).reshape(-1, 4)
+    grid = np.stack(
+        np.meshgrid(*[np.linspace(*WORKSPACE[k], 21) for k in WORKSPACE.fields], indexing="ij"),
+        axis=-1,
+    ).reshape(-1, 4)
     act = inverse_kinematics(grid, limits=False)
-    out["workspace_actuator_range"] = {"min": act.min(axis=0).round(4).tolist(),
-                                       "max": act.max(axis=0).round(4).tolist()}
+    out["workspace_actuator_range"] = {
+        "min": act.min(axis=0).round(4).tolist(),
+        "max": act.max(axis=0).round(4).tolist(),
+    }
 
     from robots.upu.sim_checks import track_path
 
     t0 = time.perf_counter()
     tr = track_path(10.0, every=5)
-    out["pybullet_10s_path"] = {"wall_s": time.perf_counter() - t0, "steps": tr.steps,
-                                "position_mm": tr.position * 1e3, "gamma_deg": float(np.degrees(tr.gamma)),
-                                "off_axis_deg": float(np.degrees(tr.off_axis)),
-                                "loop_position_mm": tr.loop_position * 1e3,
-                                "loop_rotation_deg": float(np.degrees(tr.loop_rotation))}
+    out["pybullet_10s_path"] = {
+        "wall_s": time.perf_counter() - t0,
+        "steps": tr.steps,
+        "position_mm": tr.position * 1e3,
+        "gamma_deg": float(np.degrees(tr.gamma)),
+        "off_axis_deg": float(np.degrees(tr.off_axis)),
+        "loop_position_mm": tr.loop_position * 1e3,
+        "loop_rotation_deg": float(np.degrees(tr.loop_rotation)),
+    }
     return out
 
 

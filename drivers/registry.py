@@ -1,7 +1,8 @@
-"""The drivers by name (as python-can's `BACKENDS`): `open_driver(name, request)` imports the backend on first
-use and returns it configured. Each entry declares the bus options it applies (the CLI's flags come from
-here) and which of their values puts the drives, and so the plant, in another process. An option that a
-backend cannot apply is refused by name (`DriverOptionError`), never ignored."""
+"""The drivers by name (as python-can's `BACKENDS`): `open_driver(name, request)` imports the
+backend on first use and returns it configured. Each entry declares the bus options it applies
+(the CLI's flags come from here) and which of their values puts the drives, and so the plant, in
+another process. An option that a backend cannot apply is refused by name (`DriverOptionError`),
+never ignored."""
 
 from __future__ import annotations
 
@@ -18,16 +19,21 @@ from robots.seam import SetpointGuard
 
 @dataclass(frozen=True)
 class BusOption:
-    """One option a backend applies: the `DriveRequest` / run-option field, its CLI flag and help."""
+    """One option a backend applies: the `DriveRequest` / run-option field, its CLI flag and
+    help."""
 
     field: str
     flag: str
     help: str
     metavar: str | None = None
     choices: tuple[str, ...] | None = None
-    switch: bool = False        # given or not, no value
-    shown: object = None        # what the run's summary shows when it is not given (the backend's default)
-    parse: str | None = None    # "module:function": the flag's text -> the value (ValueError naming the flag)
+    switch: bool = False  # given or not, no value
+    shown: object = (
+        None  # what the run's summary shows when it is not given (the backend's default)
+    )
+    parse: str | None = (
+        None  # "module:function": the flag's text -> the value (ValueError naming the flag)
+    )
 
     def value(self, text):
         """The option's value from its command-line text (None / False stay as they are)."""
@@ -39,13 +45,19 @@ class BusOption:
 
 @dataclass(frozen=True)
 class Backend:
-    factory: str                            # "module:function": DriveRequest -> Driver, not yet configured
+    factory: str  # "module:function": DriveRequest -> Driver, not yet configured
     help: str
-    options_module: str | None = None       # module with OPTIONS (BusOption, ...) and prepare(values) -> values
-    remote_when: tuple[str, object] | None = None   # (field, value): the drives are in another process
-    bus: bool = False                       # what the master reads (positions, levels) was decoded off a bus
-    report: str | None = None               # "module:function": Diagnostics -> the summary's bus keys
-    campaign_args: tuple[str, ...] = ()     # what a campaign's point adds to its `bench run` for this driver
+    options_module: str | None = (
+        None  # module with OPTIONS (BusOption, ...) and prepare(values) -> values
+    )
+    remote_when: tuple[str, object] | None = (
+        None  # (field, value): the drives are in another process
+    )
+    bus: bool = False  # what the master reads (positions, levels) was decoded off a bus
+    report: str | None = None  # "module:function": Diagnostics -> the summary's bus keys
+    campaign_args: tuple[
+        str, ...
+    ] = ()  # what a campaign's point adds to its `bench run` for this driver
 
     @property
     def options(self) -> tuple[BusOption, ...]:
@@ -54,36 +66,53 @@ class Backend:
         return importlib.import_module(self.options_module).OPTIONS
 
     def prepare(self, values: dict) -> dict:
-        """The run's option values as this backend applies them (checked, defaults it implies filled in)."""
+        """The run's option values as this backend applies them (checked, defaults it implies
+        filled in)."""
         for opt in self.options:
             v = values.get(opt.field)
             if opt.choices is not None and v is not None and v not in opt.choices:
-                raise DriverOptionError(f"{opt.flag} {v}: must be one of {', '.join(map(repr, opt.choices))}")
+                raise DriverOptionError(
+                    f"{opt.flag} {v}: must be one of {', '.join(map(repr, opt.choices))}"
+                )
         if self.options_module is None:
             return values
         return importlib.import_module(self.options_module).prepare(values)
 
     def run_report(self, diagnostics) -> dict:
-        """The summary keys of this backend's own files (a bus log's dry-run report, the fault block)."""
+        """The summary keys of this backend's own files (a bus log's dry-run report, the fault
+        block)."""
         if self.report is None:
             return {}
         module, _, func = self.report.partition(":")
         return getattr(importlib.import_module(module), func)(diagnostics)
 
     def is_remote(self, values: Mapping) -> bool:
-        return self.remote_when is not None and values.get(self.remote_when[0]) == self.remote_when[1]
+        return (
+            self.remote_when is not None and values.get(self.remote_when[0]) == self.remote_when[1]
+        )
 
     def shown(self, values: Mapping) -> dict:
-        """Each of the backend's options as the summary shows it: the value given, else the default it means."""
-        return {o.field: values.get(o.field) or o.shown for o in self.options if o.shown is not None}
+        """Each of the backend's options as the summary shows it: the value given, else the
+        default it means."""
+        return {
+            o.field: values.get(o.field) or o.shown for o in self.options if o.shown is not None
+        }
 
 
 #: name -> Backend; a new driver is one line here
 BACKENDS: dict[str, Backend] = {
-    "sim": Backend("drivers.sim.driver:open_request", "the simulator: each axis servoed in the plant"),
-    "can": Backend("drivers.can.setup:can_from_request", "CiA 402 drives over a CAN bus (SocketCAN, virtual)",
-                   options_module="drivers.can.options", remote_when=("drives", "remote"), bus=True,
-                   report="drivers.can.report:run_report", campaign_args=("--channel", "virtual")),
+    "sim": Backend(
+        "drivers.sim.driver:open_request", "the simulator: each axis servoed in the plant"
+    ),
+    "can": Backend(
+        "drivers.can.setup:can_from_request",
+        "CiA 402 drives over a CAN bus (SocketCAN, virtual)",
+        options_module="drivers.can.options",
+        remote_when=("drives", "remote"),
+        bus=True,
+        report="drivers.can.report:run_report",
+        campaign_args=("--channel", "virtual"),
+    ),
 }
 
 
@@ -112,39 +141,52 @@ def backend(name: str) -> Backend:
 
 
 def refuse_foreign_options(name: str, values: Mapping) -> None:
-    """Options given that driver `name` does not apply: one `DriverOptionError` naming each flag and value,
-    and the drivers that take them."""
+    """Options given that driver `name` does not apply: one `DriverOptionError` naming each flag
+    and value, and the drivers that take them."""
     own = {o.field for o in backend(name).options}
-    given = [(o, values.get(o.field)) for o in bus_options().values()
-             if o.field not in own and values.get(o.field) not in (None, False, ())]
+    given = [
+        (o, values.get(o.field))
+        for o in bus_options().values()
+        if o.field not in own and values.get(o.field) not in (None, False, ())
+    ]
     if not given:
         return
-    texts = [o.flag if o.switch else f"{o.flag} {v if isinstance(v, str | Path) else getattr(v, 'label', v)}"
-             for o, v in given]
+    texts = [
+        o.flag
+        if o.switch
+        else f"{o.flag} {v if isinstance(v, str | Path) else getattr(v, 'label', v)}"
+        for o, v in given
+    ]
     wanted = sorted({t for o, _ in given for t in takers(o.field)})
     verb = "needs" if len(texts) == 1 else "need"
-    raise DriverOptionError(f"{', '.join(texts)}: {verb} --driver {' or '.join(wanted)} (driver {name} takes "
-                            f"{'no bus option' if not own else 'other options'})")
+    raise DriverOptionError(
+        f"{', '.join(texts)}: {verb} --driver {' or '.join(wanted)} (driver {name} takes "
+        f"{'no bus option' if not own else 'other options'})"
+    )
 
 
 @dataclass(frozen=True)
 class DriveRequest:
     axes: tuple[AxisLimits, ...]
-    cycle_time: float                  # s
-    physics_dt: float                  # s of the plant behind the drives
-    plant: JointPlant | None = None    # None: the drives are elsewhere (remote), the master has only the bus
+    cycle_time: float  # s
+    physics_dt: float  # s of the plant behind the drives
+    plant: JointPlant | None = (
+        None  # None: the drives are elsewhere (remote), the master has only the bus
+    )
     levels: LevelSource | None = None  # the rig's level sensors (local plant)
-    sensor_node: bool = False          # a level-sensor node is on the bus (remote drives)
+    sensor_node: bool = False  # a level-sensor node is on the bus (remote drives)
     guard: SetpointGuard | None = None
     realtime: bool = False
     # bus options (None / False: not given); `BusOption.field` names these
     channel: str | None = None
-    drives: str | None = None          # "local" | "remote"
+    drives: str | None = None  # "local" | "remote"
     hardware: bool = False
-    inject: object | None = None       # drivers.can.devices.injector.FaultSpec
+    inject: object | None = None  # drivers.can.devices.injector.FaultSpec
     eds: Path | None = None
-    log_dir: Path | None = None        # where the bus files go (bus.log, bus.dbc, bus.layout.json)
-    survey: tuple[str, ...] | None = None  # survey the drives before bring-up, accepting these kinds (None: no)
+    log_dir: Path | None = None  # where the bus files go (bus.log, bus.dbc, bus.layout.json)
+    survey: tuple[str, ...] | None = (
+        None  # survey the drives before bring-up, accepting these kinds (None: no)
+    )
 
 
 def open_driver(name: str, request: DriveRequest) -> Driver:
@@ -159,5 +201,14 @@ def open_driver(name: str, request: DriveRequest) -> Driver:
     return driver
 
 
-__all__ = ["BACKENDS", "Backend", "BusOption", "DriveRequest", "DriverOptionError", "backend", "bus_options",
-           "open_driver", "refuse_foreign_options"]
+__all__ = [
+    "BACKENDS",
+    "Backend",
+    "BusOption",
+    "DriveRequest",
+    "DriverOptionError",
+    "backend",
+    "bus_options",
+    "open_driver",
+    "refuse_foreign_options",
+]

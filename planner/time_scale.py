@@ -1,10 +1,12 @@
-"""A planned motion run slower without changing its path: the time map t -> t0 + (t - t0) / s over the motion.
+"""A planned motion run slower without changing its path: the time map t -> t0 + (t - t0) / s over
+the motion.
 
-For a first motion on real drives (`bench run --speed-scale s`, `[bench] speed_scale`): positions and tilt are
-the same at the same fraction of the motion, velocities scale by s, accelerations by s^2, and the rest before
-the motion start and the settling time after arrival keep their lengths, so the run still shows the residual
-slosh. The rate of change of acceleration scales by s^3; a linear slosh model driven by s^2 of the acceleration
-answers with about s^2 of the slosh for quasi-static motions (more for motions near its resonance).
+For a first motion on real drives (`bench run --speed-scale s`, `[bench] speed_scale`): positions
+and tilt are the same at the same fraction of the motion, velocities scale by s, accelerations by
+s^2, and the rest before the motion start and the settling time after arrival keep their lengths, so
+the run still shows the residual slosh. The rate of change of acceleration scales by s^3; a linear
+slosh model driven by s^2 of the acceleration answers with about s^2 of the slosh for quasi-static
+motions (more for motions near its resonance).
 """
 
 from __future__ import annotations
@@ -25,8 +27,8 @@ def check_speed_scale(scale: float) -> float:
 
 
 class _Hermite:
-    """Cubic Hermite interpolation on a uniform grid `t` at query times `x`, the interval and its weights found
-    once for every quantity interpolated at the same times."""
+    """Cubic Hermite interpolation on a uniform grid `t` at query times `x`, the interval and its
+    weights found once for every quantity interpolated at the same times."""
 
     def __init__(self, t: np.ndarray, x: np.ndarray) -> None:
         self.h = h = float(t[1] - t[0])
@@ -41,8 +43,8 @@ class _Hermite:
         return h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
 
     def derivative(self, y: np.ndarray, dy: np.ndarray) -> np.ndarray:
-        """The time derivative of `value` (the acceleration from velocity and acceleration samples: consistent
-        with the interpolated velocity)."""
+        """The time derivative of `value` (the acceleration from velocity and acceleration
+        samples: consistent with the interpolated velocity)."""
         u, h, i = self.u, self.h, self.i
         h00, h10 = (6 * u**2 - 6 * u) / h, 3 * u**2 - 4 * u + 1
         h01, h11 = (-6 * u**2 + 6 * u) / h, 3 * u**2 - 2 * u
@@ -71,5 +73,15 @@ def time_scaled(traj: Trajectory, scale: float) -> Trajectory:
     tilt_rate = at.value(tilt3[1], tilt3[2])[:, 0] * rate[:, 0]
     tilt_acc = at.derivative(tilt3[1], tilt3[2])[:, 0] * rate[:, 0] ** 2
     seg = traj.segment[np.clip(np.rint((tau - traj.t[0]) / dt).astype(int), 0, len(traj.t) - 1)]
-    return Trajectory(t=t, position=pos, velocity=vel, acceleration=acc, tilt=tilt, tilt_rate=tilt_rate,
-                      tilt_acceleration=tilt_acc, segment=seg, motion_start=t0, arrival=float(arrival))
+    return Trajectory(
+        t=t,
+        position=pos,
+        velocity=vel,
+        acceleration=acc,
+        tilt=tilt,
+        tilt_rate=tilt_rate,
+        tilt_acceleration=tilt_acc,
+        segment=seg,
+        motion_start=t0,
+        arrival=float(arrival),
+    )

@@ -1,8 +1,8 @@
 """The `Trajectory` the planner hands to the bench: a sampled Cartesian motion of the carried frame.
 
-Sampled on a uniform grid (the physics step) because every consumer (IK per cycle, the limit check, the
-slosh models) walks it in time order; `at(t)` interpolates linearly between samples for off-grid queries.
-Positions in m (world frame), tilt in rad about the world y axis, time in s.
+Sampled on a uniform grid (the physics step) because every consumer (IK per cycle, the limit check,
+the slosh models) walks it in time order; `at(t)` interpolates linearly between samples for off-grid
+queries. Positions in m (world frame), tilt in rad about the world y axis, time in s.
 """
 
 from __future__ import annotations
@@ -30,16 +30,16 @@ class SegmentProfile(Protocol):
 
 @dataclass(frozen=True)
 class Trajectory:
-    t: np.ndarray              # (N,) s, uniform
-    position: np.ndarray       # (N, 3) m
-    velocity: np.ndarray       # (N, 3) m/s
-    acceleration: np.ndarray   # (N, 3) m/s^2
-    tilt: np.ndarray           # (N,) rad about world y
-    tilt_rate: np.ndarray      # (N,) rad/s
+    t: np.ndarray  # (N,) s, uniform
+    position: np.ndarray  # (N, 3) m
+    velocity: np.ndarray  # (N, 3) m/s
+    acceleration: np.ndarray  # (N, 3) m/s^2
+    tilt: np.ndarray  # (N,) rad about world y
+    tilt_rate: np.ndarray  # (N,) rad/s
     tilt_acceleration: np.ndarray  # (N,) rad/s^2
-    segment: np.ndarray        # (N,) int: index of the segment in motion, -1 at rest
-    motion_start: float        # s
-    arrival: float             # s: when the carried frame comes to rest at the goal
+    segment: np.ndarray  # (N,) int: index of the segment in motion, -1 at rest
+    motion_start: float  # s
+    arrival: float  # s: when the carried frame comes to rest at the goal
 
     @property
     def dt(self) -> float:
@@ -50,10 +50,13 @@ class Trajectory:
         return float(self.t[-1])
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity, acceleration at time t (linear interpolation; clamped to the ends)."""
+        """Position, velocity, acceleration at time t (linear interpolation; clamped to the
+        ends)."""
         x = float(np.clip(t, self.t[0], self.t[-1]))
-        cols = [np.array([np.interp(x, self.t, arr[:, k]) for k in range(3)])
-                for arr in (self.position, self.velocity, self.acceleration)]
+        cols = [
+            np.array([np.interp(x, self.t, arr[:, k]) for k in range(3)])
+            for arr in (self.position, self.velocity, self.acceleration)
+        ]
         return cols[0], cols[1], cols[2]
 
 
@@ -62,16 +65,27 @@ def xz_direction(angle: float) -> np.ndarray:
     return np.array([np.cos(angle), 0.0, np.sin(angle)])
 
 
-def polyline_trajectory(start: Sequence[float], angles: Sequence[float], profiles: Sequence[SegmentProfile],
-                        dt: float, duration: float, start_delay: float = 0.0) -> Trajectory:
-    """Straight segments one after the other, each timed rest to rest by its profile, then rest to the end."""
+def polyline_trajectory(
+    start: Sequence[float],
+    angles: Sequence[float],
+    profiles: Sequence[SegmentProfile],
+    dt: float,
+    duration: float,
+    start_delay: float = 0.0,
+) -> Trajectory:
+    """Straight segments one after the other, each timed rest to rest by its profile, then rest
+    to the end."""
     if len(angles) != len(profiles):
-        raise ValueError(f"angles ({len(angles)}) and profiles ({len(profiles)}) must have the same length")
+        raise ValueError(
+            f"angles ({len(angles)}) and profiles ({len(profiles)}) must have the same length"
+        )
     if dt <= 0.0:
         raise ValueError(f"dt = {dt}: must be > 0")
     motion = start_delay + sum(p.duration for p in profiles)
     if duration < motion - 1e-12:
-        raise ValueError(f"duration = {duration:g} s: must be >= start delay + motion = {motion:g} s")
+        raise ValueError(
+            f"duration = {duration:g} s: must be >= start delay + motion = {motion:g} s"
+        )
     n = int(round(duration / dt)) + 1
     t = np.arange(n) * dt
     pos = np.tile(np.asarray(start, dtype=float), (n, 1))
@@ -90,5 +104,15 @@ def polyline_trajectory(start: Sequence[float], angles: Sequence[float], profile
         seg[active] = i
         t0 += prof.duration
     zeros = np.zeros(n)
-    return Trajectory(t=t, position=pos, velocity=vel, acceleration=acc, tilt=zeros, tilt_rate=zeros.copy(),
-                      tilt_acceleration=zeros.copy(), segment=seg, motion_start=start_delay, arrival=motion)
+    return Trajectory(
+        t=t,
+        position=pos,
+        velocity=vel,
+        acceleration=acc,
+        tilt=zeros,
+        tilt_rate=zeros.copy(),
+        tilt_acceleration=zeros.copy(),
+        segment=seg,
+        motion_start=start_delay,
+        arrival=motion,
+    )

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 
 class KinematicsError(ValueError):
-    """Base of every kinematic failure; the message names the pose or joint and the limit. `sample`: the index
-    of the failing sample of a path, when the failure is one of a sampled path."""
+    """Base of every kinematic failure; the message names the pose or joint and the limit.
+    `sample`: the index of the failing sample of a path, when the failure is one of a sampled
+    path."""
 
     def __init__(self, message: str, sample: int | None = None) -> None:
         super().__init__(message)

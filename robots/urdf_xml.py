@@ -1,6 +1,7 @@
-"""URDF XML written from numbers: origins, primitive shapes, inertials, joints, shared by the generated robots
-(robots/arm/urdf.py, robots/stage/urdf.py) and the carried tank (robots/tank/urdf.py). Numbers are printed with
-12 significant digits, so a regenerated file is byte for byte the shipped one."""
+"""URDF XML written from numbers: origins, primitive shapes, inertials, joints, shared by the
+generated robots (robots/arm/urdf.py, robots/stage/urdf.py) and the carried tank
+(robots/tank/urdf.py). Numbers are printed with 12 significant digits, so a regenerated file is
+byte for byte the shipped one."""
 
 from __future__ import annotations
 
@@ -9,10 +10,17 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-MARKER_MASS = 1e-3  # kg: frame-only links need a valid mass for an engine; 1 g is below every tolerance here
+MARKER_MASS = (
+    1e-3  # kg: frame-only links need a valid mass for an engine; 1 g is below every tolerance here
+)
 
-COLOURS = {"arm": (0.70, 0.72, 0.75, 1.0), "joint": (0.20, 0.45, 0.75, 1.0), "acrylic": (0.85, 0.90, 0.95, 0.35),
-           "water": (0.15, 0.40, 0.90, 0.55), "sensor": (0.90, 0.20, 0.15, 1.0)}
+COLOURS = {
+    "arm": (0.70, 0.72, 0.75, 1.0),
+    "joint": (0.20, 0.45, 0.75, 1.0),
+    "acrylic": (0.85, 0.90, 0.95, 0.35),
+    "water": (0.15, 0.40, 0.90, 0.55),
+    "sensor": (0.90, 0.20, 0.15, 1.0),
+}
 
 
 def num(v: float) -> str:
@@ -46,16 +54,24 @@ def pose(xyz, rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
     return t
 
 
-def shape(link: ET.Element, t: np.ndarray, geometry: tuple[str, dict[str, str]], colour: str | None,
-           collide: bool = True) -> None:
-    """A visual (coloured) and, if `collide`, an identical collision element; colour None: collision only."""
+def shape(
+    link: ET.Element,
+    t: np.ndarray,
+    geometry: tuple[str, dict[str, str]],
+    colour: str | None,
+    collide: bool = True,
+) -> None:
+    """A visual (coloured) and, if `collide`, an identical collision element; colour None:
+    collision only."""
     kinds = (["visual"] if colour else []) + (["collision"] if collide else [])
     for kind in kinds:
         el = ET.SubElement(link, kind)
         origin(el, t)
         ET.SubElement(ET.SubElement(el, "geometry"), geometry[0], **geometry[1])
         if kind == "visual":
-            ET.SubElement(ET.SubElement(el, "material", name=colour), "color", rgba=vec(COLOURS[colour]))
+            ET.SubElement(
+                ET.SubElement(el, "material", name=colour), "color", rgba=vec(COLOURS[colour])
+            )
 
 
 def cylinder(radius: float, length: float) -> tuple[str, dict[str, str]]:
@@ -70,8 +86,16 @@ def inertial(link: ET.Element, mass: float, com: np.ndarray, tensor: np.ndarray)
     el = ET.SubElement(link, "inertial")
     ET.SubElement(el, "origin", xyz=vec(com), rpy="0 0 0")
     ET.SubElement(el, "mass", value=num(mass))
-    ET.SubElement(el, "inertia", ixx=num(tensor[0, 0]), ixy=num(tensor[0, 1]), ixz=num(tensor[0, 2]),
-                  iyy=num(tensor[1, 1]), iyz=num(tensor[1, 2]), izz=num(tensor[2, 2]))
+    ET.SubElement(
+        el,
+        "inertia",
+        ixx=num(tensor[0, 0]),
+        ixy=num(tensor[0, 1]),
+        ixz=num(tensor[0, 2]),
+        iyy=num(tensor[1, 1]),
+        iyz=num(tensor[1, 2]),
+        izz=num(tensor[2, 2]),
+    )
 
 
 def marker_inertial(link: ET.Element) -> None:
@@ -79,9 +103,18 @@ def marker_inertial(link: ET.Element) -> None:
     inertial(link, MARKER_MASS, np.zeros(3), np.eye(3) * 0.4 * MARKER_MASS * 0.01**2)
 
 
-def joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, origin_t: np.ndarray,
-          limits: tuple[float, float, float, float] | None = None, axis: str = "0 0 1") -> None:
-    """A joint; `limits` (lower, upper, effort, velocity) for a revolute or prismatic one, along `axis`."""
+def joint(
+    robot: ET.Element,
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    origin_t: np.ndarray,
+    limits: tuple[float, float, float, float] | None = None,
+    axis: str = "0 0 1",
+) -> None:
+    """A joint; `limits` (lower, upper, effort, velocity) for a revolute or prismatic one, along
+    `axis`."""
     j = ET.SubElement(robot, "joint", name=name, type=kind)
     origin(j, origin_t)
     ET.SubElement(j, "parent", link=parent)
@@ -89,7 +122,14 @@ def joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, orig
     if kind in ("revolute", "prismatic") and limits is not None:
         lower, upper, effort, velocity = limits
         ET.SubElement(j, "axis", xyz=axis)
-        ET.SubElement(j, "limit", lower=num(lower), upper=num(upper), effort=num(effort), velocity=num(velocity))
+        ET.SubElement(
+            j,
+            "limit",
+            lower=num(lower),
+            upper=num(upper),
+            effort=num(effort),
+            velocity=num(velocity),
+        )
 
 
 def document(robot: ET.Element) -> str:

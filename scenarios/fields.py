@@ -1,8 +1,8 @@
 """Declarative field specs for scenario sections, and the one validator that reads them.
 
-A section is a frozen dataclass whose fields carry `spec(...)` metadata: the unit written in the file, the allowed
-range, the choices. The validator converts the file's unit to SI once (mm -> m, deg -> rad, ms -> s) and every
-error names the file, the key, the value and the allowed range.
+A section is a frozen dataclass whose fields carry `spec(...)` metadata: the unit written in the
+file, the allowed range, the choices. The validator converts the file's unit to SI once (mm -> m,
+deg -> rad, ms -> s) and every error names the file, the key, the value and the allowed range.
 """
 
 from __future__ import annotations
@@ -17,21 +17,48 @@ from scenarios.errors import ScenarioError
 
 # File unit -> (SI unit, factor): the paper's mm and degrees are converted here and nowhere else.
 UNIT_TO_SI: dict[str, tuple[str, float]] = {
-    "m": ("m", 1.0), "mm": ("m", 1e-3), "rad": ("rad", 1.0), "deg": ("rad", math.pi / 180.0),
-    "s": ("s", 1.0), "ms": ("s", 1e-3), "Hz": ("Hz", 1.0), "m/s^2": ("m/s^2", 1.0),
-    "m/s^3": ("m/s^3", 1.0), "m/s": ("m/s", 1.0),
-    "m^2/s": ("m^2/s", 1.0), "kg/m^3": ("kg/m^3", 1.0), "rad/s": ("rad/s", 1.0), "1": ("1", 1.0),
+    "m": ("m", 1.0),
+    "mm": ("m", 1e-3),
+    "rad": ("rad", 1.0),
+    "deg": ("rad", math.pi / 180.0),
+    "s": ("s", 1.0),
+    "ms": ("s", 1e-3),
+    "Hz": ("Hz", 1.0),
+    "m/s^2": ("m/s^2", 1.0),
+    "m/s^3": ("m/s^3", 1.0),
+    "m/s": ("m/s", 1.0),
+    "m^2/s": ("m^2/s", 1.0),
+    "kg/m^3": ("kg/m^3", 1.0),
+    "rad/s": ("rad/s", 1.0),
+    "1": ("1", 1.0),
 }
 
 
-def spec(default: Any = dataclasses.MISSING, *, unit: str = "1", lo: float | None = None,
-         hi: float | None = None, lo_open: bool = False, hi_open: bool = False,
-         choices: tuple[str, ...] | None = None, length: tuple[int, int | None] | None = None,
-         doc: str = "") -> Any:
+def spec(
+    default: Any = dataclasses.MISSING,
+    *,
+    unit: str = "1",
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    choices: tuple[str, ...] | None = None,
+    length: tuple[int, int | None] | None = None,
+    doc: str = "",
+) -> Any:
     """A dataclass field with its unit (as written in the file), range, choices and list length."""
     if unit not in UNIT_TO_SI:
         raise ValueError(f"unknown unit {unit!r}")
-    meta = dict(unit=unit, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open, choices=choices, length=length, doc=doc)
+    meta = dict(
+        unit=unit,
+        lo=lo,
+        hi=hi,
+        lo_open=lo_open,
+        hi_open=hi_open,
+        choices=choices,
+        length=length,
+        doc=doc,
+    )
     if isinstance(default, list | tuple):
         return dataclasses.field(default_factory=lambda d=tuple(default): d, metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
@@ -67,15 +94,17 @@ def _check_number(where: Where, key: str, v: Any, meta: dict[str, Any], shown: A
         raise where.fail(key, shown, unit, "must be a finite number")
     x = float(v)
     lo, hi = meta["lo"], meta["hi"]
-    bad = (lo is not None and (x < lo or (meta["lo_open"] and x == lo))) or \
-          (hi is not None and (x > hi or (meta["hi_open"] and x == hi)))
+    bad = (lo is not None and (x < lo or (meta["lo_open"] and x == lo))) or (
+        hi is not None and (x > hi or (meta["hi_open"] and x == hi))
+    )
     if bad:
         raise where.fail(key, shown, unit, f"must be in {range_text(meta)}")
     return to_si(x, unit)
 
 
 def to_si(x: float, unit: str) -> float:
-    """Convert a value written in `unit` to SI; milli-units divide by 1000 so -690 mm is exactly -0.69 m."""
+    """Convert a value written in `unit` to SI; milli-units divide by 1000 so -690 mm is exactly
+    -0.69 m."""
     if unit in ("mm", "ms"):
         return x / 1000.0
     if unit == "deg":
@@ -117,29 +146,38 @@ def convert_value(where: Where, key: str, raw: Any, tp: Any, meta: dict[str, Any
             raise where.fail(key, raw, unit, "must be a list of numbers")
         n_lo, n_hi = meta["length"] or (0, None)
         if len(raw) < n_lo or (n_hi is not None and len(raw) > n_hi):
-            want = f"exactly {n_lo}" if n_lo == n_hi else f"{n_lo} to {n_hi if n_hi is not None else 'any'}"
+            want = (
+                f"exactly {n_lo}"
+                if n_lo == n_hi
+                else f"{n_lo} to {n_hi if n_hi is not None else 'any'}"
+            )
             raise where.fail(key, raw, unit, f"must have {want} entries")
         return tuple(_check_number(where, f"{key}[{i}]", v, meta, v) for i, v in enumerate(raw))
     raise TypeError(f"unsupported field type {tp!r} for {key}")
 
 
 def build_section(cls: type, raw: Any, where: Where) -> Any:
-    """Build one frozen section dataclass from its TOML table: unknown keys and missing keys are errors."""
+    """Build one frozen section dataclass from its TOML table: unknown keys and missing keys are
+    errors."""
     if not isinstance(raw, dict):
         raise ScenarioError(f"{where.file}: [{where.section}] must be a table")
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(raw) - set(fields))
     if unknown:
-        raise ScenarioError(f"{where.file}: {where.section}.{unknown[0]}: unknown key; allowed keys are "
-                            f"{', '.join(sorted(fields))}")
+        raise ScenarioError(
+            f"{where.file}: {where.section}.{unknown[0]}: unknown key; allowed keys are "
+            f"{', '.join(sorted(fields))}"
+        )
     values: dict[str, Any] = {}
     for name, f in fields.items():
         if name in raw:
             values[name] = convert_value(where, name, raw[name], hints[name], dict(f.metadata))
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
-            raise ScenarioError(f"{where.file}: {where.section}.{name}: missing required key "
-                                f"({f.metadata.get('doc', '')}, {f.metadata.get('unit', '')})")
+            raise ScenarioError(
+                f"{where.file}: {where.section}.{name}: missing required key "
+                f"({f.metadata.get('doc', '')}, {f.metadata.get('unit', '')})"
+            )
         else:
             default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
             unit = f.metadata.get("unit", "1")

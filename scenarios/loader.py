@@ -24,7 +24,9 @@ def resolve(name_or_path: str | Path) -> Path:
     """A shipped scenario by name (`water_tank`) or any .toml file by path."""
     p = Path(name_or_path)
     if p.is_dir():
-        raise ScenarioError(f"{p}: is a folder; give a scenario name ({', '.join(shipped_names())}) or a .toml file")
+        raise ScenarioError(
+            f"{p}: is a folder; give a scenario name ({', '.join(shipped_names())}) or a .toml file"
+        )
     if p.suffix == ".toml":
         if not p.is_file():
             raise ScenarioError(f"{p}: no such scenario file")
@@ -32,12 +34,14 @@ def resolve(name_or_path: str | Path) -> Path:
     candidate = SHIPPED / f"{name_or_path}.toml"
     if candidate.is_file():
         return candidate
-    raise ScenarioError(f"{name_or_path}: no such scenario; shipped ones are {', '.join(shipped_names())}")
+    raise ScenarioError(
+        f"{name_or_path}: no such scenario; shipped ones are {', '.join(shipped_names())}"
+    )
 
 
 def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> Scenario:
-    """Validate TOML text with `overrides` (`section.key=VALUE`) applied. Errors name the file, the key, the value
-    and the allowed range."""
+    """Validate TOML text with `overrides` (`section.key=VALUE`) applied. Errors name the file,
+    the key, the value and the allowed range."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -48,8 +52,9 @@ def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> S
         data = apply_overrides(data, overrides)
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
-        raise ScenarioError(f"{file}: [{unknown[0]}]: unknown section; allowed sections are "
-                            f"{', '.join(SECTIONS)}")
+        raise ScenarioError(
+            f"{file}: [{unknown[0]}]: unknown section; allowed sections are {', '.join(SECTIONS)}"
+        )
     built = {}
     for table in SECTIONS:
         if table in data:
@@ -68,25 +73,38 @@ def _check_whole(sc: Scenario) -> None:
     f = sc.file
     for table in ROBOTS[sc.meta.robot]:
         if getattr(sc, table) is None:
-            raise ScenarioError(f"{f}: [{table}]: missing section (scenario.robot = {sc.meta.robot!r} needs it)")
+            raise ScenarioError(
+                f"{f}: [{table}]: missing section (scenario.robot = {sc.meta.robot!r} needs it)"
+            )
     if sc.path is not None and sc.timing is not None:
         if sc.path.source == "path_plan" and sc.path_plan is None:
-            raise ScenarioError(f"{f}: [path_plan]: missing section (path.source = 'path_plan' plans the path)")
+            raise ScenarioError(
+                f"{f}: [path_plan]: missing section (path.source = 'path_plan' plans the path)"
+            )
         method = sc.timing.method
         if sc.path.curved and method != "min_time_path":
-            what = ("source = 'path_plan'" if sc.path.source == "path_plan"
-                    else f"corner_arcs = {sc.path.corner_arcs * 1e3:g} mm")
-            raise ScenarioError(f"{f}: timing.method = {method!r}: times straight segments rest to rest, but "
-                                f"path.{what} makes the path curved: must be 'min_time_path'")
+            what = (
+                "source = 'path_plan'"
+                if sc.path.source == "path_plan"
+                else f"corner_arcs = {sc.path.corner_arcs * 1e3:g} mm"
+            )
+            raise ScenarioError(
+                f"{f}: timing.method = {method!r}: times straight segments rest to rest, but "
+                f"path.{what} makes the path curved: must be 'min_time_path'"
+            )
         if not sc.path.curved and method == "min_time_path":
-            raise ScenarioError(f"{f}: timing.method = 'min_time_path': needs a curved path (path.corner_arcs > 0 "
-                                "mm or path.source = 'path_plan'); the sharp polyline stops at its corners: use "
-                                "'min_time'")
+            raise ScenarioError(
+                f"{f}: timing.method = 'min_time_path': needs a curved path (path.corner_arcs > 0 "
+                "mm or path.source = 'path_plan'); the sharp polyline stops at its corners: use "
+                "'min_time'"
+            )
         n = len(sc.path.segment_lengths)
         if len(sc.timing.segment_peak_acceleration) != n:
             raise ScenarioError(
-                f"{f}: timing.segment_peak_acceleration = {list(sc.timing.segment_peak_acceleration)} m/s^2: "
-                f"must have one entry per path segment ({n})")
+                f"{f}: timing.segment_peak_acceleration = "
+                f"{list(sc.timing.segment_peak_acceleration)} m/s^2: "
+                f"must have one entry per path segment ({n})"
+            )
 
 
 def load(name_or_path: str | Path, overrides: Sequence[str] = ()) -> Scenario:

@@ -1,5 +1,5 @@
-"""The robots a scenario may name, and the sections each one's rig plans from. A new robot is one line here
-(and its rig's line in `bench.rigs.base.RIGS`)."""
+"""The robots a scenario may name, and the sections each one's rig plans from. A new robot is one
+line here (and its rig's line in `bench.rigs.base.RIGS`)."""
 
 from __future__ import annotations
 

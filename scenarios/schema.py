@@ -1,4 +1,5 @@
-"""The scenario: every section of a file, typed and frozen, in SI units. Read once, used everywhere."""
+"""The scenario: every section of a file, typed and frozen, in SI units. Read once, used
+everywhere."""
 
 from __future__ import annotations
 
@@ -19,8 +20,8 @@ if TYPE_CHECKING:
     from scenarios.sections.segments import SegmentPath
     from scenarios.sections.timing import Timing
 
-# TOML table name -> (module, section class, required). A new section is one class file plus one line here
-# and one attribute on Scenario.
+# TOML table name -> (module, section class, required). A new section is one class file plus one
+# line here and one attribute on Scenario.
 _TABLES: dict[str, tuple[str, str, bool]] = {
     "scenario": ("scenarios.sections.meta", "Meta", True),
     "bench": ("scenarios.sections.clock", "Clock", False),
@@ -37,8 +38,8 @@ _TABLES: dict[str, tuple[str, str, bool]] = {
 
 
 class _Sections(Mapping[str, tuple[type, bool]]):
-    """Table -> (section class, required), each class imported when first asked for: a run reads only the
-    sections its file has (and those built with defaults)."""
+    """Table -> (section class, required), each class imported when first asked for: a run reads
+    only the sections its file has (and those built with defaults)."""
 
     def __getitem__(self, table: str) -> tuple[type, bool]:
         module, cls, required = _TABLES[table]
@@ -72,7 +73,7 @@ class Scenario:
     sensors: Sensors | None = None
     ladle: LadleMotion | None = None
     accept: Accept | None = None
-    overrides: tuple[str, ...] = ()   # `--set section.key=VALUE` applied on top of the file
+    overrides: tuple[str, ...] = ()  # `--set section.key=VALUE` applied on top of the file
 
     @property
     def name(self) -> str:

@@ -11,7 +11,8 @@ import pytest
 
 
 def assert_run_folder(run_dir: Path, files: set[str]) -> None:
-    """The folder holds `files` and one recording, and the staging folder is gone (written whole)."""
+    """The folder holds `files` and one recording, and the staging folder is gone (written
+    whole)."""
     names = {p.name for p in run_dir.iterdir()}
     assert files <= names, files - names
     assert len(list(run_dir.glob("*.rrd"))) == 1
@@ -30,5 +31,7 @@ def assert_on_the_bench_clock(run_dir: Path, sc) -> dict:
 def verify_rrd(rrd: Path) -> None:
     """rerun's own verifier loads and interprets the whole file."""
     rerun_cli = Path(sys.executable).parent / "rerun"
-    r = subprocess.run([str(rerun_cli), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [str(rerun_cli), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120
+    )
     assert r.returncode == 0, r.stderr

@@ -1,23 +1,22 @@
-"""A campaign file: a base scenario, the axes to vary, the gates, expanded into one `bench run` per combination.
+"""A campaign file: a base scenario, the axes to vary, the gates, expanded into one `bench run` per
+combination.
 
-    [campaign]
-    name = "water_tank_fill"
-    scenario = "water_tank"          # shipped name or a path (relative to the campaign file)
-    seed = 1                         # of the random axes' samples
-    plots = false                    # each run's PNG plots (the .rrd and summary.json are always written)
+    [campaign] name = "water_tank_fill" scenario = "water_tank"          # shipped name or a path
+    (relative to the campaign file) seed = 1                         # of the random axes' samples
+    plots = false                    # each run's PNG plots (the .rrd and summary.json are always
+    written)
 
     [axes]                           # every combination of every axis is one run
-    "container.fill_depth" = { start = "60mm", stop = "120mm", steps = 4 }
-    "timing.method" = ["paper_piecewise", "min_time"]
-    "liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", high = "1.2e-6m^2/s", samples = 3 }   # seeded
-    driver = ["sim", "can"]          # bench run options as axes too: driver, inject, eds
-    inject = ["none", "drop:0.01"]
+    "container.fill_depth" = { start = "60mm", stop = "120mm", steps = 4 } "timing.method" =
+    ["paper_piecewise", "min_time"] "liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", high =
+    "1.2e-6m^2/s", samples = 3 }   # seeded driver = ["sim", "can"]          # bench run options as
+    axes too: driver, inject, eds inject = ["none", "drop:0.01"]
 
     [gates]                          # [accept] keys, for every run
     peak_slosh = "0.3rad"
 
-Every value is checked as `--set` checks it (key, type, unit, range) before the first run starts: a point that
-cannot run is a named error here, not a failed row later.
+Every value is checked as `--set` checks it (key, type, unit, range) before the first run starts: a
+point that cannot run is a named error here, not a failed row later.
 """
 
 from __future__ import annotations
@@ -43,12 +42,13 @@ class CampaignError(ValueError):
 
 @dataclass(frozen=True)
 class Point:
-    """One combination: its values as written (for the table) and the `bench run` arguments that run it."""
+    """One combination: its values as written (for the table) and the `bench run` arguments that
+    run it."""
 
     index: int
-    values: dict[str, Any]           # axis -> the value as given (a number in the key's unit, a word, ...)
-    si: dict[str, float | None]      # axis -> the value in SI (None for words)
-    argv: tuple[str, ...]            # `bench run` arguments, without --out
+    values: dict[str, Any]  # axis -> the value as given (a number in the key's unit, a word, ...)
+    si: dict[str, float | None]  # axis -> the value in SI (None for words)
+    argv: tuple[str, ...]  # `bench run` arguments, without --out
 
 
 @dataclass(frozen=True)
@@ -80,20 +80,30 @@ def _meta(path: Path, key: str) -> dict:
 
 
 def _numbers(path: Path, key: str, meta: dict, spec: dict, rng: np.random.Generator) -> list[Any]:
-    """A range {start, stop, steps} or seeded samples {low, high, samples}, in the key's written unit."""
+    """A range {start, stop, steps} or seeded samples {low, high, samples}, in the key's written
+    unit."""
     from scenarios.overrides import parse_value
 
     def number(v: Any, what: str) -> float:
         x = parse_value(str(v), meta, key) if isinstance(v, str) else v
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-            raise _fail(path, f"axes.{key}.{what}", f"{v!r} is not a number (with a unit of {meta.get('unit')})")
+            raise _fail(
+                path,
+                f"axes.{key}.{what}",
+                f"{v!r} is not a number (with a unit of {meta.get('unit')})",
+            )
         return float(x)
 
     if set(spec) == {"start", "stop", "steps"}:
         steps = spec["steps"]
         if not isinstance(steps, int) or steps < 1:
             raise _fail(path, f"axes.{key}.steps", f"{steps!r}: must be an integer >= 1")
-        return [float(v) for v in np.linspace(number(spec["start"], "start"), number(spec["stop"], "stop"), steps)]
+        return [
+            float(v)
+            for v in np.linspace(
+                number(spec["start"], "start"), number(spec["stop"], "stop"), steps
+            )
+        ]
     if set(spec) == {"low", "high", "samples"}:
         n = spec["samples"]
         if not isinstance(n, int) or n < 1:
@@ -102,12 +112,17 @@ def _numbers(path: Path, key: str, meta: dict, spec: dict, rng: np.random.Genera
         if not lo < hi:
             raise _fail(path, f"axes.{key}", f"low {lo} must be below high {hi}")
         return [float(v) for v in rng.uniform(lo, hi, n)]
-    raise _fail(path, f"axes.{key}", f"{sorted(spec)}: a table axis is {{start, stop, steps}} or "
-                f"{{low, high, samples}} (a list gives the values themselves)")
+    raise _fail(
+        path,
+        f"axes.{key}",
+        f"{sorted(spec)}: a table axis is {{start, stop, steps}} or "
+        f"{{low, high, samples}} (a list gives the values themselves)",
+    )
 
 
 def _written(path: Path, key: str, meta: dict, v: Any) -> Any:
-    """A list value as the key is written: "60mm" -> 60.0 for a key in mm; words and numbers as they are."""
+    """A list value as the key is written: "60mm" -> 60.0 for a key in mm; words and numbers as
+    they are."""
     from scenarios import ScenarioError
     from scenarios.overrides import parse_value
 
@@ -136,8 +151,12 @@ def _argv(scenario: str, values: dict[str, Any], gates: dict[str, Any]) -> tuple
         else:
             out += ["--set", f"{key}={_text(v)}"]
     out += [a for k, v in gates.items() for a in ("--set", f"accept.{k}={_text(v)}")]
-    entry = BACKENDS.get(str(values.get("driver")))   # (an unknown driver is refused with the point's options)
-    if entry is not None:     # the driver's registry entry says what a point adds (CAN: its bus in-process)
+    entry = BACKENDS.get(
+        str(values.get("driver"))
+    )  # (an unknown driver is refused with the point's options)
+    if (
+        entry is not None
+    ):  # the driver's registry entry says what a point adds (CAN: its bus in-process)
         out += list(entry.campaign_args)
     return tuple(out)
 
@@ -160,11 +179,19 @@ def load_campaign(path: str | Path) -> Campaign:
         raise CampaignError(f"{path}: not TOML ({exc})") from None
     extra = set(data) - {"campaign", "axes", "gates"}
     if extra:
-        raise _fail(path, ", ".join(sorted(extra)), "unknown section; a campaign has [campaign], [axes], [gates]")
+        raise _fail(
+            path,
+            ", ".join(sorted(extra)),
+            "unknown section; a campaign has [campaign], [axes], [gates]",
+        )
     head = data.get("campaign", {})
     unknown = set(head) - {"name", "scenario", "seed", "plots"}
     if unknown:
-        raise _fail(path, f"campaign.{sorted(unknown)[0]}", "unknown key; allowed: name, scenario, seed, plots")
+        raise _fail(
+            path,
+            f"campaign.{sorted(unknown)[0]}",
+            "unknown key; allowed: name, scenario, seed, plots",
+        )
     for key in ("name", "scenario"):
         if not isinstance(head.get(key), str) or not head[key]:
             raise _fail(path, f"campaign.{key}", "required, a non-empty string")
@@ -181,8 +208,11 @@ def load_campaign(path: str | Path) -> Campaign:
     axes: dict[str, list[Any]] = {}
     for key, spec in data.get("axes", {}).items():
         if key not in OPTION_AXES and "." not in key:
-            raise _fail(path, f"axes.{key}", f"a scenario key is section.key; the run options are "
-                        f"{', '.join(OPTION_AXES)}")
+            raise _fail(
+                path,
+                f"axes.{key}",
+                f"a scenario key is section.key; the run options are {', '.join(OPTION_AXES)}",
+            )
         meta = None if key in OPTION_AXES else _meta(path, key)
         if isinstance(spec, list):
             if not spec:
@@ -191,10 +221,20 @@ def load_campaign(path: str | Path) -> Campaign:
         elif isinstance(spec, dict) and meta is not None:
             axes[key] = _numbers(path, key, meta, spec, rng)
         else:
-            raise _fail(path, f"axes.{key}", "a list of values, {start, stop, steps} or {low, high, samples}")
+            raise _fail(
+                path,
+                f"axes.{key}",
+                "a list of values, {start, stop, steps} or {low, high, samples}",
+            )
     gates = dict(data.get("gates", {}))
     names = list(axes)
-    points = [Point(i, dict(zip(names, combo, strict=True)), {k: _si(k, v) for k, v in zip(names, combo, strict=True)},
-                    _argv(scenario, dict(zip(names, combo, strict=True)), gates))
-              for i, combo in enumerate(itertools.product(*axes.values()))]
+    points = [
+        Point(
+            i,
+            dict(zip(names, combo, strict=True)),
+            {k: _si(k, v) for k, v in zip(names, combo, strict=True)},
+            _argv(scenario, dict(zip(names, combo, strict=True)), gates),
+        )
+        for i, combo in enumerate(itertools.product(*axes.values()))
+    ]
     return Campaign(path, head["name"], scenario, seed, plots, axes, gates, points)

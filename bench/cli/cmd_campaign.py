@@ -1,7 +1,9 @@
-"""`bench campaign CAMPAIGN.toml`: every combination of the campaign's axes as an ordinary run, on Dask.
+"""`bench campaign CAMPAIGN.toml`: every combination of the campaign's axes as an ordinary run, on
+Dask.
 
-Exit 0: every run passed its gates; 1: a run failed or raised (its row says why); 130: interrupted by Ctrl-C
-(every finished row kept; run the same command again to finish the campaign); 2: the campaign cannot run."""
+Exit 0: every run passed its gates; 1: a run failed or raised (its row says why); 130:
+interrupted by Ctrl-C (every finished row kept; run the same command again to finish the
+campaign); 2: the campaign cannot run."""
 
 from __future__ import annotations
 
@@ -14,11 +16,21 @@ from bench.cli import CliError
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("campaign", help="campaign TOML file (see campaigns/water_tank_fill.toml)")
-    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2; ignored with "
-                                                          "--scheduler)")
-    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="a running Dask scheduler to submit to instead of a local cluster")
-    p.add_argument("--out", default="runs/campaigns", help="root of campaign folders (default runs/campaigns/)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=2,
+        help="local worker processes (default 2; ignored with --scheduler)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:PORT",
+        help="a running Dask scheduler to submit to instead of a local cluster",
+    )
+    p.add_argument(
+        "--out", default="runs/campaigns", help="root of campaign folders (default runs/campaigns/)"
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -29,24 +41,53 @@ def run(args: argparse.Namespace) -> int:
 
     if args.workers < 1:
         raise CliError(f"--workers {args.workers}: must be >= 1")
-    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://")):
-        raise CliError(f"--scheduler {args.scheduler}: must be an address such as tcp://10.0.0.5:8786")
+    if args.scheduler is not None and not args.scheduler.startswith(
+        ("tcp://", "tls://", "inproc://")
+    ):
+        raise CliError(
+            f"--scheduler {args.scheduler}: must be an address such as tcp://10.0.0.5:8786"
+        )
     try:
         campaign = load_campaign(args.campaign)
         folder = Path(args.out) / campaign.name
-        result = run_campaign(campaign, folder, workers=args.workers, scheduler=args.scheduler,
-                              progress=not args.no_progress)
+        result = run_campaign(
+            campaign,
+            folder,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            progress=not args.no_progress,
+        )
     except CampaignError as exc:
         raise CliError(str(exc)) from None
     summary, files = write_report(result.rows, campaign.axes, folder)
-    doc = {"campaign": campaign.name, "file": str(campaign.file), "points": len(campaign.points),
-           "ran": result.ran, "cached": result.cached, "interrupted": result.interrupted,
-           "wall_s": result.wall_s, "workers": None if args.scheduler else args.workers,
-           "scheduler": args.scheduler or "local", "summary": summary}
+    doc = {
+        "campaign": campaign.name,
+        "file": str(campaign.file),
+        "points": len(campaign.points),
+        "ran": result.ran,
+        "cached": result.cached,
+        "interrupted": result.interrupted,
+        "wall_s": result.wall_s,
+        "workers": None if args.scheduler else args.workers,
+        "scheduler": args.scheduler or "local",
+        "summary": summary,
+    }
     (folder / "summary.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
     print(worst_text(summary))
-    print(f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote {', '.join(map(str, files))}")
+    print(
+        f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote "
+        f"{', '.join(map(str, files))}"
+    )
     if result.interrupted:
-        print(f"interrupted: {len(result.rows)} of {len(campaign.points)} rows kept; run the same command to go on")
+        print(
+            f"interrupted: {len(result.rows)} of {len(campaign.points)} rows kept; run the same "
+            "command to go on"
+        )
         return 130
-    return 0 if summary["fail"] == 0 and summary["error"] == 0 and len(result.rows) == len(campaign.points) else 1
+    return (
+        0
+        if summary["fail"] == 0
+        and summary["error"] == 0
+        and len(result.rows) == len(campaign.points)
+        else 1
+    )

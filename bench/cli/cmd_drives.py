@@ -1,7 +1,9 @@
-"""`bench drives`: simulated CiA 402 drives (and the level sensor) answering on a CAN channel, over a plant.
+"""`bench drives`: simulated CiA 402 drives (and the level sensor) answering on a CAN channel, over
+a plant.
 
-With `--scenario` the plant is the scenario's own (`bench.plant.host`: the arm or the 4-UPU in PyBullet, the
-liquid riding on it); without, the ideal `ServoPlant` (`PLANT_FACTORY`) with flat levels.
+With `--scenario` the plant is the scenario's own (`bench.plant.host`: the arm or the 4-UPU in
+PyBullet, the liquid riding on it); without, the ideal `ServoPlant` (`PLANT_FACTORY`) with flat
+levels.
 """
 
 from __future__ import annotations
@@ -51,25 +53,58 @@ def parse_nodes(text: str) -> list[int]:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--channel", default="vcan0", help="CAN channel (vcan0, or 'virtual')")
-    p.add_argument("--nodes", default=None,
-                   help="node IDs, e.g. 1-6 (default: one per axis of --scenario's robot, else 1-6)")
-    p.add_argument("--sensor-id", type=int, default=0x20, help="node ID of the level sensor (0: none)")
-    p.add_argument("--physics-dt", type=float, default=1e-3, help="plant step in s (the cycle must be a multiple)")
-    p.add_argument("--duration", type=float, default=0.0, help="stop after this many s (0: until stopped)")
-    p.add_argument("--exit-on-stop", action="store_true", help="exit once the master sent NMT stop to every node")
-    p.add_argument("--scenario", default=None,
-                   help="host this scenario's plant (the robot's PyBullet world, its liquid, its level sensors if "
-                        "any) instead of ideal servos")
-    p.add_argument("--eds", metavar="FILE", default=None,
-                   help="build the simulated drives from this EDS (a vendor's) instead of drivers/can/files/cia402_csp_drive.eds")
-    scenario_args.add_arguments(p)        # --scenario: the same overrides as the master's `bench run`
-    p.add_argument("--survey", action="store_true",
-                   help="instead of hosting drives: read the drives on --channel (--nodes) by SDO, write nothing, "
-                        "and compare them with --scenario's robot axes and the expected EDS (--eds, default the "
-                        "shipped one); exit 1 on a mismatch")
-    p.add_argument("--json", default=None, metavar="FILE", help="--survey: also write the survey as JSON here")
-    p.add_argument("--out", default="runs", help="--scenario: where the plant's ground-truth recording goes")
-    p.add_argument("--recording-id", default=None, help="--scenario: rerun recording id shared with the master")
+    p.add_argument(
+        "--nodes",
+        default=None,
+        help="node IDs, e.g. 1-6 (default: one per axis of --scenario's robot, else 1-6)",
+    )
+    p.add_argument(
+        "--sensor-id", type=int, default=0x20, help="node ID of the level sensor (0: none)"
+    )
+    p.add_argument(
+        "--physics-dt",
+        type=float,
+        default=1e-3,
+        help="plant step in s (the cycle must be a multiple)",
+    )
+    p.add_argument(
+        "--duration", type=float, default=0.0, help="stop after this many s (0: until stopped)"
+    )
+    p.add_argument(
+        "--exit-on-stop",
+        action="store_true",
+        help="exit once the master sent NMT stop to every node",
+    )
+    p.add_argument(
+        "--scenario",
+        default=None,
+        help="host this scenario's plant (the robot's PyBullet world, its liquid, its level "
+        "sensors if any) instead of ideal servos",
+    )
+    p.add_argument(
+        "--eds",
+        metavar="FILE",
+        default=None,
+        help="build the simulated drives from this EDS (a vendor's) instead of "
+        "drivers/can/files/cia402_csp_drive.eds",
+    )
+    scenario_args.add_arguments(p)  # --scenario: the same overrides as the master's `bench run`
+    p.add_argument(
+        "--survey",
+        action="store_true",
+        help="instead of hosting drives: read the drives on --channel (--nodes) by SDO, write "
+        "nothing, and compare them with --scenario's robot axes and the expected EDS (--eds, "
+        "default the shipped one); exit 1 on a mismatch",
+    )
+    p.add_argument(
+        "--json", default=None, metavar="FILE", help="--survey: also write the survey as JSON here"
+    )
+    p.add_argument(
+        "--out", default="runs", help="--scenario: where the plant's ground-truth recording goes"
+    )
+    p.add_argument(
+        "--recording-id", default=None, help="--scenario: rerun recording id shared with the master"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -81,10 +116,15 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         raise CliError("--json: applies to --survey only")
     if scenario_args.given(args) and not args.scenario:
-        raise CliError("--set / --speed-scale: need --scenario (they change the scenario whose plant is hosted)")
+        raise CliError(
+            "--set / --speed-scale: need --scenario (they change the scenario whose plant is "
+            "hosted)"
+        )
     nodes = parse_nodes(args.nodes or "1-6")
     if not 0 <= args.sensor_id <= 127 or args.sensor_id in nodes:
-        raise CliError(f"--sensor-id {args.sensor_id}: must be 0 (none) or an ID in 1..127 not in --nodes")
+        raise CliError(
+            f"--sensor-id {args.sensor_id}: must be 0 (none) or an ID in 1..127 not in --nodes"
+        )
     if not args.physics_dt > 0:
         raise CliError(f"--physics-dt {args.physics_dt}: must be > 0 s")
     if args.eds is not None:
@@ -99,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
     except ChannelError as exc:
         raise CliError(str(exc)) from exc
     stop = threading.Event()
-    if threading.current_thread() is threading.main_thread():   # a test may run this in a thread
+    if threading.current_thread() is threading.main_thread():  # a test may run this in a thread
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())
     host = None
@@ -108,7 +148,9 @@ def run(args: argparse.Namespace) -> int:
         from bench.plant.host import scenario_plant
 
         try:
-            host, n_axes = scenario_plant(scenarios.load(args.scenario, scenario_args.overrides(args)))
+            host, n_axes = scenario_plant(
+                scenarios.load(args.scenario, scenario_args.overrides(args))
+            )
         except (scenarios.ScenarioError, ValueError) as exc:
             bus.shutdown()
             raise CliError(str(exc)) from None
@@ -117,15 +159,21 @@ def run(args: argparse.Namespace) -> int:
         if len(nodes) != n_axes:
             host.close()
             bus.shutdown()
-            raise CliError(f"--nodes {args.nodes}: scenario {args.scenario!r} has {n_axes} axes, give {n_axes} "
-                           "node IDs")
+            raise CliError(
+                f"--nodes {args.nodes}: scenario {args.scenario!r} has {n_axes} axes, give "
+                f"{n_axes} node IDs"
+            )
         plant, levels = host.world, (host.levels if args.sensor_id else None)
     else:
         plant = PLANT_FACTORY(len(nodes), args.physics_dt)
         levels = LEVEL_SOURCE_FACTORY() if args.sensor_id else None
     rack = run_drive_rack(bus, nodes, plant, levels, args.sensor_id or 0x20, args.eds)
-    print(f"bench drives: nodes {nodes}" + (f" and sensor {args.sensor_id}" if levels else "")
-          + f" ready on {args.channel}", flush=True)
+    print(
+        f"bench drives: nodes {nodes}"
+        + (f" and sensor {args.sensor_id}" if levels else "")
+        + f" ready on {args.channel}",
+        flush=True,
+    )
     started = time.monotonic()
     was_running = False
     try:
@@ -139,13 +187,20 @@ def run(args: argparse.Namespace) -> int:
         rack.close()
         bus.shutdown()
         if host is not None:
-            stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())   # the plant's own folder beside the runs
-            truth = host.write_truth(Path(args.out) / host.scenario.name / f"plant-{stamp}", args.recording_id)
+            stamp = time.strftime(
+                "%Y%m%dT%H%M%SZ", time.gmtime()
+            )  # the plant's own folder beside the runs
+            truth = host.write_truth(
+                Path(args.out) / host.scenario.name / f"plant-{stamp}", args.recording_id
+            )
             host.close()
             if truth is not None:
                 print(f"bench drives: plant ground truth in {truth}", flush=True)
-    print(f"bench drives: {rack.sync_count} SYNCs handled" + (f"; errors: {rack.errors}" if rack.errors else ""),
-          flush=True)
+    print(
+        f"bench drives: {rack.sync_count} SYNCs handled"
+        + (f"; errors: {rack.errors}" if rack.errors else ""),
+        flush=True,
+    )
     return 1 if rack.errors else 0
 
 
@@ -163,8 +218,10 @@ def _survey(args: argparse.Namespace) -> int:
     axes = rig_for(scenarios.load(args.scenario, scenario_args.overrides(args))).robot.axes
     nodes = parse_nodes(args.nodes) if args.nodes else list(range(1, len(axes) + 1))
     if len(nodes) != len(axes):
-        raise CliError(f"--nodes {args.nodes}: scenario {args.scenario!r} has {len(axes)} axes, give {len(axes)} "
-                       "node IDs")
+        raise CliError(
+            f"--nodes {args.nodes}: scenario {args.scenario!r} has {len(axes)} axes, give "
+            f"{len(axes)} node IDs"
+        )
     try:
         survey = survey_channel(args.channel, nodes, axes, eds=args.eds)
     except (ChannelError, ValueError) as exc:
@@ -176,8 +233,10 @@ def _survey(args: argparse.Namespace) -> int:
         Path(args.json).write_text(json.dumps(survey.as_dict(), indent=2) + "\n")
     kinds = sorted({m.kind for m in survey.mismatches})
     if kinds:
-        print(f"{len(survey.mismatches)} mismatch(es) of kinds {', '.join(kinds)} "
-              f"({'; '.join(KINDS[k] for k in kinds)})")
+        print(
+            f"{len(survey.mismatches)} mismatch(es) of kinds {', '.join(kinds)} "
+            f"({'; '.join(KINDS[k] for k in kinds)})"
+        )
         return 1
     print(f"all {len(nodes)} drives match the robot's axes and the expected dictionary")
     return 0

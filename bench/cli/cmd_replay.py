@@ -1,4 +1,5 @@
-"""`bench replay LOG`: feed a recorded setpoint stream back into the simulator and report the difference."""
+"""`bench replay LOG`: feed a recorded setpoint stream back into the simulator and report the
+difference."""
 
 from __future__ import annotations
 
@@ -11,13 +12,24 @@ from bench.cli.paths import bus_log_path
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("log", help="bus log (candump .log, .asc or .blf), or a CAN run's folder (its bus.log), "
-                               "runs/<scenario> or latest")
+    p.add_argument(
+        "log",
+        help="bus log (candump .log, .asc or .blf), or a CAN run's folder (its bus.log), "
+        "runs/<scenario> or latest",
+    )
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)")
-    src.add_argument("--dbc", metavar="FILE", default=None,
-                     help="read the layout from a DBC instead (one bench exported, e.g. another run's bus.dbc)")
-    p.add_argument("--bandwidth-hz", type=float, default=30.0, help="ServoPlant bandwidth of the simulator")
+    src.add_argument(
+        "--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)"
+    )
+    src.add_argument(
+        "--dbc",
+        metavar="FILE",
+        default=None,
+        help="read the layout from a DBC instead (one bench exported, e.g. another run's bus.dbc)",
+    )
+    p.add_argument(
+        "--bandwidth-hz", type=float, default=30.0, help="ServoPlant bandwidth of the simulator"
+    )
     p.add_argument("--json", default=None, help="also write the report as JSON here")
 
 
@@ -28,8 +40,14 @@ def run(args: argparse.Namespace) -> int:
 
     log = bus_log_path(args.log)
     try:
-        layout = BusLayout.load(args.layout) if args.layout else layout_from_dbc(args.dbc) if args.dbc else None
-    except DbcLayoutError as exc:          # names the file and what is missing already
+        layout = (
+            BusLayout.load(args.layout)
+            if args.layout
+            else layout_from_dbc(args.dbc)
+            if args.dbc
+            else None
+        )
+    except DbcLayoutError as exc:  # names the file and what is missing already
         raise CliError(str(exc)) from None
     except (OSError, ValueError, KeyError) as exc:
         raise CliError(f"{args.layout or args.dbc}: {exc}") from None
@@ -38,8 +56,10 @@ def run(args: argparse.Namespace) -> int:
     except ReplayError as exc:
         raise CliError(str(exc)) from exc
     except (OSError, ValueError, KeyError, EOFError) as exc:
-        raise CliError(f"{log}: not a CAN log python-can reads (candump .log, .asc, .blf, .trc), or not this "
-                       f"layout's bus: {type(exc).__name__}: {exc}") from exc
+        raise CliError(
+            f"{log}: not a CAN log python-can reads (candump .log, .asc, .blf, .trc), or not this "
+            f"layout's bus: {type(exc).__name__}: {exc}"
+        ) from exc
     print(report.table())
     if args.json:
         Path(args.json).write_text(json.dumps(report.as_dict(), indent=2) + "\n")

@@ -1,4 +1,5 @@
-"""`bench replicate`: the project's replication report of the paper (report.md and report.json), summarised.
+"""`bench replicate`: the project's replication report of the paper (report.md and report.json),
+summarised.
 
 The full report goes to its files; the terminal gets one screen: counts of reproduced / flagged /
 reference-only entries, the flagged ids, whether the golden file still holds, and how long it took.
@@ -18,9 +19,15 @@ from bench.replication.registry import Entry, collect
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="runs/replication", help="output folder")
-    p.add_argument("--update", action="store_true",
-                   help="rewrite the golden file with this run (a deliberate act: say why in the commit message)")
-    p.add_argument("--golden", default=str(golden.GOLDEN), help="golden file to compare with or to --update")
+    p.add_argument(
+        "--update",
+        action="store_true",
+        help="rewrite the golden file with this run (a deliberate act: say why in the commit "
+        "message)",
+    )
+    p.add_argument(
+        "--golden", default=str(golden.GOLDEN), help="golden file to compare with or to --update"
+    )
 
 
 def _fmt(v: float | str | None) -> str:
@@ -37,8 +44,10 @@ def render_markdown(entries: list[Entry]) -> str:
         "# Replication report",
         "",
         "Every number the paper prints that this project recomputes, from `bench replicate`.",
-        "`agrees` is judged against the tolerance stated in the note; `n/a` where the paper prints no value;",
-        "`input` where the value is one the paper gives and the project takes (never an agreement).",
+        "`agrees` is judged against the tolerance stated in the note; `n/a` where the paper "
+        "prints no value;",
+        "`input` where the value is one the paper gives and the project takes (never an "
+        "agreement).",
         "`pin` is how far the computed value may move before the golden test calls it moved.",
         "",
         "| id | quantity | paper | computed | unit | agrees | note | pin |",
@@ -46,11 +55,16 @@ def render_markdown(entries: list[Entry]) -> str:
     ]
     for e in entries:
         v = "input" if e.input else verdict[e.agrees]
-        lines.append(f"| `{e.id}` | {e.quantity} | {_fmt(e.paper_value)} | {_fmt(e.computed_value)} | {e.unit} "
-                     f"| {v} | {e.note} | {golden._describe(e.pin)} |")
+        lines.append(
+            f"| `{e.id}` | {e.quantity} | {_fmt(e.paper_value)} | {_fmt(e.computed_value)} | "
+            f"{e.unit} | {v} | {e.note} | {golden._describe(e.pin)} |"
+        )
     c = counts(entries)
-    lines += ["", f"{len(entries)} entries: {c['reproduced']} reproduced, {c['flagged']} flagged, "
-                  f"{c['reference-only']} reference-only ({c['inputs']} of them inputs)."]
+    lines += [
+        "",
+        f"{len(entries)} entries: {c['reproduced']} reproduced, {c['flagged']} flagged, "
+        f"{c['reference-only']} reference-only ({c['inputs']} of them inputs).",
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -66,12 +80,17 @@ def summary(entries: list[Entry], seconds: float, out: Path, golden_lines: list[
     """The one screen the command prints."""
     c = counts(entries)
     flagged = [e.id for e in entries if e.agrees is False]
-    lines = [f"bench replicate: {len(entries)} entries in {seconds:.1f} s",
-             f"  reproduced      {c['reproduced']:4d}",
-             f"  flagged         {c['flagged']:4d}",
-             f"  reference-only  {c['reference-only']:4d}  ({c['inputs']} inputs, the rest without a printed value)",
-             f"flagged ({len(flagged)}):"]
-    lines += textwrap.wrap(", ".join(flagged), 110, initial_indent="  ", subsequent_indent="  ") or ["  none"]
+    lines = [
+        f"bench replicate: {len(entries)} entries in {seconds:.1f} s",
+        f"  reproduced      {c['reproduced']:4d}",
+        f"  flagged         {c['flagged']:4d}",
+        f"  reference-only  {c['reference-only']:4d}  ({c['inputs']} inputs, the rest without a "
+        "printed value)",
+        f"flagged ({len(flagged)}):",
+    ]
+    lines += textwrap.wrap(
+        ", ".join(flagged), 110, initial_indent="  ", subsequent_indent="  "
+    ) or ["  none"]
     lines += golden_lines
     lines.append(f"full report: {out / 'report.md'} and {out / 'report.json'}")
     return "\n".join(lines)
@@ -91,14 +110,20 @@ def run(args: argparse.Namespace) -> int:
     before = golden.moved(entries, golden.load(path)) if path.exists() else None
     if args.update:
         golden.write(entries, path)
-        lines = [f"golden file {path} rewritten: {len(before) if before is not None else len(entries)} "
-                 "entries changed (say why in the commit message)"]
+        lines = [
+            f"golden file {path} rewritten: {len(before) if before is not None else len(entries)} "
+            "entries changed (say why in the commit message)"
+        ]
         lines += [f"  {m}" for m in (before or [])[:10]]
     elif before is None:
         lines = [f"golden file {path} missing: `bench replicate --update` writes it"]
     elif before:
-        lines = [f"golden file {path}: {len(before)} entries moved (accept with --update and a reason):"]
-        lines += [f"  {m}" for m in before[:10]] + ([f"  ... and {len(before) - 10} more"] if len(before) > 10 else [])
+        lines = [
+            f"golden file {path}: {len(before)} entries moved (accept with --update and a reason):"
+        ]
+        lines += [f"  {m}" for m in before[:10]] + (
+            [f"  ... and {len(before) - 10} more"] if len(before) > 10 else []
+        )
     else:
         lines = [f"golden file {path}: every entry within its pin"]
     print(summary(entries, seconds, out, lines))

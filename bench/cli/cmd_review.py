@@ -1,8 +1,10 @@
-"""`bench review LOG`: a bus log from a run (the bench's or a real rig's) into a run folder with a rerun recording,
-plots and a summary; with --scenario the plan and its simulated run beside it on one timeline.
+"""`bench review LOG`: a bus log from a run (the bench's or a real rig's) into a run folder with a
+rerun recording, plots and a summary; with --scenario the plan and its simulated run beside it on
+one timeline.
 
-Exit 0: the whole log was reviewed. Exit 1: the folder is written but the review is incomplete (a cut file, a
-node that never answered, a gap in the level CSV): the warnings say what. Exit 2: no review (one line why)."""
+Exit 0: the whole log was reviewed. Exit 1: the folder is written but the review is incomplete (a
+cut file, a node that never answered, a gap in the level CSV): the warnings say what. Exit 2: no
+review (one line why)."""
 
 from __future__ import annotations
 
@@ -13,26 +15,60 @@ from bench.cli import CliError, scenario_args
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("log", help="bus log, or a CAN run's folder (its bus.log), runs/<scenario> or latest")
-    p.add_argument("--scenario", default=None,
-                   help="the scenario the log ran: its robot, and its plan and simulated run beside the log")
+    p.add_argument(
+        "log", help="bus log, or a CAN run's folder (its bus.log), runs/<scenario> or latest"
+    )
+    p.add_argument(
+        "--scenario",
+        default=None,
+        help="the scenario the log ran: its robot, and its plan and simulated run beside the log",
+    )
     scenario_args.add_arguments(p)
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)")
-    src.add_argument("--dbc", metavar="FILE", default=None, help="the PDO layout and scaling from a DBC")
-    src.add_argument("--eds", metavar="FILE", default=None,
-                     help="the PDO mapping and position scaling from the drives' EDS defaults (with --nodes)")
-    p.add_argument("--nodes", type=int, nargs="+", default=None, metavar="ID",
-                   help="with --eds: the drives' node ids in axis order")
-    p.add_argument("--levels", metavar="CSV", default=None,
-                   help="level sensors from a DAQ CSV (time, dp1, dp2; units in the header or the flags below); "
-                        "replaces the bus sensor node's")
+    src.add_argument(
+        "--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)"
+    )
+    src.add_argument(
+        "--dbc", metavar="FILE", default=None, help="the PDO layout and scaling from a DBC"
+    )
+    src.add_argument(
+        "--eds",
+        metavar="FILE",
+        default=None,
+        help="the PDO mapping and position scaling from the drives' EDS defaults (with --nodes)",
+    )
+    p.add_argument(
+        "--nodes",
+        type=int,
+        nargs="+",
+        default=None,
+        metavar="ID",
+        help="with --eds: the drives' node ids in axis order",
+    )
+    p.add_argument(
+        "--levels",
+        metavar="CSV",
+        default=None,
+        help="level sensors from a DAQ CSV (time, dp1, dp2; units in the header or the flags "
+        "below); replaces the bus sensor node's",
+    )
     p.add_argument("--levels-time-unit", default=None, choices=("s", "ms", "us"))
     p.add_argument("--levels-unit", default=None, choices=("m", "mm", "um"))
-    p.add_argument("--levels-offset", type=float, default=0.0, metavar="S",
-                   help="s added to the CSV's time (t = 0 at the log's first SYNC unless both are wall-clock times)")
-    p.add_argument("--offset", type=float, default=0.0, metavar="S",
-                   help="the plan's t = 0 this many s after the log's first enabled cycle (e.g. a --hold)")
+    p.add_argument(
+        "--levels-offset",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="s added to the CSV's time (t = 0 at the log's first SYNC unless both are wall-clock "
+        "times)",
+    )
+    p.add_argument(
+        "--offset",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="the plan's t = 0 this many s after the log's first enabled cycle (e.g. a --hold)",
+    )
     p.add_argument("--out", default="runs", help="root of the run folders (default runs/)")
 
 
@@ -50,11 +86,22 @@ def run(args: argparse.Namespace) -> int:
     log = bus_log_path(args.log)
     sc = scenarios.load(args.scenario, scenario_args.overrides(args)) if args.scenario else None
     try:
-        levels = None if args.levels is None else read_levels_csv(args.levels, args.levels_time_unit,
-                                                                    args.levels_unit)
-        req = ReviewRequest(log=log, scenario=sc, layout=_opt(args.layout), dbc=_opt(args.dbc), eds=_opt(args.eds),
-                            nodes=tuple(args.nodes or ()), levels=levels, levels_offset=args.levels_offset,
-                            offset=args.offset)
+        levels = (
+            None
+            if args.levels is None
+            else read_levels_csv(args.levels, args.levels_time_unit, args.levels_unit)
+        )
+        req = ReviewRequest(
+            log=log,
+            scenario=sc,
+            layout=_opt(args.layout),
+            dbc=_opt(args.dbc),
+            eds=_opt(args.eds),
+            nodes=tuple(args.nodes or ()),
+            levels=levels,
+            levels_offset=args.levels_offset,
+            offset=args.offset,
+        )
         run_dir, doc = write_review(req, Path(args.out))
     except (LogReviewError, LevelsCsvError) as exc:
         raise CliError(str(exc)) from None
@@ -67,31 +114,44 @@ def _opt(v: str | None) -> Path | None:
 
 
 def _print(doc: dict, run_dir: Path) -> None:
-    print(f"{doc['log']}: {doc['frames']} frames, {doc['cycles']} SYNC cycles over {doc['duration_s']:.3f} s "
-          f"({doc['clock']} clock), robot {doc['robot']} ({doc['scenario']})")
+    print(
+        f"{doc['log']}: {doc['frames']} frames, {doc['cycles']} SYNC cycles over "
+        f"{doc['duration_s']:.3f} s "
+        f"({doc['clock']} clock), robot {doc['robot']} ({doc['scenario']})"
+    )
     for a in doc["assumed"]:
         print(f"assumed: {a}")
     changes: dict[tuple, list[int]] = {}
     for e in doc["states"]:
-        if e["from"] is not None:      # the same change of several drives at one instant is one line
-            changes.setdefault((e["time_s"], e["from"], e["to"], e["statusword"]), []).append(e["node"])
+        if e["from"] is not None:  # the same change of several drives at one instant is one line
+            changes.setdefault((e["time_s"], e["from"], e["to"], e["statusword"]), []).append(
+                e["node"]
+            )
     for (t, before, after, sw), nodes in changes.items():
-        print(f"t = {t:8.4f} s  node{'s' if len(nodes) > 1 else ''} {', '.join(map(str, nodes))}: "
-              f"{before} -> {after} ({sw})")
+        print(
+            f"t = {t:8.4f} s  node{'s' if len(nodes) > 1 else ''} {', '.join(map(str, nodes))}: "
+            f"{before} -> {after} ({sw})"
+        )
     for e in doc["emcy"]:
         print(f"t = {e['time_s']:8.4f} s  node {e['node']}: EMCY {e['code']} {e['meaning']}")
     beside = doc.get("beside")
     if beside:
-        print(f"beside the simulated run ({beside['cycles_compared']} cycles, plan t = 0 at "
-              f"{beside['offset_s']:.4f} s):")
+        print(
+            f"beside the simulated run ({beside['cycles_compared']} cycles, plan t = 0 at "
+            f"{beside['offset_s']:.4f} s):"
+        )
         for name, d in beside["axes"].items():
             if d["max_abs"] is not None:
-                print(f"  {name:<22} measured - simulated: max {d['max_abs']:.4g} {d['unit']}, "
-                      f"rms {d['rms']:.4g} {d['unit']}")
+                print(
+                    f"  {name:<22} measured - simulated: max {d['max_abs']:.4g} {d['unit']}, "
+                    f"rms {d['rms']:.4g} {d['unit']}"
+                )
         for name, d in (beside.get("slosh") or {}).items():
             if name != "residual_oscillation":
-                print(f"  slosh {name:<16} peak measured {d['measured']['peak']:.4g} rad, simulated "
-                      f"{d['simulated']['peak']:.4g} rad")
+                print(
+                    f"  slosh {name:<16} peak measured {d['measured']['peak']:.4g} rad, simulated "
+                    f"{d['simulated']['peak']:.4g} rad"
+                )
     for w in doc["warnings"]:
         print(f"WARNING: {w}")
     print(f"wrote {run_dir}/")

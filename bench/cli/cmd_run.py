@@ -1,9 +1,10 @@
-"""`bench run [SCENARIO]`: run one scenario through the bench (planner -> IK -> driver -> plant -> recorder) into
-its own run folder `runs/<scenario>/<run id>/`, and end with the verdict of its [accept] gates.
+"""`bench run [SCENARIO]`: run one scenario through the bench (planner -> IK -> driver -> plant ->
+recorder) into its own run folder `runs/<scenario>/<run id>/`, and end with the verdict of its
+[accept] gates.
 
-Exit codes: 0 every gate passed; 1 a gate failed or a fault stopped the run; 2 bad input (nothing is run or
-written); 130 / 143 interrupted by SIGINT / SIGTERM (the drives quick-stopped; outputs complete if the motion
-had started, nothing written if not).
+Exit codes: 0 every gate passed; 1 a gate failed or a fault stopped the run; 2 bad input (nothing is
+run or written); 130 / 143 interrupted by SIGINT / SIGTERM (the drives quick-stopped; outputs
+complete if the motion had started, nothing written if not).
 """
 
 from __future__ import annotations
@@ -22,26 +23,51 @@ from drivers.registry import BACKENDS
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", nargs="?", default="water_tank",
-                   help="scenario name shipped in scenarios/ (e.g. water_tank) or a path to a .toml file")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default="water_tank",
+        help="scenario name shipped in scenarios/ (e.g. water_tank) or a path to a .toml file",
+    )
     scenario_args.add_arguments(p)
-    p.add_argument("--driver", choices=sorted(BACKENDS), default="sim",
-                   help="drive layer: " + "; ".join(f"{n}: {b.help}" for n, b in BACKENDS.items()) + " (default sim)")
+    p.add_argument(
+        "--driver",
+        choices=sorted(BACKENDS),
+        default="sim",
+        help="drive layer: "
+        + "; ".join(f"{n}: {b.help}" for n, b in BACKENDS.items())
+        + " (default sim)",
+    )
     add_bus_arguments(p)
     p.add_argument("--realtime", action="store_true", help="pace the bench clock to the wall clock")
-    p.add_argument("--hold", type=float, default=None, metavar="S",
-                   help="after enable, hold the actual position S seconds (0..60) before the motion, checking "
-                        "every axis stays at the stream's start (default 1 s with --hardware, else 0)")
-    p.add_argument("--max-travel", action="append", default=[], metavar="[AXIS=]VALUE[unit]",
-                   help="refuse a plan that moves an axis further than this from its start (e.g. 10deg for every "
-                        "revolute axis, j1=5deg, leg1=20mm); repeatable")
+    p.add_argument(
+        "--hold",
+        type=float,
+        default=None,
+        metavar="S",
+        help="after enable, hold the actual position S seconds (0..60) before the motion, checking "
+        "every axis stays at the stream's start (default 1 s with --hardware, else 0)",
+    )
+    p.add_argument(
+        "--max-travel",
+        action="append",
+        default=[],
+        metavar="[AXIS=]VALUE[unit]",
+        help="refuse a plan that moves an axis further than this from its start (e.g. 10deg for "
+        "every revolute axis, j1=5deg, leg1=20mm); repeatable",
+    )
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer (needs a display)")
-    p.add_argument("--no-plots", action="store_true",
-                   help="no PNG plots (the .rrd, CSV and summary.json are written; saves matplotlib's ~1.5 s)")
+    p.add_argument(
+        "--no-plots",
+        action="store_true",
+        help="no PNG plots (the .rrd, CSV and summary.json are written; saves matplotlib's ~1.5 s)",
+    )
     p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    out.add_argument("--json", action="store_true", help="print the verdict as one JSON object on stdout")
+    out.add_argument(
+        "--json", action="store_true", help="print the verdict as one JSON object on stdout"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -52,8 +78,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path | None]:
-    """The run of `args` into its folder: (exit code, the summary, the run folder); no summary or folder when
-    the run stopped before its motion. A campaign's worker calls this with the parsed `bench run` arguments."""
+    """The run of `args` into its folder: (exit code, the summary, the run folder); no summary or
+    folder when the run stopped before its motion. A campaign's worker calls this with the parsed
+    `bench run` arguments."""
     from bench.run.folder import run_id, staged_run_folder
     from bench.run.options import RunOptions
     from bench.run.outputs import write_outputs
@@ -66,9 +93,15 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     if args.spawn:
         _check_display()
     out_root = _check_out(args.out)
-    try:      # the driver's own options are parsed and checked by its registry entry, before any planning
-        opts = RunOptions(driver=args.driver, **bus_values(args), realtime=args.realtime, hold=args.hold,
-                          max_travel=tuple(args.max_travel))
+    # the driver's own options are parsed and checked by its registry entry, before any planning
+    try:
+        opts = RunOptions(
+            driver=args.driver,
+            **bus_values(args),
+            realtime=args.realtime,
+            hold=args.hold,
+            max_travel=tuple(args.max_travel),
+        )
     except (DriverOptionError, ValueError) as exc:
         raise CliError(str(exc)) from None
     sc = scenarios.load(args.scenario, scenario_args.overrides(args))
@@ -76,13 +109,20 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     received: list[int] = []
     try:
         with staged_run_folder(out_root, sc.name, rid) as (stage, rid):
-            say.stage(f"{sc.name}: planning and running ({opts.driver} driver) into {out_root}/{sc.name}/{rid}/")
-            result, code = _guarded(sc, lambda: run_scenario(sc, opts, stage, held_signals=received))
+            say.stage(
+                f"{sc.name}: planning and running ({opts.driver} driver) into "
+                f"{out_root}/{sc.name}/{rid}/"
+            )
+            result, code = _guarded(
+                sc, lambda: run_scenario(sc, opts, stage, held_signals=received)
+            )
             if result is None:
                 raise _NothingToKeep(code)
-            with hold_signals(received):          # the outputs are written whole, whatever arrives now
+            with hold_signals(received):  # the outputs are written whole, whatever arrives now
                 say.stage(f"{sc.name}: writing the recording, plots and summary")
-                s = write_outputs(result, stage, rid, time.perf_counter() - t0, plots=not args.no_plots)
+                s = write_outputs(
+                    result, stage, rid, time.perf_counter() - t0, plots=not args.no_plots
+                )
     except _NothingToKeep as stop:
         return stop.code, None, None
     run_dir = out_root / sc.name / rid
@@ -92,7 +132,8 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
 
 
 def bus_values(args: argparse.Namespace) -> dict:
-    """The bus options given, each from its flag's text (`BusOption.value`: an EDS path, a fault spec, ...)."""
+    """The bus options given, each from its flag's text (`BusOption.value`: an EDS path, a fault
+    spec, ...)."""
     from drivers.registry import bus_options
 
     given = {opt: getattr(args, opt.field) for opt in bus_options().values()}
@@ -100,7 +141,8 @@ def bus_values(args: argparse.Namespace) -> dict:
 
 
 class Say:
-    """What the run prints: a summary line and the verdict table; --quiet nothing; --json one object."""
+    """What the run prints: a summary line and the verdict table; --quiet nothing; --json one
+    object."""
 
     def __init__(self, args: argparse.Namespace) -> None:
         self.quiet, self.json = args.quiet, args.json
@@ -114,30 +156,49 @@ class Say:
         from bench.run.verdict import GateRow, table
 
         if self.json:
-            print(json.dumps({"scenario": sc.name, "run": str(run_dir), "exit_code": code,
-                              "verdict": s["verdict"], "faults": s["faults"],
-                              "interrupted_by": s.get("interrupted_by")}))
+            print(
+                json.dumps(
+                    {
+                        "scenario": sc.name,
+                        "run": str(run_dir),
+                        "exit_code": code,
+                        "verdict": s["verdict"],
+                        "faults": s["faults"],
+                        "interrupted_by": s.get("interrupted_by"),
+                    }
+                )
+            )
             return
         if self.quiet:
             return
         _print_summary(sc, s)
-        rows = [GateRow(**{k: v for k, v in g.items() if k != "margin"}) for g in s["verdict"]["gates"]]
+        rows = [
+            GateRow(**{k: v for k, v in g.items() if k != "margin"}) for g in s["verdict"]["gates"]
+        ]
         print(table(rows))
         print(f"wrote {run_dir}/")
 
 
 def _exit_code(sc, s: dict, log, received: list[int]) -> int:
-    """130/143 for a signal, 1 for a fault or a failed gate, else 0; the reason goes to stderr in one line."""
+    """130/143 for a signal, 1 for a fault or a failed gate, else 0; the reason goes to stderr in
+    one line."""
     code = _signal_exit(sc, log, received, s["duration_s"])
     if code is not None:
         return code
     if s["faults"]:
         f = s.get("fault")
         if f and f.get("detected"):
-            print(f"bench run: {sc.name}: injected {f['fault']} at SYNC {f['injected']['sync']}, detected at SYNC "
-                  f"{f['detected']['sync']}: {f['detected']['reason']}; drives quick-stopped", file=sys.stderr)
+            print(
+                f"bench run: {sc.name}: injected {f['fault']} at SYNC {f['injected']['sync']}, "
+                "detected at SYNC "
+                f"{f['detected']['sync']}: {f['detected']['reason']}; drives quick-stopped",
+                file=sys.stderr,
+            )
         else:
-            print(f"bench run: {sc.name}: fault: {s['faults'][0]}; drives quick-stopped", file=sys.stderr)
+            print(
+                f"bench run: {sc.name}: fault: {s['faults'][0]}; drives quick-stopped",
+                file=sys.stderr,
+            )
         return 1
     if not s["verdict"]["passed"]:
         failed = [g["gate"] for g in s["verdict"]["gates"] if not g["passed"]]
@@ -157,21 +218,40 @@ def _print_summary(sc, s: dict) -> None:
     """One line from the summary the outputs returned (nothing is re-read)."""
     where = f" over {s['channel']} ({s['drives']} drives)" if s.get("channel") is not None else ""
     if "peak_container_error_m" in s:
-        what = f"peak {s['review']['carried_frame']} tracking error {s['peak_container_error_m'] * 1e3:.3f} mm"
+        what = (
+            f"peak {s['review']['carried_frame']} tracking error "
+            f"{s['peak_container_error_m'] * 1e3:.3f} mm"
+        )
     else:
-        what = f"final {s['review']['carried_frame']} error {s['final_carried_frame_error_m'] * 1e3:.3f} mm"
+        what = (
+            f"final {s['review']['carried_frame']} error "
+            f"{s['final_carried_frame_error_m'] * 1e3:.3f} mm"
+        )
         if s.get("slosh_from_bus_rad"):
-            what += f"; formula 38 from the bus peaks at {s['slosh_from_bus_rad']['formula38_peak']:.3f} rad"
+            what += (
+                "; formula 38 from the bus peaks at "
+                f"{s['slosh_from_bus_rad']['formula38_peak']:.3f} rad"
+            )
     paced = s.get("options", {}).get("realtime")
-    rtf = f" (x{s['real_time_factor']:.3g} real time)" if s.get("real_time_factor") and not paced else ""
-    scaled = (f" at speed scale {s['speed_scale']:g} (motion {s['planned_motion_s']:.2f} s)"
-              if s.get("speed_scale", 1.0) != 1.0 else "")
-    print(f"{sc.name}: {s['cycles']} cycles{where}{scaled}, {s['duration_s']:.2f} s simulated in "
-          f"{s['loop_wall_time_s']:.2f} s{rtf}; {what}")
+    rtf = (
+        f" (x{s['real_time_factor']:.3g} real time)"
+        if s.get("real_time_factor") and not paced
+        else ""
+    )
+    scaled = (
+        f" at speed scale {s['speed_scale']:g} (motion {s['planned_motion_s']:.2f} s)"
+        if s.get("speed_scale", 1.0) != 1.0
+        else ""
+    )
+    print(
+        f"{sc.name}: {s['cycles']} cycles{where}{scaled}, {s['duration_s']:.2f} s simulated in "
+        f"{s['loop_wall_time_s']:.2f} s{rtf}; {what}"
+    )
 
 
 def _refuse_foreign_bus_options(args: argparse.Namespace) -> None:
-    """Bus options the chosen driver does not apply: exit 2 naming them (the registry says who takes each)."""
+    """Bus options the chosen driver does not apply: exit 2 naming them (the registry says who
+    takes each)."""
     from drivers.registry import DriverOptionError, refuse_foreign_options
 
     try:
@@ -192,25 +272,32 @@ def _check_display() -> None:
     import os
 
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise CliError("--spawn: no display (DISPLAY / WAYLAND_DISPLAY unset); open the .rrd elsewhere, or render "
-                       "pictures headless with `bench view`")
+        raise CliError(
+            "--spawn: no display (DISPLAY / WAYLAND_DISPLAY unset); open the .rrd elsewhere, or "
+            "render pictures headless with `bench view`"
+        )
 
 
 def _signal_exit(sc, log, received: list[int], t: float) -> int | None:
-    """The exit code of a run a signal stopped (in the loop, or while the outputs were written), else None."""
+    """The exit code of a run a signal stopped (in the loop, or while the outputs were written),
+    else None."""
     from bench.run.signals import EXIT_CODES
 
     signum = log.interrupted or (received[0] if received else None)
     if signum is None:
         return None
-    print(f"bench run: {sc.name}: stopped by {signal.Signals(signum).name} at t = {t:.3f} s; "
-          "drives quick-stopped, outputs complete", file=sys.stderr)
+    print(
+        f"bench run: {sc.name}: stopped by {signal.Signals(signum).name} at t = {t:.3f} s; "
+        "drives quick-stopped, outputs complete",
+        file=sys.stderr,
+    )
     return EXIT_CODES[signum]
 
 
 def _guarded(sc, body):
-    """Run `body()` with SIGINT/SIGTERM interrupting it. Returns (result, None), or (None, exit code) when a
-    signal came before the motion started (nothing to keep); the models' named errors become one CLI line."""
+    """Run `body()` with SIGINT/SIGTERM interrupting it. Returns (result, None), or (None, exit
+    code) when a signal came before the motion started (nothing to keep); the models' named
+    errors become one CLI line."""
     from bench.run.signals import EXIT_CODES, RunInterrupted, interrupt_on_signals
     from drivers.base import DriverError
     from robots.errors import KinematicsError
@@ -219,10 +306,14 @@ def _guarded(sc, body):
         with interrupt_on_signals():
             return body(), None
     except RunInterrupted as exc:
-        print(f"bench run: {sc.name}: {exc} before the motion started; nothing written", file=sys.stderr)
+        print(
+            f"bench run: {sc.name}: {exc} before the motion started; nothing written",
+            file=sys.stderr,
+        )
         return None, EXIT_CODES[exc.signum]
     except (KinematicsError, DriverError, ValueError) as exc:
-        # the planners and models name the parameter and its range in a ValueError: one line, no traceback
+        # the planners and models name the parameter and its range in a ValueError: one line, no
+        # traceback
         raise CliError(f"{sc.file}: {exc}") from None
 
 

@@ -1,4 +1,5 @@
-"""`bench runs [--root DIR]`: every run folder under runs/, one line each (scenario, run id, driver, verdict)."""
+"""`bench runs [--root DIR]`: every run folder under runs/, one line each (scenario, run id,
+driver, verdict)."""
 
 from __future__ import annotations
 
@@ -19,6 +20,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'scenario':<20} {'run id':<30} {'driver':<6} {'verdict':<7} {'simulated':>9}")
     for e in entries:
         s = e.summary
-        print(f"{e.scenario:<20} {e.folder.name:<30} {s.get('driver', '?'):<6} {e.verdict:<7} "
-              f"{s.get('duration_s', 0.0):8.2f}s")
+        print(
+            f"{e.scenario:<20} {e.folder.name:<30} {s.get('driver', '?'):<6} {e.verdict:<7} "
+            f"{s.get('duration_s', 0.0):8.2f}s"
+        )
     return 0

@@ -8,9 +8,15 @@ from pathlib import Path
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="runs/singular", help="output folder")
-    p.add_argument("--grid", type=int, default=60, help="grid points per axis of (ox, oz, gamma) (default 60)")
-    p.add_argument("--band", type=float, default=None, help="safety band on the normalised margin "
-                   "(default robots.upu.singularity.DEFAULT_BAND)")
+    p.add_argument(
+        "--grid", type=int, default=60, help="grid points per axis of (ox, oz, gamma) (default 60)"
+    )
+    p.add_argument(
+        "--band",
+        type=float,
+        default=None,
+        help="safety band on the normalised margin (default robots.upu.singularity.DEFAULT_BAND)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -26,9 +32,13 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     s = write_maps(out, args.grid, band)
     m, p = s["model"], s["paper_eq7"]["f"]
-    print(f"model: {m['zero_cells']} sign-change cells, {100 * m['fraction_in_band']:.2f} % within band {band}, "
-          f"min margin {m['min_margin']:.3f}")
-    print(f"paper eq. 7 (n = f): {p['zero_cells']} sign-change cells, {100 * p['fraction_in_band']:.2f} % within "
-          f"band, min margin {p['min_margin']:.3f}")
+    print(
+        f"model: {m['zero_cells']} sign-change cells, {100 * m['fraction_in_band']:.2f} % within "
+        f"band {band}, min margin {m['min_margin']:.3f}"
+    )
+    print(
+        f"paper eq. 7 (n = f): {p['zero_cells']} sign-change cells, "
+        f"{100 * p['fraction_in_band']:.2f} % within band, min margin {p['min_margin']:.3f}"
+    )
     print(f"wrote {', '.join(s['files'])} and summary.json under {out}")
     return 0

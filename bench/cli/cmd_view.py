@@ -1,4 +1,5 @@
-"""`bench view RUN_DIR`: the real rerun viewer, headless, renders a run into pictures and checks it."""
+"""`bench view RUN_DIR`: the real rerun viewer, headless, renders a run into pictures and checks
+it."""
 
 from __future__ import annotations
 
@@ -8,12 +9,25 @@ from bench.cli import CliError
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("run_dir", nargs="?", default="latest",
-                   help="a run folder, a file inside one, runs/<scenario> (its latest run) or latest (default)")
+    p.add_argument(
+        "run_dir",
+        nargs="?",
+        default="latest",
+        help="a run folder, a file inside one, runs/<scenario> (its latest run) or latest "
+        "(default)",
+    )
     p.add_argument("--root", default="runs", help="where 'latest' is looked up (default runs/)")
-    p.add_argument("--at", type=float, nargs="+", default=None, metavar="T",
-                   help="simulated times in s (default: start, peak slosh, arrival, end)")
-    p.add_argument("--views", nargs="+", default=None, help="names of the views to picture (default: all)")
+    p.add_argument(
+        "--at",
+        type=float,
+        nargs="+",
+        default=None,
+        metavar="T",
+        help="simulated times in s (default: start, peak slosh, arrival, end)",
+    )
+    p.add_argument(
+        "--views", nargs="+", default=None, help="names of the views to picture (default: all)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -26,8 +40,10 @@ def run(args: argparse.Namespace) -> int:
         rev = review_run(run_dir, args.at, args.views)
     except (RunFolderError, ReviewError, ViewerError, KeyError) as exc:
         raise CliError(str(exc)) from None
-    print(f"{len(rev.pictures)} pictures at t = {', '.join(f'{t:g}' for t in rev.times)} s in {run_dir}/views/ "
-          f"({rev.seconds:.1f} s)")
+    print(
+        f"{len(rev.pictures)} pictures at t = {', '.join(f'{t:g}' for t in rev.times)} s in "
+        f"{run_dir}/views/ ({rev.seconds:.1f} s)"
+    )
     if rev.end_pose_error is not None:
         print(f"carried frame at the end: {rev.end_pose_error * 1e3:.3f} mm from the planned end")
     if rev.failures:

@@ -18,8 +18,12 @@ def bus_log_path(arg: str) -> Path:
         try:
             run = resolve_run(arg)
         except RunFolderError as exc:
-            raise CliError(f"{arg}: a folder, and not a run folder; give a bus log or a CAN run's folder") from exc
+            raise CliError(
+                f"{arg}: a folder, and not a run folder; give a bus log or a CAN run's folder"
+            ) from exc
         if not (run / "bus.log").is_file():
-            raise CliError(f"{arg}: run {run.name} has no bus.log (a --driver sim run); replay needs a CAN run")
+            raise CliError(
+                f"{arg}: run {run.name} has no bus.log (a --driver sim run); replay needs a CAN run"
+            )
         return run / "bus.log"
     raise CliError(f"{arg}: no such log")

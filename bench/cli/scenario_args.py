@@ -1,6 +1,6 @@
-"""The scenario options every subcommand that loads a scenario takes: `--set SECTION.KEY=VALUE` and
-`--speed-scale S` (the same as `--set bench.speed_scale=S`), turned into one list of overrides so the scenario's
-one validator checks them (a bad value names the key and its range)."""
+"""The scenario options every subcommand that loads a scenario takes: `--set SECTION.KEY=VALUE`
+and `--speed-scale S` (the same as `--set bench.speed_scale=S`), turned into one list of
+overrides so the scenario's one validator checks them (a bad value names the key and its range)."""
 
 from __future__ import annotations
 
@@ -10,12 +10,23 @@ from bench.cli import CliError
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                   help="override a scenario key, validated as the file is (e.g. container.fill_depth=60mm, "
-                        "timing.method=min_time); `bench scenario keys` lists them")
-    p.add_argument("--speed-scale", type=float, default=None, metavar="S",
-                   help="run the planned motion at S (0.01..1) of its speed, path unchanged: velocities x S, "
-                        "accelerations x S^2 (= --set bench.speed_scale=S); for a first run on real drives")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help="override a scenario key, validated as the file is (e.g. container.fill_depth=60mm, "
+        "timing.method=min_time); `bench scenario keys` lists them",
+    )
+    p.add_argument(
+        "--speed-scale",
+        type=float,
+        default=None,
+        metavar="S",
+        help="run the planned motion at S (0.01..1) of its speed, path unchanged: velocities x S, "
+        "accelerations x S^2 (= --set bench.speed_scale=S); for a first run on real drives",
+    )
 
 
 def overrides(args: argparse.Namespace) -> list[str]:

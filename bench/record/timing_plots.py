@@ -1,5 +1,6 @@
-"""Plots of the timing stage: the paper's Figs. 12 and 13 (unit acceleration of the global and piecewise plans,
-with their corrected versions), and phi(t) of the compared methods against the slosh limit."""
+"""Plots of the timing stage: the paper's Figs. 12 and 13 (unit acceleration of the global and
+piecewise plans, with their corrected versions), and phi(t) of the compared methods against the
+slosh limit."""
 
 from __future__ import annotations
 
@@ -21,10 +22,15 @@ TAU = np.linspace(0.0, 1.0, 2001)
 
 
 def fig12(path: Path) -> None:
-    """Global plan: the printed eqs. 29-32 (A_max ~ 1e6, s leaves [0, 1]) beside the corrected one."""
+    """Global plan: the printed eqs. 29-32 (A_max ~ 1e6, s leaves [0, 1]) beside the corrected
+    one."""
     fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
-    for col, (poly, title) in enumerate(((paper_global_unit(), "eqs. 29-32 as printed"),
-                                         (water_tank_global_unit(), "corrected corners, v >= 0"))):
+    for col, (poly, title) in enumerate(
+        (
+            (paper_global_unit(), "eqs. 29-32 as printed"),
+            (water_tank_global_unit(), "corrected corners, v >= 0"),
+        )
+    ):
         axes[0, col].plot(TAU, poly(TAU, 2))
         axes[0, col].set_title(f"{title}: unit acceleration")
         axes[1, col].plot(TAU, poly(TAU), label="s")
@@ -42,9 +48,13 @@ def fig12(path: Path) -> None:
 def fig13(path: Path) -> None:
     """Piecewise plan: eq. 35 (overshoots s = 1, v < 0 near the end) and the degree-8 correction."""
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
-    for poly, label in ((paper_piecewise_unit(), "eq. 34/35 (paper)"), (corrected_piecewise_unit(), "corrected")):
-        for ax, k, name in zip(axes, (2, 1, 0), ("unit acceleration", "unit velocity", "unit position"),
-                               strict=True):
+    for poly, label in (
+        (paper_piecewise_unit(), "eq. 34/35 (paper)"),
+        (corrected_piecewise_unit(), "corrected"),
+    ):
+        for ax, k, name in zip(
+            axes, (2, 1, 0), ("unit acceleration", "unit velocity", "unit position"), strict=True
+        ):
             ax.plot(TAU, poly(TAU, k), label=label)
             ax.set_title(name)
     axes[2].axhline(1.0, color="k", lw=0.6, ls="--", label="1")
@@ -59,18 +69,25 @@ def fig13(path: Path) -> None:
     plt.close(fig)
 
 
-def phi_plot(path: Path, rows: Sequence[Row], phi_max: float, names: Sequence[str] | None = None) -> None:
+def phi_plot(
+    path: Path, rows: Sequence[Row], phi_max: float, names: Sequence[str] | None = None
+) -> None:
     """phi(t) of each method, arrival marked, against +-phi_max."""
     keep = [r for r in rows if r.run is not None and (names is None or r.name in names)]
-    fig, axes = plt.subplots(len(keep), 1, figsize=(10, 1.9 * len(keep) + 0.6), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        len(keep), 1, figsize=(10, 1.9 * len(keep) + 0.6), sharex=True, squeeze=False
+    )
     for ax, r in zip(axes[:, 0], keep, strict=True):
         ax.plot(r.run.t, r.run.phi, lw=1.0)
         ax.axhline(phi_max, color="r", lw=0.7, ls="--", label="+-phi_max")
         ax.axhline(-phi_max, color="r", lw=0.7, ls="--")
         ax.axvline(r.run.arrival, color="k", lw=0.7, ls=":", label="arrival")
         ax.set_ylabel("phi (rad)")
-        ax.set_title(f"{r.name}: motion {r.duration:.2f} s, peak {r.peak_motion:.3f}, residual {r.residual:.3f} rad",
-                     fontsize=9)
+        ax.set_title(
+            f"{r.name}: motion {r.duration:.2f} s, peak {r.peak_motion:.3f}, residual "
+            f"{r.residual:.3f} rad",
+            fontsize=9,
+        )
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t from motion start (s)")
     fig.tight_layout()

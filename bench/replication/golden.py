@@ -1,9 +1,10 @@
 """The golden file: every entry's computed value, unit, verdict and pin as last accepted.
 
-A fresh `bench replicate` is compared with it entry by entry (tests/bench/test_replication_golden.py); an entry has
-moved when its value leaves the golden pin, or its unit, verdict, paper value, input flag or pin rule changed,
-or it appeared or vanished. Rewriting the file (`bench replicate --update`) is the deliberate act that accepts
-a move; its commit message says why.
+A fresh `bench replicate` is compared with it entry by entry
+(tests/bench/test_replication_golden.py); an entry has moved when its value leaves the golden pin,
+or its unit, verdict, paper value, input flag or pin rule changed, or it appeared or vanished.
+Rewriting the file (`bench replicate --update`) is the deliberate act that accepts a move; its
+commit message says why.
 """
 
 from __future__ import annotations
@@ -18,8 +19,14 @@ GOLDEN = Path(__file__).with_name("golden.json")
 
 
 def record(e: Entry) -> dict[str, Any]:
-    return {"computed_value": e.computed_value, "unit": e.unit, "agrees": e.agrees, "input": e.input,
-            "paper_value": e.paper_value, "pin": e.pin.as_dict()}
+    return {
+        "computed_value": e.computed_value,
+        "unit": e.unit,
+        "agrees": e.agrees,
+        "input": e.input,
+        "paper_value": e.paper_value,
+        "pin": e.pin.as_dict(),
+    }
 
 
 def render(entries: list[Entry]) -> str:
@@ -41,7 +48,8 @@ def load_text(text: str) -> dict[str, dict[str, Any]]:
 
 
 def _rule(pin: dict[str, Any]) -> tuple:
-    """What a pin says, without the measured width of a seeded pin (that is a result, not a rule)."""
+    """What a pin says, without the measured width of a seeded pin (that is a result, not a
+    rule)."""
     return pin["basis"], pin["rel"], pin.get("factor")
 
 
@@ -60,7 +68,9 @@ def moved(entries: list[Entry], golden: dict[str, dict[str, Any]]) -> list[str]:
         pin = Pin.from_dict(g["pin"])
         why = []
         if not pin.holds(g["computed_value"], e.computed_value):
-            why.append(f"computed {g['computed_value']!r} -> {e.computed_value!r} (pin: {_describe(pin)})")
+            why.append(
+                f"computed {g['computed_value']!r} -> {e.computed_value!r} (pin: {_describe(pin)})"
+            )
         if not pin.holds(g["paper_value"], e.paper_value):
             why.append(f"paper value {g['paper_value']!r} -> {e.paper_value!r}")
         for key, new in (("unit", e.unit), ("agrees", e.agrees), ("input", e.input)):

@@ -1,7 +1,8 @@
 """`bench view`'s reviewer: pictures of a run at chosen times and the checks a person would make.
 
-What a run expects of its recording is in its summary.json under "review": the root and carried frames, the
-views that must exist, the planned end position of the carried frame. Failures are collected and named.
+What a run expects of its recording is in its summary.json under "review": the root and carried
+frames, the views that must exist, the planned end position of the carried frame. Failures are
+collected and named.
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ END_POSE_TOLERANCE = 1e-3  # m: the viewer works in float32; the run's own track
 
 
 class ReviewError(RuntimeError):
-    """The recording does not show what the bench means it to show; the message lists every failure."""
+    """The recording does not show what the bench means it to show; the message lists every
+    failure."""
 
 
 @dataclass
@@ -39,11 +41,18 @@ def slug(name: str) -> str:
 
 def default_times(summary: dict) -> list[float]:
     """Start, peak slosh, arrival, end (simulated seconds), in order, without duplicates."""
-    cand = [0.0, summary.get("peak_slosh_time_s"), summary.get("arrival_s"), summary.get("duration_s")]
+    cand = [
+        0.0,
+        summary.get("peak_slosh_time_s"),
+        summary.get("arrival_s"),
+        summary.get("duration_s"),
+    ]
     return sorted({round(float(t), 3) for t in cand if t is not None})
 
 
-def review_run(run_dir: Path, times: list[float] | None = None, views: list[str] | None = None) -> Review:
+def review_run(
+    run_dir: Path, times: list[float] | None = None, views: list[str] | None = None
+) -> Review:
     t_start = time.perf_counter()
     run_dir = Path(run_dir)
     try:
@@ -52,11 +61,15 @@ def review_run(run_dir: Path, times: list[float] | None = None, views: list[str]
         if not rrd.is_file():
             raise FileNotFoundError(f"no recording {summary['recording']}")
     except (FileNotFoundError, KeyError, json.JSONDecodeError) as exc:
-        raise ReviewError(f"{run_dir}: not a run folder with summary.json and its .rrd ({exc})") from None
+        raise ReviewError(
+            f"{run_dir}: not a run folder with summary.json and its .rrd ({exc})"
+        ) from None
     duration = float(summary.get("duration_s", 0.0))
     outside = [t for t in (times or []) if not 0.0 <= t <= duration]
     if outside:
-        raise ReviewError(f"--at {' '.join(f'{t:g}' for t in outside)}: outside the run (0 to {duration:g} s)")
+        raise ReviewError(
+            f"--at {' '.join(f'{t:g}' for t in outside)}: outside the run (0 to {duration:g} s)"
+        )
     expect = summary.get("review", {})
     rev = Review(run_dir, times if times else default_times(summary))
     out = run_dir / "views"
@@ -73,8 +86,10 @@ def review_run(run_dir: Path, times: list[float] | None = None, views: list[str]
         _check_timeline(state, summary, rev)
         unknown = [n for n in views or [] if n not in by_name]
         if unknown:
-            raise ReviewError(f"--views {' '.join(unknown)}: no such view; the recording has "
-                              f"{', '.join(repr(n) for n in sorted(by_name))}")
+            raise ReviewError(
+                f"--views {' '.join(unknown)}: no such view; the recording has "
+                f"{', '.join(repr(n) for n in sorted(by_name))}"
+            )
         wanted = [by_name[n] for n in views] if views else list(state.views)
         for t in rev.times:
             client.set_time(TIMELINE, duration=float(t), play_state="paused")
@@ -88,10 +103,19 @@ def review_run(run_dir: Path, times: list[float] | None = None, views: list[str]
                 rev.pictures.append(p)
         _check_end_pose(client, summary, expect, rev)
     rev.seconds = time.perf_counter() - t_start
-    (out / "review.json").write_text(json.dumps({"times": rev.times, "failures": rev.failures,
-                                                 "end_pose_error_m": rev.end_pose_error,
-                                                 "pictures": [p.name for p in rev.pictures],
-                                                 "seconds": rev.seconds}, indent=2) + "\n")
+    (out / "review.json").write_text(
+        json.dumps(
+            {
+                "times": rev.times,
+                "failures": rev.failures,
+                "end_pose_error_m": rev.end_pose_error,
+                "pictures": [p.name for p in rev.pictures],
+                "seconds": rev.seconds,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     return rev
 
 
@@ -104,7 +128,9 @@ def _check_timeline(state, summary: dict, rev: Review) -> None:
     start, end = tl.start / 1e9, tl.end / 1e9
     duration = float(summary.get("duration_s", end))
     if start > 0.01 or abs(end - duration) > 0.01:
-        rev.failures.append(f"timeline spans [{start:.3f}, {end:.3f}] s, the run [0, {duration:.3f}] s")
+        rev.failures.append(
+            f"timeline spans [{start:.3f}, {end:.3f}] s, the run [0, {duration:.3f}] s"
+        )
 
 
 def _check_end_pose(client, summary: dict, expect: dict, rev: Review) -> None:
@@ -112,7 +138,9 @@ def _check_end_pose(client, summary: dict, expect: dict, rev: Review) -> None:
     goal = expect.get("planned_end_position_m")
     root, frame = expect.get("root_frame"), expect.get("carried_frame")
     if goal is None or root is None or frame is None:
-        rev.failures.append("summary.json has no review.planned_end_position_m / root_frame / carried_frame")
+        rev.failures.append(
+            "summary.json has no review.planned_end_position_m / root_frame / carried_frame"
+        )
         return
     client.set_time(TIMELINE, duration=float(summary["duration_s"]), play_state="paused")
     try:
@@ -122,5 +150,7 @@ def _check_end_pose(client, summary: dict, expect: dict, rev: Review) -> None:
         return
     rev.end_pose_error = float(np.linalg.norm(pose[:3, 3] - np.asarray(goal, dtype=float)))
     if rev.end_pose_error > END_POSE_TOLERANCE:
-        rev.failures.append(f"the 3D view shows {frame!r} at {np.round(pose[:3, 3], 4).tolist()} m at the end, "
-                            f"{rev.end_pose_error * 1e3:.2f} mm from the planned end {goal} m")
+        rev.failures.append(
+            f"the 3D view shows {frame!r} at {np.round(pose[:3, 3], 4).tolist()} m at the end, "
+            f"{rev.end_pose_error * 1e3:.2f} mm from the planned end {goal} m"
+        )

@@ -1,5 +1,6 @@
-"""The reviewed log's plots: commanded vs actual and following error per axis (one panel per unit), and the slosh
-measured beside simulated. Same look as a run's plots (`bench.record.plot_common`, Agg: headless)."""
+"""The reviewed log's plots: commanded vs actual and following error per axis (one panel per
+unit), and the slosh measured beside simulated. Same look as a run's plots
+(`bench.record.plot_common`, Agg: headless)."""
 
 from __future__ import annotations
 
@@ -22,11 +23,15 @@ def plot_axes(rev: ReviewedLog, sim: SimBeside | None, path: Path) -> None:
         for k, a in enumerate(rev.axes):
             if a.unit != u:
                 continue
-            line, = top.plot(rev.t, rev.actual[:, k] * f, lw=1.2, label=f"{a.name} actual")
+            (line,) = top.plot(rev.t, rev.actual[:, k] * f, lw=1.2, label=f"{a.name} actual")
             top.plot(rev.t, rev.target[:, k] * f, lw=0.8, ls="--", color=line.get_color())
             if sim is not None:
-                top.plot(sim.sim_t, sim.sim_actual[:, k] * f, lw=0.8, ls=":", color=line.get_color())
-            bottom.plot(rev.t, rev.following_error[:, k] * f, lw=1.0, color=line.get_color(), label=a.name)
+                top.plot(
+                    sim.sim_t, sim.sim_actual[:, k] * f, lw=0.8, ls=":", color=line.get_color()
+                )
+            bottom.plot(
+                rev.t, rev.following_error[:, k] * f, lw=1.0, color=line.get_color(), label=a.name
+            )
         top.set_ylabel(f"position [{name}]  (-- commanded" + (", : simulated)" if sim else ")"))
         bottom.set_ylabel(f"following error [{name}]")
         bottom.set_xlabel("time since the first SYNC [s]")
@@ -36,7 +41,9 @@ def plot_axes(rev: ReviewedLog, sim: SimBeside | None, path: Path) -> None:
     finish(fig, path, f"{rev.log.name}: what the drives were told and did")
 
 
-def plot_slosh(rev: ReviewedLog, slosh: dict[str, np.ndarray], sim: SimBeside | None, path: Path) -> None:
+def plot_slosh(
+    rev: ReviewedLog, slosh: dict[str, np.ndarray], sim: SimBeside | None, path: Path
+) -> None:
     fig, axs = plt.subplots(1, 1, figsize=(9, 4.2), squeeze=False)
     ax = axs[0][0]
     for name, v in slosh.items():

@@ -8,9 +8,9 @@ from typing import Any
 
 from bench.run.summary import slosh_figure, spill_margins
 
-# (label, summary key, scale, unit): the fixed rows, in reading order; a run without a key shows a dash. The keys
-# are those of `bench.run.summary.Summary`. The slosh rows come from each run's "slosh_rad" with the labels its
-# summary gives them (model and equation named).
+# (label, summary key, scale, unit): the fixed rows, in reading order; a run without a key shows a
+# dash. The keys are those of `bench.run.summary.Summary`. The slosh rows come from each run's
+# "slosh_rad" with the labels its summary gives them (model and equation named).
 HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
     ("robot", "robot", 1.0, ""),
     ("driver", "driver", 1.0, ""),
@@ -20,8 +20,18 @@ HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
     ("timing", "timing_method", 1.0, ""),
     ("planned arrival", "arrival_s", 1.0, "s"),
     ("motion time", "motion_time_s", 1.0, "s"),
-    ("peak phi, the min-time plan in its own model (eq. 18)", "min_time_plan.peak_phi_rad", 1.0, "rad"),
-    ("residual phi, the min-time plan in its own model (eq. 18)", "min_time_plan.residual_phi_rad", 1.0, "rad"),
+    (
+        "peak phi, the min-time plan in its own model (eq. 18)",
+        "min_time_plan.peak_phi_rad",
+        1.0,
+        "rad",
+    ),
+    (
+        "residual phi, the min-time plan in its own model (eq. 18)",
+        "min_time_plan.residual_phi_rad",
+        1.0,
+        "rad",
+    ),
     ("peak tracking error, carried frame (PyBullet)", "peak_container_error_m", 1e3, "mm"),
     ("final tracking error, carried frame (PyBullet)", "final_container_error_m", 1e3, "mm"),
 )
@@ -49,7 +59,11 @@ def _cell(value: Any, scale: float) -> str:
     if value is None:
         return "—"
     if isinstance(value, list):
-        return str(len(value)) if all(isinstance(v, str) for v in value) else f"{max(value) * scale:.4g}"
+        return (
+            str(len(value))
+            if all(isinstance(v, str) for v in value)
+            else f"{max(value) * scale:.4g}"
+        )
     if isinstance(value, float):
         return f"{value * scale:.4g}"
     return str(value)
@@ -61,7 +75,14 @@ def _slosh_rows(summaries: list[tuple[str, dict[str, Any]]]) -> list[tuple[str, 
         names += [n for n in (s.get("slosh_rad") or {}) if n not in names]
     rows = []
     for n in names:
-        label = next((s.get("slosh_labels", {}).get(n) for _, s in summaries if s.get("slosh_labels", {}).get(n)), n)
+        label = next(
+            (
+                s.get("slosh_labels", {}).get(n)
+                for _, s in summaries
+                if s.get("slosh_labels", {}).get(n)
+            ),
+            n,
+        )
         for what in ("peak", "residual"):
             cells = [_cell((slosh_figure(s, n) or {}).get(what), 1.0) for _, s in summaries]
             rows.append((f"{what} phi, {label} [rad]", cells))
@@ -77,7 +98,7 @@ def _verdict(s: dict[str, Any]) -> str:
 
 
 def _special(key: str, s: dict[str, Any]) -> Any:
-    if "." in key:                      # a nested figure: "section.key"
+    if "." in key:  # a nested figure: "section.key"
         head, rest = key.split(".", 1)
         inner = s.get(head)
         return _special(rest, inner) if isinstance(inner, dict) else None
@@ -102,7 +123,11 @@ def render(summaries: list[tuple[str, dict[str, Any]]]) -> str:
         add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
     for label, cells in _slosh_rows(summaries):
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    add("min spill margin, plant at the wall", "mm", [_cell(spill_margins(s)[0], 1e3) for _, s in summaries])
+    add(
+        "min spill margin, plant at the wall",
+        "mm",
+        [_cell(spill_margins(s)[0], 1e3) for _, s in summaries],
+    )
     for label, key, scale, unit in TAIL_ROWS:
         add(label, unit, [_cell(_special(key, s), scale) for _, s in summaries])
     add("verdict ([accept] gates)", "", [_verdict(s) for _, s in summaries])

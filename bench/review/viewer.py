@@ -1,9 +1,9 @@
-"""The real rerun viewer, headless, driven as a reviewer would: load a run, move the time cursor, take
-pictures of the window and of each view, and check what the views show.
+"""The real rerun viewer, headless, driven as a reviewer would: load a run, move the time cursor,
+take pictures of the window and of each view, and check what the views show.
 
-The viewer renders in software Vulkan (Debian's mesa-vulkan-drivers); every viewer gets its own port and a
-scratch HOME, plays nothing (a playing viewer burns CPU), and is stopped with its whole process group on
-success, error or Ctrl-C (the `rerun` script starts the real binary as a child).
+The viewer renders in software Vulkan (Debian's mesa-vulkan-drivers); every viewer gets its own port
+and a scratch HOME, plays nothing (a playing viewer burns CPU), and is stopped with its whole
+process group on success, error or Ctrl-C (the `rerun` script starts the real binary as a child).
 """
 
 from __future__ import annotations
@@ -21,7 +21,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rerun import Viewer as ViewerClient  # rerun >= 0.46: the scripted viewer (was experimental.ViewerClient)
+from rerun import (
+    Viewer as ViewerClient,
+)  # rerun >= 0.46: the scripted viewer (was experimental.ViewerClient)
 
 WINDOW = "1600x1000"
 TIMELINE = "sim_time"
@@ -51,9 +53,22 @@ def headless_viewer(rrd: Path, *, timeout: float = 60.0) -> Iterator[ViewerClien
     with tempfile.TemporaryDirectory(prefix="pourbench-viewer-") as home:
         log = Path(home) / "viewer.log"
         with open(log, "wb") as out:
-            proc = subprocess.Popen([rerun_executable(), "--headless", "--port", str(port), "--window-size", WINDOW,
-                                     str(rrd)], env=dict(os.environ, HOME=home), stdout=out, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
+            proc = subprocess.Popen(
+                [
+                    rerun_executable(),
+                    "--headless",
+                    "--port",
+                    str(port),
+                    "--window-size",
+                    WINDOW,
+                    str(rrd),
+                ],
+                env=dict(os.environ, HOME=home),
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                start_new_session=True,
+            )
         try:
             client = _connect(port, proc, log, timeout)
             _wait_loaded(client, timeout)
@@ -68,8 +83,10 @@ def _connect(port: int, proc: subprocess.Popen, log: Path, timeout: float) -> Vi
     last: Exception | None = None
     while time.monotonic() < deadline:
         if proc.poll() is not None:
-            raise ViewerError(f"the viewer exited with code {proc.returncode} before answering: "
-                              f"{log.read_text(errors='replace')[-800:]}")
+            raise ViewerError(
+                f"the viewer exited with code {proc.returncode} before answering: "
+                f"{log.read_text(errors='replace')[-800:]}"
+            )
         try:
             client = ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
             client.get_state()
@@ -77,8 +94,10 @@ def _connect(port: int, proc: subprocess.Popen, log: Path, timeout: float) -> Vi
         except Exception as exc:  # the viewer is still starting: retry until the deadline
             last = exc
             time.sleep(0.2)
-    raise ViewerError(f"the viewer did not answer on port {port} within {timeout:g} s ({last}); log: "
-                      f"{log.read_text(errors='replace')[-800:]}")
+    raise ViewerError(
+        f"the viewer did not answer on port {port} within {timeout:g} s ({last}); log: "
+        f"{log.read_text(errors='replace')[-800:]}"
+    )
 
 
 def _wait_loaded(client: ViewerClient, timeout: float) -> None:
@@ -114,7 +133,9 @@ def chain_pose(graph: dict[str, Any], root: str, frame: str) -> np.ndarray:
     while node != root:
         edge = parent_of.get(node)
         if edge is None or node in seen:
-            raise ViewerError(f"the viewer's transform graph has no path from {frame!r} to {root!r}")
+            raise ViewerError(
+                f"the viewer's transform graph has no path from {frame!r} to {root!r}"
+            )
         seen.add(node)
         pose = np.asarray(edge["source"]["parent_from_child"], dtype=float) @ pose
         node = edge["parent"]

@@ -1,10 +1,11 @@
-"""The two interfaces the run pipeline needs of a robot's rig, and the registry of rigs by `scenario.robot`.
+"""The two interfaces the run pipeline needs of a robot's rig, and the registry of rigs by
+`scenario.robot`.
 
-A `Rig` plans the scenario for its robot (the planner stage and the robot's IK) and opens its `Plant` (the
-robot's PyBullet world with the liquid riding on it and the level sensors, if any). The plant samples the world
-once per cycle and finally turns the loop's log into the robot's record (`TankRun`, `UpuRun`). `RunOutputs`
-writes a finished record into a run folder. The arm (`bench.rigs.tank.rig`) and the 4-UPU (`bench.rigs.upu.rig`) each
-implement all three.
+A `Rig` plans the scenario for its robot (the planner stage and the robot's IK) and opens its
+`Plant` (the robot's PyBullet world with the liquid riding on it and the level sensors, if any). The
+plant samples the world once per cycle and finally turns the loop's log into the robot's record
+(`TankRun`, `UpuRun`). `RunOutputs` writes a finished record into a run folder. The arm
+(`bench.rigs.tank.rig`) and the 4-UPU (`bench.rigs.upu.rig`) each implement all three.
 """
 
 from __future__ import annotations
@@ -23,14 +24,16 @@ from scenarios import Scenario
 
 
 class Plan(Protocol):
-    trajectory: Trajectory       # the carried frame's motion on the physics grid
-    control_t: np.ndarray        # (M,) s: control cycle times
-    q: np.ndarray                # (M, n_axes): the joint stream, setpoint k+1 is the pose at the end of cycle k
+    trajectory: Trajectory  # the carried frame's motion on the physics grid
+    control_t: np.ndarray  # (M,) s: control cycle times
+    q: np.ndarray  # (M, n_axes): the joint stream, setpoint k+1 is the pose at the end of cycle k
 
 
 class Plant(Protocol):
     world: RobotWorld
-    levels: LevelSource | None   # the level sensors' latest reading (None: the rig has no level sensors)
+    levels: (
+        LevelSource | None
+    )  # the level sensors' latest reading (None: the rig has no level sensors)
 
     def sample(self, k: int, fb: Feedback) -> None:
         """Record cycle k from the world (called by the loop after every cycle, ramps included)."""
@@ -55,8 +58,9 @@ class Rig(Protocol):
     def plan(self) -> Plan: ...
 
     def spill_model(self) -> tuple[Any, Any, Any]:
-        """(vessel, liquid plant, plant origin in the carried frame or None) for `spill_margin.evaluate_plan`: the
-        same model `check_spill` refuses plans with, for any motion (the timing table's rows too)."""
+        """(vessel, liquid plant, plant origin in the carried frame or None) for
+        `spill_margin.evaluate_plan`: the same model `check_spill` refuses plans with, for any
+        motion (the timing table's rows too)."""
         ...
 
     def check_spill(self, plan: Plan) -> Any:
@@ -70,9 +74,11 @@ class Rig(Protocol):
 
 
 class RunOutputs(Protocol):
-    def write(self, record: Any, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
-        """Write the recording, CSV and (with `plots`) plots of `record` into `stage`; return the summary (not
-        yet written)."""
+    def write(
+        self, record: Any, stage: Path, stamp: str, wall_time: float, plots: bool = True
+    ) -> dict:
+        """Write the recording, CSV and (with `plots`) plots of `record` into `stage`; return the
+        summary (not yet written)."""
         ...
 
 

@@ -1,9 +1,11 @@
-"""One folder per run: `runs/<scenario>/<run id>/`, written whole, with `latest` links; and finding a run again.
+"""One folder per run: `runs/<scenario>/<run id>/`, written whole, with `latest` links; and finding
+a run again.
 
-A run id is the UTC time of the run and a short hash of what was run (the scenario's text and overrides, the
-options), so two runs never share a folder and the same run asked twice is recognisable. Files go into a hidden
-staging folder beside it and are renamed into place only when every one was written, so an error while writing
-leaves no half-written run. `runs/<scenario>/latest` and `runs/latest` link to the newest complete run.
+A run id is the UTC time of the run and a short hash of what was run (the scenario's text and
+overrides, the options), so two runs never share a folder and the same run asked twice is
+recognisable. Files go into a hidden staging folder beside it and are renamed into place only when
+every one was written, so an error while writing leaves no half-written run.
+`runs/<scenario>/latest` and `runs/latest` link to the newest complete run.
 """
 
 from __future__ import annotations
@@ -26,9 +28,12 @@ class RunFolderError(ValueError):
 
 
 def run_id(fingerprint: dict, stamp: str | None = None) -> str:
-    """`20261218T093000Z-1a2b3c4d`: the UTC time and the first 8 hex digits of the fingerprint's SHA-256."""
+    """`20261218T093000Z-1a2b3c4d`: the UTC time and the first 8 hex digits of the fingerprint's
+    SHA-256."""
     stamp = stamp or time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
-    digest = hashlib.sha256(json.dumps(fingerprint, sort_keys=True, default=str).encode()).hexdigest()[:8]
+    digest = hashlib.sha256(
+        json.dumps(fingerprint, sort_keys=True, default=str).encode()
+    ).hexdigest()[:8]
     return f"{stamp}-{digest}"
 
 
@@ -43,12 +48,12 @@ def _link(link: Path, target: str) -> None:
 
 @contextmanager
 def staged_run_folder(out_root: Path, name: str, rid: str) -> Iterator[tuple[Path, str]]:
-    """Yields (staging folder, the run id); on success the files are `out_root/name/<run id>/` and the `latest`
-    links point there."""
+    """Yields (staging folder, the run id); on success the files are `out_root/name/<run id>/`
+    and the `latest` links point there."""
     scenario_dir = Path(out_root) / name
     final = scenario_dir / rid
     n = 2
-    while final.exists():                   # the same run twice within a second
+    while final.exists():  # the same run twice within a second
         final = scenario_dir / f"{rid}-{n}"
         n += 1
     stage = scenario_dir / f".staging-{final.name}"
@@ -62,18 +67,20 @@ def staged_run_folder(out_root: Path, name: str, rid: str) -> Iterator[tuple[Pat
         if stage.exists():
             shutil.rmtree(stage, ignore_errors=True)
         if scenario_dir.is_dir() and not any(scenario_dir.iterdir()):
-            scenario_dir.rmdir()             # a first run that failed leaves no empty folder behind
+            scenario_dir.rmdir()  # a first run that failed leaves no empty folder behind
 
 
 def resolve_run(arg: str | Path, root: str | Path = "runs") -> Path:
-    """The run folder a user means: a run folder, a file inside one, a scenario's folder (its latest run),
-    `latest` (the newest run under `root`), or a path through a `latest` link."""
+    """The run folder a user means: a run folder, a file inside one, a scenario's folder (its
+    latest run), `latest` (the newest run under `root`), or a path through a `latest` link."""
     p = Path(arg)
     if str(arg) == LATEST and not p.exists():
         p = Path(root) / LATEST
     if not p.exists() and not p.is_symlink():
-        raise RunFolderError(f"{arg}: no such run folder or file (give a run folder, a file inside one, "
-                             f"runs/<scenario>, or 'latest')")
+        raise RunFolderError(
+            f"{arg}: no such run folder or file (give a run folder, a file inside one, "
+            f"runs/<scenario>, or 'latest')"
+        )
     if p.is_file():
         p = p.parent
     if (p / "summary.json").is_file():
@@ -91,7 +98,9 @@ class RunEntry:
 
     @property
     def verdict(self) -> str:
-        if self.summary.get("kind") == "review":      # a reviewed log: whole, or incomplete (its warnings say why)
+        if (
+            self.summary.get("kind") == "review"
+        ):  # a reviewed log: whole, or incomplete (its warnings say why)
             return "partial" if self.summary.get("warnings") else "whole"
         v = self.summary.get("verdict")
         if v is None:
@@ -102,21 +111,27 @@ class RunEntry:
 def list_runs(root: str | Path) -> list[RunEntry]:
     """Every complete run under `root`, oldest first per scenario."""
     out = []
-    for scenario_dir in sorted(p for p in Path(root).glob("*") if p.is_dir() and not p.is_symlink()):
-        for run in sorted(p for p in scenario_dir.iterdir() if p.is_dir() and not p.is_symlink()
-                          and not p.name.startswith(".")):
+    for scenario_dir in sorted(
+        p for p in Path(root).glob("*") if p.is_dir() and not p.is_symlink()
+    ):
+        for run in sorted(
+            p
+            for p in scenario_dir.iterdir()
+            if p.is_dir() and not p.is_symlink() and not p.name.startswith(".")
+        ):
             try:
                 summary = json.loads((run / "summary.json").read_text())
             except (OSError, ValueError):
                 continue
             if summary.get("campaign") is not None and "recording" not in summary:
-                continue             # a campaign's folder (`bench report` reads it), not a run
+                continue  # a campaign's folder (`bench report` reads it), not a run
             out.append(RunEntry(scenario_dir.name, run, summary))
     return out
 
 
 def clean_runs(root: str | Path, keep: int) -> list[Path]:
-    """Remove all but the newest `keep` runs of each scenario (and leftover staging folders); returns what went."""
+    """Remove all but the newest `keep` runs of each scenario (and leftover staging folders);
+    returns what went."""
     if keep < 0:
         raise ValueError(f"--keep {keep}: must be >= 0")
     gone = []

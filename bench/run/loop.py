@@ -1,6 +1,8 @@
-"""The bench clock and loop: one setpoint per control cycle through a `Driver`, feedback recorded per cycle.
+"""The bench clock and loop: one setpoint per control cycle through a `Driver`, feedback recorded
+per cycle.
 
-As fast as possible by default; `realtime=True` paces each cycle to the wall clock (needed with a real bus).
+As fast as possible by default; `realtime=True` paces each cycle to the wall clock (needed with a
+real bus).
 """
 
 from __future__ import annotations
@@ -19,13 +21,13 @@ from drivers.start_check import StartCheck, StartCheckError, check_start
 
 @dataclass(frozen=True)
 class CycleLog:
-    t: np.ndarray            # (M,) s: bench time at the end of each cycle
-    demand: np.ndarray       # (M, n) setpoints sent
-    position: np.ndarray     # (M, n) actual
-    velocity: np.ndarray     # (M, n) actual
+    t: np.ndarray  # (M,) s: bench time at the end of each cycle
+    demand: np.ndarray  # (M, n) setpoints sent
+    position: np.ndarray  # (M, n) actual
+    velocity: np.ndarray  # (M, n) actual
     faults: tuple[str, ...]  # every fault seen, in order
-    wall_time: float         # s spent in the loop
-    late_cycles: int         # realtime, paced by the loop: cycles that started after their deadline
+    wall_time: float  # s spent in the loop
+    late_cycles: int  # realtime, paced by the loop: cycles that started after their deadline
     interrupted: int | None = None  # the signal that stopped the run, if one did
 
     @property
@@ -34,8 +36,9 @@ class CycleLog:
 
 
 def log_rows(driver: Driver, n_setpoints: int) -> int:
-    """Rows a run of `n_setpoints` cycles may log: the setpoints and a quick stop's ramp down after them; callers
-    that record per cycle (`on_cycle`) size their arrays with this (or `stream_rows` before the driver exists)."""
+    """Rows a run of `n_setpoints` cycles may log: the setpoints and a quick stop's ramp down
+    after them; callers that record per cycle (`on_cycle`) size their arrays with this (or
+    `stream_rows` before the driver exists)."""
     return n_setpoints + driver.quick_stop_cycles()
 
 
@@ -45,7 +48,8 @@ def stream_rows(axes, cycle_time: float, n_setpoints: int) -> int:
 
 
 def _pace(start: float, k: int, cycle_time: float) -> bool:
-    """Sleep until cycle k's deadline on the wall-clock grid from `start`; True if it was passed by over a cycle."""
+    """Sleep until cycle k's deadline on the wall-clock grid from `start`; True if it was passed
+    by over a cycle."""
     deadline = start + k * cycle_time
     now = time.perf_counter()
     if now < deadline:
@@ -54,11 +58,13 @@ def _pace(start: float, k: int, cycle_time: float) -> bool:
     return now - deadline > cycle_time
 
 
-def _hold_start(driver: Driver, enabled: Feedback, start_pose: np.ndarray, start: StartCheck,
-                realtime: bool) -> None:
-    """At enable and through the hold: the axes stand at the stream's start (`StartCheckError` otherwise, or on a
-    fault in the hold: the drives quick-stop and disable). The hold's cycles are not logged; the bench clock runs
-    on (the rigs take the offset out as for a bus's bring-up)."""
+def _hold_start(
+    driver: Driver, enabled: Feedback, start_pose: np.ndarray, start: StartCheck, realtime: bool
+) -> None:
+    """At enable and through the hold: the axes stand at the stream's start (`StartCheckError`
+    otherwise, or on a fault in the hold: the drives quick-stop and disable). The hold's cycles
+    are not logged; the bench clock runs on (the rigs take the offset out as for a bus's
+    bring-up)."""
     tol = start.tolerances(driver.axes)
     try:
         check_start(driver.axes, start_pose, enabled.position, tol, "at enable")
@@ -70,10 +76,19 @@ def _hold_start(driver: Driver, enabled: Feedback, start_pose: np.ndarray, start
             driver.write(held)
             fb = driver.sync()
             if fb.faults:
-                raise StartCheckError(f"fault in the start hold at t = {fb.time:.3f} s: {fb.faults[0]}; "
-                                      "nothing moved")
-            check_start(driver.axes, start_pose, fb.position, tol, f"in the start hold at t = {fb.time:.3f} s")
-    except BaseException:            # a failed check, a fault, a signal: stop the drives before anything moves
+                raise StartCheckError(
+                    f"fault in the start hold at t = {fb.time:.3f} s: {fb.faults[0]}; nothing moved"
+                )
+            check_start(
+                driver.axes,
+                start_pose,
+                fb.position,
+                tol,
+                f"in the start hold at t = {fb.time:.3f} s",
+            )
+    except (
+        BaseException
+    ):  # a failed check, a fault, a signal: stop the drives before anything moves
         driver.quick_stop()
         for _ in driver.ramp_down():
             pass
@@ -81,14 +96,23 @@ def _hold_start(driver: Driver, enabled: Feedback, start_pose: np.ndarray, start
         raise
 
 
-def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = False,
-                  on_cycle: Callable[[int, Feedback], None] | None = None, label: str = "run",
-                  start_pose: np.ndarray | None = None, start: StartCheck | None = None) -> CycleLog:
-    """Enable, (with `start_pose`) check the axes stand at the stream's start and hold them there for
-    `start.hold_s`, stream every row of `setpoints` (one per cycle), then disable. On a fault, or on SIGINT/SIGTERM
-    (inside `bench.run.signals.interrupt_on_signals`), quick-stop every drive first, record its ramp down to rest,
-    and end the run."""
-    realtime = realtime and not driver.paces_itself     # a real-time bus keeps the cycle with its SYNC timer
+def run_setpoints(
+    driver: Driver,
+    setpoints: np.ndarray,
+    *,
+    realtime: bool = False,
+    on_cycle: Callable[[int, Feedback], None] | None = None,
+    label: str = "run",
+    start_pose: np.ndarray | None = None,
+    start: StartCheck | None = None,
+) -> CycleLog:
+    """Enable, (with `start_pose`) check the axes stand at the stream's start and hold them there
+    for `start.hold_s`, stream every row of `setpoints` (one per cycle), then disable. On a
+    fault, or on SIGINT/SIGTERM (inside `bench.run.signals.interrupt_on_signals`), quick-stop
+    every drive first, record its ramp down to rest, and end the run."""
+    realtime = (
+        realtime and not driver.paces_itself
+    )  # a real-time bus keeps the cycle with its SYNC timer
     enabled = driver.enable()
     if start_pose is not None:
         _hold_start(driver, enabled, start_pose, start or StartCheck(), realtime)
@@ -126,19 +150,32 @@ def run_setpoints(driver: Driver, setpoints: np.ndarray, *, realtime: bool = Fal
         interrupted = exc.signum
         try:
             done = _record_ramp(driver, done, (t, dem, pos, vel), on_cycle)
-        except RunInterrupted:           # a second signal: stop ramping, disable now
+        except RunInterrupted:  # a second signal: stop ramping, disable now
             pass
     finally:
         driver.disable()
         progress.close()
     wall = time.perf_counter() - start
-    return CycleLog(t=t[:done], demand=dem[:done], position=pos[:done], velocity=vel[:done], faults=tuple(faults),
-                    wall_time=wall, late_cycles=late, interrupted=interrupted)
+    return CycleLog(
+        t=t[:done],
+        demand=dem[:done],
+        position=pos[:done],
+        velocity=vel[:done],
+        faults=tuple(faults),
+        wall_time=wall,
+        late_cycles=late,
+        interrupted=interrupted,
+    )
 
 
-def _record_ramp(driver: Driver, done: int, log: tuple[np.ndarray, ...],
-                 on_cycle: Callable[[int, Feedback], None] | None) -> int:
-    """The quick stop's ramp down, cycle by cycle into the log (and `on_cycle`) after the `done` cycles there."""
+def _record_ramp(
+    driver: Driver,
+    done: int,
+    log: tuple[np.ndarray, ...],
+    on_cycle: Callable[[int, Feedback], None] | None,
+) -> int:
+    """The quick stop's ramp down, cycle by cycle into the log (and `on_cycle`) after the `done`
+    cycles there."""
     t, dem, pos, vel = log
     for fb in driver.ramp_down():
         t[done], dem[done], pos[done], vel[done] = fb.time, fb.demand, fb.position, fb.velocity

@@ -1,18 +1,20 @@
 """One run pipeline for every robot and every driver, stage by stage:
 
     scenario -> rig.plan() (planner: path, tilt, timing; robot: IK per sample, named errors)
-             -> check_setpoint_stream (the whole stream against the robot's axes, before anything starts;
+             -> check_setpoint_stream (the whole stream against the robot's axes, before anything
+             starts;
                 with --max-travel, each axis's travel from the start against its cap)
-             -> rig.check_spill() (the liquid's model on the planned motion: a plan that spills is refused)
-             -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the level sensors)
-             -> open_driver(options.driver, DriveRequest) (sim | can: local drives on this plant, or remote)
-             -> run_setpoints (enable, the axes at the stream's start and held there (--hold), one setpoint per
+             -> rig.check_spill() (the liquid's model on the planned motion: a plan that spills is
+             refused) -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the
+             level sensors) -> open_driver(options.driver, DriveRequest) (sim | can: local drives on
+             this plant, or remote) -> run_setpoints (enable, the axes at the stream's start and
+             held there (--hold), one setpoint per
                 cycle, the robot's interlock on every write, quick stop)
              -> plant.finish() (plant truth on the plan's clock: the robot's record)
              -> RunResult (record, feedback levels, the driver's diagnostics and bus files)
 
-The outputs (recording, CSV, plots, summary) are written from the result by `bench.run.outputs`. Remote drives
-(`options.remote`): no plant in this process; the record is what crossed the bus.
+The outputs (recording, CSV, plots, summary) are written from the result by `bench.run.outputs`.
+Remote drives (`options.remote`): no plant in this process; the record is what crossed the bus.
 """
 
 from __future__ import annotations
@@ -41,43 +43,68 @@ class RunResult:
     options: RunOptions
     robot: Robot
     plan: Plan
-    log: CycleLog                  # on the driver's clock (a CAN bring-up's cycles included)
-    levels: np.ndarray | None      # (M, 2) m: the level sensors as the driver delivered them, per cycle
+    log: CycleLog  # on the driver's clock (a CAN bring-up's cycles included)
+    levels: np.ndarray | None  # (M, 2) m: the level sensors as the driver delivered them, per cycle
     stream_peaks: dict[str, np.ndarray]
-    record: Any | None             # the rig's record with plant truth (TankRun, UpuRun); None: remote drives
+    record: Any | None  # the rig's record with plant truth (TankRun, UpuRun); None: remote drives
     diagnostics: Diagnostics
-    planned_spill: Any = None      # bench.plant.spill_margin.SpillMargin of the plan in the liquid's model
-    sensor_spacing: float | None = None   # m between the rig's level sensors (formula 38's Bp); None: none
+    planned_spill: Any = (
+        None  # bench.plant.spill_margin.SpillMargin of the plan in the liquid's model
+    )
+    sensor_spacing: float | None = (
+        None  # m between the rig's level sensors (formula 38's Bp); None: none
+    )
 
     @property
     def bus_log(self) -> Path | None:
         return self.diagnostics.bus_log
 
 
-def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path | None = None, *,
-                 held_signals: list[int] | None = None) -> RunResult:
+def run_scenario(
+    sc: Scenario,
+    options: RunOptions | None = None,
+    work_dir: Path | None = None,
+    *,
+    held_signals: list[int] | None = None,
+) -> RunResult:
     """The whole run. `work_dir`: where the bus files go (the run's staging folder). Inside
-    `bench.run.signals.interrupt_on_signals`, SIGINT/SIGTERM during the loop quick-stop the drives and the run
-    ends early with what was recorded; after the loop, signals are held in `held_signals`."""
+    `bench.run.signals.interrupt_on_signals`, SIGINT/SIGTERM during the loop quick-stop the
+    drives and the run ends early with what was recorded; after the loop, signals are held in
+    `held_signals`."""
     options = options or RunOptions()
     rig = rig_for(sc)
     plan = rig.plan()
     robot = rig.robot
     peaks = check_setpoint_stream(plan.control_t, plan.q, robot.axes)
     if options.max_travel:
-        check_travel(plan.control_t, plan.q, robot.axes, max_travel_caps(options.max_travel, robot.axes))
-    planned_spill = rig.check_spill(plan)      # refuses a plan whose liquid would go over the rim
-    stream = plan.q[1:]          # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
+        check_travel(
+            plan.control_t, plan.q, robot.axes, max_travel_caps(options.max_travel, robot.axes)
+        )
+    planned_spill = rig.check_spill(plan)  # refuses a plan whose liquid would go over the rim
+    stream = plan.q[
+        1:
+    ]  # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
     plant = None if options.remote else rig.open_plant(plan, rows)
     levels = np.full((rows, 2), np.nan) if rig.has_level_sensors else None
     try:
-        request = DriveRequest(axes=robot.axes, cycle_time=sc.bench.control_period, physics_dt=sc.bench.physics_dt,
-                               plant=None if plant is None else plant.world,
-                               levels=None if plant is None else plant.levels, sensor_node=rig.has_level_sensors,
-                               guard=robot.setpoint_guard(plan.q[0]), realtime=options.realtime,
-                               channel=options.channel, drives=options.drives, hardware=options.hardware,
-                               inject=options.inject, eds=options.eds, log_dir=work_dir, survey=options.survey)
+        request = DriveRequest(
+            axes=robot.axes,
+            cycle_time=sc.bench.control_period,
+            physics_dt=sc.bench.physics_dt,
+            plant=None if plant is None else plant.world,
+            levels=None if plant is None else plant.levels,
+            sensor_node=rig.has_level_sensors,
+            guard=robot.setpoint_guard(plan.q[0]),
+            realtime=options.realtime,
+            channel=options.channel,
+            drives=options.drives,
+            hardware=options.hardware,
+            inject=options.inject,
+            eds=options.eds,
+            log_dir=work_dir,
+            survey=options.survey,
+        )
         driver = open_driver(options.driver, request)
 
         def on_cycle(k: int, fb) -> None:
@@ -87,8 +114,15 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
                 levels[k] = fb.levels
 
         try:
-            log = run_setpoints(driver, stream, realtime=options.realtime, on_cycle=on_cycle, label=sc.name,
-                                start_pose=plan.q[0], start=options.start_check)
+            log = run_setpoints(
+                driver,
+                stream,
+                realtime=options.realtime,
+                on_cycle=on_cycle,
+                label=sc.name,
+                start_pose=plan.q[0],
+                start=options.start_check,
+            )
         finally:
             driver.close()
         diagnostics = driver.diagnostics()
@@ -98,7 +132,19 @@ def run_scenario(sc: Scenario, options: RunOptions | None = None, work_dir: Path
     got = None if levels is None else levels[: len(log.t)]
     with hold_signals(held_signals if held_signals is not None else []):
         over_bus = backend(options.driver).bus
-        record = None if plant is None else plant.finish(log, robot.urdf_text(), peaks, over_bus, got)
-    return RunResult(scenario=sc, options=options, robot=robot, plan=plan, log=log, levels=got, stream_peaks=peaks,
-                     record=record, diagnostics=diagnostics, planned_spill=planned_spill,
-                     sensor_spacing=rig.sensor_spacing)
+        record = (
+            None if plant is None else plant.finish(log, robot.urdf_text(), peaks, over_bus, got)
+        )
+    return RunResult(
+        scenario=sc,
+        options=options,
+        robot=robot,
+        plan=plan,
+        log=log,
+        levels=got,
+        stream_peaks=peaks,
+        record=record,
+        diagnostics=diagnostics,
+        planned_spill=planned_spill,
+        sensor_spacing=rig.sensor_spacing,
+    )

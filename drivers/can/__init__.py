@@ -1,1 +1,2 @@
-"""Master-side pieces of the CAN drive bus: PDO layout, channel opening, SDO bring-up (used by `CanDriver`)."""
+"""Master-side pieces of the CAN drive bus: PDO layout, channel opening, SDO bring-up (used by
+`CanDriver`)."""

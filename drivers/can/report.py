@@ -1,5 +1,5 @@
-"""The CAN backend's part of a run's summary (`drivers.registry.Backend.report`): the bus log's name, its
-dry-run report (its layout says whether the run was paced) and the fault block."""
+"""The CAN backend's part of a run's summary (`drivers.registry.Backend.report`): the bus log's
+name, its dry-run report (its layout says whether the run was paced) and the fault block."""
 
 from __future__ import annotations
 
@@ -12,4 +12,8 @@ def run_report(diag: Diagnostics) -> dict:
     from drivers.can.master.faults import fault_report
     from drivers.can.tools.dry_run import dry_run_report
 
-    return {"bus_log": diag.bus_log.name, "dry_run": dry_run_report(diag.bus_log), "fault": fault_report(diag)}
+    return {
+        "bus_log": diag.bus_log.name,
+        "dry_run": dry_run_report(diag.bus_log),
+        "fault": fault_report(diag),
+    }

@@ -1,8 +1,9 @@
-"""Opening the CAN driver: both ends in one process (simulated drives over the run's plant, optionally behind a
-fault injector), or the master alone for drives in another process or real drives.
+"""Opening the CAN driver: both ends in one process (simulated drives over the run's plant,
+optionally behind a fault injector), or the master alone for drives in another process or real
+drives.
 
-Local pairs use python-can's in-process virtual bus by default (a fresh channel name per pair, so pairs never
-hear each other), or a vcan channel: the same code paths as over SocketCAN.
+Local pairs use python-can's in-process virtual bus by default (a fresh channel name per pair, so
+pairs never hear each other), or a vcan channel: the same code paths as over SocketCAN.
 """
 
 from __future__ import annotations
@@ -31,14 +32,20 @@ class ChannelRefused(DriverError):
 
 
 def check_channel(channel: str, node_ids: Sequence[int], hardware: bool) -> None:
-    """Only vcan* and virtual channels unless `hardware`; then a warning names the channel and the nodes."""
+    """Only vcan* and virtual channels unless `hardware`; then a warning names the channel and
+    the nodes."""
     if is_virtual_channel(channel):
         return
     if not hardware:
-        raise ChannelRefused(f"--channel {channel}: not a vcan* or virtual channel; it may reach real drives. "
-                             "Give --hardware to enable them")
-    print(f"WARNING: --hardware: enabling CiA 402 nodes {list(node_ids)} on {channel}: real motors may move",
-          file=sys.stderr)
+        raise ChannelRefused(
+            f"--channel {channel}: not a vcan* or virtual channel; it may reach real drives. "
+            "Give --hardware to enable them"
+        )
+    print(
+        f"WARNING: --hardware: enabling CiA 402 nodes {list(node_ids)} on {channel}: real motors "
+        "may move",
+        file=sys.stderr,
+    )
 
 
 class _RackOnBus:
@@ -53,40 +60,57 @@ class _RackOnBus:
 
 
 def check_eds_scaling(eds: str | Path, axes: Sequence[AxisLimits], node_ids: Sequence[int]) -> None:
-    """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults); every axis's limits
-    must then fit the data types the bring-up writes them in. `EdsError` naming the file, before any bus opens
-    (not a `DriverError` half-way through a bring-up)."""
+    """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults);
+    every axis's limits must then fit the data types the bring-up writes them in. `EdsError`
+    naming the file, before any bus opens (not a `DriverError` half-way through a bring-up)."""
     from drivers.can import cia402
     from drivers.can.master.bringup import axis_parameters
 
     for node_id, axis in zip(node_ids, axes, strict=True):
         od = load_eds(eds, node_id, simulated=True)
         try:
-            cpu = cia402.counts_per_unit(axis.unit, *(int(od[i][k].default) for i, k in cia402.POSITION_SCALING))
+            cpu = cia402.counts_per_unit(
+                axis.unit, *(int(od[i][k].default) for i, k in cia402.POSITION_SCALING)
+            )
             axis_parameters(f"node {node_id} (axis {axis.name})", axis, cpu)
         except (DriverError, ValueError, TypeError) as exc:
             raise EdsError(f"{eds}: position scaling: {exc}") from None
 
 
-def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
-                    level_source: LevelSource | None = None, *, channel: str | None = None,
-                    node_ids: Sequence[int] | None = None, log_path: str | Path | None = None,
-                    eds: str | Path | None = None, inject=None, configure: bool = True,
-                    **driver_kwargs: Any) -> CanDriver:
-    """Start the drive rack on `plant` and a configured `CanDriver` to it; closing the driver closes the rack.
+def open_local_pair(
+    plant: JointPlant,
+    axes: Sequence[AxisLimits],
+    cycle_time: float,
+    level_source: LevelSource | None = None,
+    *,
+    channel: str | None = None,
+    node_ids: Sequence[int] | None = None,
+    log_path: str | Path | None = None,
+    eds: str | Path | None = None,
+    inject=None,
+    configure: bool = True,
+    **driver_kwargs: Any,
+) -> CanDriver:
+    """Start the drive rack on `plant` and a configured `CanDriver` to it; closing the driver closes
+    the rack.
 
-    `channel` defaults to a new 'virtual:…' name; give 'vcan0' to run both ends over SocketCAN instead.
-    `eds`: both ends build the drives' object dictionaries from it (default the shipped EDS), checked first.
-    `inject`: a `drivers.can.devices.injector.FaultSpec` put between the rack and the master ('emcy:N' makes drive N
-    fault when the injector arms). `driver_kwargs` go to `CanDriver` (realtime, heartbeat_ms, guard, ...).
+    `channel` defaults to a new 'virtual:…' name; give 'vcan0' to run both ends over SocketCAN
+    instead. `eds`: both ends build the drives' object dictionaries from it (default the shipped
+    EDS), checked first. `inject`: a `drivers.can.devices.injector.FaultSpec` put between the rack
+    and the master ('emcy:N' makes drive N fault when the injector arms). `driver_kwargs` go to
+    `CanDriver` (realtime, heartbeat_ms, guard, ...).
     """
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     if eds is not None:
         check_eds(eds, simulated=True)
         check_eds_scaling(eds, axes, ids)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
-    realtime = bool(driver_kwargs.get("realtime"))     # the log starts first: it hears the drives boot too
-    bus_log = BusLog.for_run(channel, log_path, cycle_time, realtime) if log_path is not None else None
+    realtime = bool(
+        driver_kwargs.get("realtime")
+    )  # the log starts first: it hears the drives boot too
+    bus_log = (
+        BusLog.for_run(channel, log_path, cycle_time, realtime) if log_path is not None else None
+    )
     rack_bus = open_bus(channel)
     injector = None
     if inject is not None:
@@ -94,7 +118,10 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
 
         if inject.kind in ("emcy", "heartbeat") and int(inject.param) not in ids:
             rack_bus.shutdown()
-            raise FaultSpecError(f"--inject {inject.label}: node {int(inject.param)} is not on the bus (drives {ids})")
+            raise FaultSpecError(
+                f"--inject {inject.label}: node {int(inject.param)} is not on the bus (drives "
+                f"{ids})"
+            )
         racks: list[DriveRack] = []
 
         def arm(s) -> None:
@@ -114,9 +141,19 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
         racks.append(rack)
     owner = _RackOnBus(rack, rack_bus)
     try:
-        driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids, sensor_id=sensor_id,
-                           physics_dt=plant.physics_dt, bus_log=bus_log, eds=eds, owned=[owner],
-                           injector=injector, **driver_kwargs)
+        driver = CanDriver(
+            axes,
+            cycle_time,
+            channel=channel,
+            node_ids=ids,
+            sensor_id=sensor_id,
+            physics_dt=plant.physics_dt,
+            bus_log=bus_log,
+            eds=eds,
+            owned=[owner],
+            injector=injector,
+            **driver_kwargs,
+        )
     except BaseException:
         owner.close()
         if bus_log is not None:
@@ -124,65 +161,115 @@ def open_local_pair(plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: f
         raise
     driver.rack = rack
     if configure:
-        driver.configure()    # on failure it closes itself, the rack and the log with it
+        driver.configure()  # on failure it closes itself, the rack and the log with it
     return driver
 
 
-def local_can_pair(n_axes: int, plant: JointPlant, axes: Sequence[AxisLimits], cycle_time: float,
-                   level_source: LevelSource | None = None, **kwargs: Any) -> tuple[CanDriver, DriveRack]:
-    """`open_local_pair` returning (driver, rack), for tests that reach into the simulated drives."""
+def local_can_pair(
+    n_axes: int,
+    plant: JointPlant,
+    axes: Sequence[AxisLimits],
+    cycle_time: float,
+    level_source: LevelSource | None = None,
+    **kwargs: Any,
+) -> tuple[CanDriver, DriveRack]:
+    """`open_local_pair` returning (driver, rack), for tests that reach into the simulated
+    drives."""
     if n_axes != len(axes):
         raise ValueError(f"n_axes = {n_axes} but {len(axes)} axes given: one AxisLimits per axis")
     driver = open_local_pair(plant, axes, cycle_time, level_source, **kwargs)
     return driver, driver.rack
 
 
-def open_master(axes: Sequence[AxisLimits], cycle_time: float, channel: str, *, sensor: bool,
-                node_ids: Sequence[int] | None = None, hardware: bool = False, configure: bool = True,
-                **driver_kwargs: Any) -> CanDriver:
-    """The master alone, for drives in another process (`bench drives --scenario`) or real drives: generous
-    bounds (not pacing), since drives in another process, or an emulated kernel, answer late."""
+def open_master(
+    axes: Sequence[AxisLimits],
+    cycle_time: float,
+    channel: str,
+    *,
+    sensor: bool,
+    node_ids: Sequence[int] | None = None,
+    hardware: bool = False,
+    configure: bool = True,
+    **driver_kwargs: Any,
+) -> CanDriver:
+    """The master alone, for drives in another process (`bench drives --scenario`) or real
+    drives: generous bounds (not pacing), since drives in another process, or an emulated kernel,
+    answer late."""
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     check_channel(channel, ids, hardware)
-    # a plant in another process under an emulated CPU (the qemu guest) stalls for seconds now and then (seen: a
-    # TPDO more than 2 s late near the end of a 50-cycle run); a frame that never comes is still named, later
+    # a plant in another process under an emulated CPU (the qemu guest) stalls for seconds now and
+    # then (seen: a TPDO more than 2 s late near the end of a 50-cycle run); a frame that never
+    # comes is still named, later
     kwargs = {"boot_timeout": 10.0, "sync_timeout": 10.0} | driver_kwargs
-    driver = CanDriver(axes, cycle_time, channel=channel, node_ids=ids,
-                       sensor_id=SENSOR_NODE_ID if sensor else None, **kwargs)
+    driver = CanDriver(
+        axes,
+        cycle_time,
+        channel=channel,
+        node_ids=ids,
+        sensor_id=SENSOR_NODE_ID if sensor else None,
+        **kwargs,
+    )
     if configure:
         driver.configure()
     return driver
 
 
 def can_from_request(req) -> CanDriver:
-    """The CAN entry of `drivers.registry`: a `DriveRequest` -> the local pair or the master alone (not yet
-    configured)."""
+    """The CAN entry of `drivers.registry`: a `DriveRequest` -> the local pair or the master
+    alone (not yet configured)."""
     channel = req.channel or "virtual"
     drives = req.drives or "local"
     log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
     if drives == "remote":
         if req.inject is not None:
-            raise DriverError(f"--inject {req.inject.label}: needs --drives local (the injector sits in front of "
-                              "the simulated drives)")
-        return open_master(req.axes, req.cycle_time, channel, sensor=req.sensor_node, hardware=req.hardware,
-                           physics_dt=req.physics_dt, log_path=log_path, realtime=req.realtime, eds=req.eds,
-                           guard=req.guard, configure=False, survey=req.survey)
+            raise DriverError(
+                f"--inject {req.inject.label}: needs --drives local (the injector sits in front of "
+                "the simulated drives)"
+            )
+        return open_master(
+            req.axes,
+            req.cycle_time,
+            channel,
+            sensor=req.sensor_node,
+            hardware=req.hardware,
+            physics_dt=req.physics_dt,
+            log_path=log_path,
+            realtime=req.realtime,
+            eds=req.eds,
+            guard=req.guard,
+            configure=False,
+            survey=req.survey,
+        )
     if drives != "local":
         raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
     if req.plant is None:
-        raise DriverError("--drives local: needs the run's plant (this process hosts the simulated drives)")
+        raise DriverError(
+            "--drives local: needs the run's plant (this process hosts the simulated drives)"
+        )
     check_channel(channel, list(range(1, len(req.axes) + 1)), req.hardware)
     if not is_virtual_channel(channel):
-        raise DriverError(f"--channel {channel} with --drives local: the simulated drives would answer on a bus "
-                          "that may reach real ones (node IDs would collide); use --drives remote for real drives")
-    return open_local_pair(req.plant, req.axes, req.cycle_time, req.levels,
-                           channel=None if channel == "virtual" else channel, log_path=log_path, eds=req.eds,
-                           inject=req.inject, realtime=req.realtime, guard=req.guard, configure=False,
-                           survey=req.survey)
+        raise DriverError(
+            f"--channel {channel} with --drives local: the simulated drives would answer on a bus "
+            "that may reach real ones (node IDs would collide); use --drives remote for real drives"
+        )
+    return open_local_pair(
+        req.plant,
+        req.axes,
+        req.cycle_time,
+        req.levels,
+        channel=None if channel == "virtual" else channel,
+        log_path=log_path,
+        eds=req.eds,
+        inject=req.inject,
+        realtime=req.realtime,
+        guard=req.guard,
+        configure=False,
+        survey=req.survey,
+    )
 
 
 def injected_can_pair(spec, plant, axes, cycle_time: float, level_source=None, **kwargs):
-    """`open_local_pair` with a FaultInjector on the rack's bus: (driver, rack, injector); closing the driver
-    closes the rack and the injector."""
+    """`open_local_pair` with a FaultInjector on the rack's bus: (driver, rack, injector);
+    closing the driver closes the rack and the injector."""
     driver = open_local_pair(plant, axes, cycle_time, level_source, inject=spec, **kwargs)
     return driver, driver.rack, driver.injector

@@ -1,8 +1,8 @@
 """An ideal multi-axis servo plant: each axis a critically damped second-order loop on its target.
 
 For dry runs of a command stream without a physics model, and for the driver contract tests. Exact
-discretisation (matrix exponential of the closed loop, zero-order hold on target and feed-forward), so the
-following behaviour does not depend on the step.
+discretisation (matrix exponential of the closed loop, zero-order hold on target and feed-forward),
+so the following behaviour does not depend on the step.
 """
 
 from __future__ import annotations
@@ -14,12 +14,19 @@ from robots.physics.stepping import interpolate_cycle
 
 
 class ServoPlant:
-    def __init__(self, n_axes: int, physics_dt: float = 1e-3, bandwidth_hz: float = 30.0,
-                 initial: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        n_axes: int,
+        physics_dt: float = 1e-3,
+        bandwidth_hz: float = 30.0,
+        initial: np.ndarray | None = None,
+    ) -> None:
         if n_axes < 1:
             raise ValueError(f"n_axes = {n_axes}: must be >= 1")
         if not physics_dt > 0 or not bandwidth_hz > 0:
-            raise ValueError(f"physics_dt = {physics_dt} s and bandwidth_hz = {bandwidth_hz}: must be > 0")
+            raise ValueError(
+                f"physics_dt = {physics_dt} s and bandwidth_hz = {bandwidth_hz}: must be > 0"
+            )
         self._dt = float(physics_dt)
         w = 2.0 * np.pi * bandwidth_hz
         # state [q, qd]; input [q_ref, v_ref]: qdd = w^2 (q_ref - q) + 2 w (v_ref - qd)
@@ -43,7 +50,9 @@ class ServoPlant:
         return self._steps * self._dt
 
     def set_joint_targets(self, position: np.ndarray, velocity: np.ndarray) -> None:
-        self._ref = np.vstack([np.asarray(position, dtype=float), np.asarray(velocity, dtype=float)])
+        self._ref = np.vstack(
+            [np.asarray(position, dtype=float), np.asarray(velocity, dtype=float)]
+        )
 
     def hold(self) -> None:
         self._ref = np.vstack([self.q, np.zeros_like(self.q)])

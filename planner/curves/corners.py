@@ -1,12 +1,12 @@
-"""Split a sampled planar path into straight segments at its corners (the paper's sec. 5.2.1: a 0.005 m arc is
-treated as a corner of a polyline, each straight piece then planned rest to rest).
+"""Split a sampled planar path into straight segments at its corners (the paper's sec. 5.2.1: a
+0.005 m arc is treated as a corner of a polyline, each straight piece then planned rest to rest).
 
-Method: Douglas-Peucker simplification with a deviation tolerance `tol` (a chord replaces every run of samples
-that stays within tol of it), then consecutive chords whose directions differ by less than `angle_threshold` are
-merged (they are one straight segment). A chord shorter than `min_length` is an arc, not a segment (the paper's
-0.005 m): its neighbours are extended to meet, which is the paper's "straight-line processing". What remains
-turns by >= angle_threshold at each vertex: a corner.
-Points are (x, z) in the vertical plane; angles are atan2(dz, dx), the paper's theta_a.
+Method: Douglas-Peucker simplification with a deviation tolerance `tol` (a chord replaces every run
+of samples that stays within tol of it), then consecutive chords whose directions differ by less
+than `angle_threshold` are merged (they are one straight segment). A chord shorter than `min_length`
+is an arc, not a segment (the paper's 0.005 m): its neighbours are extended to meet, which is the
+paper's "straight-line processing". What remains turns by >= angle_threshold at each vertex: a
+corner. Points are (x, z) in the vertical plane; angles are atan2(dz, dx), the paper's theta_a.
 """
 
 from __future__ import annotations
@@ -47,8 +47,12 @@ def _douglas_peucker(pts: np.ndarray, tol: float) -> list[int]:
             continue
         chord = pts[j] - pts[i]
         norm = float(np.hypot(*chord))
-        rel = pts[i + 1:j] - pts[i]
-        dist = np.abs(chord[0] * rel[:, 1] - chord[1] * rel[:, 0]) / norm if norm > 0 else np.hypot(*rel.T)
+        rel = pts[i + 1 : j] - pts[i]
+        dist = (
+            np.abs(chord[0] * rel[:, 1] - chord[1] * rel[:, 0]) / norm
+            if norm > 0
+            else np.hypot(*rel.T)
+        )
         k = int(np.argmax(dist))
         if dist[k] > tol:
             keep.add(i + 1 + k)
@@ -71,7 +75,8 @@ def _intersect(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -
 
 
 def _absorb_arcs(verts: list[np.ndarray], idx: list[int], min_length: float) -> None:
-    """Replace every interior chord shorter than min_length by the meeting point of its neighbours (in place)."""
+    """Replace every interior chord shorter than min_length by the meeting point of its
+    neighbours (in place)."""
     while len(verts) > 3:
         lens = [float(np.hypot(*(b - a))) for a, b in zip(verts[:-1], verts[1:], strict=True)]
         inner = [k for k in range(1, len(lens) - 1) if lens[k] < min_length]
@@ -79,12 +84,16 @@ def _absorb_arcs(verts: list[np.ndarray], idx: list[int], min_length: float) -> 
             return
         k = min(inner, key=lambda m: lens[m])
         x = _intersect(verts[k - 1], verts[k], verts[k + 1], verts[k + 2])
-        verts[k:k + 2] = [0.5 * (verts[k] + verts[k + 1]) if x is None else x]
-        idx[k:k + 2] = [(idx[k] + idx[k + 1]) // 2]
+        verts[k : k + 2] = [0.5 * (verts[k] + verts[k + 1]) if x is None else x]
+        idx[k : k + 2] = [(idx[k] + idx[k + 1]) // 2]
 
 
-def split_at_corners(points: np.ndarray, tol: float = DEFAULT_TOL, angle_threshold: float = DEFAULT_ANGLE,
-                     min_length: float = DEFAULT_MIN_LENGTH) -> list[Segment]:
+def split_at_corners(
+    points: np.ndarray,
+    tol: float = DEFAULT_TOL,
+    angle_threshold: float = DEFAULT_ANGLE,
+    min_length: float = DEFAULT_MIN_LENGTH,
+) -> list[Segment]:
     """Straight segments of a sampled (N, 2) path, cut where it turns by >= angle_threshold."""
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 2:
@@ -107,17 +116,19 @@ def split_at_corners(points: np.ndarray, tol: float = DEFAULT_TOL, angle_thresho
     verts = [pts[i] for i in merged]
     _absorb_arcs(verts, merged, min_length)
     verts = _refit(pts, merged, verts)
-    return [Segment(verts[k], verts[k + 1], merged[k], merged[k + 1]) for k in range(len(verts) - 1)]
+    return [
+        Segment(verts[k], verts[k + 1], merged[k], merged[k + 1]) for k in range(len(verts) - 1)
+    ]
 
 
 def _refit(pts: np.ndarray, idx: list[int], verts: list[np.ndarray]) -> list[np.ndarray]:
-    """Each segment's line fitted (total least squares) to the middle 60 % of its samples, clear of the arcs;
-    corners where neighbouring lines meet, ends projected onto their line. Chord vertices sit on the arcs and
-    tilt a short segment's direction; the fitted lines do not."""
+    """Each segment's line fitted (total least squares) to the middle 60 % of its samples, clear
+    of the arcs; corners where neighbouring lines meet, ends projected onto their line. Chord
+    vertices sit on the arcs and tilt a short segment's direction; the fitted lines do not."""
     lines = []
     for i, j in zip(idx[:-1], idx[1:], strict=True):
         lo, hi = i + (j - i) // 5, j - (j - i) // 5
-        sub = pts[lo:hi + 1] if hi - lo >= 2 else pts[i:j + 1]
+        sub = pts[lo : hi + 1] if hi - lo >= 2 else pts[i : j + 1]
         c = sub.mean(axis=0)
         d = np.linalg.svd(sub - c)[2][0]
         lines.append((c, d if d @ (pts[j] - pts[i]) >= 0 else -d))

@@ -1,12 +1,15 @@
-"""Smooth planar paths in the world XZ plane, parametrised by a path coordinate s: X(s), X'(s), X''(s).
+"""Smooth planar paths in the world XZ plane, parametrised by a path coordinate s: X(s), X'(s),
+X''(s).
 
 The paths the whole-path min-time planner times (planner/min_time/path.py):
-* `ArcPolyline`: the paper's straight segments with each corner replaced by a tangent circular arc; the arcs
-  share one radius chosen so that their total length is given (the paper's 0.005 m of arcs that its sec. 5.3
-  gave "straight-line processing"). Exact unit-speed arclength.
-* `SplineCurve`: a B-spline xz(s) (the GA-IPSO path's `PathCurve`), s its sample arclength (|X'| ~ 1).
+* `ArcPolyline`: the paper's straight segments with each corner replaced by a tangent circular arc;
+  the arcs share one radius chosen so that their total length is given (the paper's 0.005 m of arcs
+  that its sec. 5.3 gave "straight-line processing"). Exact unit-speed arclength.
+* `SplineCurve`: a B-spline xz(s) (the GA-IPSO path's `PathCurve`), s its sample arclength (|X'| ~
+  1).
 * `Polyline`: the sharp segments themselves, for a plan that stops at each corner.
-Beyond [0, L] both continue along the end tangent (the LP evaluates the geometry on a guessed schedule).
+Beyond [0, L] both continue along the end tangent (the LP evaluates the geometry on a guessed
+schedule).
 """
 
 from __future__ import annotations
@@ -30,30 +33,37 @@ class PlaneCurve:
         return self.geometry(np.zeros(1))[0][0]
 
     def features(self) -> tuple[np.ndarray, bool] | None:
-        """(cuts, rest): the path coordinates where the curvature jumps, ends included (a planner pins the times
-        it reaches them), and whether the motion must stop there (a sharp corner); None for a smooth curve."""
+        """(cuts, rest): the path coordinates where the curvature jumps, ends included (a planner
+        pins the times it reaches them), and whether the motion must stop there (a sharp corner);
+        None for a smooth curve."""
         return None
 
 
 @dataclass(frozen=True)
 class ArcPolyline(PlaneCurve):
-    """Straight segments at angles theta_a joined by tangent arcs of one radius (total arc length given)."""
+    """Straight segments at angles theta_a joined by tangent arcs of one radius (total arc length
+    given)."""
 
-    origin: np.ndarray          # (2,) xz of the start
-    pieces: tuple               # (kind, s0, length, start xz, angle at start, curvature)
+    origin: np.ndarray  # (2,) xz of the start
+    pieces: tuple  # (kind, s0, length, start xz, angle at start, curvature)
     length: float
     radius: float
 
     @classmethod
-    def build(cls, lengths: Sequence[float], angles: Sequence[float], arc_total: float,
-              origin: Sequence[float] = (0.0, 0.0)) -> ArcPolyline:
+    def build(
+        cls,
+        lengths: Sequence[float],
+        angles: Sequence[float],
+        arc_total: float,
+        origin: Sequence[float] = (0.0, 0.0),
+    ) -> ArcPolyline:
         turns = np.diff(np.asarray(angles, dtype=float))
         if len(lengths) != len(angles) or len(lengths) < 2:
             raise ValueError("lengths and angles: need >= 2 segments of equal count")
         if np.any(np.abs(turns) >= math.pi) or not arc_total > 0:
             raise ValueError("corners must turn by less than pi and arc_total must be > 0 m")
         radius = arc_total / float(np.sum(np.abs(turns)))
-        cut = radius * np.tan(np.abs(turns) / 2.0)          # each arc takes this off both neighbours
+        cut = radius * np.tan(np.abs(turns) / 2.0)  # each arc takes this off both neighbours
         trims = np.concatenate([[0.0], cut]) + np.concatenate([cut, [0.0]])
         straight = np.asarray(lengths, dtype=float) - trims
         if np.any(straight < 0):
@@ -72,7 +82,8 @@ class ArcPolyline(PlaneCurve):
         return cls(np.asarray(origin, dtype=float), tuple(pieces), s, radius)
 
     def features(self) -> tuple[np.ndarray, bool]:
-        """Every line's and arc's start, and the end: the arcs' curvature steps from 0 to 1 / radius there."""
+        """Every line's and arc's start, and the end: the arcs' curvature steps from 0 to 1 /
+        radius there."""
         return np.array([pc[1] for pc in self.pieces] + [self.length], dtype=float), False
 
     def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -91,14 +102,16 @@ class ArcPolyline(PlaneCurve):
             if k == 0.0:
                 x[m] = p0 + u[:, None] * np.array([math.cos(th), math.sin(th)])
             else:
-                x[m] = p0 + np.column_stack([(np.sin(ang) - math.sin(th)) / k, (math.cos(th) - np.cos(ang)) / k])
+                x[m] = p0 + np.column_stack(
+                    [(np.sin(ang) - math.sin(th)) / k, (math.cos(th) - np.cos(ang)) / k]
+                )
         return x, d1, d2
 
 
 @dataclass(frozen=True)
 class Polyline(PlaneCurve):
-    """The sharp polyline itself: straight segments, X'' = 0, X' jumps at the corners (a plan must stop there:
-    `min_time_path.Phases(rest=True)` cuts it at `corners`)."""
+    """The sharp polyline itself: straight segments, X'' = 0, X' jumps at the corners (a plan
+    must stop there: `min_time_path.Phases(rest=True)` cuts it at `corners`)."""
 
     origin: np.ndarray
     lengths: np.ndarray
@@ -106,11 +119,14 @@ class Polyline(PlaneCurve):
     length: float
 
     @classmethod
-    def build(cls, lengths: Sequence[float], angles: Sequence[float], origin: Sequence[float] = (0.0, 0.0)
-              ) -> Polyline:
+    def build(
+        cls, lengths: Sequence[float], angles: Sequence[float], origin: Sequence[float] = (0.0, 0.0)
+    ) -> Polyline:
         ln, an = np.asarray(lengths, dtype=float), np.asarray(angles, dtype=float)
         if ln.shape != an.shape or ln.size < 1 or np.any(ln <= 0):
-            raise ValueError("lengths and angles: need >= 1 segment of positive length, one angle each")
+            raise ValueError(
+                "lengths and angles: need >= 1 segment of positive length, one angle each"
+            )
         return cls(np.asarray(origin, dtype=float), ln, an, float(ln.sum()))
 
     @property
@@ -126,7 +142,10 @@ class Polyline(PlaneCurve):
         c = self.corners
         k = np.clip(np.searchsorted(c, s, side="right") - 1, 0, self.lengths.size - 1)
         u = np.column_stack([np.cos(self.angles), np.sin(self.angles)])
-        starts = self.origin + np.concatenate([[np.zeros(2)], np.cumsum(self.lengths[:, None] * u, axis=0)])[:-1]
+        starts = (
+            self.origin
+            + np.concatenate([[np.zeros(2)], np.cumsum(self.lengths[:, None] * u, axis=0)])[:-1]
+        )
         d1 = u[k]
         return starts[k] + (s - c[k])[:, None] * d1, d1, np.zeros((s.size, 2))
 
@@ -147,8 +166,10 @@ class SplineCurve(PlaneCurve):
     def geometry(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = np.asarray(s, dtype=float)
         c = np.clip(s, 0.0, self.length)
-        x, d1, d2 = (np.asarray(self.spline(c, k)).reshape(2, c.size).T for k in range(3))  # splprep: (2, n)
-        out = (c != s)
+        x, d1, d2 = (
+            np.asarray(self.spline(c, k)).reshape(2, c.size).T for k in range(3)
+        )  # splprep: (2, n)
+        out = c != s
         x = x + (s - c)[:, None] * d1 + self.shift
         d2 = np.where(out[:, None], 0.0, d2)
         return x, d1, d2

@@ -1,19 +1,22 @@
 """A slosh-aware lower bound on the motion time of any plan that stops at the polyline's corners.
 
-The Ruckig bound (`min_time.lower_bound`) ignores the slosh. This one keeps it, and relaxes everything else that
-couples the segments, so that no corner-stopping plan under the same limits can be faster (in the model used):
-  * each segment is planned alone; the slosh state it starts from is a free variable anywhere in the disk the
-    corner criterion allows (amplitude <= corner_residual; the first segment starts from rest, as the liquid does),
-    and it may end anywhere in the disk of the residual it must leave (corner_residual, phi_res on the last);
-  * the disks are replaced by the regular octagons circumscribed about them (outer: a relaxation), |phi| <= phi_max
-    is imposed on the grid points only (no margin for the overshoot between them), and the velocity may reverse
-    (-v_max <= v <= v_max).
-Each segment's time is the smallest T whose LP reaches the segment's length, by bisection. What is not a
-relaxation: the jerk is piecewise constant on N equal intervals, so each T approaches the continuous optimum from
-above (0.2 % at N = 32 on a 5 cm vertical segment, where the answer is Ruckig's). Each segment is solved at N and
-2N and the bound is their first-order (Richardson) extrapolation 2 T(2N) - T(N), never below Ruckig's time.
-The model is eq. 19 (constant w_n); with `schedules` the stiffness w^2(t) of a given plan (linearised eq. 18) is
-used instead, which bounds plans that share that schedule only: an estimate, said so where it is printed.
+The Ruckig bound (`min_time.lower_bound`) ignores the slosh. This one keeps it, and relaxes
+everything else that couples the segments, so that no corner-stopping plan under the same limits can
+be faster (in the model used):
+  * each segment is planned alone; the slosh state it starts from is a free variable anywhere in the
+    disk the corner criterion allows (amplitude <= corner_residual; the first segment starts from
+    rest, as the liquid does), and it may end anywhere in the disk of the residual it must leave
+    (corner_residual, phi_res on the last);
+  * the disks are replaced by the regular octagons circumscribed about them (outer: a relaxation),
+    |phi| <= phi_max is imposed on the grid points only (no margin for the overshoot between them),
+    and the velocity may reverse (-v_max <= v <= v_max).
+Each segment's time is the smallest T whose LP reaches the segment's length, by bisection. What is
+not a relaxation: the jerk is piecewise constant on N equal intervals, so each T approaches the
+continuous optimum from above (0.2 % at N = 32 on a 5 cm vertical segment, where the answer is
+Ruckig's). Each segment is solved at N and 2N and the bound is their first-order (Richardson)
+extrapolation 2 T(2N) - T(N), never below Ruckig's time. The model is eq. 19 (constant w_n); with
+`schedules` the stiffness w^2(t) of a given plan (linearised eq. 18) is used instead, which bounds
+plans that share that schedule only: an estimate, said so where it is printed.
 """
 
 from __future__ import annotations
@@ -33,11 +36,11 @@ from planner.slosh.params import SloshParams
 
 @dataclass(frozen=True)
 class SegmentBound:
-    duration: float     # s: the relaxed minimum time at n intervals
+    duration: float  # s: the relaxed minimum time at n intervals
     n: int
-    n_check: int        # a second, finer discretisation
+    n_check: int  # a second, finer discretisation
     duration_check: float
-    ruckig: float       # s: the slosh-free bound of the same segment
+    ruckig: float  # s: the slosh-free bound of the same segment
 
     @property
     def extrapolated(self) -> float:
@@ -48,7 +51,7 @@ class SegmentBound:
 @dataclass(frozen=True)
 class SloshBound:
     segments: tuple[SegmentBound, ...]
-    model: str          # "eq19" or "schedule"
+    model: str  # "eq19" or "schedule"
 
     @property
     def duration(self) -> float:
@@ -64,9 +67,11 @@ class SloshBound:
         return float(sum(s.duration_check for s in self.segments))
 
 
-def _start_responses(p: SloshParams, cos_th: float, duration: float, m: int,
-                     schedule: Schedule | None) -> np.ndarray:
-    """(M+1, 5, 2): the fine-grid state's response to a unit start phi and a unit start phi' (no jerk)."""
+def _start_responses(
+    p: SloshParams, cos_th: float, duration: float, m: int, schedule: Schedule | None
+) -> np.ndarray:
+    """(M+1, 5, 2): the fine-grid state's response to a unit start phi and a unit start phi' (no
+    jerk)."""
     h = duration / m
     if schedule is None:
         ads = np.broadcast_to(segment_step(p, cos_th, h)[0], (m, 5, 5))
@@ -79,26 +84,60 @@ def _start_responses(p: SloshParams, cos_th: float, duration: float, m: int,
     return out
 
 
-def segment_responses(p: SloshParams, cos_th: float, duration: float, n: int, sub: int = 3,
-                      schedule: Schedule | None = None) -> np.ndarray:
-    """(M+1, 5, n + 2): the fine-grid state's response to a unit jerk on each of the n intervals, then to a unit
-    start phi and a unit start phi'."""
+def segment_responses(
+    p: SloshParams,
+    cos_th: float,
+    duration: float,
+    n: int,
+    sub: int = 3,
+    schedule: Schedule | None = None,
+) -> np.ndarray:
+    """(M+1, 5, n + 2): the fine-grid state's response to a unit jerk on each of the n intervals,
+    then to a unit start phi and a unit start phi'."""
     lp = SegmentLP.build(p, cos_th, duration, n, sub, (0.0, 0.0), schedule)
-    return np.concatenate([lp.gain, _start_responses(p, cos_th, duration, n * sub, schedule)], axis=2)
+    return np.concatenate(
+        [lp.gain, _start_responses(p, cos_th, duration, n * sub, schedule)], axis=2
+    )
 
 
-def reach(p: SloshParams, cos_th: float, duration: float, n: int, lim: Limits, start_radius: float,
-          end_radius: float, sub: int = 3, schedule: Schedule | None = None) -> float:
-    """The farthest distance reachable in `duration` under the relaxed constraints (nan if none is feasible).
+def reach(
+    p: SloshParams,
+    cos_th: float,
+    duration: float,
+    n: int,
+    lim: Limits,
+    start_radius: float,
+    end_radius: float,
+    sub: int = 3,
+    schedule: Schedule | None = None,
+) -> float:
+    """The farthest distance reachable in `duration` under the relaxed constraints (nan if none is
+    feasible).
 
-    Variables: the n jerks and the start slosh state (phi0, phi0'); the response is linear in all of them."""
+    Variables: the n jerks and the start slosh state (phi0, phi0'); the response is linear in all
+    of them."""
     g = segment_responses(p, cos_th, duration, n, sub, schedule)
     knots = g[::sub]
     rows = octagon_rows(p)
-    a_ub = np.vstack([g[1:, 3], -g[1:, 3], knots[1:, 2], -knots[1:, 2], knots[1:, 1], -knots[1:, 1],
-                      rows @ g[-1, 3:], -(rows @ g[-1, 3:])])
-    b_ub = np.concatenate([np.full(2 * (g.shape[0] - 1), lim.phi_max), np.repeat(
-        [lim.a_max, lim.a_max, lim.v_max, lim.v_max], n), np.full(8, end_radius)])
+    a_ub = np.vstack(
+        [
+            g[1:, 3],
+            -g[1:, 3],
+            knots[1:, 2],
+            -knots[1:, 2],
+            knots[1:, 1],
+            -knots[1:, 1],
+            rows @ g[-1, 3:],
+            -(rows @ g[-1, 3:]),
+        ]
+    )
+    b_ub = np.concatenate(
+        [
+            np.full(2 * (g.shape[0] - 1), lim.phi_max),
+            np.repeat([lim.a_max, lim.a_max, lim.v_max, lim.v_max], n),
+            np.full(8, end_radius),
+        ]
+    )
     a_eq = g[-1, 1:3]
     b_eq = np.zeros(2)
     bounds = [(-lim.j_max, lim.j_max)] * n
@@ -109,13 +148,25 @@ def reach(p: SloshParams, cos_th: float, duration: float, n: int, lim: Limits, s
         bounds += [(-lim.phi_max, lim.phi_max), (None, None)]
     else:
         bounds += [(0.0, 0.0), (0.0, 0.0)]
-    res = linprog(-g[-1, 0], A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=b_eq, bounds=bounds, method="highs")
+    res = linprog(
+        -g[-1, 0], A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=b_eq, bounds=bounds, method="highs"
+    )
     return float(-res.fun) if res.status == 0 else math.nan
 
 
-def segment_bound(p: SloshParams, length: float, th: float, lim: Limits, start_radius: float, end_radius: float,
-                  n: int, rel_tol: float = 1e-3, schedule: Schedule | None = None) -> float:
-    """The smallest T (to rel_tol) whose relaxed LP reaches `length`: bisection from Ruckig's time up."""
+def segment_bound(
+    p: SloshParams,
+    length: float,
+    th: float,
+    lim: Limits,
+    start_radius: float,
+    end_radius: float,
+    n: int,
+    rel_tol: float = 1e-3,
+    schedule: Schedule | None = None,
+) -> float:
+    """The smallest T (to rel_tol) whose relaxed LP reaches `length`: bisection from Ruckig's
+    time up."""
     cos_th = math.cos(th)
     lo = ruckig_profile(length, lim.a_max, lim.j_max, lim.v_max).duration * (1.0 - 1e-9)
 
@@ -125,16 +176,18 @@ def segment_bound(p: SloshParams, length: float, th: float, lim: Limits, start_r
 
     bracket = feasible_bracket(ok, lo, rel_tol)
     if bracket is None:
-        raise RuntimeError(f"segment of {length} m at {th:.3f} rad: nothing reaches it within {LIMIT_S:g} s")
+        raise RuntimeError(
+            f"segment of {length} m at {th:.3f} rad: nothing reaches it within {LIMIT_S:g} s"
+        )
     return bracket[1]
 
 
-LIMIT_S = 60.0   # s: a duration search gives up beyond this
+LIMIT_S = 60.0  # s: a duration search gives up beyond this
 
 
 def feasible_bracket(ok, lo: float, rel_tol: float) -> tuple[float, float] | None:
-    """(last infeasible, first feasible) duration to rel_tol for a monotone test `ok`, searched from `lo` up
-    ((lo, lo) if lo already is); None if nothing up to LIMIT_S is."""
+    """(last infeasible, first feasible) duration to rel_tol for a monotone test `ok`, searched
+    from `lo` up ((lo, lo) if lo already is); None if nothing up to LIMIT_S is."""
     if ok(lo):
         return lo, lo
     hi = 1.5 * lo
@@ -148,11 +201,17 @@ def feasible_bracket(ok, lo: float, rel_tol: float) -> tuple[float, float] | Non
     return lo, hi
 
 
-def slosh_lower_bound(p: SloshParams, lengths: Sequence[float], angles: Sequence[float], lim: Limits,
-                      corner_residual: float | None = None, n: int = 48,
-                      schedules: Sequence[Schedule] | None = None) -> SloshBound:
-    """The relaxed bound of the whole path: the sum of the segments' relaxed minimum times (at n and 2n,
-    extrapolated)."""
+def slosh_lower_bound(
+    p: SloshParams,
+    lengths: Sequence[float],
+    angles: Sequence[float],
+    lim: Limits,
+    corner_residual: float | None = None,
+    n: int = 48,
+    schedules: Sequence[Schedule] | None = None,
+) -> SloshBound:
+    """The relaxed bound of the whole path: the sum of the segments' relaxed minimum times (at n
+    and 2n, extrapolated)."""
     corner = lim.phi_max if corner_residual is None else corner_residual
     out = []
     for i, (length, th) in enumerate(zip(lengths, angles, strict=True)):

@@ -1,9 +1,11 @@
-"""The paper's acceleration plans (sec. 5.2) as SegmentProfiles: piecewise (eqs. 34-37) and global (eqs. 29-32).
+"""The paper's acceleration plans (sec. 5.2) as SegmentProfiles: piecewise (eqs. 34-37) and global
+(eqs. 29-32).
 
-A plan is a unit-time polynomial s_u(tau), tau in [0, 1], s_u: 0 -> 1. A segment of length L run in time T has
-s = L s_u(t/T), v = L/T s_u', a = L/T^2 s_u''; its peak acceleration is L A_max / T^2, so a peak a_max fixes
-T = sqrt(A_max L / a_max) (eq. 33) and eq. 37's a = (a_max / A_max) a_u(t/T) is the same curve.
-The profiles are kept exactly as the paper states them, flaws included (see `corrected_profiles`).
+A plan is a unit-time polynomial s_u(tau), tau in [0, 1], s_u: 0 -> 1. A segment of length L run in
+time T has s = L s_u(t/T), v = L/T s_u', a = L/T^2 s_u''; its peak acceleration is L A_max / T^2, so
+a peak a_max fixes T = sqrt(A_max L / a_max) (eq. 33) and eq. 37's a = (a_max / A_max) a_u(t/T) is
+the same curve. The profiles are kept exactly as the paper states them, flaws included (see
+`corrected_profiles`).
 """
 
 from __future__ import annotations
@@ -24,21 +26,43 @@ EQ36_AMAX_PRINTED = 14.112
 # Eq. 32 as printed: corner times and path fractions of the global plan.
 EQ32_TIMES = ("0.569", "0.683", "0.849")
 EQ32_FRACTIONS = ("0.592", "0.655", "0.747")
-ACCEL_SHARE = Fraction(3, 10)  # eq. 26 / 34: acceleration ends at tau = 0.3 (translation : compound = 3 : 7)
+ACCEL_SHARE = Fraction(
+    3, 10
+)  # eq. 26 / 34: acceleration ends at tau = 0.3 (translation : compound = 3 : 7)
 
 
 def piecewise_constraints(accel_end: Fraction | float = ACCEL_SHARE) -> list[Constraint]:
     """Eq. 34: rest at tau = 0 (s, v, a), a(0.3) = 0, rest at tau = 1 (s = 1, v, a, j)."""
-    return [con("s", 0, 0), con("v", 0, 0), con("a", 0, 0), con("a", accel_end, 0),
-            con("s", 1, 1), con("v", 1, 0), con("a", 1, 0), con("j", 1, 0)]
+    return [
+        con("s", 0, 0),
+        con("v", 0, 0),
+        con("a", 0, 0),
+        con("a", accel_end, 0),
+        con("s", 1, 1),
+        con("v", 1, 0),
+        con("a", 1, 0),
+        con("j", 1, 0),
+    ]
 
 
-def global_constraints(times: Sequence[str | float], fractions: Sequence[str | float]) -> list[Constraint]:
-    """Eqs. 29-32: rest at both ends (and j(1) = 0), and rest (s given, v = a = 0) at every corner time."""
+def global_constraints(
+    times: Sequence[str | float], fractions: Sequence[str | float]
+) -> list[Constraint]:
+    """Eqs. 29-32: rest at both ends (and j(1) = 0), and rest (s given, v = a = 0) at every
+    corner time."""
     if len(times) != len(fractions):
-        raise ValueError(f"times ({len(times)}) and fractions ({len(fractions)}): must have the same length")
-    cs = [con("s", 0, 0), con("v", 0, 0), con("a", 0, 0), con("s", 1, 1), con("v", 1, 0), con("a", 1, 0),
-          con("j", 1, 0)]
+        raise ValueError(
+            f"times ({len(times)}) and fractions ({len(fractions)}): must have the same length"
+        )
+    cs = [
+        con("s", 0, 0),
+        con("v", 0, 0),
+        con("a", 0, 0),
+        con("s", 1, 1),
+        con("v", 1, 0),
+        con("a", 1, 0),
+        con("j", 1, 0),
+    ]
     for t, f in zip(times, fractions, strict=True):
         cs += [con("s", t, f), con("v", t, 0), con("a", t, 0)]
     return cs
@@ -52,12 +76,14 @@ def paper_piecewise_unit() -> Poly:
 
 @cache
 def paper_global_unit() -> Poly:
-    """The exact solution of eqs. 29-32 with eq. 32's printed corner times and fractions (degree 15 in s)."""
+    """The exact solution of eqs. 29-32 with eq. 32's printed corner times and fractions (degree
+    15 in s)."""
     return solve(global_constraints(EQ32_TIMES, EQ32_FRACTIONS))
 
 
 def eq35_printed_poly() -> Poly:
-    """Eq. 35's printed acceleration, integrated twice from rest: the unit displacement it implies."""
+    """Eq. 35's printed acceleration, integrated twice from rest: the unit displacement it
+    implies."""
     a = np.array([0.0, *EQ35_PRINTED[::-1]])  # ascending t^0..t^5
     s = np.concatenate([[0.0, 0.0], a / (np.arange(a.size) + 1) / (np.arange(a.size) + 2)])
     return Poly(s)
@@ -80,8 +106,13 @@ def eq33_duration(a_unit_max: float, length: float, a_max: float) -> float:
     return math.sqrt(a_unit_max * length / a_max)
 
 
-def eq37_acceleration(t: np.ndarray, a_max: float, duration: float, a_unit_max: float = EQ36_AMAX_PRINTED,
-                      coeffs: Sequence[float] = EQ35_PRINTED) -> np.ndarray:
+def eq37_acceleration(
+    t: np.ndarray,
+    a_max: float,
+    duration: float,
+    a_unit_max: float = EQ36_AMAX_PRINTED,
+    coeffs: Sequence[float] = EQ35_PRINTED,
+) -> np.ndarray:
     """Eq. 37 as printed: a = (a_max / A_max) (eq. 35)(t / T)."""
     tau = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
     return a_max / a_unit_max * np.polyval([*coeffs, 0.0], tau)
@@ -89,7 +120,8 @@ def eq37_acceleration(t: np.ndarray, a_max: float, duration: float, a_unit_max: 
 
 @dataclass(frozen=True)
 class UnitPolyProfile:
-    """A SegmentProfile from a unit-time plan, optionally a slice [tau0, tau1] of it (one segment of a global plan).
+    """A SegmentProfile from a unit-time plan, optionally a slice [tau0, tau1] of it (one segment of
+    a global plan).
 
     The slice is rescaled so that s runs from 0 to `length`: s = scale (s_u(tau) - s_u(tau0)).
     """
@@ -107,7 +139,9 @@ class UnitPolyProfile:
         if not self.duration > 0.0:
             raise ValueError(f"duration = {self.duration} s: must be > 0")
         if not 0.0 <= self.tau0 < self.tau1 <= 1.0:
-            raise ValueError(f"tau0, tau1 = {self.tau0}, {self.tau1}: must satisfy 0 <= tau0 < tau1 <= 1")
+            raise ValueError(
+                f"tau0, tau1 = {self.tau0}, {self.tau1}: must satisfy 0 <= tau0 < tau1 <= 1"
+            )
 
     @property
     def _k(self) -> float:
@@ -147,24 +181,34 @@ def piecewise_profile(length: float, a_max: float, unit: Poly | None = None) -> 
     return UnitPolyProfile(u, length, eq33_duration(peak_abs(u, 2), length, a_max))
 
 
-def global_profiles(lengths: Sequence[float], a_max: float, unit: Poly, corner_times: Sequence[float]
-                    ) -> list[UnitPolyProfile]:
-    """A global plan cut at its corner times into one profile per segment; total time by eq. 33 over the path.
+def global_profiles(
+    lengths: Sequence[float], a_max: float, unit: Poly, corner_times: Sequence[float]
+) -> list[UnitPolyProfile]:
+    """A global plan cut at its corner times into one profile per segment; total time by eq. 33 over
+    the path.
 
-    Each slice is scaled to its segment's length, so a plan whose corner fractions do not match the lengths
-    (eq. 32 as printed) is stretched per segment; `unit`'s own shape is kept.
+    Each slice is scaled to its segment's length, so a plan whose corner fractions do not match the
+    lengths (eq. 32 as printed) is stretched per segment; `unit`'s own shape is kept.
     """
     if len(corner_times) != len(lengths) - 1:
-        raise ValueError(f"corner_times ({len(corner_times)}): must have len(lengths) - 1 = {len(lengths) - 1}")
+        raise ValueError(
+            f"corner_times ({len(corner_times)}): must have len(lengths) - 1 = {len(lengths) - 1}"
+        )
     total = float(sum(lengths))
     big_t = eq33_duration(peak_abs(unit, 2), total, a_max)
     taus = [0.0, *map(float, corner_times), 1.0]
-    return [UnitPolyProfile(unit, float(length), big_t * (t1 - t0), t0, t1)
-            for length, t0, t1 in zip(lengths, taus[:-1], taus[1:], strict=True)]
+    return [
+        UnitPolyProfile(unit, float(length), big_t * (t1 - t0), t0, t1)
+        for length, t0, t1 in zip(lengths, taus[:-1], taus[1:], strict=True)
+    ]
 
 
 def paper_envelope(lengths: Sequence[float], accelerations: Sequence[float]) -> tuple[float, float]:
-    """(a_max, j_max) the paper's piecewise plan commands on these segments: the actuator envelope it assumes."""
-    profs = [piecewise_profile(float(length), float(a)) for length, a in zip(lengths, accelerations, strict=True)]
+    """(a_max, j_max) the paper's piecewise plan commands on these segments: the actuator
+    envelope it assumes."""
+    profs = [
+        piecewise_profile(float(length), float(a))
+        for length, a in zip(lengths, accelerations, strict=True)
+    ]
     jerk = max(peak_abs(pr.unit, 3) * pr.length / pr.duration**3 for pr in profs)
     return float(max(accelerations)), float(jerk)

@@ -1,11 +1,12 @@
-"""The paper's "search method" (sec. 6 (3)): per segment, the largest a_max whose slosh stays below phi_max.
+"""The paper's "search method" (sec. 6 (3)): per segment, the largest a_max whose slosh stays below
+phi_max.
 
-For each segment in turn, with the slosh state the previous one left: the largest peak acceleration a in
-[a_lo, a_hi] for which max |phi| during the segment <= phi_max and the free-slosh amplitude after it <= the
-residual limit (phi_max at a corner, phi_res after the last segment). Feasibility is not monotone in a (a
-resonant duration can cancel the residual), so the search scans a geometric grid downward from a_hi, takes the
-first feasible point and bisects the boundary above it to a relative tolerance `rel_tol`.
-Works for any profile family: `make(length, a) -> SegmentProfile`.
+For each segment in turn, with the slosh state the previous one left: the largest peak acceleration
+a in [a_lo, a_hi] for which max |phi| during the segment <= phi_max and the free-slosh amplitude
+after it <= the residual limit (phi_max at a corner, phi_res after the last segment). Feasibility is
+not monotone in a (a resonant duration can cancel the residual), so the search scans a geometric
+grid downward from a_hi, takes the first feasible point and bisects the boundary above it to a
+relative tolerance `rel_tol`. Works for any profile family: `make(length, a) -> SegmentProfile`.
 """
 
 from __future__ import annotations
@@ -36,9 +37,20 @@ def _check(name: str, val: float, lo: float, hi: float) -> None:
         raise ValueError(f"{name} = {val}: must be in ({lo:g}, {hi:g}]")
 
 
-def search_segment(p: SloshParams, make: ProfileFactory, length: float, theta_a: float, phi_max: float,
-                   residual_max: float, x0: tuple[float, float] = (0.0, 0.0), a_lo: float = 0.01,
-                   a_hi: float = 10.0, rel_tol: float = 1e-3, n_scan: int = 25, dt: float = 1e-3) -> SegmentChoice:
+def search_segment(
+    p: SloshParams,
+    make: ProfileFactory,
+    length: float,
+    theta_a: float,
+    phi_max: float,
+    residual_max: float,
+    x0: tuple[float, float] = (0.0, 0.0),
+    a_lo: float = 0.01,
+    a_hi: float = 10.0,
+    rel_tol: float = 1e-3,
+    n_scan: int = 25,
+    dt: float = 1e-3,
+) -> SegmentChoice:
     """The largest feasible peak acceleration of one segment, to `rel_tol`."""
     _check("phi_max", phi_max, 0.0, 1.0)
     _check("residual_max", residual_max, 0.0, 1.0)
@@ -96,11 +108,22 @@ class PathSearch:
         return all(c.feasible for c in self.choices)
 
 
-def search_path(p: SloshParams, make: ProfileFactory, lengths: Sequence[float], angles: Sequence[float],
-                phi_max: float, phi_res: float | None = None, a_hi: float = 10.0, **kw: float) -> PathSearch:
-    """Segment by segment, carrying the slosh state; residual <= phi_max at corners, <= phi_res at the end."""
+def search_path(
+    p: SloshParams,
+    make: ProfileFactory,
+    lengths: Sequence[float],
+    angles: Sequence[float],
+    phi_max: float,
+    phi_res: float | None = None,
+    a_hi: float = 10.0,
+    **kw: float,
+) -> PathSearch:
+    """Segment by segment, carrying the slosh state; residual <= phi_max at corners, <= phi_res
+    at the end."""
     if len(lengths) != len(angles):
-        raise ValueError(f"lengths ({len(lengths)}) and angles ({len(angles)}): must have the same length")
+        raise ValueError(
+            f"lengths ({len(lengths)}) and angles ({len(angles)}): must have the same length"
+        )
     phi_res = phi_max if phi_res is None else phi_res
     state = (0.0, 0.0)
     out = []
@@ -120,11 +143,21 @@ class CommonChoice:
     evaluations: int
 
 
-def search_common(p: SloshParams, make_path: Callable[[float], list[SegmentProfile]], angles: Sequence[float],
-                  phi_max: float, phi_res: float, a_lo: float = 0.01, a_hi: float = 10.0, rel_tol: float = 1e-3,
-                  n_scan: int = 25, dt: float = 1e-3) -> CommonChoice:
-    """One acceleration for the whole path (a global plan, or one limit set for a controller): the largest for
-    which the whole motion keeps max |phi| <= phi_max and the residual at arrival <= phi_res."""
+def search_common(
+    p: SloshParams,
+    make_path: Callable[[float], list[SegmentProfile]],
+    angles: Sequence[float],
+    phi_max: float,
+    phi_res: float,
+    a_lo: float = 0.01,
+    a_hi: float = 10.0,
+    rel_tol: float = 1e-3,
+    n_scan: int = 25,
+    dt: float = 1e-3,
+) -> CommonChoice:
+    """One acceleration for the whole path (a global plan, or one limit set for a controller):
+    the largest for which the whole motion keeps max |phi| <= phi_max and the residual at arrival
+    <= phi_res."""
     from planner.slosh.path import path_response  # local: keeps this module's import light
 
     _check("phi_max", phi_max, 0.0, 1.0)

@@ -1,7 +1,9 @@
-"""Eq. 17, G = delta psi + (1 - delta) phi: psi the path length in 1 mm steps, phi the tilt change in 0.1 deg steps.
+"""Eq. 17, G = delta psi + (1 - delta) phi: psi the path length in 1 mm steps, phi the tilt change
+in 0.1 deg steps.
 
-Steps, not SI, because the paper's fitness values (Tables 1-2) are counted so; a point the angle observer
-could not clear costs PENALTY steps, so an infeasible path never beats a feasible one of any sane length.
+Steps, not SI, because the paper's fitness values (Tables 1-2) are counted so; a point the angle
+observer could not clear costs PENALTY steps, so an infeasible path never beats a feasible one of
+any sane length.
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ def tilt_steps(tilt: np.ndarray) -> np.ndarray:
     return np.sum(np.abs(np.diff(np.asarray(tilt, dtype=float), axis=-1)), axis=-1) / TILT_STEP
 
 
-def fitness(points: np.ndarray, tilt: np.ndarray, delta: float, unrepaired: np.ndarray | None = None) -> np.ndarray:
+def fitness(
+    points: np.ndarray, tilt: np.ndarray, delta: float, unrepaired: np.ndarray | None = None
+) -> np.ndarray:
     """G of eq. 17 (steps), plus PENALTY per unrepaired point."""
     if not 0.0 <= delta <= 1.0:
         raise ValueError(f"delta = {delta}: must be in [0, 1]")

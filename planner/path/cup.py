@@ -1,4 +1,5 @@
-"""Distance from the ladle's tilt centre to the cup edge: nearest point of a convex polygon, vectorised."""
+"""Distance from the ladle's tilt centre to the cup edge: nearest point of a convex polygon,
+vectorised."""
 
 from __future__ import annotations
 
@@ -8,13 +9,15 @@ from planner.path.layout import Cup
 
 
 def nearest_edge_point(points: np.ndarray, cup: Cup) -> tuple[np.ndarray, np.ndarray]:
-    """(nearest boundary point (..., 2), distance (...,)) from each point to the polygon's boundary."""
+    """(nearest boundary point (..., 2), distance (...,)) from each point to the polygon's
+    boundary."""
     q, d, _ = nearest_edge(points, cup)
     return q, d
 
 
 def outward_normals(cup: Cup) -> np.ndarray:
-    """Unit outward normal of each edge i (vertex i to i+1) of the counter-clockwise polygon, (k, 2)."""
+    """Unit outward normal of each edge i (vertex i to i+1) of the counter-clockwise polygon, (k,
+    2)."""
     e = np.roll(cup.vertices, -1, axis=0) - cup.vertices
     return np.column_stack([e[:, 1], -e[:, 0]]) / np.hypot(e[:, 0], e[:, 1])[:, None]
 
@@ -22,9 +25,9 @@ def outward_normals(cup: Cup) -> np.ndarray:
 def nearest_edge(points: np.ndarray, cup: Cup) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(nearest boundary point (..., 2), distance (...,)) from each point to the polygon's boundary.
 
-    Points inside the polygon get their distance to the boundary too (the observer then pushes them out
-    through the nearest edge, which is the shortest way out of a convex set). One pass per edge keeps the
-    arrays flat (a polygon has few edges, a swarm many points).
+    Points inside the polygon get their distance to the boundary too (the observer then pushes them
+    out through the nearest edge, which is the shortest way out of a convex set). One pass per edge
+    keeps the arrays flat (a polygon has few edges, a swarm many points).
     """
     p = np.asarray(points, dtype=float)
     px, pz = p[..., 0], p[..., 1]

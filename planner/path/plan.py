@@ -1,4 +1,5 @@
-"""One planning run: a case, parameters, a method and a seed in; the output `Path` and the swarm's record out."""
+"""One planning run: a case, parameters, a method and a seed in; the output `Path` and the
+swarm's record out."""
 
 from __future__ import annotations
 
@@ -22,16 +23,22 @@ METHODS = {"gaipso": gaipso, "pso": pso}
 class PlanResult:
     path: Path
     swarm: SwarmResult
-    cpu_time: float        # s of process CPU time for the swarm alone (the paper's "cputime")
+    cpu_time: float  # s of process CPU time for the swarm alone (the paper's "cputime")
     method: str
     seed: int
 
 
-def plan(case: PathCase, params: PlannerParams, method: str = "gaipso", seed: int = 0,
-         predicate: Predicate | None = None, progress: Progress | None = None,
-         mechanism: SingularSet | None = None) -> PlanResult:
-    """Run `method` ("gaipso" or "pso") on the case; the predicate defaults to the case's singular set (its
-    synthetic band, else `mechanism`'s)."""
+def plan(
+    case: PathCase,
+    params: PlannerParams,
+    method: str = "gaipso",
+    seed: int = 0,
+    predicate: Predicate | None = None,
+    progress: Progress | None = None,
+    mechanism: SingularSet | None = None,
+) -> PlanResult:
+    """Run `method` ("gaipso" or "pso") on the case; the predicate defaults to the case's
+    singular set (its synthetic band, else `mechanism`'s)."""
     if method not in METHODS:
         raise ValueError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
     pred = case_predicate(case, mechanism) if predicate is None else predicate
@@ -40,8 +47,15 @@ def plan(case: PathCase, params: PlannerParams, method: str = "gaipso", seed: in
     res = METHODS[method](problem, params, seed, progress=progress)
     cpu = time.process_time() - t0
     polygon = problem.polygon(res.best[None])[0]
-    path = fit_path(case, pred, case_margin(case, mechanism) if predicate is None else _no_margin(pred), problem.levels,
-                    polygon, params.delta, TILT_STEP)
+    path = fit_path(
+        case,
+        pred,
+        case_margin(case, mechanism) if predicate is None else _no_margin(pred),
+        problem.levels,
+        polygon,
+        params.delta,
+        TILT_STEP,
+    )
     return PlanResult(path, res, cpu, method, seed)
 
 

@@ -1,10 +1,12 @@
-"""The path problem as the swarms see it: interior control points (P, n, 2) in, repaired points and G out.
+"""The path problem as the swarms see it: interior control points (P, n, 2) in, repaired points and
+G out.
 
-Start and goal are not decision variables: every path is [start, interior..., goal], so no operator can move
-them. Evaluation = clip to the box, round to whole mm, distance observer on the control points (as the paper),
-psi on the control polygon, and the angle observer on the polygon resampled at `samples` equal arc-length
-steps: walked at the control points only (the paper), a swarm learns to bunch its points on either side of a
-thin singular band and jump it in one segment, a tilt saving the resampled walk does not allow.
+Start and goal are not decision variables: every path is [start, interior..., goal], so no operator
+can move them. Evaluation = clip to the box, round to whole mm, distance observer on the control
+points (as the paper), psi on the control polygon, and the angle observer on the polygon resampled
+at `samples` equal arc-length steps: walked at the control points only (the paper), a swarm learns
+to bunch its points on either side of a thin singular band and jump it in one segment, a tilt saving
+the resampled walk does not allow.
 """
 
 from __future__ import annotations
@@ -35,11 +37,15 @@ class PathProblem:
         self.levels = tilt_levels(self.case.gamma0, self.case.gamma_min, TILT_STEP)
         s = self.case.start_xz
         if bool(np.asarray(self.predicate(s[0], s[1], self.case.gamma0))):
-            raise ValueError(f"start {s} m is singular at gamma0 = {self.case.gamma0} rad: choose another start")
+            raise ValueError(
+                f"start {s} m is singular at gamma0 = {self.case.gamma0} rad: choose another start"
+            )
         self.lo, self.hi = self.case.lo, self.case.hi
 
     @classmethod
-    def from_params(cls, case: PathCase, predicate: Predicate, params: PlannerParams) -> PathProblem:
+    def from_params(
+        cls, case: PathCase, predicate: Predicate, params: PlannerParams
+    ) -> PathProblem:
         return cls(case, predicate, params.delta, params.init_spread)
 
     def ideal(self, n: int) -> np.ndarray:
@@ -49,7 +55,8 @@ class PathProblem:
         return a + s[:, None] * (b - a)
 
     def initial(self, rng: np.random.Generator, particles: int, n: int) -> np.ndarray:
-        """Straight line plus a random smooth bulge (half sine, amplitude U(-spread, spread)) per particle."""
+        """Straight line plus a random smooth bulge (half sine, amplitude U(-spread, spread)) per
+        particle."""
         a, b = self.case.start_xz, self.case.goal_xz
         u = (b - a) / np.hypot(*(b - a))
         normal = np.array([u[1], -u[0]])
@@ -72,7 +79,8 @@ class PathProblem:
         return distance_observer(X, self.case.cup, self.case.r, self.push_step, self.grid)
 
     def tilt(self, polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(level index, unrepaired) at `samples` equal arc-length points of each polygon (P, m, 2)."""
+        """(level index, unrepaired) at `samples` equal arc-length points of each polygon (P, m,
+        2)."""
         return angle_observer(resample(polygon, self.samples), self.predicate, self.levels)
 
     def evaluate(self, interior: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -87,15 +95,23 @@ class PathProblem:
 
 
 def resample(polygon: np.ndarray, m: int) -> np.ndarray:
-    """m points at equal arc-length steps along each polygon (P, k, 2), both ends included exactly."""
+    """m points at equal arc-length steps along each polygon (P, k, 2), both ends included
+    exactly."""
     poly = np.asarray(polygon, dtype=float)
     P, k = poly.shape[:2]
-    seg = np.hypot(*np.moveaxis(np.diff(poly, axis=1), -1, 0))              # (P, k - 1)
+    seg = np.hypot(*np.moveaxis(np.diff(poly, axis=1), -1, 0))  # (P, k - 1)
     cum = np.concatenate([np.zeros((P, 1)), np.cumsum(seg, axis=1)], axis=1)
     t = np.linspace(0.0, 1.0, m)[None, :] * cum[:, -1:]
     big = cum[:, -1].max() + 1.0
-    j = np.searchsorted((cum + big * np.arange(P)[:, None]).ravel(), (t + big * np.arange(P)[:, None]).ravel(),
-                        side="right").reshape(P, m) - 1 - k * np.arange(P)[:, None]
+    j = (
+        np.searchsorted(
+            (cum + big * np.arange(P)[:, None]).ravel(),
+            (t + big * np.arange(P)[:, None]).ravel(),
+            side="right",
+        ).reshape(P, m)
+        - 1
+        - k * np.arange(P)[:, None]
+    )
     j = np.clip(j, 0, k - 2)
     rows = np.arange(P)[:, None]
     frac = np.divide(t - cum[rows, j], seg[rows, j], out=np.zeros((P, m)), where=seg[rows, j] > 0)

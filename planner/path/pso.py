@@ -1,5 +1,6 @@
-"""Standard PSO, eqs. 9-12: rand1, rand2 uniform on [0, 1] per particle and dimension (the paper says "normal
-distribution functions between [0, 1]"; a normal law has no such range, uniform is the standard PSO)."""
+"""Standard PSO, eqs. 9-12: rand1, rand2 uniform on [0, 1] per particle and dimension (the paper
+says "normal distribution functions between [0, 1]"; a normal law has no such range, uniform is
+the standard PSO)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,15 @@ from planner.path.layout import PlannerParams
 from planner.path.swarm import Objective, Progress, SwarmResult, gbest_update, stalled
 
 
-def pso(objective: Objective, params: PlannerParams, seed: int, n: int | None = None,
-        progress: Progress | None = None) -> SwarmResult:
-    """Minimise the objective over (particles, n, g) positions; same seed, same result bit for bit."""
+def pso(
+    objective: Objective,
+    params: PlannerParams,
+    seed: int,
+    n: int | None = None,
+    progress: Progress | None = None,
+) -> SwarmResult:
+    """Minimise the objective over (particles, n, g) positions; same seed, same result bit for
+    bit."""
     rng = np.random.default_rng(seed)
     n = params.n_initial if n is None else n
     X, f = objective.evaluate(objective.initial(rng, params.particles, n))
@@ -21,11 +28,11 @@ def pso(objective: Objective, params: PlannerParams, seed: int, n: int | None = 
     res = SwarmResult(gb, gbf, 0, evaluations=params.particles)
     for k in range(params.max_iter):
         r1, r2 = rng.random((2,) + X.shape)
-        V = params.w * V + params.c1 * r1 * (pb - X) + params.c2 * r2 * (gb - X)   # eq. 11
-        X, f = objective.evaluate(X + V)                                            # eq. 12 + observers
-        better = f < pbf                                                            # eq. 9
+        V = params.w * V + params.c1 * r1 * (pb - X) + params.c2 * r2 * (gb - X)  # eq. 11
+        X, f = objective.evaluate(X + V)  # eq. 12 + observers
+        better = f < pbf  # eq. 9
         pb[better], pbf[better] = X[better], f[better]
-        gb, gbf = gbest_update(pb, pbf, gb, gbf)                                    # eq. 10
+        gb, gbf = gbest_update(pb, pbf, gb, gbf)  # eq. 10
         res.history.append(gbf)
         res.mean_history.append(float(np.mean(f)))
         res.n_history.append(X.shape[1])

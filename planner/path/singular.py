@@ -1,8 +1,10 @@
-"""Singularity predicates for the planner: `(ox, oz, gamma) -> bool array "is singular"`, SI, broadcasting.
+"""Singularity predicates for the planner: `(ox, oz, gamma) -> bool array "is singular"`, SI,
+broadcasting.
 
-The planner only ever sees such a callable. Two sources: a synthetic plane band (known shape, for tests and the
-crossing case) and a mechanism's own singular set, handed in by the caller as a `SingularSet` (the 4-UPU's:
-`robots.upu.singularity.UpuSingularSet`), so the planner imports no robot.
+The planner only ever sees such a callable. Two sources: a synthetic plane band (known shape, for
+tests and the crossing case) and a mechanism's own singular set, handed in by the caller as a
+`SingularSet` (the 4-UPU's: `robots.upu.singularity.UpuSingularSet`), so the planner imports no
+robot.
 """
 
 from __future__ import annotations
@@ -21,8 +23,10 @@ def plane_band(band: PlaneBand) -> Predicate:
     """Singular where |gamma - (a ox + b oz + c)| < half_width."""
 
     def predicate(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-        return np.abs(np.asarray(gamma) - (band.a * np.asarray(ox) + band.b * np.asarray(oz) + band.c)) \
+        return (
+            np.abs(np.asarray(gamma) - (band.a * np.asarray(ox) + band.b * np.asarray(oz) + band.c))
             < band.half_width
+        )
 
     return predicate
 
@@ -42,7 +46,9 @@ class SingularSet(Protocol):
 
 def _mechanism(case: PathCase, mechanism: SingularSet | None) -> SingularSet:
     if mechanism is None:
-        raise ValueError(f"path case {case.name!r} has no synthetic band: give the mechanism's singular set")
+        raise ValueError(
+            f"path case {case.name!r} has no synthetic band: give the mechanism's singular set"
+        )
     return mechanism
 
 
@@ -52,12 +58,16 @@ def case_predicate(case: PathCase, mechanism: SingularSet | None = None) -> Pred
 
 
 def case_margin(case: PathCase, mechanism: SingularSet | None = None) -> Predicate:
-    """A margin in the case's own units: rad to the band edge (synthetic) or the mechanism's margin."""
+    """A margin in the case's own units: rad to the band edge (synthetic) or the mechanism's
+    margin."""
     if case.band is None:
         return _mechanism(case, mechanism).margin
     b = case.band
 
     def margin(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-        return np.abs(np.asarray(gamma) - (b.a * np.asarray(ox) + b.b * np.asarray(oz) + b.c)) - b.half_width
+        return (
+            np.abs(np.asarray(gamma) - (b.a * np.asarray(ox) + b.b * np.asarray(oz) + b.c))
+            - b.half_width
+        )
 
     return margin

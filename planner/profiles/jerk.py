@@ -1,6 +1,8 @@
-"""A rest-to-rest segment profile made of constant-jerk phases (Ruckig's and the min-time planner's output).
+"""A rest-to-rest segment profile made of constant-jerk phases (Ruckig's and the min-time planner's
+output).
 
-Exact: position, velocity and acceleration are the cubic, quadratic and linear integrals of the phase jerks.
+Exact: position, velocity and acceleration are the cubic, quadratic and linear integrals of the
+phase jerks.
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ class PiecewiseJerkProfile:
         d = np.asarray(self.phase_durations, dtype=float)
         j = np.asarray(self.jerks, dtype=float)
         if d.ndim != 1 or d.shape != j.shape or d.size == 0:
-            raise ValueError(f"phase_durations {d.shape} and jerks {j.shape}: must be equal non-empty 1-D")
+            raise ValueError(
+                f"phase_durations {d.shape} and jerks {j.shape}: must be equal non-empty 1-D"
+            )
         if np.any(d < 0.0) or not d.sum() > 0.0:
             raise ValueError("phase_durations: must be >= 0 with a positive sum")
         object.__setattr__(self, "phase_durations", d)
@@ -60,7 +64,9 @@ class PiecewiseJerkProfile:
 
     @property
     def peak_acceleration(self) -> float:
-        return float(np.max(np.abs(self._state[2])))  # a is piecewise linear: its extremes are at knots
+        return float(
+            np.max(np.abs(self._state[2]))
+        )  # a is piecewise linear: its extremes are at knots
 
     @property
     def peak_jerk(self) -> float:

@@ -1,9 +1,10 @@
 """Minimal-degree polynomial through constraints on s, v, a, j (value of a derivative at a time).
 
-Solved exactly in rational arithmetic (`fractions.Fraction`, decimals taken as written: 0.569 -> 569/1000) so the
-paper's coefficients are reproduced without round-off; with `method="float"` (or for big systems) the system is
-solved in a Chebyshev basis on the constraint span, which stays well conditioned where monomials do not, with an
-`IllConditionedWarning` when even that basis is near singular.
+Solved exactly in rational arithmetic (`fractions.Fraction`, decimals taken as written: 0.569 ->
+569/1000) so the paper's coefficients are reproduced without round-off; with `method="float"` (or
+for big systems) the system is solved in a Chebyshev basis on the constraint span, which stays well
+conditioned where monomials do not, with an `IllConditionedWarning` when even that basis is near
+singular.
 """
 
 from __future__ import annotations
@@ -63,7 +64,8 @@ def con(kind: str | int, time: float | Fraction | str, value: float | Fraction |
 
 @dataclass(frozen=True)
 class Poly:
-    """A polynomial in t, ascending coefficients; `exact` holds the rational ones when solved exactly."""
+    """A polynomial in t, ascending coefficients; `exact` holds the rational ones when solved
+    exactly."""
 
     coeffs: np.ndarray
     exact: tuple[Fraction, ...] | None = None
@@ -76,7 +78,9 @@ class Poly:
     def deriv(self, k: int = 1) -> Poly:
         ex = None
         if self.exact is not None:
-            ex = tuple(c * math.perm(i, k) for i, c in enumerate(self.exact) if i >= k) or (Fraction(0),)
+            ex = tuple(c * math.perm(i, k) for i, c in enumerate(self.exact) if i >= k) or (
+                Fraction(0),
+            )
         return Poly(P.polyder(self.coeffs, k) if len(self.coeffs) > k else np.zeros(1), ex)
 
     def __call__(self, t: np.ndarray | float, k: int = 0) -> np.ndarray:
@@ -88,18 +92,28 @@ class Poly:
         cand = [t0, t1]
         dd = d.deriv(1).coeffs
         if np.any(dd):
-            r = P.polyroots(np.trim_zeros(dd, "b")) if len(np.trim_zeros(dd, "b")) > 1 else np.array([])
+            r = (
+                P.polyroots(np.trim_zeros(dd, "b"))
+                if len(np.trim_zeros(dd, "b")) > 1
+                else np.array([])
+            )
             cand += [x.real for x in r if abs(x.imag) < 1e-9 and t0 <= x.real <= t1]
         vals = d(np.array(cand))
         return float(vals.min()), float(vals.max())
 
 
 def _row(order: int, t: Fraction, n: int) -> list[Fraction]:
-    return [Fraction(math.perm(p, order)) * t ** (p - order) if p >= order else Fraction(0) for p in range(n)]
+    return [
+        Fraction(math.perm(p, order)) * t ** (p - order) if p >= order else Fraction(0)
+        for p in range(n)
+    ]
 
 
-def _rref_solve(rows: list[list[Fraction]], rhs: list[Fraction]) -> tuple[list[Fraction] | None, int, bool]:
-    """Gauss-Jordan over the rationals: (a solution with free unknowns 0 or None, rank, consistent)."""
+def _rref_solve(
+    rows: list[list[Fraction]], rhs: list[Fraction]
+) -> tuple[list[Fraction] | None, int, bool]:
+    """Gauss-Jordan over the rationals: (a solution with free unknowns 0 or None, rank,
+    consistent)."""
     m = [r[:] + [b] for r, b in zip(rows, rhs, strict=True)]
     n = len(rows[0])
     pivots: list[int] = []
@@ -143,13 +157,17 @@ def _solve_exact(cons: Sequence[Constraint], extra_degree: int) -> Poly:
                     x, unique = x2, rank2 == n2
                     break
             if not unique:
-                warnings.warn("constraints do not fix a unique polynomial; free coefficients set to 0",
-                              stacklevel=3)
+                warnings.warn(
+                    "constraints do not fix a unique polynomial; free coefficients set to 0",
+                    stacklevel=3,
+                )
         while len(x) > 1 and x[-1] == 0:
             x = x[:-1]
         return Poly(np.array([float(v) for v in x]), tuple(x))
-    raise ValueError(f"no polynomial of degree <= {m + extra_degree - 1} meets the {m} constraints "
-                     "(inconsistent, e.g. two values of one derivative at one time)")
+    raise ValueError(
+        f"no polynomial of degree <= {m + extra_degree - 1} meets the {m} constraints "
+        "(inconsistent, e.g. two values of one derivative at one time)"
+    )
 
 
 def _solve_float(cons: Sequence[Constraint]) -> Poly:
@@ -164,11 +182,19 @@ def _solve_float(cons: Sequence[Constraint]) -> Poly:
         for k in range(n):
             basis = np.zeros(n)
             basis[k] = 1.0
-            mat[i, k] = C.chebval(x, C.chebder(basis, c.order)) / half**c.order if c.order else C.chebval(x, basis)
+            mat[i, k] = (
+                C.chebval(x, C.chebder(basis, c.order)) / half**c.order
+                if c.order
+                else C.chebval(x, basis)
+            )
     cond = np.linalg.cond(mat)
     if not np.isfinite(cond) or cond > COND_WARN:
-        warnings.warn(f"constraint matrix condition number {cond:.3g} > {COND_WARN:g} even in a Chebyshev basis",
-                      IllConditionedWarning, stacklevel=3)
+        warnings.warn(
+            f"constraint matrix condition number {cond:.3g} > {COND_WARN:g} even in a Chebyshev "
+            "basis",
+            IllConditionedWarning,
+            stacklevel=3,
+        )
     ch = np.linalg.lstsq(mat, np.array([float(c.value) for c in cons]), rcond=None)[0]
     mono = C.cheb2poly(ch)  # in x = (t - mid) / half; expand back to t
     coeffs = np.zeros(n)
@@ -181,7 +207,8 @@ def _solve_float(cons: Sequence[Constraint]) -> Poly:
 
 
 def solve(cons: Sequence[Constraint], method: str = "auto", extra_degree: int = 4) -> Poly:
-    """The minimal-degree polynomial meeting every constraint (exact unless float is asked for or m > 40)."""
+    """The minimal-degree polynomial meeting every constraint (exact unless float is asked for or
+    m > 40)."""
     if method not in ("auto", "exact", "float"):
         raise ValueError(f"method = {method!r}: must be 'auto', 'exact' or 'float'")
     if not cons:
@@ -192,7 +219,8 @@ def solve(cons: Sequence[Constraint], method: str = "auto", extra_degree: int = 
 
 
 def monomial_condition(cons: Sequence[Constraint]) -> float:
-    """Condition number of the monomial (Vandermonde-like) system: how hard a float solve would be."""
+    """Condition number of the monomial (Vandermonde-like) system: how hard a float solve would
+    be."""
     n = len(cons)
     mat = np.array([[float(v) for v in _row(c.order, c.time, n)] for c in cons])
     return float(np.linalg.cond(mat))

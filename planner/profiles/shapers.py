@@ -1,8 +1,9 @@
 """ZV and ZVD input shapers tuned to the slosh mode, and a shaped SegmentProfile.
 
-A shaper is impulses (A_i, t_i) with sum A_i = 1; convolving a motion with it cancels the residual vibration of
-a mode (w_n, zeta) (ZV), and also its first derivative in w_n (ZVD, robust to frequency error), at the cost of
-T_d / 2 (ZV) or T_d (ZVD) more time. A convex combination of shifted copies: peak |a| and |j| do not grow.
+A shaper is impulses (A_i, t_i) with sum A_i = 1; convolving a motion with it cancels the residual
+vibration of a mode (w_n, zeta) (ZV), and also its first derivative in w_n (ZVD, robust to frequency
+error), at the cost of T_d / 2 (ZV) or T_d (ZVD) more time. A convex combination of shifted copies:
+peak |a| and |j| do not grow.
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ class Shaper:
 
 
 def shaper(kind: str, omega_n: float, zeta: float) -> Shaper:
-    """ZV: [1, K]/(1+K) at [0, T_d/2]; ZVD: [1, 2K, K^2]/(1+K)^2 at [0, T_d/2, T_d]; K = exp(-zeta pi/sqrt(1-z^2))."""
+    """ZV: [1, K]/(1+K) at [0, T_d/2]; ZVD: [1, 2K, K^2]/(1+K)^2 at [0, T_d/2, T_d]; K =
+    exp(-zeta pi/sqrt(1-z^2))."""
     if kind not in SHAPERS:
         raise ValueError(f"kind = {kind!r}: must be one of {SHAPERS}")
     if not omega_n > 0.0:
@@ -46,7 +48,8 @@ def shaper(kind: str, omega_n: float, zeta: float) -> Shaper:
 
 @dataclass(frozen=True)
 class ShapedProfile:
-    """base convolved with a shaper: s(t) = sum A_i s_base(t - t_i), the base clamped to rest outside [0, T]."""
+    """base convolved with a shaper: s(t) = sum A_i s_base(t - t_i), the base clamped to rest
+    outside [0, T]."""
 
     base: SegmentProfile
     shaper: Shaper

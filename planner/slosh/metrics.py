@@ -1,4 +1,5 @@
-"""Slosh figures of merit: peak |phi| in a window and the amplitude of the free oscillation left behind."""
+"""Slosh figures of merit: peak |phi| in a window and the amplitude of the free oscillation left
+behind."""
 
 from __future__ import annotations
 
@@ -7,8 +8,11 @@ import numpy as np
 from planner.slosh.params import SloshParams
 
 
-def residual_amplitude(p: SloshParams, phi: np.ndarray | float, phi_dot: np.ndarray | float) -> np.ndarray:
-    """Amplitude of the damped free oscillation that starts from (phi, phi'): sqrt(phi^2 + ((phi' + z w phi)/w_d)^2).
+def residual_amplitude(
+    p: SloshParams, phi: np.ndarray | float, phi_dot: np.ndarray | float
+) -> np.ndarray:
+    """Amplitude of the damped free oscillation that starts from (phi, phi'): sqrt(phi^2 + ((phi' +
+    z w phi)/w_d)^2).
 
     The peak of the free decay that follows is at most this (it decays by exp(-zeta w t) from it).
     """

@@ -1,8 +1,10 @@
-"""Parameters of the equivalent pendulum (the paper's eqs. 20-22), from the paper's numbers or the container.
+"""Parameters of the equivalent pendulum (the paper's eqs. 20-22), from the paper's numbers or the
+container.
 
-The pendulum stands for the first antisymmetric slosh mode: w_n fixes its length l_f = g / w_n^2, zeta its
-damping. Two sources: the paper's ladle numbers (eq. 21 for zeta, l_f = 0.04 m), or the cylinder's geometry
-(potential-flow mode w^2 = g k tanh(k h), k = 1.8412 / R, and a Stokes-layer damping estimate).
+The pendulum stands for the first antisymmetric slosh mode: w_n fixes its length l_f = g / w_n^2,
+zeta its damping. Two sources: the paper's ladle numbers (eq. 21 for zeta, l_f = 0.04 m), or the
+cylinder's geometry (potential-flow mode w^2 = g k tanh(k h), k = 1.8412 / R, and a Stokes-layer
+damping estimate).
 """
 
 from __future__ import annotations
@@ -13,15 +15,19 @@ from dataclasses import dataclass
 G = 9.81  # m/s^2: the paper's g (its printed numbers are reproduced with 9.81)
 BESSEL_J1P_ROOT = 1.8412  # first zero of J1', the first antisymmetric mode of a cylinder
 WATER_NU = 1.0067e-6  # m^2/s: the paper's kinematic viscosity (water at 20 C)
-STEPHENS_COEFF = 0.83  # zeta = 0.83 sqrt(nu / (g^1/2 R^3/2)), deep fill (Stephens et al. 1962, NASA TN D-1367)
+STEPHENS_COEFF = (
+    0.83  # zeta = 0.83 sqrt(nu / (g^1/2 R^3/2)), deep fill (Stephens et al. 1962, NASA TN D-1367)
+)
 
 
 @dataclass(frozen=True)
 class SloshParams:
-    """Pendulum slosh model: natural frequency, damping ratio, and where the pivot sits relative to the tilt axis.
+    """Pendulum slosh model: natural frequency, damping ratio, and where the pivot sits relative to
+    the tilt axis.
 
-    pivot_distance / pivot_angle are the paper's D_f / theta_g: the lever from the rotation centre o_r to the point
-    whose acceleration drives the pendulum (the paper gives them for o_g; we use them as given).
+    pivot_distance / pivot_angle are the paper's D_f / theta_g: the lever from the rotation centre
+    o_r to the point whose acceleration drives the pendulum (the paper gives them for o_g; we use
+    them as given).
     """
 
     omega_n: float  # rad/s
@@ -71,9 +77,9 @@ class SloshParams:
 def eq21_zeta(d1: float, nu: float, b1: float, g: float = G) -> float:
     """Eq. 21 as printed: zeta = d1 nu^1/2 (B1/2)^-3/4 g^-1/4.
 
-    With d1 a depth in m the right side has the unit m, not 1: the group nu^1/2 (B1/2)^-3/4 g^-1/4 is already the
-    dimensionless inverse root Galilei number, so d1 can only be a dimensionless coefficient (Stephens' 0.83 has
-    this place). We evaluate it with the paper's numbers as printed.
+    With d1 a depth in m the right side has the unit m, not 1: the group nu^1/2 (B1/2)^-3/4 g^-1/4
+    is already the dimensionless inverse root Galilei number, so d1 can only be a dimensionless
+    coefficient (Stephens' 0.83 has this place). We evaluate it with the paper's numbers as printed.
     """
     for name, val in (("d1", d1), ("nu", nu), ("b1", b1)):
         if not val > 0.0:
@@ -92,7 +98,8 @@ def cylinder_omega(radius: float, depth: float, g: float = G) -> float:
 
 
 def cylinder_zeta(radius: float, nu: float = WATER_NU, g: float = G) -> float:
-    """Stokes boundary-layer damping of a deep-filled cylinder: 0.83 sqrt(nu / (g^1/2 R^3/2)); an estimate (+-30 %)."""
+    """Stokes boundary-layer damping of a deep-filled cylinder: 0.83 sqrt(nu / (g^1/2 R^3/2)); an
+    estimate (+-30 %)."""
     if not (0.0 < radius < 10.0):
         raise ValueError(f"radius = {radius} m: must be in (0, 10)")
     if not nu > 0.0:
@@ -100,8 +107,8 @@ def cylinder_zeta(radius: float, nu: float = WATER_NU, g: float = G) -> float:
     return STEPHENS_COEFF * math.sqrt(nu / (math.sqrt(g) * radius**1.5))
 
 
-# The paper's ladle (sec. 5.2.1): d1 = 0.37, nu = 1.0067e-6 m^2/s, B1 = 0.486 m, l_f = 0.04 m, D_f = 0.085 m,
-# theta_g = -1.919 rad.
+# The paper's ladle (sec. 5.2.1): d1 = 0.37, nu = 1.0067e-6 m^2/s, B1 = 0.486 m, l_f = 0.04 m, D_f =
+# 0.085 m, theta_g = -1.919 rad.
 PAPER_D1 = 0.37
 PAPER_B1 = 0.486
 PAPER_LF = 0.04
@@ -111,11 +118,19 @@ PAPER_ZETA_PRINTED = 6.06e-4
 
 
 def paper_params() -> SloshParams:
-    """The paper's pendulum: l_f = 0.04 m, zeta from eq. 21 with its numbers, D_f and theta_g as printed."""
+    """The paper's pendulum: l_f = 0.04 m, zeta from eq. 21 with its numbers, D_f and theta_g as
+    printed."""
     zeta = eq21_zeta(PAPER_D1, WATER_NU, PAPER_B1)
-    return SloshParams.from_pendulum(PAPER_LF, zeta, pivot_distance=PAPER_DF, pivot_angle=PAPER_THETA_G)
+    return SloshParams.from_pendulum(
+        PAPER_LF, zeta, pivot_distance=PAPER_DF, pivot_angle=PAPER_THETA_G
+    )
 
 
-def container_params(radius: float, depth: float, nu: float = WATER_NU, g: float = G) -> SloshParams:
-    """The pendulum of a water-filled cylinder from its geometry alone (no tilt lever: pure translation)."""
-    return SloshParams(omega_n=cylinder_omega(radius, depth, g), zeta=cylinder_zeta(radius, nu, g), g=g)
+def container_params(
+    radius: float, depth: float, nu: float = WATER_NU, g: float = G
+) -> SloshParams:
+    """The pendulum of a water-filled cylinder from its geometry alone (no tilt lever: pure
+    translation)."""
+    return SloshParams(
+        omega_n=cylinder_omega(radius, depth, g), zeta=cylinder_zeta(radius, nu, g), g=g
+    )

@@ -1,7 +1,9 @@
-"""Slosh along a path of straight segments: each segment's profile drives eq. 19, the state carried across corners.
+"""Slosh along a path of straight segments: each segment's profile drives eq. 19, the state carried
+across corners.
 
-Each segment is sampled on its own uniform grid with step <= dt that ends exactly at the segment's end, so the
-state handed to the next segment is the exact state at the corner (first-order hold on the sampled acceleration).
+Each segment is sampled on its own uniform grid with step <= dt that ends exactly at the segment's
+end, so the state handed to the next segment is the exact state at the corner (first-order hold on
+the sampled acceleration).
 """
 
 from __future__ import annotations
@@ -43,14 +45,26 @@ def segment_grid(duration: float, dt: float) -> np.ndarray:
     return np.linspace(0.0, duration, n + 1)
 
 
-def segment_response(p: SloshParams, profile: SegmentProfile, theta_a: float, x0: tuple[float, float] = (0.0, 0.0),
-                     dt: float = 1e-3, variant: str = "consistent") -> SegmentRun:
-    """Eq. 19 through one segment of direction theta_a (a_x = a cos theta_a), from slosh state x0."""
+def segment_response(
+    p: SloshParams,
+    profile: SegmentProfile,
+    theta_a: float,
+    x0: tuple[float, float] = (0.0, 0.0),
+    dt: float = 1e-3,
+    variant: str = "consistent",
+) -> SegmentRun:
+    """Eq. 19 through one segment of direction theta_a (a_x = a cos theta_a), from slosh state
+    x0."""
     t = segment_grid(profile.duration, dt)
     _, _, a = profile.evaluate(t)
     r = simulate_linear(p, Excitation.along_path(t, a, theta_a), x0, variant=variant)
-    return SegmentRun(t, r.phi, r.phi_dot, float(np.max(np.abs(r.phi))),
-                      float(residual_amplitude(p, r.phi[-1], r.phi_dot[-1])))
+    return SegmentRun(
+        t,
+        r.phi,
+        r.phi_dot,
+        float(np.max(np.abs(r.phi))),
+        float(residual_amplitude(p, r.phi[-1], r.phi_dot[-1])),
+    )
 
 
 @dataclass(frozen=True)
@@ -65,11 +79,21 @@ class PathRun:
     residual: float  # free-slosh amplitude at arrival
 
 
-def path_response(p: SloshParams, profiles: Sequence[SegmentProfile], angles: Sequence[float], dt: float = 1e-3,
-                  tail: float = 2.0, x0: tuple[float, float] = (0.0, 0.0), variant: str = "consistent") -> PathRun:
-    """The segments one after the other, then `tail` seconds at rest (free decay, integrated exactly)."""
+def path_response(
+    p: SloshParams,
+    profiles: Sequence[SegmentProfile],
+    angles: Sequence[float],
+    dt: float = 1e-3,
+    tail: float = 2.0,
+    x0: tuple[float, float] = (0.0, 0.0),
+    variant: str = "consistent",
+) -> PathRun:
+    """The segments one after the other, then `tail` seconds at rest (free decay, integrated
+    exactly)."""
     if len(profiles) != len(angles):
-        raise ValueError(f"profiles ({len(profiles)}) and angles ({len(angles)}): must have the same length")
+        raise ValueError(
+            f"profiles ({len(profiles)}) and angles ({len(angles)}): must have the same length"
+        )
     ts, phis, dphis, segs = [], [], [], []
     t0, state = 0.0, x0
     for i, (prof, th) in enumerate(zip(profiles, angles, strict=True)):
@@ -85,7 +109,9 @@ def path_response(p: SloshParams, profiles: Sequence[SegmentProfile], angles: Se
     residual = float(residual_amplitude(p, *state))
     if tail > 0.0:
         tt = segment_grid(tail, dt)
-        free = simulate_linear(p, Excitation.translation(tt, np.zeros_like(tt)), state, variant=variant)
+        free = simulate_linear(
+            p, Excitation.translation(tt, np.zeros_like(tt)), state, variant=variant
+        )
         ts.append(t0 + tt[1:])
         phis.append(free.phi[1:])
         dphis.append(free.phi_dot[1:])
@@ -93,12 +119,23 @@ def path_response(p: SloshParams, profiles: Sequence[SegmentProfile], angles: Se
     phi = np.concatenate(phis)
     seg = np.concatenate(segs)
     after = phi[seg < 0]
-    return PathRun(np.concatenate(ts), phi, np.concatenate(dphis), seg, t0, peak_motion,
-                   float(np.max(np.abs(after))) if after.size else 0.0, residual)
+    return PathRun(
+        np.concatenate(ts),
+        phi,
+        np.concatenate(dphis),
+        seg,
+        t0,
+        peak_motion,
+        float(np.max(np.abs(after))) if after.size else 0.0,
+        residual,
+    )
 
 
-def trajectory_response(p: SloshParams, traj: Trajectory, model: str = "linear", variant: str = "consistent"):
-    """The bench's sampled trajectory through eq. 19 (linear) or eq. 18 (nonlinear, sees a_z and tilt fully)."""
+def trajectory_response(
+    p: SloshParams, traj: Trajectory, model: str = "linear", variant: str = "consistent"
+):
+    """The bench's sampled trajectory through eq. 19 (linear) or eq. 18 (nonlinear, sees a_z and
+    tilt fully)."""
     exc = Excitation.from_trajectory(traj)
     if model == "linear":
         return simulate_linear(p, exc, variant=variant)

@@ -1,8 +1,9 @@
-"""Does GA-IPSO converge faster than standard PSO, measured: the GA-IPSO ablation, stop-rule readings and common targets.
+"""Does GA-IPSO converge faster than standard PSO, measured: the GA-IPSO ablation, stop-rule
+readings and common targets.
 
-Every run goes to max_iter (stall_tol = 0 never stops: the best never worsens), and the stop rules are applied
-afterwards to its record. That is exact: a stop rule only reads the history, so the run it would have stopped is
-the same run cut short (same seed, same random draws up to that iteration).
+Every run goes to max_iter (stall_tol = 0 never stops: the best never worsens), and the stop rules
+are applied afterwards to its record. That is exact: a stop rule only reads the history, so the run
+it would have stopped is the same run cut short (same seed, same random draws up to that iteration).
 """
 
 from __future__ import annotations
@@ -38,10 +39,16 @@ READINGS: dict[str, Variant] = {
 WINDOWS = (2, 5, 10, 20, 50)
 
 
-def full_run(case: PathCase, variant: Variant | None, seed: int, params: PlannerParams | None = None,
-             n: int | None = None, mechanism: SingularSet | None = None) -> SwarmResult:
-    """One run to max_iter of PSO (variant None) or a GA-IPSO variant on the case (delta from params;
-    `mechanism`: the singular set of a case without a synthetic band)."""
+def full_run(
+    case: PathCase,
+    variant: Variant | None,
+    seed: int,
+    params: PlannerParams | None = None,
+    n: int | None = None,
+    mechanism: SingularSet | None = None,
+) -> SwarmResult:
+    """One run to max_iter of PSO (variant None) or a GA-IPSO variant on the case (delta from
+    params; `mechanism`: the singular set of a case without a synthetic band)."""
     p = replace(params or PlannerParams(), stall_tol=0.0)
     problem = PathProblem.from_params(case, case_predicate(case, mechanism), p)
     if variant is None:
@@ -50,8 +57,8 @@ def full_run(case: PathCase, variant: Variant | None, seed: int, params: Planner
 
 
 def stop_window(history: Sequence[float], window: int, tol: float = 1.0) -> int:
-    """Our rule (planner.path.swarm.stalled): the first iteration k at which the best improved by < tol over the
-    last `window` iterations; len(history) if it never does."""
+    """Our rule (planner.path.swarm.stalled): the first iteration k at which the best improved by
+    < tol over the last `window` iterations; len(history) if it never does."""
     h = np.asarray(history)
     k = np.arange(window + 1, len(h) + 1)
     hit = np.flatnonzero(h[k - 1 - window] - h[k - 1] < tol)
@@ -59,8 +66,9 @@ def stop_window(history: Sequence[float], window: int, tol: float = 1.0) -> int:
 
 
 def stop_each(history: Sequence[float], count: int, tol: float = 1.0) -> int:
-    """The paper's stop rule read per step: the best improved by < tol in each of `count` successive iterations."""
-    small = -np.diff(np.asarray(history)) < tol       # small[i]: step from iteration i+1 to i+2
+    """The paper's stop rule read per step: the best improved by < tol in each of `count`
+    successive iterations."""
+    small = -np.diff(np.asarray(history)) < tol  # small[i]: step from iteration i+1 to i+2
     run = 0
     for i, s in enumerate(small):
         run = run + 1 if s else 0
@@ -90,12 +98,17 @@ def stop_rules() -> dict[str, StopRule]:
     """Every stop-rule reading we report, by name (the same rule for both methods)."""
     rules: dict[str, StopRule] = {}
     for w in WINDOWS:
-        rules[f"best G, improvement < 1 over a window of W = {w}"] = lambda r, w=w: stop_window(r.history, w)
+        rules[f"best G, improvement < 1 over a window of W = {w}"] = lambda r, w=w: stop_window(
+            r.history, w
+        )
     for c in (2, 5, 10):
-        rules[f"best G, improvement < 1 in each of {c} successive iterations"] = (
-            lambda r, c=c: stop_each(r.history, c))
+        rules[f"best G, improvement < 1 in each of {c} successive iterations"] = lambda r, c=c: (
+            stop_each(r.history, c)
+        )
     for w in (2, 10, 50):
-        rules[f"swarm mean G, change < 1 over W = {w}"] = lambda r, w=w: stop_mean(r.mean_history, w)
+        rules[f"swarm mean G, change < 1 over W = {w}"] = lambda r, w=w: stop_mean(
+            r.mean_history, w
+        )
     return rules
 
 
@@ -115,8 +128,8 @@ def apply_rule(runs: Sequence[SwarmResult], rule: StopRule) -> Stopped:
 
 
 def improvements(run: SwarmResult) -> tuple[int, int]:
-    """(iterations at which the global best improved, how many of them were not a reduction step, i.e. came
-    from the swarm's moves and not from deleting control points of the best)."""
+    """(iterations at which the global best improved, how many of them were not a reduction step,
+    i.e. came from the swarm's moves and not from deleting control points of the best)."""
     h, n = np.asarray(run.history), np.asarray(run.n_history)
     imp = np.flatnonzero(np.diff(h) < 0) + 1
     return len(imp), int(np.sum(n[imp] == n[imp - 1]))
@@ -124,7 +137,8 @@ def improvements(run: SwarmResult) -> tuple[int, int]:
 
 @dataclass(frozen=True)
 class Job:
-    """One row of a convergence table: PSO (variant None) or a GA-IPSO variant, with optional parameters and n."""
+    """One row of a convergence table: PSO (variant None) or a GA-IPSO variant, with optional
+    parameters and n."""
 
     variant: Variant | None
     params: PlannerParams | None = None
@@ -136,9 +150,15 @@ def _one(args: tuple[PathCase, Job, int, SingularSet | None]) -> SwarmResult:
     return full_run(case, job.variant, seed, job.params, job.n, mechanism)
 
 
-def run_jobs(case: PathCase, jobs: dict[str, Job], seeds: Sequence[int], workers: int = 1,
-             mechanism: SingularSet | None = None) -> dict[str, list[SwarmResult]]:
-    """Full runs of every job over the seeds (in worker processes if workers > 1; same results either way)."""
+def run_jobs(
+    case: PathCase,
+    jobs: dict[str, Job],
+    seeds: Sequence[int],
+    workers: int = 1,
+    mechanism: SingularSet | None = None,
+) -> dict[str, list[SwarmResult]]:
+    """Full runs of every job over the seeds (in worker processes if workers > 1; same results
+    either way)."""
     todo = [(case, job, s, mechanism) for job in jobs.values() for s in seeds]
     if workers > 1:
         from concurrent.futures import ProcessPoolExecutor
@@ -148,4 +168,4 @@ def run_jobs(case: PathCase, jobs: dict[str, Job], seeds: Sequence[int], workers
     else:
         done = [_one(t) for t in todo]
     k = len(seeds)
-    return {name: done[i * k:(i + 1) * k] for i, name in enumerate(jobs)}
+    return {name: done[i * k : (i + 1) * k] for i, name in enumerate(jobs)}

@@ -1,1 +1,2 @@
-"""The UR5e verification arm carrying the sensorised water-tank container: kinematics, URDF, PyBullet world."""
+"""The UR5e verification arm carrying the sensorised water-tank container: kinematics, URDF,
+PyBullet world."""

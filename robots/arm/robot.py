@@ -1,7 +1,9 @@
-"""The UR5e carrying the sensorised water-tank container, behind the robot seam (`robots.seam.Robot`).
+"""The UR5e carrying the sensorised water-tank container, behind the robot seam
+(`robots.seam.Robot`).
 
-The planned motion is the container frame's (its inner bottom centre); the joint stream is the analytic IK of
-the flange pose that puts the container there, on one branch from `ik_seed`, so the six axes never jump.
+The planned motion is the container frame's (its inner bottom centre); the joint stream is the
+analytic IK of the flange pose that puts the container there, on one branch from `ik_seed`, so the
+six axes never jump.
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from robots.tank.container import ContainerGeometry
 
 
 def container_poses(position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
-    """(M, 4, 4) container frames at `position`, tilted by `tilt` about world y (0: upright, its x, the sensor
-    diameter, along world x)."""
+    """(M, 4, 4) container frames at `position`, tilted by `tilt` about world y (0: upright, its
+    x, the sensor diameter, along world x)."""
     n = len(position)
     T = np.tile(np.eye(4), (n, 1, 1))
     c, s = np.cos(tilt), np.sin(tilt)
@@ -45,7 +47,9 @@ class ArmRobot:
 
     def joint_stream(self, t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
         check_finite(t, position, tilt)
-        flange = self.kinematics.flange_pose_for_container(container_poses(position, tilt), self.container)
+        flange = self.kinematics.flange_pose_for_container(
+            container_poses(position, tilt), self.container
+        )
         try:
             return self.kinematics.joint_path(flange, self.ik_seed)
         except KinematicsError as exc:
@@ -53,7 +57,9 @@ class ArmRobot:
 
     def carried_pose(self, q: np.ndarray) -> np.ndarray:
         """(M, 4, 4) for axis rows (M, 6); one row (6,) gives (1, 4, 4), as every robot's."""
-        return self.kinematics.container_pose(np.atleast_2d(np.asarray(q, dtype=float)), self.container)
+        return self.kinematics.container_pose(
+            np.atleast_2d(np.asarray(q, dtype=float)), self.container
+        )
 
     def urdf_joints(self, q: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
         return tuple(a.name for a in self.axes), np.asarray(q, dtype=float)

@@ -1,14 +1,16 @@
-"""URDF of the UR5e carrying the sensorised water container, generated from the DH table and a ContainerGeometry.
+"""URDF of the UR5e carrying the sensorised water container, generated from the DH table and a
+ContainerGeometry.
 
-Generated rather than hand-written because the container's size and fill are scenario parameters. Frames:
-URDF link i (shoulder .. wrist_3) is DH frame i-1 turned by q_i about its z axis, so joint i rotates about z of DH
-frame i-1 and its origin is the fixed part Tz(d) Tx(a) Rx(alpha) of DH row i-1. The fixed `flange` link is DH
-frame 6, so PyBullet's (or any URDF tool's) flange frame equals `ArmKinematics.fk`; `container` and the two
-`level_sensor_*` links are the frames defined in `robots.tank.container`.
+Generated rather than hand-written because the container's size and fill are scenario parameters.
+Frames: URDF link i (shoulder .. wrist_3) is DH frame i-1 turned by q_i about its z axis, so joint i
+rotates about z of DH frame i-1 and its origin is the fixed part Tz(d) Tx(a) Rx(alpha) of DH row
+i-1. The fixed `flange` link is DH frame 6, so PyBullet's (or any URDF tool's) flange frame equals
+`ArmKinematics.fk`; `container` and the two `level_sensor_*` links are the frames defined in
+`robots.tank.container`.
 
-Geometry is primitive (cylinders and boxes) and is for viewing and coarse collision only. Inertials are UR's
-published masses, centres of mass and tensors (see `robots.arm.ur5e`), moved from DH frame i into the link frame.
-Regenerate the shipped default with ``python -m robots.arm.urdf``.
+Geometry is primitive (cylinders and boxes) and is for viewing and coarse collision only. Inertials
+are UR's published masses, centres of mass and tensors (see `robots.arm.ur5e`), moved from DH frame
+i into the link frame. Regenerate the shipped default with ``python -m robots.arm.urdf``.
 """
 
 from __future__ import annotations
@@ -30,8 +32,9 @@ DEFAULT_URDF_PATH = Path(__file__).resolve().with_name("ur5e_water_tank.urdf")
 ARM_LINKS = ("base_link", "shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3")
 TOOL_LINKS = ("flange", "container", *SENSOR_FRAMES)
 
-# Radius (m) of the tube drawn from each link's joint to the next joint; links whose tube runs across their own
-# joint axis (a != 0: upper arm, forearm) also get a motor housing (radius, length) along that axis.
+# Radius (m) of the tube drawn from each link's joint to the next joint; links whose tube runs
+# across their own joint axis (a != 0: upper arm, forearm) also get a motor housing (radius, length)
+# along that axis.
 _TUBE_RADIUS = (0.060, 0.045, 0.038, 0.045, 0.045, 0.0375)
 _HOUSING = (0.060, 0.130)
 _BASE_RADIUS, _BASE_HEIGHT = 0.075, 0.05
@@ -50,7 +53,8 @@ def _tube_pose(p: np.ndarray) -> np.ndarray:
 
 
 def _arm_link(robot: ET.Element, spec: ArmSpec, i: int) -> None:
-    """URDF link i+1 (frame: DH frame i turned by q_{i+1}) with its tube, housing and UR's inertial."""
+    """URDF link i+1 (frame: DH frame i turned by q_{i+1}) with its tube, housing and UR's
+    inertial."""
     row, props = spec.dh[i], spec.links[i]
     link = ET.SubElement(robot, "link", name=props.name)
     fixed = _dh_fixed(row)
@@ -59,7 +63,9 @@ def _arm_link(robot: ET.Element, spec: ArmSpec, i: int) -> None:
         shape(link, np.eye(4), cylinder(*_HOUSING), "joint")
     shape(link, _tube_pose(p), cylinder(_TUBE_RADIUS[i], float(np.linalg.norm(p))), "arm")
     rot = fixed[:3, :3]
-    inertial(link, props.mass, fixed[:3, :3] @ np.array(props.com) + p, rot @ props.tensor() @ rot.T)
+    inertial(
+        link, props.mass, fixed[:3, :3] @ np.array(props.com) + p, rot @ props.tensor() @ rot.T
+    )
 
 
 def _base_link(robot: ET.Element, spec: ArmSpec) -> None:
@@ -68,29 +74,55 @@ def _base_link(robot: ET.Element, spec: ArmSpec) -> None:
     inertial(link, spec.base.mass, np.array(spec.base.com), spec.base.tensor())
 
 
-def _joint(robot: ET.Element, name: str, kind: str, parent: str, child: str, origin_t: np.ndarray,
-           spec: ArmSpec | None = None, index: int = 0) -> None:
+def _joint(
+    robot: ET.Element,
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    origin_t: np.ndarray,
+    spec: ArmSpec | None = None,
+    index: int = 0,
+) -> None:
     lim = spec.joints[index] if kind == "revolute" and spec is not None else None
-    joint(robot, name, kind, parent, child, origin_t,
-          None if lim is None else (lim.lower, lim.upper, lim.max_effort, lim.max_velocity))
+    joint(
+        robot,
+        name,
+        kind,
+        parent,
+        child,
+        origin_t,
+        None if lim is None else (lim.lower, lim.upper, lim.max_effort, lim.max_velocity),
+    )
 
 
 @functools.lru_cache(maxsize=32)
 def arm_urdf(container: ContainerGeometry = DEFAULT_CONTAINER, spec: ArmSpec = UR5E) -> str:
-    """The URDF XML text of `spec` with `container` bolted to its flange; raises ValueError over payload.
-    Remembered per (frozen) geometry: a run asks for it twice (the world, the run folder's copy), a campaign's
-    worker for every run."""
+    """The URDF XML text of `spec` with `container` bolted to its flange; raises ValueError over
+    payload. Remembered per (frozen) geometry: a run asks for it twice (the world, the run
+    folder's copy), a campaign's worker for every run."""
     if container.total_mass > spec.payload:
-        raise ValueError(f"container with water weighs {container.total_mass:.3f} kg: must be <= the "
-                         f"{spec.name} payload {spec.payload} kg")
+        raise ValueError(
+            f"container with water weighs {container.total_mass:.3f} kg: must be <= the "
+            f"{spec.name} payload {spec.payload} kg"
+        )
     robot = ET.Element("robot", name=f"{spec.name}_water_tank")
-    robot.append(ET.Comment(" generated by robots/arm/urdf.py from the DH table and a ContainerGeometry; "
-                            "do not edit "))
+    robot.append(
+        ET.Comment(
+            " generated by robots/arm/urdf.py from the DH table and a ContainerGeometry; "
+            "do not edit "
+        )
+    )
     _base_link(robot, spec)
     for i in range(6):
         _arm_link(robot, spec, i)
     flange = ET.SubElement(robot, "link", name="flange")
-    shape(flange, pose((0, 0, -_FLANGE_THICKNESS / 2)), cylinder(_FLANGE_RADIUS, _FLANGE_THICKNESS), "joint")
+    shape(
+        flange,
+        pose((0, 0, -_FLANGE_THICKNESS / 2)),
+        cylinder(_FLANGE_RADIUS, _FLANGE_THICKNESS),
+        "joint",
+    )
     marker_inertial(flange)
     tank_links(robot, container)
     parent, origin = "base_link", np.eye(4)
@@ -103,8 +135,9 @@ def arm_urdf(container: ContainerGeometry = DEFAULT_CONTAINER, spec: ArmSpec = U
     return document(robot)
 
 
-def write_arm_urdf(path: str | Path, container: ContainerGeometry = DEFAULT_CONTAINER,
-                   spec: ArmSpec = UR5E) -> Path:
+def write_arm_urdf(
+    path: str | Path, container: ContainerGeometry = DEFAULT_CONTAINER, spec: ArmSpec = UR5E
+) -> Path:
     """Write `arm_urdf(container, spec)` to `path` (parents created) and return the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

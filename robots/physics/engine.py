@@ -1,9 +1,11 @@
-"""What a robot world needs of a physics engine, and nothing else: load a URDF body, drive groups of its
-joints, read its links, weld two links (a closed loop), advance the clock. The robot worlds (robots/arm/world.py,
-robots/upu/world.py, ...) are written against these protocols; an engine folder implements them.
+"""What a robot world needs of a physics engine, and nothing else: load a URDF body, drive groups of
+its joints, read its links, weld two links (a closed loop), advance the clock. The robot worlds
+(robots/arm/world.py, robots/upu/world.py, ...) are written against these protocols; an engine
+folder implements them.
 
-Motor gains are the engine's own: `position_control(kp, kd)` is the engine's position motor with those gains
-(PyBullet: the velocity constraint kp (q* - q) / dt + kd (qd* - qd) solved each step under the force limit).
+Motor gains are the engine's own: `position_control(kp, kd)` is the engine's position motor with
+those gains (PyBullet: the velocity constraint kp (q* - q) / dt + kd (qd* - qd) solved each step
+under the force limit).
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from typing import Protocol
 
 import numpy as np
 
-#: a link's reading: frame origin (3), rotation world_from_link row-major (9), the frame origin's velocity (3)
-#: and the angular velocity (3), all world, as Python floats (one read per cycle on the hot path)
+#: a link's reading: frame origin (3), rotation world_from_link row-major (9), the frame origin's
+#: velocity (3) and the angular velocity (3), all world, as Python floats (one read per cycle on the
+#: hot path)
 LinkReading = tuple[Sequence[float], Sequence[float], Sequence[float], Sequence[float]]
 
 
@@ -36,10 +39,18 @@ class Joints(Protocol):
         """The joint torques / forces the motors applied over the last step."""
         ...
 
-    def position_control(self, q: Sequence[float], qd: Sequence[float], forces: Sequence[float],
-                         kp: Sequence[float], kd: Sequence[float]) -> None: ...
+    def position_control(
+        self,
+        q: Sequence[float],
+        qd: Sequence[float],
+        forces: Sequence[float],
+        kp: Sequence[float],
+        kd: Sequence[float],
+    ) -> None: ...
 
-    def velocity_control(self, qd: Sequence[float], forces: Sequence[float], kd: Sequence[float]) -> None: ...
+    def velocity_control(
+        self, qd: Sequence[float], forces: Sequence[float], kd: Sequence[float]
+    ) -> None: ...
 
     def release(self) -> None:
         """Motors off: the joints are free."""
@@ -49,8 +60,8 @@ class Joints(Protocol):
 class Body(Protocol):
     """One fixed-base URDF body: links and joints by their URDF names."""
 
-    joint_names: tuple[str, ...]      # every movable joint
-    link_names: tuple[str, ...]       # the root link first
+    joint_names: tuple[str, ...]  # every movable joint
+    link_names: tuple[str, ...]  # the root link first
 
     def joints(self, names: Sequence[str]) -> Joints: ...
 
@@ -73,13 +84,22 @@ class Engine(Protocol):
     physics_dt: float
 
     def load(self, urdf: Path, *, collisions: bool = True) -> Body:
-        """The URDF as a fixed-base body: inertias from the file, no link or joint damping, every default
-        motor off. `collisions=False` drops the collision shapes (a body that touches nothing)."""
+        """The URDF as a fixed-base body: inertias from the file, no link or joint damping, every
+        default motor off. `collisions=False` drops the collision shapes (a body that touches
+        nothing)."""
         ...
 
-    def weld(self, body: Body, parent: str, child: str, position: np.ndarray, quat_wxyz: np.ndarray,
-             max_force: float) -> None:
-        """Hold `child`'s frame at `position`, `quat_wxyz` in `parent`'s frame (a rigid loop closure)."""
+    def weld(
+        self,
+        body: Body,
+        parent: str,
+        child: str,
+        position: np.ndarray,
+        quat_wxyz: np.ndarray,
+        max_force: float,
+    ) -> None:
+        """Hold `child`'s frame at `position`, `quat_wxyz` in `parent`'s frame (a rigid loop
+        closure)."""
         ...
 
     def advance(self, n: int) -> None:

@@ -1,10 +1,10 @@
-"""What every bench world shares as a `JointPlant`: one fixed-step clock on an engine, and the observers (the
-liquid plant, the level sensors) that must see the actual motion.
+"""What every bench world shares as a `JointPlant`: one fixed-step clock on an engine, and the
+observers (the liquid plant, the level sensors) that must see the actual motion.
 
-Observers are called after every advance of the clock and read `world.steps` to know how far it went. A world
-whose `batched` is True advances a whole cycle (or hold) in ONE engine call with sub-steps of `physics_dt` each
-(the Python per physics step, not the physics, was the bench's cost), so its observers see one call per cycle;
-otherwise each physics step is its own call.
+Observers are called after every advance of the clock and read `world.steps` to know how far it
+went. A world whose `batched` is True advances a whole cycle (or hold) in ONE engine call with
+sub-steps of `physics_dt` each (the Python per physics step, not the physics, was the bench's cost),
+so its observers see one call per cycle; otherwise each physics step is its own call.
 """
 
 from __future__ import annotations
@@ -16,14 +16,15 @@ import numpy as np
 
 from robots.physics.engine import Engine
 
-#: m/s^2 along -z of every bench world (the arm's, the 4-UPU's) and of the liquid plants riding on them. The
-#: planner's pendulum uses the paper's g (`planner.slosh.params.G`), an input of the paper with the same value.
+#: m/s^2 along -z of every bench world (the arm's, the 4-UPU's) and of the liquid plants riding on
+#: them. The planner's pendulum uses the paper's g (`planner.slosh.params.G`), an input of the paper
+#: with the same value.
 GRAVITY = 9.81
 
 
 class SteppedWorld:
-    """Subclasses set `engine` and implement `set_joint_targets`, `joint_state` and `_servo_on(q)`; batched ones
-    also `_velocity_cycle`."""
+    """Subclasses set `engine` and implement `set_joint_targets`, `joint_state` and
+    `_servo_on(q)`; batched ones also `_velocity_cycle`."""
 
     engine: Engine
     batched: bool = False
@@ -83,7 +84,8 @@ class SteppedWorld:
         raise NotImplementedError
 
     def _velocity_cycle(self, start: np.ndarray, end: np.ndarray, steps: int) -> None:
-        """Command the whole cycle at once (batched worlds): the motors' targets constant over its sub-steps."""
+        """Command the whole cycle at once (batched worlds): the motors' targets constant over
+        its sub-steps."""
         raise NotImplementedError
 
     def close(self) -> None:
@@ -99,8 +101,9 @@ class _Steppable(Protocol):
 
 
 def interpolate_cycle(plant: _Steppable, start: np.ndarray, end: np.ndarray, steps: int) -> None:
-    """`move_cycle` one physics step at a time: step k (0-based) targets the interpolated point at k/steps, the
-    point at its START, with the cycle's constant velocity as feed-forward, so the cycle ends on `end`."""
+    """`move_cycle` one physics step at a time: step k (0-based) targets the interpolated point
+    at k/steps, the point at its START, with the cycle's constant velocity as feed-forward, so
+    the cycle ends on `end`."""
     vel = (end - start) / (steps * plant.physics_dt)
     for k in range(steps):
         plant.set_joint_targets(start + (end - start) * (k / steps), vel)

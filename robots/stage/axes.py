@@ -1,4 +1,5 @@
-"""The stage's one axis for the drivers: the carriage's stroke, speed, acceleration and following window."""
+"""The stage's one axis for the drivers: the carriage's stroke, speed, acceleration and following
+window."""
 
 from __future__ import annotations
 
@@ -7,5 +8,14 @@ from robots.stage.geometry import STAGE, StageSpec
 
 
 def stage_axes(spec: StageSpec = STAGE) -> tuple[AxisLimits, ...]:
-    return (AxisLimits(spec.joint, "m", spec.lower, spec.upper, spec.max_velocity, spec.max_acceleration,
-                       spec.following_error_window),)
+    return (
+        AxisLimits(
+            spec.joint,
+            "m",
+            spec.lower,
+            spec.upper,
+            spec.max_velocity,
+            spec.max_acceleration,
+            spec.following_error_window,
+        ),
+    )

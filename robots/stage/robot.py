@@ -1,8 +1,9 @@
 """The linear stage carrying the water tank, behind the robot seam (`robots.seam.Robot`).
 
-Its one axis is the carriage's position along the rail (world x); the container frame rides on the deck,
-upright. A planned container motion must therefore be a translation along x at the deck's height: a sample
-off the rail's line or tilted is a `StreamError` naming its time and pose, never a silently projected motion.
+Its one axis is the carriage's position along the rail (world x); the container frame rides on the
+deck, upright. A planned container motion must therefore be a translation along x at the deck's
+height: a sample off the rail's line or tilted is a `StreamError` naming its time and pose, never a
+silently projected motion.
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from robots.stage.urdf import stage_urdf, write_stage_urdf
 from robots.stage.world import StageWorld
 from robots.tank.container import ContainerGeometry
 
-OFF_LINE_TOLERANCE = 1e-9   # m, rad: how far a sample may be off the rail's line (rounding, not motion)
+OFF_LINE_TOLERANCE = (
+    1e-9  # m, rad: how far a sample may be off the rail's line (rounding, not motion)
+)
 
 
 class StageRobot:
@@ -33,7 +36,9 @@ class StageRobot:
         self.axes: tuple[AxisLimits, ...] = stage_axes(spec)
         mount = container.flange_to_container()
         self._deck_to_container = mount
-        self.line = np.array([0.0, mount[1, 3], spec.deck_height + mount[2, 3]])   # container frame at q = 0
+        self.line = np.array(
+            [0.0, mount[1, 3], spec.deck_height + mount[2, 3]]
+        )  # container frame at q = 0
 
     def joint_stream(self, t: np.ndarray, position: np.ndarray, tilt: np.ndarray) -> np.ndarray:
         position, tilt = np.asarray(position, dtype=float), np.asarray(tilt, dtype=float)
@@ -43,16 +48,22 @@ class StageRobot:
         if bad.size:
             k = int(bad[0])
             p = position[k]
-            raise StreamError(f"planned pose at t = {t[k]:.4f} s (x {p[0]:.4f}, y {p[1]:.4f}, z {p[2]:.4f} m, tilt "
-                              f"{np.degrees(tilt[k]):.3f} deg): the stage moves the container along x only, "
-                              f"upright at y = {self.line[1]:.4f} m, z = {self.line[2]:.4f} m", k)
+            raise StreamError(
+                f"planned pose at t = {t[k]:.4f} s (x {p[0]:.4f}, y {p[1]:.4f}, z {p[2]:.4f} m, "
+                f"tilt {np.degrees(tilt[k]):.3f} deg): the stage moves the container along x only, "
+                f"upright at y = {self.line[1]:.4f} m, z = {self.line[2]:.4f} m",
+                k,
+            )
         q = position[:, :1] - self.line[0]
         a = self.axes[0]
         out = np.flatnonzero((q[:, 0] < a.lower) | (q[:, 0] > a.upper))
         if out.size:
             k = int(out[0])
-            raise StreamError(f"planned pose at t = {t[k]:.4f} s (x {position[k, 0]:.4f} m): carriage position "
-                              f"{q[k, 0]:.4f} m is outside the stroke [{a.lower:g}, {a.upper:g}] m", k)
+            raise StreamError(
+                f"planned pose at t = {t[k]:.4f} s (x {position[k, 0]:.4f} m): carriage position "
+                f"{q[k, 0]:.4f} m is outside the stroke [{a.lower:g}, {a.upper:g}] m",
+                k,
+            )
         return q
 
     def carried_pose(self, q: np.ndarray) -> np.ndarray:

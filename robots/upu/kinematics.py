@@ -1,15 +1,22 @@
-"""Closed-form inverse kinematics, Newton forward kinematics and the actuation Jacobian of the 4-UPU.
+"""Closed-form inverse kinematics, Newton forward kinematics and the actuation Jacobian of the
+4-UPU.
 
-Pose q = [ox, oy, oz, gamma] (m, m, m, rad), arrays of shape (..., 4); actuators a = [d1, d2, d3, theta41]
-(the U-centre to U-centre lengths of legs 1-3 and the base angle of leg 4 about Y). Every leg joint of the URDF
-tree is a closed function of the pose too (`leg_joints`), so the simulator can be initialised exactly.
+Pose q = [ox, oy, oz, gamma] (m, m, m, rad), arrays of shape (..., 4); actuators a = [d1, d2, d3,
+theta41] (the U-centre to U-centre lengths of legs 1-3 and the base angle of leg 4 about Y). Every
+leg joint of the URDF tree is a closed function of the pose too (`leg_joints`), so the simulator can
+be initialised exactly.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from robots.errors import ForwardKinematicsError, JointLimitError, KinematicsError, UnreachablePoseError
+from robots.errors import (
+    ForwardKinematicsError,
+    JointLimitError,
+    KinematicsError,
+    UnreachablePoseError,
+)
 from robots.upu.geometry import ACTUATORS, GEOMETRY, STROKE, WORKSPACE, UpuGeometry
 
 POSE_FIELDS = ("ox", "oy", "oz", "gamma")
@@ -21,7 +28,9 @@ def as_pose(pose: np.ndarray | list | tuple) -> np.ndarray:
     """A float array of shape (..., 4), finite, or KinematicsError naming the offending field."""
     q = np.asarray(pose, dtype=float)
     if q.ndim == 0 or q.shape[-1] != 4:
-        raise KinematicsError(f"pose: shape {q.shape} must end in 4 (ox, oy, oz, gamma in m, m, m, rad)")
+        raise KinematicsError(
+            f"pose: shape {q.shape} must end in 4 (ox, oy, oz, gamma in m, m, m, rad)"
+        )
     bad = ~np.isfinite(q)
     if bad.any():
         field = POSE_FIELDS[int(np.argwhere(bad)[0][-1])]
@@ -30,7 +39,8 @@ def as_pose(pose: np.ndarray | list | tuple) -> np.ndarray:
 
 
 def check_in_workspace(pose: np.ndarray, tol: float = 1e-12) -> None:
-    """Raise UnreachablePoseError naming the first field outside the paper's workspace, with its range."""
+    """Raise UnreachablePoseError naming the first field outside the paper's workspace, with its
+    range."""
     q = as_pose(pose)
     for k, name in enumerate(POSE_FIELDS):
         lo, hi = WORKSPACE[name]
@@ -38,7 +48,9 @@ def check_in_workspace(pose: np.ndarray, tol: float = 1e-12) -> None:
         out = (v < lo - tol) | (v > hi + tol)
         if np.any(out):
             raise UnreachablePoseError(
-                f"pose.{name} = {v[out].flat[0]:.6g} outside the workspace [{lo:.6g}, {hi:.6g}] (SI)")
+                f"pose.{name} = {v[out].flat[0]:.6g} outside the workspace [{lo:.6g}, {hi:.6g}] "
+                "(SI)"
+            )
 
 
 def leg_vectors(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
@@ -60,7 +72,8 @@ def _actuators_from_legs(legs: np.ndarray) -> np.ndarray:
 
 
 def check_strokes(actuators: np.ndarray) -> None:
-    """Raise JointLimitError naming the first actuator outside its stroke (one vectorised test when all pass)."""
+    """Raise JointLimitError naming the first actuator outside its stroke (one vectorised test
+    when all pass)."""
     if not np.any((actuators < _STROKE_LO) | (actuators > _STROKE_HI)):
         return
     for k, name in enumerate(ACTUATORS):
@@ -68,11 +81,16 @@ def check_strokes(actuators: np.ndarray) -> None:
         v = actuators[..., k]
         out = (v < lo) | (v > hi)
         if np.any(out):
-            raise JointLimitError(f"{name} = {v[out].flat[0]:.6g} outside its stroke [{lo:.6g}, {hi:.6g}] (SI)")
+            raise JointLimitError(
+                f"{name} = {v[out].flat[0]:.6g} outside its stroke [{lo:.6g}, {hi:.6g}] (SI)"
+            )
 
 
-def inverse_kinematics(pose: np.ndarray, geo: UpuGeometry = GEOMETRY, *, limits: bool = True) -> np.ndarray:
-    """Actuator values [d1, d2, d3, theta41] for each pose, shape (..., 4); closed form, vectorised."""
+def inverse_kinematics(
+    pose: np.ndarray, geo: UpuGeometry = GEOMETRY, *, limits: bool = True
+) -> np.ndarray:
+    """Actuator values [d1, d2, d3, theta41] for each pose, shape (..., 4); closed form,
+    vectorised."""
     q = as_pose(pose)
     a = _actuators_from_legs(leg_vectors(q, geo))
     if limits:
@@ -81,10 +99,11 @@ def inverse_kinematics(pose: np.ndarray, geo: UpuGeometry = GEOMETRY, *, limits:
 
 
 def leg_joints(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """Every joint of every leg, shape (..., 4, 5): [theta1 (Y), theta2 (u), d (P), theta4 (u), theta5 (Y)].
+    """Every joint of every leg, shape (..., 4, 5): [theta1 (Y), theta2 (u), d (P), theta4 (u),
+    theta5 (Y)].
 
-    The leg direction is R_y(theta1) R_x(theta2) (0, 0, -1); the platform end must carry R_y(gamma), so
-    theta4 = -theta2 and theta5 = gamma - theta1.
+    The leg direction is R_y(theta1) R_x(theta2) (0, 0, -1); the platform end must carry R_y(gamma),
+    so theta4 = -theta2 and theta5 = gamma - theta1.
     """
     q = as_pose(pose)
     legs = leg_vectors(q, geo)
@@ -96,7 +115,8 @@ def leg_joints(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
 
 
 def actuation_jacobian(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """d(actuators)/d(pose), shape (..., 4, 4); rows d1, d2, d3, theta41, columns ox, oy, oz, gamma."""
+    """d(actuators)/d(pose), shape (..., 4, 4); rows d1, d2, d3, theta41, columns ox, oy, oz,
+    gamma."""
     q = as_pose(pose)
     legs = leg_vectors(q, geo)
     c, s = np.cos(q[..., 3]), np.sin(q[..., 3])
@@ -119,10 +139,11 @@ def actuation_jacobian(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndar
 def fk_seed(actuators: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
     """The working-branch pose from the actuators by geometry: Newton's initial guess.
 
-    Legs 1-2 give oy and the XZ distance rho1 of o from the AB line; legs 3-4 share one XZ direction, so
-    d3 and theta41 place c in XZ; o is where the circle |o| = rho1 meets |o - c| = f. The two intersections
-    are the assembly modes; they meet where G = ox sin(gamma) + oz cos(gamma) = 0 (the actuation singularity),
-    and the working one has G < 0 (o to the left of the ray O->c in the XZ plane).
+    Legs 1-2 give oy and the XZ distance rho1 of o from the AB line; legs 3-4 share one XZ
+    direction, so d3 and theta41 place c in XZ; o is where the circle |o| = rho1 meets |o - c| = f.
+    The two intersections are the assembly modes; they meet where G = ox sin(gamma) + oz cos(gamma)
+    = 0 (the actuation singularity), and the working one has G < 0 (o to the left of the ray O->c in
+    the XZ plane).
     """
     a = np.asarray(actuators, dtype=float)
     e12 = geo.M - geo.m
@@ -136,8 +157,10 @@ def fk_seed(actuators: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
     along = (rho1**2 - geo.f**2 + L**2) / (2 * L)
     h2 = rho1**2 - along**2
     if np.any(h2 < 0):
-        raise ForwardKinematicsError(f"forward kinematics: no assembly for actuators {a[h2 < 0][0]} "
-                                     "(legs 1-2 and 3-4 cannot meet the platform)")
+        raise ForwardKinematicsError(
+            f"forward kinematics: no assembly for actuators {a[h2 < 0][0]} "
+            "(legs 1-2 and 3-4 cannot meet the platform)"
+        )
     h = np.sqrt(h2)
     ux, uz = cx / L, cz / L
     ox, oz = along * ux - h * uz, along * uz + h * ux
@@ -145,18 +168,27 @@ def fk_seed(actuators: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
     return np.stack([ox, oy, oz, gamma], axis=-1)
 
 
-def forward_kinematics(actuators: np.ndarray, guess: np.ndarray | None = None, geo: UpuGeometry = GEOMETRY, *,
-                       tol: float = 1e-12, max_iter: int = 30) -> np.ndarray:
-    """Pose for each actuator vector by Newton on the closed-form IK, from `guess` (default: `fk_seed`).
+def forward_kinematics(
+    actuators: np.ndarray,
+    guess: np.ndarray | None = None,
+    geo: UpuGeometry = GEOMETRY,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 30,
+) -> np.ndarray:
+    """Pose for each actuator vector by Newton on the closed-form IK, from `guess` (default:
+    `fk_seed`).
 
-    Converged means every actuator residual is below `tol` (m or rad); otherwise ForwardKinematicsError names
-    the worst sample and its residual. Newton keeps the assembly mode nearest the guess (a previous pose is a
-    good guess when tracking).
+    Converged means every actuator residual is below `tol` (m or rad); otherwise
+    ForwardKinematicsError names the worst sample and its residual. Newton keeps the assembly mode
+    nearest the guess (a previous pose is a good guess when tracking).
     """
     a = np.asarray(actuators, dtype=float)
     if a.ndim == 0 or a.shape[-1] != 4 or not np.all(np.isfinite(a)):
-        raise KinematicsError(f"actuators: shape {a.shape} must end in 4 finite values (d1, d2, d3 in m, "
-                              "theta41 in rad)")
+        raise KinematicsError(
+            f"actuators: shape {a.shape} must end in 4 finite values (d1, d2, d3 in m, "
+            "theta41 in rad)"
+        )
     seed = fk_seed(a, geo) if guess is None else as_pose(guess)
     q = np.broadcast_to(seed, a.shape).copy()
     for it in range(max_iter + 1):
@@ -169,11 +201,17 @@ def forward_kinematics(actuators: np.ndarray, guess: np.ndarray | None = None, g
         try:
             step = np.linalg.solve(actuation_jacobian(q, geo), r[..., None])[..., 0]
         except np.linalg.LinAlgError as exc:
-            raise ForwardKinematicsError(f"forward kinematics: singular Jacobian at pose {q} ({exc})") from exc
-        # cap each Newton step at 0.1 (m or rad) so a far guess walks instead of jumping to the other branch
-        q = q - step * np.minimum(1.0, 0.1 / np.maximum(np.max(np.abs(step), axis=-1, keepdims=True), 1e-300))
+            raise ForwardKinematicsError(
+                f"forward kinematics: singular Jacobian at pose {q} ({exc})"
+            ) from exc
+        # cap each Newton step at 0.1 (m or rad) so a far guess walks instead of jumping to the
+        # other branch
+        q = q - step * np.minimum(
+            1.0, 0.1 / np.maximum(np.max(np.abs(step), axis=-1, keepdims=True), 1e-300)
+        )
     r = np.abs(_actuators_from_legs(leg_vectors(q, geo)) - a)
     worst = np.unravel_index(int(np.nanargmax(np.where(np.isfinite(r), r, np.inf))), r.shape)
     raise ForwardKinematicsError(
         f"forward kinematics did not converge in {max_iter} Newton steps: residual of "
-        f"{ACTUATORS[worst[-1]]} at sample {worst[:-1]} is {r[worst]:.3g} > bound {tol:g}")
+        f"{ACTUATORS[worst[-1]]} at sample {worst[:-1]} is {r[worst]:.3g} > bound {tol:g}"
+    )

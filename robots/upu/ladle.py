@@ -1,11 +1,12 @@
 """The ladle on the moving platform (paper sec. 5.2.1 and Fig. 11), placed by its tilt centre o_r.
 
-Cavity: a frustum 0.47 m across at the bottom, 0.52 m at the top, 0.54 m high, filled 0.37 m deep. Fig. 11
-gives D_f = |o_r o_g| = 0.085 m and theta_g = -1.919 rad, the angle of o_r -> o_g to the horizontal. Our
-choices (docs/upu_geometry.md): o_r is the platform origin o (the paper's distance observer uses (ox, oz) as
-the ladle centre); theta_g is measured in the platform x-z plane with the ladle upright (gamma = 0, z up);
-so the melt's centre of mass sits D_f (cos theta_g, 0, sin theta_g) from o, and the cavity axis passes
-through it. Melt density 7000 kg/m^3 (molten cast iron), shell 150 kg (a bench choice, not in the paper).
+Cavity: a frustum 0.47 m across at the bottom, 0.52 m at the top, 0.54 m high, filled 0.37 m deep.
+Fig. 11 gives D_f = |o_r o_g| = 0.085 m and theta_g = -1.919 rad, the angle of o_r -> o_g to the
+horizontal. Our choices (docs/upu_geometry.md): o_r is the platform origin o (the paper's distance
+observer uses (ox, oz) as the ladle centre); theta_g is measured in the platform x-z plane with the
+ladle upright (gamma = 0, z up); so the melt's centre of mass sits D_f (cos theta_g, 0, sin theta_g)
+from o, and the cavity axis passes through it. Melt density 7000 kg/m^3 (molten cast iron), shell
+150 kg (a bench choice, not in the paper).
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ class Ladle:
         return rb + (rt - rb) * np.asarray(h, dtype=float) / self.height
 
     def _moments(self, depth: float) -> tuple[float, float]:
-        """Volume and first moment (about the bottom) of the melt filled to `depth`, by exact quadrature."""
+        """Volume and first moment (about the bottom) of the melt filled to `depth`, by exact
+        quadrature."""
         rb = self.bottom_diameter / 2
         k = (self.top_diameter - self.bottom_diameter) / (2 * self.height)
         h = depth

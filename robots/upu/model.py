@@ -1,9 +1,10 @@
-"""Closed-loop model of the 4-UPU with its ladle: the URDF tree plus three rigid loop closures, in an engine.
+"""Closed-loop model of the 4-UPU with its ladle: the URDF tree plus three rigid loop closures, in
+an engine.
 
-Every leg joint is a real joint of the tree (U = two revolutes, P = prismatic), so the closures of legs 2-4 are
-welds between leg{i}_l5 and the platform, read from the MJCF welds beside the URDF (robots/upu/loops.py), and
-the platform's mobility comes from the joints. The actuators (leg1_p, leg2_p, leg3_p, leg4_r1) are
-position-controlled; every passive joint's default motor is off.
+Every leg joint is a real joint of the tree (U = two revolutes, P = prismatic), so the closures of
+legs 2-4 are welds between leg{i}_l5 and the platform, read from the MJCF welds beside the URDF
+(robots/upu/loops.py), and the platform's mobility comes from the joints. The actuators (leg1_p,
+leg2_p, leg3_p, leg4_r1) are position-controlled; every passive joint's default motor is off.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from robots.upu.loops import LOOPS_PATH, read_loops
 from robots.upu.urdf import LEG_JOINTS, URDF_PATH
 
 PHYSICS_HZ = 1000.0
-WELD_MAX_FORCE = 1e7   # N: the closures hold against anything the actuators (2e5 N) can push
+WELD_MAX_FORCE = 1e7  # N: the closures hold against anything the actuators (2e5 N) can push
 
 
 @dataclass
@@ -30,11 +31,11 @@ class UpuSim:
 
     engine: Engine
     body: Body
-    joints: dict[str, object]          # leg joint name -> its one-joint group
+    joints: dict[str, object]  # leg joint name -> its one-joint group
     links: tuple[str, ...]
     dt: float = 1.0 / PHYSICS_HZ
     max_force: float = 2e5
-    welds: list = field(default_factory=list)   # the engine's handle of each loop closure
+    welds: list = field(default_factory=list)  # the engine's handle of each loop closure
     _actuators: object = field(init=False, repr=False)
     _legs: object = field(init=False, repr=False)
 
@@ -51,7 +52,7 @@ class UpuSim:
     def close(self) -> None:
         self.engine.close()
 
-    # --- state -------------------------------------------------------------------------------------------
+    # --- state ------------------------------------------------------------------------------------
     def reset(self, pose: np.ndarray) -> None:
         """Put every joint at its exact value for `pose` (closed form), at rest."""
         values = leg_joints(as_pose(pose))
@@ -64,7 +65,8 @@ class UpuSim:
         return self.body.link_frame(link)
 
     def platform_pose(self) -> tuple[np.ndarray, float]:
-        """[ox, oy, oz, gamma] of the platform and its rotation off the y axis (rad, should stay ~0)."""
+        """[ox, oy, oz, gamma] of the platform and its rotation off the y axis (rad, should stay
+        ~0)."""
         o, R = self.link_frame("platform")
         gamma = float(np.arctan2(R[0, 2], R[0, 0]))
         c, s = np.cos(gamma), np.sin(gamma)
@@ -73,13 +75,18 @@ class UpuSim:
         return np.array([o[0], o[1], o[2], gamma]), off
 
     def loop_closure_error(self) -> tuple[float, float]:
-        """Worst position (m) and orientation (rad) mismatch between leg{2..4}_l5 and the platform."""
+        """Worst position (m) and orientation (rad) mismatch between leg{2..4}_l5 and the
+        platform."""
         o, R = self.link_frame("platform")
         worst_p = worst_r = 0.0
         for i in (2, 3, 4):
             p, Rl = self.link_frame(f"leg{i}_l5")
-            worst_p = max(worst_p, float(np.linalg.norm(p - (o + R @ GEOMETRY.platform_points[i - 1]))))
-            worst_r = max(worst_r, float(np.arccos(np.clip((np.trace(R.T @ Rl) - 1) / 2, -1.0, 1.0))))
+            worst_p = max(
+                worst_p, float(np.linalg.norm(p - (o + R @ GEOMETRY.platform_points[i - 1])))
+            )
+            worst_r = max(
+                worst_r, float(np.arccos(np.clip((np.trace(R.T @ Rl) - 1) / 2, -1.0, 1.0)))
+            )
         return worst_p, worst_r
 
     def actuator_values(self) -> np.ndarray:
@@ -91,13 +98,19 @@ class UpuSim:
     def joint_values(self) -> dict[str, float]:
         return dict(zip(self._legs.names, self._legs.state()[0].tolist(), strict=True))
 
-    # --- control -----------------------------------------------------------------------------------------
-    def command(self, targets: np.ndarray, rates: np.ndarray | None = None, kp: float = 0.5,
-                kd: float = 1.0) -> None:
+    # --- control ----------------------------------------------------------------------------------
+    def command(
+        self, targets: np.ndarray, rates: np.ndarray | None = None, kp: float = 0.5, kd: float = 1.0
+    ) -> None:
         """Position-control the four actuators (the engine's motor, force-limited)."""
         rates = np.zeros(4) if rates is None else rates
-        self._actuators.position_control([float(v) for v in targets], [float(v) for v in rates],
-                                         [self.max_force] * 4, [kp] * 4, [kd] * 4)
+        self._actuators.position_control(
+            [float(v) for v in targets],
+            [float(v) for v in rates],
+            [self.max_force] * 4,
+            [kp] * 4,
+            [kd] * 4,
+        )
 
     def release_actuators(self) -> None:
         """Switch the actuators' motors off too: the mechanism is then free in its own mobility."""
@@ -112,12 +125,20 @@ class UpuSim:
             self.engine.advance(1)
 
 
-def load(pose: np.ndarray, *, gravity: bool = True, solver_iterations: int = 100, engine: str = "pybullet",
-         physics_dt: float = 1.0 / PHYSICS_HZ) -> UpuSim:
-    """A world stepped at `physics_dt` (1 kHz) with the mechanism assembled at `pose` and its loops closed."""
+def load(
+    pose: np.ndarray,
+    *,
+    gravity: bool = True,
+    solver_iterations: int = 100,
+    engine: str = "pybullet",
+    physics_dt: float = 1.0 / PHYSICS_HZ,
+) -> UpuSim:
+    """A world stepped at `physics_dt` (1 kHz) with the mechanism assembled at `pose` and its
+    loops closed."""
     q = as_pose(pose)
-    world = open_engine(engine, physics_dt, gravity=GRAVITY if gravity else 0.0,
-                        solver_iterations=solver_iterations)
+    world = open_engine(
+        engine, physics_dt, gravity=GRAVITY if gravity else 0.0, solver_iterations=solver_iterations
+    )
     body = world.load(URDF_PATH)
     joints = {n: body.joints((n,)) for n in body.joint_names if n.startswith("leg")}
     sim = UpuSim(world, body, joints, body.link_names, dt=float(physics_dt))

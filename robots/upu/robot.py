@@ -1,5 +1,6 @@
-"""The 4-UPU pouring mechanism behind the robot seam (`robots.seam.Robot`): four actuators, closed-form IK per
-planned pose, the singular band checked on the whole stream and again on every cycle's setpoint."""
+"""The 4-UPU pouring mechanism behind the robot seam (`robots.seam.Robot`): four actuators,
+closed-form IK per planned pose, the singular band checked on the whole stream and again on every
+cycle's setpoint."""
 
 from __future__ import annotations
 
@@ -17,12 +18,14 @@ from robots.upu.singularity import DEFAULT_BAND, singularity_margin
 from robots.upu.urdf import LEG_JOINTS, URDF_PATH
 from robots.upu.world import LADLE_LINK, UpuWorld
 
-# s the mechanism rests under gravity, holding the start pose, before the clock starts (robots/upu/world.py)
+# s the mechanism rests under gravity, holding the start pose, before the clock starts
+# (robots/upu/world.py)
 SETTLE = 2.0
 
 
 class SingularStreamError(StreamError, SingularPoseError):
-    """A planned sample inside the singular band: a stream error (time and pose named) of the singular kind."""
+    """A planned sample inside the singular band: a stream error (time and pose named) of the
+    singular kind."""
 
 
 class SingularSetpointError(SingularPoseError):
@@ -30,20 +33,24 @@ class SingularSetpointError(SingularPoseError):
 
 
 def check_singular_band(t: np.ndarray, pose: np.ndarray, band: float = DEFAULT_BAND) -> None:
-    """The whole planned path against the singular band, before the first frame: SingularPoseError naming the
-    first pose inside it (time, pose, margin)."""
+    """The whole planned path against the singular band, before the first frame:
+    SingularPoseError naming the first pose inside it (time, pose, margin)."""
     margin = singularity_margin(pose[:, 0], pose[:, 2], pose[:, 3])
     bad = np.flatnonzero(margin < band)
     if bad.size:
         k = int(bad[0])
-        raise SingularStreamError(f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} m, "
-                                f"gamma {math.degrees(pose[k, 3]):.3f} deg) has singularity margin {margin[k]:.4f} "
-                                f"< band {band}: {bad.size} poses inside the 4-UPU singular band; nothing was sent", k)
+        raise SingularStreamError(
+            f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} m, "
+            f"gamma {math.degrees(pose[k, 3]):.3f} deg) has singularity margin {margin[k]:.4f} "
+            f"< band {band}: {bad.size} poses inside the 4-UPU singular band; nothing was sent",
+            k,
+        )
 
 
 class SingularBandGuard:
-    """Every cycle's setpoint again: its pose (forward kinematics from the last accepted one) must lie outside the
-    singular band; the drivers run it after their limit checks and send nothing when it raises."""
+    """Every cycle's setpoint again: its pose (forward kinematics from the last accepted one)
+    must lie outside the singular band; the drivers run it after their limit checks and send
+    nothing when it raises."""
 
     def __init__(self, start_pose: np.ndarray, band: float = DEFAULT_BAND) -> None:
         self.band = band
@@ -54,12 +61,16 @@ class SingularBandGuard:
         try:
             pose = forward_kinematics(q, guess=self._pose)
         except KinematicsError as exc:
-            raise SingularSetpointError(f"setpoint {np.round(q, 6).tolist()}: no pose ({exc})") from None
+            raise SingularSetpointError(
+                f"setpoint {np.round(q, 6).tolist()}: no pose ({exc})"
+            ) from None
         margin = float(singularity_margin(pose[0], pose[2], pose[3]))
         if margin < self.band:
-            raise SingularSetpointError(f"setpoint {np.round(q, 6).tolist()} is pose (ox {pose[0]:.4f} m, oz "
-                                        f"{pose[2]:.4f} m, gamma {math.degrees(pose[3]):.3f} deg) with singularity "
-                                        f"margin {margin:.4f} < band {self.band}: refused, nothing sent")
+            raise SingularSetpointError(
+                f"setpoint {np.round(q, 6).tolist()} is pose (ox {pose[0]:.4f} m, oz "
+                f"{pose[2]:.4f} m, gamma {math.degrees(pose[3]):.3f} deg) with singularity "
+                f"margin {margin:.4f} < band {self.band}: refused, nothing sent"
+            )
         self._pose = pose
 
 
@@ -83,20 +94,27 @@ class UpuRobot:
         pose = self.poses(position, tilt)
         check_singular_band(t, pose, self.band)
         q = inverse_kinematics(pose, limits=False)
-        out = np.flatnonzero(np.any([(q[:, k] < a.lower) | (q[:, k] > a.upper) for k, a in enumerate(self.axes)],
-                                    axis=0))
+        out = np.flatnonzero(
+            np.any(
+                [(q[:, k] < a.lower) | (q[:, k] > a.upper) for k, a in enumerate(self.axes)], axis=0
+            )
+        )
         if out.size:
             k = int(out[0])
             try:
                 inverse_kinematics(pose[k])
             except JointLimitError as exc:
-                raise StreamError(f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} m, "
-                                  f"gamma {math.degrees(pose[k, 3]):.3f} deg): {exc}", k) from None
+                raise StreamError(
+                    f"planned pose at t = {t[k]:.4f} s (ox {pose[k, 0]:.4f} m, oz {pose[k, 2]:.4f} "
+                    f"m, gamma {math.degrees(pose[k, 3]):.3f} deg): {exc}",
+                    k,
+                ) from None
         return q
 
     @staticmethod
     def platform_poses(q: np.ndarray) -> np.ndarray:
-        """(M, 4) platform poses for actuator rows (M, 4), each FK from the last (the assembly mode is kept)."""
+        """(M, 4) platform poses for actuator rows (M, 4), each FK from the last (the assembly
+        mode is kept)."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         out = np.empty((len(q), 4))
         guess = None
@@ -114,8 +132,9 @@ class UpuRobot:
         return out
 
     def urdf_joints(self, q: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
-        """Every leg joint (the URDF tree's leg{i}_{r1, r2, p, r4, r5}) from the platform pose of each row."""
-        legs = leg_joints(self.platform_poses(q))                     # (M, 4, 5)
+        """Every leg joint (the URDF tree's leg{i}_{r1, r2, p, r4, r5}) from the platform pose of
+        each row."""
+        legs = leg_joints(self.platform_poses(q))  # (M, 4, 5)
         names = tuple(f"leg{i + 1}_{jn}" for i in range(legs.shape[1]) for jn in LEG_JOINTS)
         return names, legs.reshape(len(legs), -1)
 
@@ -127,7 +146,9 @@ class UpuRobot:
         return Path(path)
 
     def open_world(self, q0: np.ndarray, physics_dt: float) -> UpuWorld:
-        return UpuWorld(forward_kinematics(np.asarray(q0, dtype=float)), physics_dt, settle=self.settle)
+        return UpuWorld(
+            forward_kinematics(np.asarray(q0, dtype=float)), physics_dt, settle=self.settle
+        )
 
     def setpoint_guard(self, q0: np.ndarray) -> SingularBandGuard:
         return SingularBandGuard(forward_kinematics(np.asarray(q0, dtype=float)), self.band)

@@ -1,13 +1,15 @@
-"""Screw theory of the 4-UPU: joint twists, the legs' constraint and actuation wrenches, both singularities.
+"""Screw theory of the 4-UPU: joint twists, the legs' constraint and actuation wrenches, both
+singularities.
 
-Twists are t = (omega, v_O) and wrenches w = (f, tau_O), both about the fixed origin O; their reciprocal
-product w . t = f . v_O + tau . omega is the power. A UPU leg with S_i1 // S_i5 // Y and S_i2 // S_i4 = u_i
-spans rotations about Y and u_i only, so the one wrench reciprocal to its five joints is a pure couple along
-n_i = Y x u_i (the direction of the leg's XZ projection): it forbids platform rotation about n_i. Legs 1-2
-share n, legs 3-4 share n, so the constraint system has rank 2 and the platform keeps (v, omega_y): 3T1R.
-It drops to rank 1 (a constraint singularity: the platform gains a rotation) when the two XZ directions are
-parallel. The actuation wrench of a prismatic is the force along the leg; of leg 4's base revolute, the force
-along u_4 through d (reciprocal to the leg's four passive joints).
+Twists are t = (omega, v_O) and wrenches w = (f, tau_O), both about the fixed origin O; their
+reciprocal product w . t = f . v_O + tau . omega is the power. A UPU leg with S_i1 // S_i5 // Y and
+S_i2 // S_i4 = u_i spans rotations about Y and u_i only, so the one wrench reciprocal to its five
+joints is a pure couple along n_i = Y x u_i (the direction of the leg's XZ projection): it forbids
+platform rotation about n_i. Legs 1-2 share n, legs 3-4 share n, so the constraint system has rank 2
+and the platform keeps (v, omega_y): 3T1R. It drops to rank 1 (a constraint singularity: the
+platform gains a rotation) when the two XZ directions are parallel. The actuation wrench of a
+prismatic is the force along the leg; of leg 4's base revolute, the force along u_4 through d
+(reciprocal to the leg's four passive joints).
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ Y = np.array([0.0, 1.0, 0.0])
 
 
 def reciprocal(w: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Reciprocal product (power) of wrenches (f, tau) and twists (omega, v), broadcasting over leading axes."""
+    """Reciprocal product (power) of wrenches (f, tau) and twists (omega, v), broadcasting over
+    leading axes."""
     return np.sum(w[..., :3] * t[..., 3:] + w[..., 3:] * t[..., :3], axis=-1)
 
 
@@ -36,7 +39,8 @@ def platform_points_world(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.n
 
 
 def joint_screws(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """Unit twists of the five joints of every leg, shape (..., 4, 5, 6), from the leg's own joint values."""
+    """Unit twists of the five joints of every leg, shape (..., 4, 5, 6), from the leg's own
+    joint values."""
     q = as_pose(pose)
     j = leg_joints(q, geo)
     t1 = j[..., 0]
@@ -47,11 +51,14 @@ def joint_screws(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
     tip = base + legs
     yy = np.broadcast_to(Y, legs.shape)
     prism = np.concatenate([np.zeros_like(s), s], axis=-1)
-    return np.stack([_line(yy, base), _line(u, base), prism, _line(u, tip), _line(yy, tip)], axis=-2)
+    return np.stack(
+        [_line(yy, base), _line(u, base), prism, _line(u, tip), _line(yy, tip)], axis=-2
+    )
 
 
 def constraint_wrenches(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """Unit constraint couple of every leg, shape (..., 4, 6): (0, n_i), n_i the leg's XZ direction."""
+    """Unit constraint couple of every leg, shape (..., 4, 6): (0, n_i), n_i the leg's XZ
+    direction."""
     legs = leg_vectors(as_pose(pose), geo)
     n = legs * np.array([1.0, 0.0, 1.0])
     n = n / np.linalg.norm(n, axis=-1, keepdims=True)
@@ -59,7 +66,8 @@ def constraint_wrenches(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.nda
 
 
 def actuation_wrenches(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """Actuation wrench of every actuator, shape (..., 4, 6), each scaled so that w . t is the actuator rate."""
+    """Actuation wrench of every actuator, shape (..., 4, 6), each scaled so that w . t is the
+    actuator rate."""
     q = as_pose(pose)
     legs = leg_vectors(q, geo)
     tips = geo.base_points + legs
@@ -84,7 +92,8 @@ def motion_basis(pose: np.ndarray) -> np.ndarray:
 
 
 def screw_actuation_jacobian(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """Actuator rates per unit pose rate from the wrenches, shape (..., 4, 4); equals actuation_jacobian."""
+    """Actuator rates per unit pose rate from the wrenches, shape (..., 4, 4); equals
+    actuation_jacobian."""
     columns = np.swapaxes(motion_basis(pose), -1, -2)  # (..., 4, 6): one twist per pose coordinate
     return reciprocal(actuation_wrenches(pose, geo)[..., :, None, :], columns[..., None, :, :])
 
@@ -100,15 +109,19 @@ def constraint_rank(pose: np.ndarray, geo: UpuGeometry = GEOMETRY, tol: float = 
 
 
 def full_screw_system(pose: np.ndarray, geo: UpuGeometry = GEOMETRY) -> np.ndarray:
-    """6 x 6 system [actuation wrenches; couples of legs 1 and 3]: singular under either kind of singularity."""
+    """6 x 6 system [actuation wrenches; couples of legs 1 and 3]: singular under either kind of
+    singularity."""
     W = constraint_wrenches(pose, geo)
     return np.concatenate([actuation_wrenches(pose, geo), W[..., [0, 2], :]], axis=-2)
 
 
 def free_twists(pose: np.ndarray, geo: UpuGeometry = GEOMETRY, tol: float = 1e-9) -> np.ndarray:
-    """Orthonormal basis of the twists reciprocal to every constraint wrench, shape (..., 6, k), k = 6 - rank."""
+    """Orthonormal basis of the twists reciprocal to every constraint wrench, shape (..., 6, k),
+    k = 6 - rank."""
     W = constraint_wrenches(pose, geo)
-    Wswap = np.concatenate([W[..., 3:], W[..., :3]], axis=-1)  # so that Wswap @ t is the reciprocal product
+    Wswap = np.concatenate(
+        [W[..., 3:], W[..., :3]], axis=-1
+    )  # so that Wswap @ t is the reciprocal product
     _, sv, vt = np.linalg.svd(Wswap)
     rank = int(np.sum(sv > tol))
     return np.swapaxes(vt[..., rank:, :], -1, -2)

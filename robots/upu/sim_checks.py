@@ -1,6 +1,8 @@
-"""What the closed-loop model must show in its engine: it tracks the IK along a path, and its mobility is 3T1R.
+"""What the closed-loop model must show in its engine: it tracks the IK along a path, and its
+mobility is 3T1R.
 
-Both return plain numbers (SI) so the tests, the benchmark and the recording print the same quantities.
+Both return plain numbers (SI) so the tests, the benchmark and the recording print the same
+quantities.
 """
 
 from __future__ import annotations
@@ -27,9 +29,15 @@ class Tracking:
     loop_rotation: float  # worst loop-closure orientation mismatch
 
 
-def track_path(duration: float = 10.0, path: Callable = demo_path, sim: UpuSim | None = None,
-               every: int = 1, on_step: Callable[[UpuSim, float], None] | None = None) -> Tracking:
-    """Drive the actuators along IK(path) at 1 kHz (targets and feed-forward rates), measure every `every` steps."""
+def track_path(
+    duration: float = 10.0,
+    path: Callable = demo_path,
+    sim: UpuSim | None = None,
+    every: int = 1,
+    on_step: Callable[[UpuSim, float], None] | None = None,
+) -> Tracking:
+    """Drive the actuators along IK(path) at 1 kHz (targets and feed-forward rates), measure
+    every `every` steps."""
     n = int(round(duration * PHYSICS_HZ))
     t = np.arange(1, n + 1) / PHYSICS_HZ
     q, qd = path(t, duration)
@@ -55,9 +63,14 @@ def track_path(duration: float = 10.0, path: Callable = demo_path, sim: UpuSim |
     return Tracking(n, *map(float, worst))
 
 
-PUSHES = {"force_x": ((1, 0, 0), (0, 0, 0)), "force_y": ((0, 1, 0), (0, 0, 0)), "force_z": ((0, 0, 1), (0, 0, 0)),
-          "torque_x": ((0, 0, 0), (1, 0, 0)), "torque_y": ((0, 0, 0), (0, 1, 0)),
-          "torque_z": ((0, 0, 0), (0, 0, 1))}
+PUSHES = {
+    "force_x": ((1, 0, 0), (0, 0, 0)),
+    "force_y": ((0, 1, 0), (0, 0, 0)),
+    "force_z": ((0, 0, 1), (0, 0, 0)),
+    "torque_x": ((0, 0, 0), (1, 0, 0)),
+    "torque_y": ((0, 0, 0), (0, 1, 0)),
+    "torque_z": ((0, 0, 0), (0, 0, 1)),
+}
 
 
 def _rotation_vector(R: np.ndarray) -> np.ndarray:
@@ -68,10 +81,16 @@ def _rotation_vector(R: np.ndarray) -> np.ndarray:
     return angle * w / (2 * np.sin(angle))
 
 
-def mobility_probe(pose: np.ndarray, force: float = 200.0, torque: float = 200.0, steps: int = 200,
-                   actuated: bool = False) -> dict[str, np.ndarray]:
-    """Push the platform with each unit force and torque for `steps` ms, gravity off, actuators released (or
-    holding, if `actuated`); return per push the platform's [dx, dy, dz, rx, ry, rz] (m, rad)."""
+def mobility_probe(
+    pose: np.ndarray,
+    force: float = 200.0,
+    torque: float = 200.0,
+    steps: int = 200,
+    actuated: bool = False,
+) -> dict[str, np.ndarray]:
+    """Push the platform with each unit force and torque for `steps` ms, gravity off, actuators
+    released (or holding, if `actuated`); return per push the platform's [dx, dy, dz, rx, ry, rz]
+    (m, rad)."""
     out = {}
     for name, (f, tau) in PUSHES.items():
         with load(pose, gravity=False) as sim:

@@ -1,8 +1,10 @@
-"""The singular sets of the model and of the paper's eq. 7 over the workspace grid: where, how much, how they differ.
+"""The singular sets of the model and of the paper's eq. 7 over the workspace grid: where, how much,
+how they differ.
 
-"Zero cells" are grid cells whose eight corners do not share one sign (the zero set passes through them);
-"fraction in band" is the share of grid points whose normalised margin is below the band. Both are reported
-for the model (robots/upu/singularity.py) and for eq. 7 under each reading of its undefined n.
+"Zero cells" are grid cells whose eight corners do not share one sign (the zero set passes through
+them); "fraction in band" is the share of grid points whose normalised margin is below the band.
+Both are reported for the model (robots/upu/singularity.py) and for eq. 7 under each reading of its
+undefined n.
 """
 
 from __future__ import annotations
@@ -42,24 +44,37 @@ def workspace_grid(n: int = 100, ws=WORKSPACE) -> tuple[np.ndarray, np.ndarray, 
 def sign_change_cells(values: np.ndarray) -> np.ndarray:
     """Cells of a 3-D grid whose corners do not all share one strict sign, shape (n-1, n-1, n-1)."""
     s = np.sign(values)
-    corners = [s[i:s.shape[0] - 1 + i, j:s.shape[1] - 1 + j, k:s.shape[2] - 1 + k]
-               for i in (0, 1) for j in (0, 1) for k in (0, 1)]
+    corners = [
+        s[i : s.shape[0] - 1 + i, j : s.shape[1] - 1 + j, k : s.shape[2] - 1 + k]
+        for i in (0, 1)
+        for j in (0, 1)
+        for k in (0, 1)
+    ]
     st = np.stack(corners)
     return ~(np.all(st > 0, axis=0) | np.all(st < 0, axis=0))
 
 
 def _stats(values: np.ndarray, margin: np.ndarray, band: float) -> dict[str, Any]:
     zc = sign_change_cells(values)
-    return {"zero_cells": int(zc.sum()), "zero_cell_fraction": float(zc.mean()),
-            "fraction_in_band": float(np.mean(margin < band)), "min_margin": float(margin.min()),
-            "max_margin": float(margin.max())}
+    return {
+        "zero_cells": int(zc.sum()),
+        "zero_cell_fraction": float(zc.mean()),
+        "fraction_in_band": float(np.mean(margin < band)),
+        "min_margin": float(margin.min()),
+        "max_margin": float(margin.max()),
+    }
 
 
 def oy_sign_flips(ox: np.ndarray, oz: np.ndarray, gamma: np.ndarray) -> int:
-    """Grid points where sign(det J) at oy = +-50 mm differs from oy = 0: the set does not depend on oy."""
-    dets = [np.linalg.det(actuation_jacobian(np.stack([ox, np.full_like(ox, oy), oz, gamma], axis=-1)))
-            for oy in (WORKSPACE.oy.lo, 0.0, WORKSPACE.oy.hi)]
-    return int(np.sum((np.sign(dets[0]) != np.sign(dets[1])) | (np.sign(dets[2]) != np.sign(dets[1]))))
+    """Grid points where sign(det J) at oy = +-50 mm differs from oy = 0: the set does not depend
+    on oy."""
+    dets = [
+        np.linalg.det(actuation_jacobian(np.stack([ox, np.full_like(ox, oy), oz, gamma], axis=-1)))
+        for oy in (WORKSPACE.oy.lo, 0.0, WORKSPACE.oy.hi)
+    ]
+    return int(
+        np.sum((np.sign(dets[0]) != np.sign(dets[1])) | (np.sign(dets[2]) != np.sign(dets[1])))
+    )
 
 
 def structural_det(geo: UpuGeometry = GEOMETRY) -> float:
@@ -81,24 +96,35 @@ def survey(n: int = 60, band: float = DEFAULT_BAND) -> dict[str, Any]:
     for name, nval in READINGS.items():
         E, F, G, H = eq7_factors(ox, oz, g, nval)
         st = _stats(paper_efg(ox, oz, g, nval), paper_efg_margin(ox, oz, g, nval), band)
-        st.update({"n": nval, "E_range": [float(E.min()), float(E.max())],
-                   "F_range": [float(F.min()), float(F.max())], "G_range": [float(G.min()), float(G.max())],
-                   "H_min": float(H.min()), "eq8_real_fraction": float(np.mean(eq8_i_squared(ox, oz, nval) >= 0)),
-                   "E_zero_cells": int(sign_change_cells(E).sum()), "F_zero_cells": int(sign_change_cells(F).sum()),
-                   "G_zero_cells": int(sign_change_cells(G).sum())})
+        st.update(
+            {
+                "n": nval,
+                "E_range": [float(E.min()), float(E.max())],
+                "F_range": [float(F.min()), float(F.max())],
+                "G_range": [float(G.min()), float(G.max())],
+                "H_min": float(H.min()),
+                "eq8_real_fraction": float(np.mean(eq8_i_squared(ox, oz, nval) >= 0)),
+                "E_zero_cells": int(sign_change_cells(E).sum()),
+                "F_zero_cells": int(sign_change_cells(F).sum()),
+                "G_zero_cells": int(sign_change_cells(G).sum()),
+            }
+        )
         paper[name] = st
     psi = psi_of_pose(ox, oz, g)
     q0 = np.stack([ox, np.zeros_like(ox), oz, g], axis=-1)
     det_model = np.linalg.det(actuation_jacobian(q0))
     det_paper = eq7_determinant(ox, oz, g, psi)
     return {
-        "grid": n, "band": band,
+        "grid": n,
+        "band": band,
         "workspace_si": {k: list(WORKSPACE[k]) for k in WORKSPACE.fields},
         "model": model,
         "paper_eq7": paper,
         "n_reading": "f",
-        "eq7_with_pose_psi_over_model_det": [float((det_paper / det_model).min()),
-                                             float((det_paper / det_model).max())],
+        "eq7_with_pose_psi_over_model_det": [
+            float((det_paper / det_model).min()),
+            float((det_paper / det_model).max()),
+        ],
         "psi_range_rad": [float(psi.min()), float(psi.max())],
         "oy_sign_flips": oy_sign_flips(*workspace_grid(max(n // 3, 5))),
         "structural_det_m_equals_M": structural_det(),

@@ -12,8 +12,13 @@ from scenarios.robots import ROBOTS
 class Meta:
     name: str = spec(doc="scenario name; the run folder is runs/<name>/")
     robot: str = spec(choices=tuple(ROBOTS), doc="which robot carries the liquid")
-    duration: float = spec(unit="s", lo=0.0, hi=600.0, lo_open=True,
-                           doc="simulated time of the run, motion plus free sloshing after arrival")
+    duration: float = spec(
+        unit="s",
+        lo=0.0,
+        hi=600.0,
+        lo_open=True,
+        doc="simulated time of the run, motion plus free sloshing after arrival",
+    )
     description: str = spec("", doc="one line for reports")
 
     def check(self, where: Where) -> None:

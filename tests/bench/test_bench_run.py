@@ -1,5 +1,6 @@
-"""`bench run water_tank` end to end: the run folder holds what the README promises, and its numbers are
-physical facts (the container ends where the path ends, it tracks the plan, the cycles match the clock)."""
+"""`bench run water_tank` end to end: the run folder holds what the README promises, and its
+numbers are physical facts (the container ends where the path ends, it tracks the plan, the
+cycles match the clock)."""
 
 from __future__ import annotations
 
@@ -18,11 +19,14 @@ from tests.run_checks import assert_on_the_bench_clock, assert_run_folder, verif
 
 @pytest.fixture(scope="module")
 def run_dir(run_of) -> Path:
-    return run_of("water_tank").folder         # `bench run water_tank`, exit 0
+    return run_of("water_tank").folder  # `bench run water_tank`, exit 0
 
 
 def test_run_folder_holds_recording_csv_plot_summary(run_dir: Path) -> None:
-    assert_run_folder(run_dir, {"joint_trajectory.csv", "summary.json", "container_tracking.png", "water_tank.urdf"})
+    assert_run_folder(
+        run_dir,
+        {"joint_trajectory.csv", "summary.json", "container_tracking.png", "water_tank.urdf"},
+    )
 
 
 def test_cycles_match_the_bench_clock(run_dir: Path) -> None:
@@ -32,11 +36,13 @@ def test_cycles_match_the_bench_clock(run_dir: Path) -> None:
 def test_container_ends_where_the_path_ends_and_tracks_the_plan(run_dir: Path) -> None:
     sc = scenarios.load("water_tank")
     data = np.loadtxt(run_dir / "joint_trajectory.csv", delimiter=",", skiprows=1)
-    goal = np.asarray(sc.path.start) + sum(L * xz_direction(a) for L, a in
-                                           zip(sc.path.segment_lengths, sc.path.segment_angles, strict=True))
-    assert np.linalg.norm(data[-1, 13:16] - goal) < 1e-5           # 10 um at rest after arrival
+    goal = np.asarray(sc.path.start) + sum(
+        L * xz_direction(a)
+        for L, a in zip(sc.path.segment_lengths, sc.path.segment_angles, strict=True)
+    )
+    assert np.linalg.norm(data[-1, 13:16] - goal) < 1e-5  # 10 um at rest after arrival
     s = json.loads((run_dir / "summary.json").read_text())
-    assert s["peak_container_error_m"] < 1e-4                       # 0.1 mm while moving at up to 0.24 m/s
+    assert s["peak_container_error_m"] < 1e-4  # 0.1 mm while moving at up to 0.24 m/s
     # commanded joints move only along the plan; actual joints follow within 0.1 deg
     assert np.max(np.abs(data[:, 1:7] - data[:, 7:13])) < np.radians(0.1)
 
@@ -59,11 +65,16 @@ def water_run(run_of):
 
 
 def test_the_liquid_sees_the_actual_motion_and_it_matches_the_plan(water_run) -> None:
-    """PyBullet's container acceleration (one-cycle mean, 1.5 ms late) equals the planned one to 0.1 m/s^2."""
+    """PyBullet's container acceleration (one-cycle mean, 1.5 ms late) equals the planned one to
+    0.1 m/s^2."""
     liq, traj = water_run.liquid, water_run.plan.trajectory
-    planned = np.column_stack([np.interp(liq.t - 0.0015, traj.t, traj.acceleration[:, k]) for k in range(3)])
+    planned = np.column_stack(
+        [np.interp(liq.t - 0.0015, traj.t, traj.acceleration[:, k]) for k in range(3)]
+    )
     assert np.max(np.abs(liq.accel_world - planned)) < 0.1
-    assert np.max(np.abs(liq.accel_world[:, [0, 2]])) > 0.5      # it did move: the paper's 1.39 m/s^2 stage
+    assert (
+        np.max(np.abs(liq.accel_world[:, [0, 2]])) > 0.5
+    )  # it did move: the paper's 1.39 m/s^2 stage
 
 
 def test_formula38_as_printed_reads_twice_the_two_point_slope(water_run) -> None:
@@ -85,6 +96,7 @@ def test_free_sloshing_after_arrival_is_the_containers_first_mode(water_run) -> 
     crossings = t[up] - y[up] * (t[up + 1] - t[up]) / (y[up + 1] - y[up])
     period = np.mean(np.diff(crossings))
     c = water_run.plan.container
-    w1 = ContainerGeometry(c.inner_radius, c.inner_height, c.wall_thickness, c.fill_depth,
-                           c.sensor_spacing).first_mode_omega(9.81)
+    w1 = ContainerGeometry(
+        c.inner_radius, c.inner_height, c.wall_thickness, c.fill_depth, c.sensor_spacing
+    ).first_mode_omega(9.81)
     assert 2 * np.pi / period == pytest.approx(w1, rel=0.01)

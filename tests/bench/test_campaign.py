@@ -1,7 +1,8 @@
-"""`bench campaign`: the points of a campaign file are exactly the combinations asked for, checked before anything
-runs; a real Dask LocalCluster on the loopback address runs them as ordinary runs (a failed gate and a refused
-option are rows with their reason); a second call runs nothing; Ctrl-C keeps the finished rows and leaves no
-worker behind; a user's scheduler is used when given."""
+"""`bench campaign`: the points of a campaign file are exactly the combinations asked for,
+checked before anything runs; a real Dask LocalCluster on the loopback address runs them as
+ordinary runs (a failed gate and a refused option are rows with their reason); a second call runs
+nothing; Ctrl-C keeps the finished rows and leaves no worker behind; a user's scheduler is used
+when given."""
 
 from __future__ import annotations
 
@@ -44,26 +45,45 @@ def _write(tmp_path: Path, extra: str = "", limit: str = "0.25rad", name: str = 
 
 
 def test_points_are_the_product_of_the_axes_in_their_written_units(tmp_path) -> None:
-    c = load_campaign(_write(tmp_path, extra='"liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", '
-                                             'high = "1.2e-6m^2/s", samples = 3 }\ndriver = ["sim", "can"]'))
+    c = load_campaign(
+        _write(
+            tmp_path,
+            extra='"liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", '
+            'high = "1.2e-6m^2/s", samples = 3 }\ndriver = ["sim", "can"]',
+        )
+    )
     assert len(c.points) == 2 * 2 * 3 * 2
-    assert c.axes["container.fill_depth"] == [pytest.approx(0.06), pytest.approx(0.15)]       # written in m
+    assert c.axes["container.fill_depth"] == [
+        pytest.approx(0.06),
+        pytest.approx(0.15),
+    ]  # written in m
     visc = c.axes["liquid.kinematic_viscosity"]
     assert len(set(visc)) == 3 and all(0.8e-6 <= v <= 1.2e-6 for v in visc)
-    assert load_campaign(_write(tmp_path, name="again.toml", extra='"liquid.kinematic_viscosity" = { '
-                                'low = "0.8e-6m^2/s", high = "1.2e-6m^2/s", samples = 3 }')).axes[
-        "liquid.kinematic_viscosity"] == visc                                                   # seeded
+    assert (
+        load_campaign(
+            _write(
+                tmp_path,
+                name="again.toml",
+                extra='"liquid.kinematic_viscosity" = { '
+                'low = "0.8e-6m^2/s", high = "1.2e-6m^2/s", samples = 3 }',
+            )
+        ).axes["liquid.kinematic_viscosity"]
+        == visc
+    )  # seeded
     can = next(p for p in c.points if p.values["driver"] == "can")
     assert "--channel" in can.argv and "accept.peak_slosh=0.25rad" in can.argv
     assert can.si["container.fill_depth"] == pytest.approx(can.values["container.fill_depth"])
 
 
-@pytest.mark.parametrize("extra, match", [
-    ('"container.fill_depht" = [0.1]', "unknown key"),
-    ('"container.sensor_spacing" = ["3deg"]', "not a unit of container.sensor_spacing"),
-    ('"container.sensor_spacing" = { start = 0.1, stop = 0.2 }', "start, stop, steps"),
-    ('fill = [1]', "section.key"),
-])
+@pytest.mark.parametrize(
+    "extra, match",
+    [
+        ('"container.fill_depht" = [0.1]', "unknown key"),
+        ('"container.sensor_spacing" = ["3deg"]', "not a unit of container.sensor_spacing"),
+        ('"container.sensor_spacing" = { start = 0.1, stop = 0.2 }', "start, stop, steps"),
+        ("fill = [1]", "section.key"),
+    ],
+)
 def test_a_bad_axis_is_named_before_anything_runs(tmp_path, extra, match) -> None:
     with pytest.raises(CampaignError, match=match):
         plan_tasks(load_campaign(_write(tmp_path, extra=extra)), "v")
@@ -82,28 +102,32 @@ def test_a_local_cluster_on_loopback_runs_the_points_and_a_second_call_runs_none
     folder = tmp_path / "out"
     res = run_campaign(c, folder, workers=2, progress=False)
     assert res.addresses["scheduler"][0].startswith("tcp://127.0.0.1:")
-    assert len(res.addresses["workers"]) == 2 and all(w.startswith("tcp://127.0.0.1:")
-                                                      for w in res.addresses["workers"])
+    assert len(res.addresses["workers"]) == 2 and all(
+        w.startswith("tcp://127.0.0.1:") for w in res.addresses["workers"]
+    )
     assert len(res.rows) == 8 and res.ran == 8 and not res.interrupted
-    # --inject on the simulator driver cannot apply: a row with bench run's own reason, the campaign went on
+    # --inject on the simulator driver cannot apply: a row with bench run's own reason, the campaign
+    # went on
     refused = [r for r in res.rows if r["values"]["inject"] != "none"]
     assert all(r["status"] == "error" and "--driver can" in r["reason"] for r in refused)
     ok = [r for r in res.rows if r["values"]["inject"] == "none"]
     for r in ok:
         summary = json.loads((Path(r["run"]) / "summary.json").read_text())
         gate = r["gates"]["peak_slosh"]
-        assert gate["value"] == summary["peak_phi_true_rad"]               # the run's own summary, not a copy
+        assert gate["value"] == summary["peak_phi_true_rad"]  # the run's own summary, not a copy
         assert gate["passed"] == (gate["value"] <= 0.11)
         assert r["status"] == ("pass" if all(g["passed"] for g in r["gates"].values()) else "fail")
         assert r["seeds"]["sensors.seed"] == summary["options"].get("seed", 0) == 0
-    assert {r["status"] for r in ok} == {"pass", "fail"}, [r["gates"]["peak_slosh"]["value"] for r in ok]
+    assert {r["status"] for r in ok} == {"pass", "fail"}, [
+        r["gates"]["peak_slosh"]["value"] for r in ok
+    ]
     s = summarise(res.rows)
     assert (s["pass"] + s["fail"], s["error"]) == (4, 4)
     worst = s["gates"]["peak_slosh"]["worst"][0]["value"]
     assert worst == max(r["gates"]["peak_slosh"]["value"] for r in ok)
     assert len(table(res.rows)) == 8
     again = run_campaign(c, folder, workers=2, progress=False)
-    assert (again.ran, again.cached) == (4, 4)          # errors are run again, pass and fail are not
+    assert (again.ran, again.cached) == (4, 4)  # errors are run again, pass and fail are not
     assert len(read_rows(folder)) == 12
 
 
@@ -111,8 +135,9 @@ def test_a_users_scheduler_is_used_when_given(tmp_path) -> None:
     from distributed import LocalCluster
 
     c = load_campaign(_write(tmp_path))
-    with LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None,
-                      silence_logs=40) as cluster:
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, silence_logs=40
+    ) as cluster:
         res = run_campaign(c, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False)
         assert res.addresses["scheduler"] == [cluster.scheduler_address] and len(res.rows) == 4
         assert all(r["status"] in ("pass", "fail") for r in res.rows)
@@ -126,15 +151,24 @@ def _workers_of(pid: int) -> list[psutil.Process]:
 
 
 def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path) -> None:
-    c = _write(tmp_path, extra='"liquid.damping" = ["boundary_layer", "empirical"]\n'
-                               '"sensors.seed" = [1, 2, 3, 4]')
+    c = _write(
+        tmp_path,
+        extra='"liquid.damping" = ["boundary_layer", "empirical"]\n"sensors.seed" = [1, 2, 3, 4]',
+    )
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "bench", "campaign", str(c), "--out", str(out),
-                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=Path(__file__).resolve().parents[2], env=os.environ | {"PYTHONUNBUFFERED": "1"})
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bench", "campaign", str(c), "--out", str(out), "--no-progress"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=Path(__file__).resolve().parents[2],
+        env=os.environ | {"PYTHONUNBUFFERED": "1"},
+    )
     rows = out / "small" / "rows.jsonl"
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (rows.is_file() and rows.read_text().count("\n") >= 2):
+    while time.monotonic() < deadline and not (
+        rows.is_file() and rows.read_text().count("\n") >= 2
+    ):
         time.sleep(0.2)
     kids = _workers_of(proc.pid)
     assert kids, "no worker processes were started"

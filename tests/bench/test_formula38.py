@@ -7,7 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from bench.estimates.formula38 import mode1_shape_factor, phi_formula38, phi_mode1_corrected, phi_two_point
+from bench.estimates.formula38 import (
+    mode1_shape_factor,
+    phi_formula38,
+    phi_mode1_corrected,
+    phi_two_point,
+)
 from bench.plant.level_sensors import LevelSensorPair, LevelSensorSpec
 from bench.plant.liquid import G0, MultiModeSlosh
 from bench.replication.checks import formula38 as check
@@ -33,7 +38,9 @@ def test_on_a_plane_formula38_doubles_the_slope_and_the_two_point_angle_is_exact
         assert math.tan(phi_formula38(dp1, dp2, BP)) == pytest.approx(2 * slope, rel=1e-12)
         assert phi_two_point(dp1, dp2, BP) == pytest.approx(math.atan(slope), rel=1e-12)
         # a mode-1 correction is wrong here: it over-reads a quasi-static tilt by 1/0.7398
-        assert math.tan(phi_mode1_corrected(dp1, dp2, BP, R)) / slope == pytest.approx(1 / 0.739788, rel=1e-5)
+        assert math.tan(phi_mode1_corrected(dp1, dp2, BP, R)) / slope == pytest.approx(
+            1 / 0.739788, rel=1e-5
+        )
 
 
 def test_mode1_shape_factor_and_its_correction_on_free_mode1_sloshing() -> None:
@@ -62,15 +69,24 @@ def test_replication_entries_state_what_formula38_measures() -> None:
     by_id = {e.id: e for e in check.entries()}
     assert by_id["eq38.factor_vs_true_slope"].computed_value == pytest.approx(2.0, rel=1e-9)
     assert by_id["eq38.factor_vs_true_slope"].agrees is False
-    assert by_id["eq38.factor_vs_true_slope_mode1"].computed_value == pytest.approx(1.47958, rel=1e-5)
+    assert by_id["eq38.factor_vs_true_slope_mode1"].computed_value == pytest.approx(
+        1.47958, rel=1e-5
+    )
     assert by_id["eq38.mode1_shape_factor"].agrees is None
-    assert by_id["eq38.bottom_pressure_mode1_gain"].computed_value == pytest.approx(0.1595, abs=1e-4)
+    assert by_id["eq38.bottom_pressure_mode1_gain"].computed_value == pytest.approx(
+        0.1595, abs=1e-4
+    )
 
 
-@pytest.mark.parametrize(("call", "match"), [(lambda: phi_formula38(0.1, 0.1, 0.0), "Bp"),
-                                             (lambda: phi_two_point(0.1, 0.1, -1.0), "Bp"),
-                                             (lambda: mode1_shape_factor(0.08, 0.073), "r = "),
-                                             (lambda: phi_mode1_corrected(0.1, 0.1, 0.2, 0.073), "r = ")])
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda: phi_formula38(0.1, 0.1, 0.0), "Bp"),
+        (lambda: phi_two_point(0.1, 0.1, -1.0), "Bp"),
+        (lambda: mode1_shape_factor(0.08, 0.073), "r = "),
+        (lambda: phi_mode1_corrected(0.1, 0.1, 0.2, 0.073), "r = "),
+    ],
+)
 def test_bad_geometry_is_refused(call, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         call()

@@ -1,4 +1,5 @@
-"""Simulated level sensors: where they look, what noise, quantisation, latency and rate do to a reading."""
+"""Simulated level sensors: where they look, what noise, quantisation, latency and rate do to a
+reading."""
 
 from __future__ import annotations
 
@@ -48,7 +49,9 @@ def test_noise_is_gaussian_with_the_stated_deviation_and_reproducible_from_the_s
 def test_latency_delivers_the_reading_taken_latency_samples_earlier() -> None:
     plant = MultiModeSlosh(R, H)
     plant.set_modal_state([[3e-3, 0, 0], [0, 0, 0]], np.zeros((2, 3)))
-    late = LevelSensorPair(plant, H, BP, LevelSensorSpec(noise_std=0.0, resolution=0.0, latency_samples=3))
+    late = LevelSensorPair(
+        plant, H, BP, LevelSensorSpec(noise_std=0.0, resolution=0.0, latency_samples=3)
+    )
     prompt = LevelSensorPair(plant, H, BP, IDEAL)
     got, ref = [], []
     for i in range(400):
@@ -79,19 +82,29 @@ def test_bottom_pressure_sensors_see_free_mode_one_at_sech_kh() -> None:
     assert bottom == pytest.approx(surface * plant.modes.sech[0], rel=1e-12)
     tilted = _tilted(1.0)  # quasi-static tilt: the pressure sensors read it fully
     assert LevelSensorPair(tilted, H, BP, spec).sample(0.0).levels == pytest.approx(
-        LevelSensorPair(tilted, H, BP, IDEAL).sample(0.0).levels, rel=1e-12)
+        LevelSensorPair(tilted, H, BP, IDEAL).sample(0.0).levels, rel=1e-12
+    )
 
 
 def test_default_spec_numbers_come_from_the_hsc_60_mbar_sensor() -> None:
     spec = LevelSensorSpec()
-    assert spec.resolution == pytest.approx(4.68e-5, rel=1e-2)  # 6000 Pa / 13107 counts, in m of water
+    assert spec.resolution == pytest.approx(
+        4.68e-5, rel=1e-2
+    )  # 6000 Pa / 13107 counts, in m of water
     assert spec.full_scale == pytest.approx(0.613, abs=1e-3)
     assert spec.sample_rate == 100.0 and spec.latency_samples == 0
 
 
-@pytest.mark.parametrize(("kw", "match"), [({"sample_rate": 0.0}, "sample_rate"), ({"noise_std": -1.0}, "noise_std"),
-                                           ({"resolution": 1.0}, "resolution"), ({"latency_samples": 1.5}, "latency"),
-                                           ({"transduction": "laser"}, "transduction")])
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"sample_rate": 0.0}, "sample_rate"),
+        ({"noise_std": -1.0}, "noise_std"),
+        ({"resolution": 1.0}, "resolution"),
+        ({"latency_samples": 1.5}, "latency"),
+        ({"transduction": "laser"}, "transduction"),
+    ],
+)
 def test_bad_spec_is_refused_with_its_name_and_range(kw: dict, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         LevelSensorSpec(**kw)

@@ -1,4 +1,5 @@
-"""The plant's two damping laws: the empirical one is Stephens et al.'s value, measured in a free decay."""
+"""The plant's two damping laws: the empirical one is Stephens et al.'s value, measured in a free
+decay."""
 
 from __future__ import annotations
 
@@ -38,13 +39,15 @@ def _decay_zeta(plant: MultiModeSlosh, seconds: float) -> float:
 def test_empirical_law_is_stephens_value_for_the_tank() -> None:
     # the replication entry sec5_1.cylinder_zeta: 3.35e-3 at the paper's nu (water at 20 C)
     assert empirical_damping(R, 1.0067e-6, G0) == pytest.approx(3.35e-3, rel=1e-3)
-    assert empirical_damping(R, 1.0e-6, G0) == pytest.approx(cylinder_zeta(R, 1.0e-6, G0), rel=1e-12)
+    assert empirical_damping(R, 1.0e-6, G0) == pytest.approx(
+        cylinder_zeta(R, 1.0e-6, G0), rel=1e-12
+    )
 
 
 def test_free_decay_of_mode_1_follows_the_chosen_law() -> None:
     emp = _decay_zeta(MultiModeSlosh(R, H, 1, damping="empirical"), 20.0)
     bl = _decay_zeta(MultiModeSlosh(R, H, 1, damping="boundary_layer"), 20.0)
-    assert emp == pytest.approx(3.34e-3, rel=2e-3)   # nu = 1.0e-6, the plant's default
+    assert emp == pytest.approx(3.34e-3, rel=2e-3)  # nu = 1.0e-6, the plant's default
     assert bl == pytest.approx(2.31e-3, rel=3e-3)
 
 
@@ -58,10 +61,14 @@ def test_empirical_keeps_the_theory_s_mode_ratios() -> None:
 
 
 def test_unknown_law_is_refused_by_plant_and_scenario() -> None:
-    with pytest.raises(ValueError, match="damping = 'stokes': must be one of boundary_layer, empirical"):
+    with pytest.raises(
+        ValueError, match="damping = 'stokes': must be one of boundary_layer, empirical"
+    ):
         MultiModeSlosh(R, H, damping="stokes")
     text = WATER + '\n[liquid]\ndamping = "stokes"\n'
-    with pytest.raises(ScenarioError, match=r"liquid.damping = 'stokes': must be one of boundary_layer, empirical"):
+    with pytest.raises(
+        ScenarioError, match=r"liquid.damping = 'stokes': must be one of boundary_layer, empirical"
+    ):
         scenarios.loads(text, "water_tank.toml")
 
 

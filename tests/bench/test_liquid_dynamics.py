@@ -1,4 +1,5 @@
-"""Free and forced dynamics of the multi-mode plant: frequency, damping, statics, g_eff, exactness, energy."""
+"""Free and forced dynamics of the multi-mode plant: frequency, damping, statics, g_eff,
+exactness, energy."""
 
 from __future__ import annotations
 
@@ -94,7 +95,9 @@ def test_three_mode_truncation_without_static_correction_overstates_the_centre_s
         plant = MultiModeSlosh(R, H, n, static_correction=False, damping_ratio=0.5)
         plant.step(1e5, (1.0, 0.0, G0), ZERO, ZERO)
         assert -plant.surface_slope()[0] * G0 == pytest.approx(centre, rel=1e-4)
-        assert -plant.elevation([[0.06, 0.0]])[0] * G0 / 0.06 == pytest.approx(sensor, rel=1e-4, abs=1e-4)
+        assert -plant.elevation([[0.06, 0.0]])[0] * G0 / 0.06 == pytest.approx(
+            sensor, rel=1e-4, abs=1e-4
+        )
     corrected = MultiModeSlosh(R, H, 3)
     corrected.step(1e5, (1.0, 0.0, G0), ZERO, ZERO)
     assert -corrected.surface_slope()[0] * G0 == pytest.approx(1.0, rel=1e-12)
@@ -107,7 +110,9 @@ def _reference_ode(plant: MultiModeSlosh, inputs: list[tuple[float, tuple, tuple
     for dt, f, al in inputs:
         w = m.omega(f[2])
         zeta = damping_ratio(m.xi, m.radius, m.depth, w, plant.nu)
-        force = np.stack([-m.c * m.lam * (f[0] + m.lever * al[1]), -m.c * m.lam * (f[1] - m.lever * al[0])]).ravel()
+        force = np.stack(
+            [-m.c * m.lam * (f[0] + m.lever * al[1]), -m.c * m.lam * (f[1] - m.lever * al[0])]
+        ).ravel()
         w2, c2 = np.tile(w**2, 2), np.tile(2 * zeta * w, 2)
 
         def rhs(_t: float, s: np.ndarray, w2=w2, c2=c2, force=force) -> np.ndarray:
@@ -121,8 +126,14 @@ def _reference_ode(plant: MultiModeSlosh, inputs: list[tuple[float, tuple, tuple
 def test_exact_step_equals_dop853_of_the_same_ode() -> None:
     rng = np.random.default_rng(7)
     plant = MultiModeSlosh(R, H, 3, g_rtol=0.0)
-    inputs = [(0.004, (rng.normal(0, 1.5), rng.normal(0, 0.5), G0 + rng.normal(0, 1.3)),
-               (rng.normal(0, 2.0), rng.normal(0, 2.0), 0.0)) for _ in range(100)]
+    inputs = [
+        (
+            0.004,
+            (rng.normal(0, 1.5), rng.normal(0, 0.5), G0 + rng.normal(0, 1.3)),
+            (rng.normal(0, 2.0), rng.normal(0, 2.0), 0.0),
+        )
+        for _ in range(100)
+    ]
     ref = _reference_ode(plant, inputs)
     for dt, f, al in inputs:
         plant.step(dt, f, ZERO, al)
@@ -140,8 +151,12 @@ def test_held_g_eff_within_tolerance_keeps_the_frequency_within_half_the_toleran
 def test_mean_elevation_is_zero_volume_is_conserved() -> None:
     plant = MultiModeSlosh(R, H, 3)
     for i in range(400):  # arbitrary forced motion, tilt acceleration and spin included
-        plant.step(DT, (np.sin(i / 30), 0.4 * np.cos(i / 17), G0 + 0.8 * np.sin(i / 50)), (0, 0, 0.3),
-                   (0.5 * np.cos(i / 20), 0.2, 0.0))
+        plant.step(
+            DT,
+            (np.sin(i / 30), 0.4 * np.cos(i / 17), G0 + 0.8 * np.sin(i / 50)),
+            (0, 0, 0.3),
+            (0.5 * np.cos(i / 20), 0.2, 0.0),
+        )
     xg, wg = np.polynomial.legendre.leggauss(64)
     r = 0.5 * R * (xg + 1)
     th = np.linspace(0, 2 * np.pi, 128, endpoint=False)

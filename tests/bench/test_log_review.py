@@ -1,7 +1,7 @@
-"""`bench review`: a bus log back into what the drives did. The bench's own CAN run is the reference (its joint CSV
-and its master's slosh figures were written by the run, not by the review); logs rewritten by third-party
-writers (python-can's ASC/BLF, cantools encoding a moved mapping), cut, or missing a node are reviewed or refused
-by name."""
+"""`bench review`: a bus log back into what the drives did. The bench's own CAN run is the
+reference (its joint CSV and its master's slosh figures were written by the run, not by the
+review); logs rewritten by third-party writers (python-can's ASC/BLF, cantools encoding a moved
+mapping), cut, or missing a node are reviewed or refused by name."""
 
 from __future__ import annotations
 
@@ -27,7 +27,9 @@ EDS = Path("drivers/can/files/cia402_csp_drive.eds")
 
 
 def _run(out: Path, *extra: str, code: int) -> Path:
-    got = main(["run", "water_tank", "--driver", "can", "--channel", "virtual", "--out", str(out), *extra])
+    got = main(
+        ["run", "water_tank", "--driver", "can", "--channel", "virtual", "--out", str(out), *extra]
+    )
     assert got == code
     return out / "water_tank" / "latest"
 
@@ -39,13 +41,16 @@ def can_run(run_of) -> Path:
 
 @pytest.fixture(scope="module")
 def fault_run(tmp_path_factory) -> Path:
-    """The injected EMCY quick-stops the drives 0.1 s into the motion: exit 1, no_fault failed naming it, and the
-    container left behind the plan (0.77 mm, beyond tracking_error's 0.1 mm); the other gates hold."""
+    """The injected EMCY quick-stops the drives 0.1 s into the motion: exit 1, no_fault failed
+    naming it, and the container left behind the plan (0.77 mm, beyond tracking_error's 0.1 mm);
+    the other gates hold."""
     folder = _run(tmp_path_factory.mktemp("fault"), "--inject", "emcy:2", code=1)
     summary = json.loads((folder / "summary.json").read_text())
     failed = {g["gate"]: g["note"] for g in summary["verdict"]["gates"] if not g["passed"]}
     assert set(failed) == {"no_fault", "tracking_error"}, failed
-    assert summary["faults"] == [failed["no_fault"]] and "(node 2): EMCY 0x2310" in failed["no_fault"]
+    assert (
+        summary["faults"] == [failed["no_fault"]] and "(node 2): EMCY 0x2310" in failed["no_fault"]
+    )
     return folder
 
 
@@ -64,12 +69,15 @@ def test_review_reproduces_the_runs_actual_positions_to_a_count(can_run) -> None
     run_actual = csv[:, 7:13]
     half = 0.5 / _counts(rev.layout)
     # the run's row k is one SYNC of the log; find which (the bring-up's cycles come first)
-    fits = [j for j in range(len(rev.t) - len(run_actual) + 1)
-            if np.all(np.abs(rev.actual[j:j + len(run_actual)] - run_actual) <= half + 1e-8)]
+    fits = [
+        j
+        for j in range(len(rev.t) - len(run_actual) + 1)
+        if np.all(np.abs(rev.actual[j : j + len(run_actual)] - run_actual) <= half + 1e-8)
+    ]
     assert len(fits) == 1, fits
     j = fits[0]
     # and its time: the run's clock is the bench's cycle, the review's SYNC k at k cycles
-    assert np.allclose(np.diff(rev.t[j:j + len(run_actual)]), np.diff(csv[:, 0]), atol=1e-9)
+    assert np.allclose(np.diff(rev.t[j : j + len(run_actual)]), np.diff(csv[:, 0]), atol=1e-9)
     assert rev.clock == "cycles" and rev.warnings == []
 
 
@@ -97,7 +105,9 @@ def test_beside_the_simulated_run_the_difference_is_the_counts(beside) -> None:
         row = d["slosh"][name]
         assert row["measured"]["peak"] == pytest.approx(row["simulated"]["peak"], rel=0.01)
     osc = d["slosh"]["residual_oscillation"]
-    assert osc["measured"]["frequency_hz"] == pytest.approx(osc["simulated"]["frequency_hz"], rel=0.01)
+    assert osc["measured"]["frequency_hz"] == pytest.approx(
+        osc["simulated"]["frequency_hz"], rel=0.01
+    )
 
 
 def _carried(rev):
@@ -107,8 +117,9 @@ def _carried(rev):
 
 
 def test_the_fault_log_shows_the_emcy_and_the_state_change_at_their_cycles(fault_run) -> None:
-    """Independently of the decoder: count the SYNCs before the EMCY frame and before the first TPDO of node 2
-    whose statusword says fault reaction active (0x..1F pattern: bits 0-3 and 5 set, bit 6 clear)."""
+    """Independently of the decoder: count the SYNCs before the EMCY frame and before the first
+    TPDO of node 2 whose statusword says fault reaction active (0x..1F pattern: bits 0-3 and 5
+    set, bit 6 clear)."""
     rev = review_log(fault_run / "bus.log")
     frames = list(read_log(fault_run / "bus.log"))
     syncs = 0
@@ -118,21 +129,34 @@ def test_the_fault_log_shows_the_emcy_and_the_state_change_at_their_cycles(fault
             syncs += 1
         elif m.arbitration_id == EMCY_BASE + 2 and emcy_at is None:
             emcy_at = syncs - 1
-        elif m.arbitration_id == 0x182 and fra_at is None and int.from_bytes(m.data[:2], "little") & 0x4F == 0x0F:
+        elif (
+            m.arbitration_id == 0x182
+            and fra_at is None
+            and int.from_bytes(m.data[:2], "little") & 0x4F == 0x0F
+        ):
             fra_at = syncs - 1
     assert emcy_at is not None and fra_at is not None
     cycle = rev.layout.cycle_time
     [e] = rev.emcy
-    assert (e.node_id, e.code) == (2, 0x2310) and e.time == pytest.approx(emcy_at * cycle, abs=1e-12)
+    assert (e.node_id, e.code) == (2, 0x2310) and e.time == pytest.approx(
+        emcy_at * cycle, abs=1e-12
+    )
     assert "current" in e.meaning
     change = next(s for s in rev.states if s.node_id == 2 and s.after == "fault_reaction_active")
-    assert change.time == pytest.approx(fra_at * cycle, abs=1e-12) and change.before == "operation_enabled"
-    assert any(s.node_id == 2 and s.before == "fault_reaction_active" and s.after == "fault" for s in rev.states)
+    assert (
+        change.time == pytest.approx(fra_at * cycle, abs=1e-12)
+        and change.before == "operation_enabled"
+    )
+    assert any(
+        s.node_id == 2 and s.before == "fault_reaction_active" and s.after == "fault"
+        for s in rev.states
+    )
 
 
 @pytest.mark.parametrize("suffix", [".asc", ".blf", ".trc"])
 def test_logs_rewritten_by_python_can_writers_review_alike(can_run, tmp_path, suffix) -> None:
-    """The same frames through python-can's ASC / BLF / PCAN-TRC writer, decoded with the run's DBC (cantools)."""
+    """The same frames through python-can's ASC / BLF / PCAN-TRC writer, decoded with the run's
+    DBC (cantools)."""
     out = tmp_path / f"bus{suffix}"
     with can.Logger(str(out)) as w:
         for m in read_log(can_run / "bus.log"):
@@ -146,59 +170,92 @@ def test_logs_rewritten_by_python_can_writers_review_alike(can_run, tmp_path, su
 
 
 def _swapped_eds(tmp_path: Path) -> Path:
-    """The shipped EDS with TPDO1's mapping reordered: position actual first, then the statusword."""
+    """The shipped EDS with TPDO1's mapping reordered: position actual first, then the
+    statusword."""
     text = EDS.read_text()
     a, b = "DefaultValue=0x60410010", "DefaultValue=0x60640020"
     i, j = text.index(a, text.index("[1A00sub1]")), text.index(b, text.index("[1A00sub2]"))
-    text = text[:i] + b + text[i + len(a):j] + a + text[j + len(b):]
+    text = text[:i] + b + text[i + len(a) : j] + a + text[j + len(b) :]
     out = tmp_path / "swapped.eds"
     out.write_text(text)
     return out
 
 
 def test_an_eds_mapping_decodes_by_object_index_not_position(can_run, tmp_path) -> None:
-    """A log with TPDO1 laid out as another vendor's EDS says, its frames encoded by cantools from a DBC of that
-    layout, decodes to the same positions and states as the bench's own."""
+    """A log with TPDO1 laid out as another vendor's EDS says, its frames encoded by cantools
+    from a DBC of that layout, decodes to the same positions and states as the bench's own."""
     import cantools
 
     eds = _swapped_eds(tmp_path)
     pdos = PdoMap.from_eds(eds, range(1, 7))
     assert [e.index for e in pdos.frames[0x181].spec.entries] == [0x6064, 0x6041, 0x6061]
-    db = cantools.database.load_string("\n".join(
-        ['VERSION ""', "BU_: D", *[f'BO_ {0x180 + n} T{n}: 7 D\n SG_ Pos{n} : 0|32@1- (1,0) [0|0] "" D\n'
-                                   f' SG_ Sw{n} : 32|16@1+ (1,0) [0|0] "" D\n SG_ Mode{n} : 48|8@1- (1,0) [0|0] "" D'
-                                   for n in range(1, 7)]]) + "\n", "dbc")
+    db = cantools.database.load_string(
+        "\n".join(
+            [
+                'VERSION ""',
+                "BU_: D",
+                *[
+                    f'BO_ {0x180 + n} T{n}: 7 D\n SG_ Pos{n} : 0|32@1- (1,0) [0|0] "" D\n'
+                    f' SG_ Sw{n} : 32|16@1+ (1,0) [0|0] "" D\n SG_ Mode{n} : 48|8@1- (1,0) [0|0] '
+                    '"" D'
+                    for n in range(1, 7)
+                ],
+            ]
+        )
+        + "\n",
+        "dbc",
+    )
     out = tmp_path / "vendor.asc"
     with can.Logger(str(out)) as w:
         for m in read_log(can_run / "bus.log"):
             if 0x181 <= m.arbitration_id <= 0x186:
                 n = m.arbitration_id - 0x180
-                sw, pos, mode = int.from_bytes(m.data[:2], "little"), int.from_bytes(m.data[2:6], "little",
-                                                                                     signed=True), m.data[6]
+                sw, pos, mode = (
+                    int.from_bytes(m.data[:2], "little"),
+                    int.from_bytes(m.data[2:6], "little", signed=True),
+                    m.data[6],
+                )
                 data = db.encode_message(f"T{n}", {f"Pos{n}": pos, f"Sw{n}": sw, f"Mode{n}": mode})
-                m = can.Message(timestamp=m.timestamp, arbitration_id=m.arbitration_id, data=data,
-                                is_extended_id=False)
+                m = can.Message(
+                    timestamp=m.timestamp,
+                    arbitration_id=m.arbitration_id,
+                    data=data,
+                    is_extended_id=False,
+                )
             w.on_message_received(m)
     sc = scenarios.load("water_tank")
     ref = review_log(can_run / "bus.log")
     got = review(ReviewRequest(log=out, eds=eds, nodes=(1, 2, 3, 4, 5, 6)))[0]
     assert np.allclose(np.nan_to_num(got.actual), np.nan_to_num(ref.actual), atol=1e-12, rtol=0)
     assert [s.after for s in got.states] == [s.after for s in ref.states]
-    assert any("EDS defaults" in a for a in got.assumed) and any("median SYNC period" in a for a in got.assumed)
+    assert any("EDS defaults" in a for a in got.assumed) and any(
+        "median SYNC period" in a for a in got.assumed
+    )
     assert sc.name == "water_tank"
 
 
 def test_the_shipped_eds_defaults_are_the_benchs_layout(can_run) -> None:
-    """The EDS's own PDO defaults map what the bench's master configures: same COB-IDs, objects, sizes, signs."""
+    """The EDS's own PDO defaults map what the bench's master configures: same COB-IDs, objects,
+    sizes, signs."""
     layout = BusLayout.load(can_run / "bus.layout.json")
 
     def shape(frames: dict) -> dict:
-        return {cob: (f.node_id, f.spec.direction, f.spec.number,
-                      [(e.index, e.subindex, e.bits, e.signed) for e in f.spec.entries]) for cob, f in frames.items()
-                if f.node_id != layout.sensor_id}
+        return {
+            cob: (
+                f.node_id,
+                f.spec.direction,
+                f.spec.number,
+                [(e.index, e.subindex, e.bits, e.signed) for e in f.spec.entries],
+            )
+            for cob, f in frames.items()
+            if f.node_id != layout.sensor_id
+        }
 
     ours = shape(PdoMap.from_layout(layout).frames)
-    assert len(ours) == 6 * 3 and shape(PdoMap.from_eds(EDS, [a.node_id for a in layout.axes]).frames) == ours
+    assert (
+        len(ours) == 6 * 3
+        and shape(PdoMap.from_eds(EDS, [a.node_id for a in layout.axes]).frames) == ours
+    )
 
 
 def _rewrite(src: Path, dst: Path, keep) -> None:
@@ -209,26 +266,35 @@ def _rewrite(src: Path, dst: Path, keep) -> None:
     shutil.copy(src.with_name("bus.layout.json"), dst.with_name(dst.stem + ".layout.json"))
 
 
-def test_a_node_that_never_answers_is_named_and_the_rest_reviewed(can_run, beside, tmp_path, capsys) -> None:
+def test_a_node_that_never_answers_is_named_and_the_rest_reviewed(
+    can_run, beside, tmp_path, capsys
+) -> None:
     log = tmp_path / "silent.log"
     _rewrite(can_run / "bus.log", log, lambda m: m.arbitration_id not in (0x183, 0x283))
     code = main(["review", str(log), "--out", str(tmp_path / "out")])
     out = capsys.readouterr().out
     assert code == 1 and "node 3 (elbow_joint) never answered" in out
-    doc = json.loads((tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text())
+    doc = json.loads(
+        (tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text()
+    )
     [warning] = doc["warnings"]
-    assert warning.startswith("node 3 (elbow_joint) never answered: no TPDO with its statusword"), warning
+    assert warning.startswith("node 3 (elbow_joint) never answered: no TPDO with its statusword"), (
+        warning
+    )
     # node 3 has no figure; every other axis has exactly the figure of the whole log's review
     whole = np.nanmax(np.abs(beside[0].following_error), axis=0)
     got = {name: v["value"] for name, v in doc["peak_following_error"].items()}
-    assert got == {a.name: None if a.name == "elbow_joint" else float(v) for a, v in zip(beside[0].axes, whole,
-                                                                                        strict=True)}, got
+    assert got == {
+        a.name: None if a.name == "elbow_joint" else float(v)
+        for a, v in zip(beside[0].axes, whole, strict=True)
+    }, got
     assert (tmp_path / "out" / "review_water_tank" / "latest" / doc["recording"]).is_file()
 
 
 def test_the_runs_layout_decides_the_clock_when_its_stamps_look_paced(can_run, tmp_path) -> None:
-    """An unpaced run on a loaded machine can come near the cycle (here SYNC every 1.05 cycles): the run's layout
-    says it was not paced, and that decides; without that word (None: a DBC, an EDS) the stamps do."""
+    """An unpaced run on a loaded machine can come near the cycle (here SYNC every 1.05 cycles):
+    the run's layout says it was not paced, and that decides; without that word (None: a DBC, an
+    EDS) the stamps do."""
     layout = BusLayout.load(can_run / "bus.layout.json")
     assert layout.paced is False
     log, k, j = tmp_path / "near.log", -1, 0
@@ -245,34 +311,49 @@ def test_the_runs_layout_decides_the_clock_when_its_stamps_look_paced(can_run, t
     assert by_layout.clock == "cycles" and by_stamps.clock == "stamps"
     n = len(by_layout.t)
     assert np.array_equal(by_layout.t, np.arange(n) * layout.cycle_time)
-    assert by_stamps.t[-1] == pytest.approx((n - 1) * 1.05 * layout.cycle_time, abs=2e-6)   # candump: us
+    assert by_stamps.t[-1] == pytest.approx(
+        (n - 1) * 1.05 * layout.cycle_time, abs=2e-6
+    )  # candump: us
     assert any("layout says the run was not paced" in a for a in by_layout.assumed)
 
 
 @pytest.mark.parametrize("suffix", [".log", ".blf"])
-def test_a_cut_log_is_reviewed_as_far_as_it_goes_and_named(can_run, tmp_path, capsys, suffix) -> None:
+def test_a_cut_log_is_reviewed_as_far_as_it_goes_and_named(
+    can_run, tmp_path, capsys, suffix
+) -> None:
     whole = tmp_path / f"whole{suffix}"
     _rewrite(can_run / "bus.log", whole, lambda m: True)
     cut = tmp_path / f"cut{suffix}"
     data = whole.read_bytes()
     at = len(data) // 2
-    if suffix == ".log":   # 7 bytes into a line: the midpoint itself could fall 7 bytes before a line's end
+    if (
+        suffix == ".log"
+    ):  # 7 bytes into a line: the midpoint itself could fall 7 bytes before a line's end
         at = data.index(b"\n", at) + 1
     cut.write_bytes(data[: at + 7])
     shutil.copy(whole.with_name("whole.layout.json"), cut.with_name("cut.layout.json"))
     code = main(["review", str(cut), "--out", str(tmp_path / "out")])
     out = capsys.readouterr().out
     assert code == 1 and "WARNING: truncated log" in out
-    doc = json.loads((tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text())
+    doc = json.loads(
+        (tmp_path / "out" / "review_water_tank" / "latest" / "summary.json").read_text()
+    )
     assert 0 < doc["cycles"] < len(review_log(can_run / "bus.log").t)
 
 
-def test_a_log_of_unknown_layout_and_a_file_that_is_no_log_are_one_line_each(can_run, tmp_path, capsys) -> None:
+def test_a_log_of_unknown_layout_and_a_file_that_is_no_log_are_one_line_each(
+    can_run, tmp_path, capsys
+) -> None:
     log = tmp_path / "bare.log"
     shutil.copy(can_run / "bus.log", log)
     assert main(["review", str(log), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert "unknown layout" in err and "--eds" in err and "Traceback" not in err and err.count("\n") == 1
+    assert (
+        "unknown layout" in err
+        and "--eds" in err
+        and "Traceback" not in err
+        and err.count("\n") == 1
+    )
     junk = tmp_path / "junk.asc"
     junk.write_bytes(b"\x00\xffnot a log\n" * 10)
     assert main(["review", str(junk), "--out", str(tmp_path / "out")]) == 2
@@ -295,7 +376,9 @@ def test_a_level_csv_takes_the_place_of_the_bus_sensor(can_run, beside, tmp_path
     got, _, slosh, _ = review(ReviewRequest(log=can_run / "bus.log", levels=levels))
     assert got.levels_source == "CSV daq.csv"
     assert np.allclose(slosh["formula38"], beside[2]["formula38"], atol=1e-9)
-    run_dir, doc = write_review(ReviewRequest(log=can_run / "bus.log", levels=levels), tmp_path / "out")
+    run_dir, doc = write_review(
+        ReviewRequest(log=can_run / "bus.log", levels=levels), tmp_path / "out"
+    )
     assert doc["levels"]["source"] == "CSV daq.csv" and (run_dir / "slosh_phi.png").is_file()
 
 
@@ -309,19 +392,25 @@ def test_level_csv_checks_name_the_problem(tmp_path) -> None:
 
     with pytest.raises(LevelsCsvError, match="names no time unit"):
         read_levels_csv(write("t,dp1_mm,dp2_mm\n0,1,2\n1,1,2\n"))
-    assert read_levels_csv(write("t,dp1,dp2\n0,1,2\n1,1,2\n"), "s", "mm").levels[0, 1] == pytest.approx(2e-3)
+    assert read_levels_csv(write("t,dp1,dp2\n0,1,2\n1,1,2\n"), "s", "mm").levels[
+        0, 1
+    ] == pytest.approx(2e-3)
     with pytest.raises(LevelsCsvError, match="time goes back"):
         read_levels_csv(write("t_s,dp1_m,dp2_m\n0,1,2\n0.2,1,2\n0.1,1,2\n"))
     with pytest.raises(LevelsCsvError, match="different units"):
         read_levels_csv(write("t_s,dp1_m,dp2_mm\n0,1,2\n1,1,2\n"))
     with pytest.raises(LevelsCsvError, match="non-finite"):
         read_levels_csv(write("t_s,dp1_m,dp2_m\n0,1,2\n1,,2\n"))
-    gaps = read_levels_csv(write("t_s,dp1_m,dp2_m\n" + "".join(f"{t},0,0\n" for t in (0, .01, .02, .03, .5, .51)))).gaps
+    gaps = read_levels_csv(
+        write("t_s,dp1_m,dp2_m\n" + "".join(f"{t},0,0\n" for t in (0, 0.01, 0.02, 0.03, 0.5, 0.51)))
+    ).gaps
     assert len(gaps) == 1 and gaps[0].startswith("t = 0.03 s: 0.47 s without a sample")
 
 
 def test_emcy_meanings_follow_cia_301_and_402() -> None:
-    assert emcy_meaning(0x8611) == "following error beyond the window 0x6065 (positioning controller)"
+    assert (
+        emcy_meaning(0x8611) == "following error beyond the window 0x6065 (positioning controller)"
+    )
     assert emcy_meaning(0x2310).endswith("(current)")
     assert emcy_meaning(0x3210) == "voltage" and emcy_meaning(0xFF42) == "device specific"
     assert emcy_meaning(0x0000) == "error reset or no error"
@@ -341,8 +430,9 @@ def test_residual_oscillation_recovers_a_damped_sine() -> None:
 
 
 def test_bench_view_renders_a_reviewed_log_and_its_checks_hold(can_run, tmp_path) -> None:
-    """The real headless viewer on a review folder: every view there, none reports an error, the timeline spans
-    the log, and the carried frame in the 3D view stands where the actual positions end."""
+    """The real headless viewer on a review folder: every view there, none reports an error, the
+    timeline spans the log, and the carried frame in the 3D view stands where the actual
+    positions end."""
     from bench.review.checks import review_run
 
     run_dir, doc = write_review(ReviewRequest(log=can_run / "bus.log"), tmp_path / "out")

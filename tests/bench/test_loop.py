@@ -1,4 +1,5 @@
-"""The bench loop streams one setpoint per cycle and, on a drive fault, quick-stops and ends early."""
+"""The bench loop streams one setpoint per cycle and, on a drive fault, quick-stops and ends
+early."""
 
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ def test_streams_every_cycle_and_records_feedback() -> None:
 
 
 def test_a_fault_quick_stops_and_ends_the_run() -> None:
-    q = np.linspace(0, 1.0, 251)[1:, None]     # 1 rad/s: the servo lags more than 1e-4 rad
+    q = np.linspace(0, 1.0, 251)[1:, None]  # 1 rad/s: the servo lags more than 1e-4 rad
     log = run_setpoints(_driver(1e-4), q)
     assert log.faults and "axis a: following error" in log.faults[0]
     assert len(log.t) < 250

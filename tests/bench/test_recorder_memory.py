@@ -1,6 +1,6 @@
-"""A process that writes many recordings (a campaign's worker) does not grow with them: rerun keeps a dropped
-stream's native side until it is cleaned, and its blueprint stream until it is disconnected (0.7 MB a
-recording for this blueprint, 21 MB over 30, when neither is done)."""
+"""A process that writes many recordings (a campaign's worker) does not grow with them: rerun
+keeps a dropped stream's native side until it is cleaned, and its blueprint stream until it is
+disconnected (0.7 MB a recording for this blueprint, 21 MB over 30, when neither is done)."""
 
 from __future__ import annotations
 
@@ -14,8 +14,12 @@ from bench.record.recorder import RerunRecorder
 
 
 def _blueprint() -> rrb.Blueprint:
-    return rrb.Blueprint(rrb.Horizontal(rrb.Spatial3DView(origin="/"),
-                                        rrb.Vertical(*[rrb.TimeSeriesView(origin=f"/plots/p{i}") for i in range(6)])))
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/"),
+            rrb.Vertical(*[rrb.TimeSeriesView(origin=f"/plots/p{i}") for i in range(6)]),
+        )
+    )
 
 
 def _one(path) -> None:

@@ -1,5 +1,5 @@
-"""`bench report`: a table of the figures in each run's summary.json; a folder that is not a run is a named
-error, not a traceback."""
+"""`bench report`: a table of the figures in each run's summary.json; a folder that is not a run
+is a named error, not a traceback."""
 
 from __future__ import annotations
 
@@ -14,8 +14,9 @@ from bench.cli import main
 def _run(tmp: Path, name: str, err_m: float) -> Path:
     d = tmp / name
     d.mkdir()
-    (d / "summary.json").write_text(json.dumps({"driver": "sim", "cycles": 1250, "peak_container_error_m": err_m,
-                                                "faults": []}))
+    (d / "summary.json").write_text(
+        json.dumps({"driver": "sim", "cycles": 1250, "peak_container_error_m": err_m, "faults": []})
+    )
     return d
 
 
@@ -33,14 +34,18 @@ def test_the_latest_run_by_default(tmp_path: Path, capsys: pytest.CaptureFixture
 
     for err in (1e-6, 2e-6):
         with staged_run_folder(tmp_path, "only", f"run-{err}") as (stage, _rid):
-            (stage / "summary.json").write_text(json.dumps({"scenario": "only", "peak_container_error_m": err}))
+            (stage / "summary.json").write_text(
+                json.dumps({"scenario": "only", "peak_container_error_m": err})
+            )
     assert main(["report", "--root", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("| | only |") and "| 0.002 |" in out    # the newer of the two
+    assert out.startswith("| | only |") and "| 0.002 |" in out  # the newer of the two
 
 
 @pytest.mark.parametrize("content", [None, "{not json"])
-def test_not_a_run_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFixture[str], content) -> None:
+def test_not_a_run_is_a_one_line_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], content
+) -> None:
     d = tmp_path / "x"
     d.mkdir()
     if content is not None:
@@ -51,13 +56,23 @@ def test_not_a_run_is_a_one_line_error(tmp_path: Path, capsys: pytest.CaptureFix
 
 
 def test_a_min_time_plans_own_figures_are_rows_and_absent_ones_dashes() -> None:
-    """The nested min_time_plan figures of one run appear in its column; a run timed otherwise shows a dash."""
+    """The nested min_time_plan figures of one run appear in its column; a run timed otherwise
+    shows a dash."""
     from bench.review.report_table import render
 
-    timed = {"robot": "upu", "timing_method": "min_time", "motion_time_s": 0.765,
-             "min_time_plan": {"peak_phi_rad": 0.0796, "residual_phi_rad": 0.076}}
+    timed = {
+        "robot": "upu",
+        "timing_method": "min_time",
+        "motion_time_s": 0.765,
+        "min_time_plan": {"peak_phi_rad": 0.0796, "residual_phi_rad": 0.076},
+    }
     other = {"robot": "arm", "timing_method": "paper_piecewise", "min_time_plan": None}
-    lines = {ln.split(" | ")[0].strip("| "): ln for ln in render([("a", timed), ("b", other)]).splitlines()}
-    assert lines["peak phi, the min-time plan in its own model (eq. 18) [rad]"].endswith("| 0.0796 | — |")
+    lines = {
+        ln.split(" | ")[0].strip("| "): ln
+        for ln in render([("a", timed), ("b", other)]).splitlines()
+    }
+    assert lines["peak phi, the min-time plan in its own model (eq. 18) [rad]"].endswith(
+        "| 0.0796 | — |"
+    )
     assert lines["motion time [s]"].endswith("| 0.765 | — |")
     assert lines["timing"].endswith("| min_time | paper_piecewise |")

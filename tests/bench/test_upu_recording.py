@@ -1,4 +1,5 @@
-"""The rerun recording of the 4-UPU: a valid .rrd animating every leg joint of the closed-loop model."""
+"""The rerun recording of the 4-UPU: a valid .rrd animating every leg joint of the closed-loop
+model."""
 
 from __future__ import annotations
 
@@ -17,7 +18,9 @@ def test_recording_animates_all_four_legs(tmp_path: Path) -> None:
     out = record_upu(rrd, duration=1.0, fps=25)
     assert out["frames"] == 25 and out["loop_position_m"] < 0.5e-3
     rerun_cli = Path(sys.executable).parent / "rerun"
-    r = subprocess.run([str(rerun_cli), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [str(rerun_cli), "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120
+    )
     assert r.returncode == 0, r.stderr
     schema = str(RrdReader(rrd).store().schema())
     for i in range(1, 5):

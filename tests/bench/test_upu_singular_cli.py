@@ -11,8 +11,13 @@ def test_bench_singular_writes_maps_and_summary(tmp_path) -> None:
     out = tmp_path / "sing"
     assert main(["singular", "--out", str(out), "--grid", "12"]) == 0
     summary = json.loads((out / "summary.json").read_text())
-    for name in ("fig3_model.png", "fig4_model.png", "fig3_paper_eq7.png", "fig4_paper_eq7.png",
-                 "xz_extended.png"):
+    for name in (
+        "fig3_model.png",
+        "fig4_model.png",
+        "fig3_paper_eq7.png",
+        "fig4_paper_eq7.png",
+        "xz_extended.png",
+    ):
         assert (out / name).stat().st_size > 1000 and name in summary["files"]
     assert summary["model"]["zero_cells"] == 0 and summary["n_reading"] == "f"
     assert summary["paper_eq7"]["f"]["zero_cells"] == 0

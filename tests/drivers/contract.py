@@ -1,7 +1,8 @@
-"""The driver contract: one test class, subclassed per implementation (python-can's back-to-back model).
+"""The driver contract: one test class, subclassed per implementation (python-can's back-to-back
+model).
 
-A subclass provides `make_driver(following_error_window)` and its tolerances; every behaviour below holds for
-the simulator driver and for the CAN driver alike.
+A subclass provides `make_driver(following_error_window)` and its tolerances; every behaviour below
+holds for the simulator driver and for the CAN driver alike.
 """
 
 from __future__ import annotations
@@ -24,9 +25,10 @@ class DriverContract:
         raise NotImplementedError
 
     def make_lagging_driver(self) -> Driver:
-        """A driver whose plant lags the contract's fast move beyond `tight_window` (the following-error tests).
-        Default: `make_driver` with that window. A plant that tracks the fast move to rounding (the stage's world,
-        whose motor has force to spare) overrides it with a drive too weak for the move."""
+        """A driver whose plant lags the contract's fast move beyond `tight_window` (the
+        following-error tests). Default: `make_driver` with that window. A plant that tracks the
+        fast move to rounding (the stage's world, whose motor has force to spare) overrides it
+        with a drive too weak for the move."""
         return self.make_driver(following_error_window=self.tight_window)
 
     @pytest.fixture
@@ -35,7 +37,7 @@ class DriverContract:
         yield d
         d.close()
 
-    # --- helpers ---------------------------------------------------------------------------------------------
+    # --- helpers ----------------------------------------------------------------------------------
     @staticmethod
     def _move(driver: Driver, start: np.ndarray, delta: np.ndarray, duration: float):
         """A smooth (quintic) move of `delta` from `start`; yields the feedback of every cycle."""
@@ -53,7 +55,7 @@ class DriverContract:
         span = np.array([min(a.upper - a.lower, 2.0) for a in driver.axes])
         return np.sign(mids - start + 1e-12) * fraction * span
 
-    # --- the contract ----------------------------------------------------------------------------------------
+    # --- the contract -----------------------------------------------------------------------------
     def test_enable_holds_the_actual_position(self, driver: Driver) -> None:
         fb = driver.enable()
         assert fb.enabled and all(s is DriveState.OPERATION_ENABLED for s in fb.states)
@@ -69,12 +71,16 @@ class DriverContract:
     def test_tracks_a_smooth_move_and_settles(self, driver: Driver) -> None:
         start = driver.enable().position
         delta = self._small_delta(driver, start)
-        errors = [np.max(np.abs(fb.following_error)) for fb in self._move(driver, start, delta, 1.0)]
+        errors = [
+            np.max(np.abs(fb.following_error)) for fb in self._move(driver, start, delta, 1.0)
+        ]
         assert max(errors) <= self.tracking_tolerance
         for _ in range(int(0.5 / driver.cycle_time)):
             driver.write(start + delta)
             fb = driver.sync()
-        assert np.max(np.abs(fb.position - (start + delta))) <= max(10 * self.position_tolerance, 1e-4)
+        assert np.max(np.abs(fb.position - (start + delta))) <= max(
+            10 * self.position_tolerance, 1e-4
+        )
         assert not fb.faults
 
     @pytest.mark.parametrize("bad", ["nan", "beyond_upper", "beyond_lower", "shape"])
@@ -137,11 +143,13 @@ class DriverContract:
         with pytest.raises(DriverError):
             driver.write(fb.position)
 
-    def test_quick_stop_ramps_each_axis_to_rest_at_its_max_acceleration(self, driver: Driver) -> None:
+    def test_quick_stop_ramps_each_axis_to_rest_at_its_max_acceleration(
+        self, driver: Driver
+    ) -> None:
         start = driver.enable().position
         delta = self._small_delta(driver, start, fraction=0.2)
         gen = self._move(driver, start, delta, 1.0)
-        for _ in range(int(0.5 / driver.cycle_time)):     # mid-move: the quintic's peak speed
+        for _ in range(int(0.5 / driver.cycle_time)):  # mid-move: the quintic's peak speed
             fb = next(gen)
         driver.quick_stop()
         ramp = driver.ramp_down()
@@ -149,9 +157,13 @@ class DriverContract:
         speeds = np.abs(np.array([fb.velocity, *[f.velocity for f in ramp]]))
         assert np.all(speeds[-1] <= a_t), "at rest at the end of the ramp"
         drops = -np.diff(speeds, axis=0)
-        assert np.all(drops <= 1.5 * a_t + 1e-6), f"faster than the quick-stop deceleration: {drops.max(0)}"
+        assert np.all(drops <= 1.5 * a_t + 1e-6), (
+            f"faster than the quick-stop deceleration: {drops.max(0)}"
+        )
         cycles = np.max(np.abs(fb.velocity) / a_t)
-        assert len(ramp) >= int(cycles), f"{len(ramp)} cycles: a ramp from {fb.velocity} needs ~{cycles:.1f}"
+        assert len(ramp) >= int(cycles), (
+            f"{len(ramp)} cycles: a ramp from {fb.velocity} needs ~{cycles:.1f}"
+        )
         assert all(s is DriveState.QUICK_STOP_ACTIVE for s in ramp[-1].states)
 
     def test_following_error_beyond_the_window_faults_the_axis(self) -> None:
@@ -164,7 +176,9 @@ class DriverContract:
                 if fb.faults:
                     faulted = fb
                     break
-            assert faulted is not None, f"a {self.tight_window} window must be exceeded by a fast move"
+            assert faulted is not None, (
+                f"a {self.tight_window} window must be exceeded by a fast move"
+            )
             assert {DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE} & set(faulted.states)
             assert any(ax.name in f for f in faulted.faults for ax in d.axes)
             with pytest.raises(DriverError):
@@ -178,10 +192,13 @@ class DriverContract:
             start = d.enable().position
             delta = self._small_delta(d, start, fraction=0.2)
             faulted = next((fb for fb in self._move(d, start, delta, 0.5) if fb.faults), None)
-            assert faulted is not None and {DriveState.FAULT, DriveState.FAULT_REACTION_ACTIVE} & set(faulted.states)
+            assert faulted is not None and {
+                DriveState.FAULT,
+                DriveState.FAULT_REACTION_ACTIVE,
+            } & set(faulted.states)
             assert all(f.code is FaultCode.FOLLOWING_ERROR for f in faulted.faults), faulted.faults
             with pytest.raises(DriverError):
-                d.enable()                              # a drive in FAULT does not enable
+                d.enable()  # a drive in FAULT does not enable
             d.quick_stop()
             d.ramp_down()
             d.fault_reset()
@@ -197,7 +214,7 @@ class DriverContract:
         d.close()
         d.close()
 
-    # --- limits at the edge (drivers.start_check through bench.run.loop, the same for every driver) -----------
+    # --- limits at the edge (drivers.start_check through bench.run.loop, every driver alike) ---
     def test_axes_off_the_streams_start_are_refused_and_left_disabled(self, driver: Driver) -> None:
         from bench.run.loop import run_setpoints
         from drivers.start_check import StartCheck, StartCheckError
@@ -205,9 +222,15 @@ class DriverContract:
         actual = driver.enable().position
         driver.disable()
         believed = actual.copy()
-        believed[0] += 2.0 * driver.axes[0].following_error_window   # the plan thinks axis 0 is elsewhere
-        with pytest.raises(StartCheckError, match=rf"axis {driver.axes[0].name}: at enable .* nothing moved"):
-            run_setpoints(driver, np.tile(believed, (5, 1)), start_pose=believed, start=StartCheck())
+        believed[0] += (
+            2.0 * driver.axes[0].following_error_window
+        )  # the plan thinks axis 0 is elsewhere
+        with pytest.raises(
+            StartCheckError, match=rf"axis {driver.axes[0].name}: at enable .* nothing moved"
+        ):
+            run_setpoints(
+                driver, np.tile(believed, (5, 1)), start_pose=believed, start=StartCheck()
+            )
         assert not driver.read().enabled
 
     def test_the_start_hold_keeps_the_axes_still_then_the_stream_runs(self, driver: Driver) -> None:
@@ -223,5 +246,5 @@ class DriverContract:
         stream = actual + u**3 * (10 - 15 * u + 6 * u * u) * delta
         log = run_setpoints(driver, stream[1:], start_pose=actual, start=StartCheck(hold_s=hold))
         assert len(log.t) == n - 1 and not log.faults
-        assert log.t[0] - before >= hold + driver.cycle_time - 1e-9      # the hold's cycles came first
+        assert log.t[0] - before >= hold + driver.cycle_time - 1e-9  # the hold's cycles came first
         assert np.max(np.abs(log.position[0] - actual)) <= max(10 * self.position_tolerance, 1e-3)

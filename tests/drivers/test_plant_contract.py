@@ -1,6 +1,6 @@
-"""The `JointPlant` contract (what a driver or a simulated drive needs of the plant), one class subclassed for
-the ideal servo plant and the robots' PyBullet worlds (arm, 4-UPU, linear stage): the clock counts physics steps,
-a CSP cycle ends on its target, a held plant stays where it is."""
+"""The `JointPlant` contract (what a driver or a simulated drive needs of the plant), one class
+subclassed for the ideal servo plant and the robots' PyBullet worlds (arm, 4-UPU, linear stage):
+the clock counts physics steps, a CSP cycle ends on its target, a held plant stays where it is."""
 
 from __future__ import annotations
 
@@ -42,11 +42,13 @@ class PlantContract:
         q0, _ = plant.joint_state()
         q0 = np.array(q0, dtype=float)
         target = q0 + self.delta(q0)
-        n = 100                                   # 0.4 s of 4 ms cycles, a smooth ramp
+        n = 100  # 0.4 s of 4 ms cycles, a smooth ramp
         for k in range(1, n + 1):
             u = k / n
             s = u**3 * (10 - 15 * u + 6 * u * u)
-            prev = q0 + (u - 1 / n) ** 3 * (10 - 15 * (u - 1 / n) + 6 * (u - 1 / n) ** 2) * (target - q0)
+            prev = q0 + (u - 1 / n) ** 3 * (10 - 15 * (u - 1 / n) + 6 * (u - 1 / n) ** 2) * (
+                target - q0
+            )
             plant.move_cycle(prev, q0 + s * (target - q0), 4)
         for _ in range(50):
             plant.move_cycle(target, target, 4)
@@ -80,16 +82,19 @@ class TestUpuWorld(PlantContract):
         return UpuRobot(settle=0.5).open_world(inverse_kinematics(UPU_START), 1e-3)
 
     def delta(self, q0: np.ndarray) -> np.ndarray:
-        """A 10 mm move of the platform in x, as leg lengths (a closed loop moves its legs together)."""
+        """A 10 mm move of the platform in x, as leg lengths (a closed loop moves its legs
+        together)."""
         return inverse_kinematics(forward_kinematics(q0) + np.array([0.01, 0.0, 0.0, 0.0])) - q0
 
 
 class TestStageWorld(PlantContract):
-    """The carriage 10 mm along the rail (the contract's default delta) from the linear_stage scenario's start."""
+    """The carriage 10 mm along the rail (the contract's default delta) from the linear_stage
+    scenario's start."""
 
-    # Nothing loads the rail's axis (it is horizontal) and the ramp (10 mm in 0.4 s, peak 0.36 m/s^2) asks 1.5 N
-    # of the 200 N motor: the velocity motor makes each cycle's velocity in full, so every cycle ends on its target
-    # to rounding (measured: 1.4e-17 m off the target, held 0.0 m; 1e-12 m leaves room for the float sums' order).
+    # Nothing loads the rail's axis (it is horizontal) and the ramp (10 mm in 0.4 s, peak 0.36
+    # m/s^2) asks 1.5 N of the 200 N motor: the velocity motor makes each cycle's velocity in full,
+    # so every cycle ends on its target to rounding (measured: 1.4e-17 m off the target, held 0.0 m;
+    # 1e-12 m leaves room for the float sums' order).
     reach_tolerance = 1e-12
 
     def make_plant(self):

@@ -1,5 +1,5 @@
-"""The slosh-aware lower bound: it is Ruckig's time where the slosh limit cannot bind, it never exceeds a
-feasible plan, a looser limit never raises it, and a free corner state only lowers it."""
+"""The slosh-aware lower bound: it is Ruckig's time where the slosh limit cannot bind, it never
+exceeds a feasible plan, a looser limit never raises it, and a free corner state only lowers it."""
 
 from __future__ import annotations
 
@@ -15,8 +15,11 @@ LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)
 
 def test_bound_is_ruckig_time_on_a_vertical_segment_where_nothing_sloshes() -> None:
     rk = ruckig_profile(0.05, LIM.a_max, LIM.j_max, LIM.v_max).duration
-    coarse, fine = (segment_bound(P, 0.05, 1.5707963267948966, LIM, 0.0, LIM.phi_res, n=n) for n in (32, 96))
-    # equal jerk intervals cannot place Ruckig's switch times exactly: the grid's share shrinks with N
+    coarse, fine = (
+        segment_bound(P, 0.05, 1.5707963267948966, LIM, 0.0, LIM.phi_res, n=n) for n in (32, 96)
+    )
+    # equal jerk intervals cannot place Ruckig's switch times exactly: the grid's share shrinks with
+    # N
     assert rk <= fine <= coarse < rk * (1 + 3e-3) and fine < rk * (1 + 1e-3)
 
 
@@ -43,10 +46,10 @@ def test_no_feasible_plan_beats_the_bound_segment_by_segment() -> None:
 
 
 def test_the_paired_bound_lies_between_the_slosh_free_time_and_a_real_plan() -> None:
-    """Two level segments, 0.05 m out and 0.03 m back (a 180 deg corner): level, eq. 18's stiffness is eq. 19's,
-    so the joint plan (corner pinned at rest, share searched, checked in eq. 18) is a plan of the bound's own
-    model; the pair bound (the corner exact, extrapolated over the jerk grid) may not exceed it, nor be below
-    the slosh-free Ruckig times."""
+    """Two level segments, 0.05 m out and 0.03 m back (a 180 deg corner): level, eq. 18's
+    stiffness is eq. 19's, so the joint plan (corner pinned at rest, share searched, checked in
+    eq. 18) is a plan of the bound's own model; the pair bound (the corner exact, extrapolated
+    over the jerk grid) may not exceed it, nor be below the slosh-free Ruckig times."""
     import math
 
     import numpy as np

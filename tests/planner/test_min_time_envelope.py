@@ -1,4 +1,5 @@
-"""The robot's Cartesian envelope: a motion at its a_max keeps every UR5e joint within speed and acceleration."""
+"""The robot's Cartesian envelope: a motion at its a_max keeps every UR5e joint within speed and
+acceleration."""
 
 from __future__ import annotations
 
@@ -23,9 +24,13 @@ def test_ruckig_at_the_robot_envelope_stays_inside_the_joint_limits() -> None:
     dt = 2e-3
     traj = polyline_trajectory(sc.path.start, angles, profs, dt, sum(p.duration for p in profs))
     c = sc.container
-    geom = ContainerGeometry(inner_radius=c.inner_radius, inner_height=c.inner_height,
-                             wall_thickness=c.wall_thickness, fill_depth=c.fill_depth,
-                             sensor_spacing=c.sensor_spacing)
+    geom = ContainerGeometry(
+        inner_radius=c.inner_radius,
+        inner_height=c.inner_height,
+        wall_thickness=c.wall_thickness,
+        fill_depth=c.fill_depth,
+        sensor_spacing=c.sensor_spacing,
+    )
     T = np.tile(np.eye(4), (traj.t.size, 1, 1))
     T[:, :3, 3] = traj.position
     kin = ArmKinematics()
@@ -35,4 +40,6 @@ def test_ruckig_at_the_robot_envelope_stays_inside_the_joint_limits() -> None:
     assert np.all(np.abs(qd) <= kin.spec.max_velocity * 1.001)
     # sampled second differences of a bang-bang a(t) smear the steps: the bound holds within 1 %
     assert np.max(np.abs(qdd)) <= ARM_MAX_ACCELERATION * 1.01
-    assert np.max(np.abs(qdd)) >= 0.9 * ARM_MAX_ACCELERATION  # and it is the limit, not a padded one
+    assert (
+        np.max(np.abs(qdd)) >= 0.9 * ARM_MAX_ACCELERATION
+    )  # and it is the limit, not a padded one

@@ -1,4 +1,5 @@
-"""The LTV pendulum (effective gravity kept) against eq. 19 and physics, and the robot's Cartesian envelope."""
+"""The LTV pendulum (effective gravity kept) against eq. 19 and physics, and the robot's
+Cartesian envelope."""
 
 from __future__ import annotations
 
@@ -32,13 +33,18 @@ def test_closed_form_steps_equal_the_matrix_exponential() -> None:
 
 
 def test_upward_acceleration_stiffens_the_pendulum() -> None:
-    """Accelerating straight up at a, the liquid swings at sqrt((g + a) / l): effective gravity g + a."""
+    """Accelerating straight up at a, the liquid swings at sqrt((g + a) / l): effective gravity g
+    + a."""
     a_up = 2.0
     t = np.linspace(0.0, 2.0, 8001)
     phi, _ = simulate_ltv(P, t, np.full_like(t, a_up), math.pi / 2, (0.01, 0.0))
     up = np.flatnonzero((phi[:-1] < 0.0) & (phi[1:] >= 0.0))  # upward zero crossings
-    tc = t[up] - phi[up] * (t[up + 1] - t[up]) / (phi[up + 1] - phi[up])  # interpolated crossing times
+    tc = t[up] - phi[up] * (t[up + 1] - t[up]) / (
+        phi[up + 1] - phi[up]
+    )  # interpolated crossing times
     period = (tc[-1] - tc[0]) / (tc.size - 1)
     sig = P.zeta * P.omega_n
-    assert period == pytest.approx(2 * math.pi / math.sqrt((P.g + a_up) / P.length - sig**2), rel=1e-4)
+    assert period == pytest.approx(
+        2 * math.pi / math.sqrt((P.g + a_up) / P.length - sig**2), rel=1e-4
+    )
     assert period < P.period * 0.95  # 2 m/s^2 up: ~10 % faster than at rest

@@ -1,10 +1,11 @@
 """The whole-path min-time planner (planner/min_time/path.py) and its bounds.
 
-Facts checked: on one straight segment it solves the segment planner's problem, so both find the same time; on a
-curved, tilting path its plan, rebuilt as the bench's Trajectory and re-simulated by an independent integrator
-(DOP853 through `Excitation.from_trajectory`), meets the slosh, acceleration and axis limits; nothing is faster
-than the kinematic bound, and the plan is within 3 % of its local LP bound; the geometry's chain rule and the
-axis map's derivatives agree with finite differences.
+Facts checked: on one straight segment it solves the segment planner's problem, so both find the
+same time; on a curved, tilting path its plan, rebuilt as the bench's Trajectory and re-simulated by
+an independent integrator (DOP853 through `Excitation.from_trajectory`), meets the slosh,
+acceleration and axis limits; nothing is faster than the kinematic bound, and the plan is within 3 %
+of its local LP bound; the geometry's chain rule and the axis map's derivatives agree with finite
+differences.
 """
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ LIM = Limits(a_max=1.39, j_max=52.3, phi_max=0.08, phi_res=0.08)
 
 
 def tilted_arc() -> PathGeometry:
-    """The 0.3 m-radius arc of the path-timing tests (0.2 m, tilt 20 -> 10 deg) as the ladle's tilt centre."""
+    """The 0.3 m-radius arc of the path-timing tests (0.2 m, tilt 20 -> 10 deg) as the ladle's
+    tilt centre."""
     from bench.planning.scenario_path import tilted_geometry
 
     return tilted_geometry(arc_path(), 5, name="tilted arc")
@@ -68,11 +70,14 @@ def ladle_plan():
 def test_the_plan_meets_every_limit_in_an_independent_simulation(ladle_plan) -> None:
     p, geom, axes, lim, plan = ladle_plan
     traj = geom.trajectory(plan.profile, dt=2.5e-4, duration=plan.duration)
-    r = simulate_nonlinear(p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12)
+    r = simulate_nonlinear(
+        p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12
+    )
     assert np.max(np.abs(r.phi)) <= lim.phi_max
     assert residual_amplitude(p, r.phi[-1], r.phi_dot[-1]) <= lim.phi_res * (1 + 1e-3)
     assert np.max(np.linalg.norm(traj.acceleration, axis=1)) <= lim.a_max * (1 + 1e-5)
-    # the axes by IK of the sampled trajectory, differentiated numerically: an independent chain rule
+    # the axes by IK of the sampled trajectory, differentiated numerically: an independent chain
+    # rule
     q = axes.spline(np.clip(plan.profile.evaluate(traj.t)[0], 0.0, geom.length))
     qd = np.gradient(q, traj.t, axis=0)
     assert np.max(np.abs(qd) / axes.qd_max) <= 1.0 + 1e-3
@@ -92,7 +97,9 @@ def test_trajectory_is_the_chain_rule_of_the_geometry() -> None:
     from planner.profiles.quintic import QuinticRestToRest
 
     geom = tilted_arc()
-    prof = QuinticRestToRest.from_peak_acceleration(geom.length, 0.5)  # any rest-to-rest s(t) will do
+    prof = QuinticRestToRest.from_peak_acceleration(
+        geom.length, 0.5
+    )  # any rest-to-rest s(t) will do
     traj = geom.trajectory(prof, dt=1e-4, duration=prof.duration)
     for x, dx in ((traj.position, traj.velocity), (traj.velocity, traj.acceleration)):
         num = np.gradient(x, traj.t, axis=0)
@@ -122,9 +129,10 @@ def test_axis_map_derivatives_match_finite_differences_of_the_ik() -> None:
 
 
 def test_pinned_corners_plan_the_segments_jointly_no_slower_than_one_after_another() -> None:
-    """Two segments of the paper's polyline (0.014 m up-left, then 0.016 m nearly level): the greedy segment
-    planner's plan, at rest at the corner, is one the joint LP may choose, so the joint plan with its share of
-    time searched is no slower (to the grids' 0.5 %), and it meets the limits in eq. 18."""
+    """Two segments of the paper's polyline (0.014 m up-left, then 0.016 m nearly level): the
+    greedy segment planner's plan, at rest at the corner, is one the joint LP may choose, so the
+    joint plan with its share of time searched is no slower (to the grids' 0.5 %), and it meets
+    the limits in eq. 18."""
     from planner.curves.plane import Polyline
     from planner.min_time.phases import plan_phased
 
@@ -132,18 +140,23 @@ def test_pinned_corners_plan_the_segments_jointly_no_slower_than_one_after_anoth
     greedy = plan_min_time(p, lengths, angles, LIM)
     geom = PathGeometry(Polyline.build(lengths, angles), np.zeros(3), name="two segments")
     shares = np.array([prof.duration for prof in greedy.profiles])
-    joint = plan_phased(p, geom, LIM, geom.curve.features()[0], rest=True, ratios=shares, max_evals=20).plan
+    joint = plan_phased(
+        p, geom, LIM, geom.curve.features()[0], rest=True, ratios=shares, max_evals=20
+    ).plan
     assert joint.duration <= greedy.duration * 1.005
     assert joint.truth.peak_phi <= LIM.phi_max and joint.truth.residual <= LIM.phi_res
     corner_t = joint.phases.ratios[0] * joint.duration
     s, v, a = joint.profile.evaluate(np.array([corner_t]))
-    assert s[0] == pytest.approx(0.014, abs=1e-9) and abs(v[0]) < 1e-9 and abs(a[0]) < 1e-6   # at rest there
+    assert (
+        s[0] == pytest.approx(0.014, abs=1e-9) and abs(v[0]) < 1e-9 and abs(a[0]) < 1e-6
+    )  # at rest there
 
 
 def test_a_tight_arc_is_met_on_its_own_steps_and_saves_the_stop() -> None:
-    """The same two segments joined by a 1.49 mm-radius arc (2.7 mm long): with the arc's ends pinned the plan
-    settles, passes the arc no faster than its centripetal limit sqrt(a_max r) allows, meets every limit in an
-    independent simulation (DOP853 through the bench's Trajectory), and beats stopping at the sharp corner."""
+    """The same two segments joined by a 1.49 mm-radius arc (2.7 mm long): with the arc's ends
+    pinned the plan settles, passes the arc no faster than its centripetal limit sqrt(a_max r)
+    allows, meets every limit in an independent simulation (DOP853 through the bench's
+    Trajectory), and beats stopping at the sharp corner."""
     from planner.curves.plane import ArcPolyline
     from planner.min_time.phases import plan_curve
 
@@ -152,7 +165,9 @@ def test_a_tight_arc_is_met_on_its_own_steps_and_saves_the_stop() -> None:
     plan = plan_curve(p, geom, LIM)
     assert plan.settled and plan.phases.count == 3
     traj = geom.trajectory(plan.profile, dt=2.5e-4, duration=plan.duration)
-    r = simulate_nonlinear(p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12)
+    r = simulate_nonlinear(
+        p, Excitation.from_trajectory(traj), method="dop853", rtol=1e-10, atol=1e-12
+    )
     assert np.max(np.abs(r.phi)) <= LIM.phi_max
     assert residual_amplitude(p, r.phi[-1], r.phi_dot[-1]) <= LIM.phi_res * (1 + 1e-3)
     assert np.max(np.linalg.norm(traj.acceleration, axis=1)) <= LIM.a_max * (1 + 1e-3)

@@ -1,4 +1,5 @@
-"""The paper's plans (eqs. 29-37) and the corrected ones: coefficients, A_max, physical sense, scaling."""
+"""The paper's plans (eqs. 29-37) and the corrected ones: coefficients, A_max, physical sense,
+scaling."""
 
 from __future__ import annotations
 
@@ -40,13 +41,17 @@ def test_eq35_coefficients_and_eq36_amax() -> None:
 def test_paper_piecewise_overshoots_and_reverses() -> None:
     p = paper_piecewise_unit()
     assert p(TAU, 1).min() < -0.08  # the velocity turns negative
-    assert p(TAU).max() == pytest.approx(1.01176, abs=1e-4)  # passes the corner by 1.2 % of the segment
+    assert p(TAU).max() == pytest.approx(
+        1.01176, abs=1e-4
+    )  # passes the corner by 1.2 % of the segment
 
 
 def test_corrected_piecewise_keeps_the_intent_without_the_flaw() -> None:
     p = corrected_piecewise_unit()
     a = p(TAU, 2)
-    assert float(p(0.3, 2)) == pytest.approx(0.0, abs=1e-12) and float(p(1.0, 3)) == pytest.approx(0.0, abs=1e-9)
+    assert float(p(0.3, 2)) == pytest.approx(0.0, abs=1e-12) and float(p(1.0, 3)) == pytest.approx(
+        0.0, abs=1e-9
+    )
     assert p(TAU, 1).min() >= -1e-12 and p(TAU).max() <= 1.0 + 1e-12
     assert np.all(a[(TAU > 0) & (TAU < 0.3)] > 0) and np.all(a[(TAU > 0.3) & (TAU < 1)] < 0)
     assert peak_abs(p, 2) < peak_abs(paper_piecewise_unit(), 2)
@@ -63,19 +68,25 @@ def test_corrected_global_is_monotone_and_stops_at_the_true_corners() -> None:
     g = water_tank_global_unit()
     fr = corner_fractions(LENGTHS)
     for t, f in zip(WATER_TANK_CORNER_TIMES, fr, strict=True):
-        assert float(g(t)) == pytest.approx(f, abs=1e-7) and abs(float(g(t, 1))) < 1e-7  # float Horner, degree 15
+        assert (
+            float(g(t)) == pytest.approx(f, abs=1e-7) and abs(float(g(t, 1))) < 1e-7
+        )  # float Horner, degree 15
     assert g(TAU, 1).min() > -1e-9 and peak_abs(g, 2) < 40.0
 
 
 def test_eq33_and_eq37_are_the_same_scaling() -> None:
     prof = piecewise_profile(0.103, 1.39)
-    assert prof.duration == pytest.approx(math.sqrt(peak_abs(paper_piecewise_unit(), 2) * 0.103 / 1.39))
+    assert prof.duration == pytest.approx(
+        math.sqrt(peak_abs(paper_piecewise_unit(), 2) * 0.103 / 1.39)
+    )
     t = np.linspace(0.0, prof.duration, 20001)
     _, _, a = prof.evaluate(t)
     assert np.max(np.abs(a)) == pytest.approx(1.39, rel=1e-6)
     assert np.allclose(eq37_acceleration(t, 1.39, prof.duration), a, atol=1.39 * 2e-4)
     s, v, _ = prof.evaluate(np.array([0.0, prof.duration]))
-    assert s.tolist() == pytest.approx([0.0, 0.103]) and v.tolist() == pytest.approx([0.0, 0.0], abs=1e-12)
+    assert s.tolist() == pytest.approx([0.0, 0.103]) and v.tolist() == pytest.approx(
+        [0.0, 0.0], abs=1e-12
+    )
 
 
 def test_global_profiles_are_continuous_slices() -> None:

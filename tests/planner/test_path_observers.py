@@ -30,8 +30,8 @@ def test_cup_must_be_convex_counter_clockwise():
 
 @settings(max_examples=60, deadline=None)
 @given(st.floats(-3, 4), st.floats(-3, 4))
-@example(0.0, 0.75)          # on an edge
-@example(0.0, 8.3e-59)       # on an edge, next to a vertex
+@example(0.0, 0.75)  # on an edge
+@example(0.0, 8.3e-59)  # on an edge, next to a vertex
 def test_distance_observer_reaches_r_in_whole_steps_along_the_ray(x, z):
     r, step = 0.7, 0.01
     p = np.array([[x, z]])
@@ -40,11 +40,15 @@ def test_distance_observer_reaches_r_in_whole_steps_along_the_ray(x, z):
     q1, d1 = nearest_edge_point(out, SQUARE)
     assert d1[0] >= r - 1e-12 and clearance(out, SQUARE)[0] > 0
     if d0[0] >= r and clearance(p, SQUARE)[0] > 0:
-        assert np.array_equal(out, p)                       # feasible points are left bit for bit
+        assert np.array_equal(out, p)  # feasible points are left bit for bit
     elif clearance(p, SQUARE)[0] > 0:
-        np.testing.assert_allclose(q1, q0, atol=1e-9)       # pushed along the ray from its nearest edge point
+        np.testing.assert_allclose(
+            q1, q0, atol=1e-9
+        )  # pushed along the ray from its nearest edge point
         k = (d1[0] - d0[0]) / step
-        assert abs(k - round(k)) < 1e-6 and d1[0] - r < step + 1e-12   # whole steps, the fewest that suffice
+        assert (
+            abs(k - round(k)) < 1e-6 and d1[0] - r < step + 1e-12
+        )  # whole steps, the fewest that suffice
 
 
 def test_distance_observer_rounds_outward_to_the_grid():
@@ -67,7 +71,8 @@ def test_tilt_levels_are_the_0p1_degree_grid_below_gamma0():
 
 
 def _paper_search(pred, x, z, g, g0, gmin, step):
-    """The paper's loop of sec. 3.2, literally: step up (<= gamma0) and down (>= gamma_min) together."""
+    """The paper's loop of sec. 3.2, literally: step up (<= gamma0) and down (>= gamma_min)
+    together."""
     if not pred(x, z, g):
         return g
     up = down = g
@@ -89,7 +94,7 @@ def test_angle_observer_takes_the_nearest_clear_tilt_like_the_paper_loop():
     lv = tilt_levels(g0, -28 * DEG, TILT_STEP)
     rng = np.random.default_rng(7)
     pts = np.column_stack([rng.uniform(-0.15, -0.05, 40), rng.uniform(-0.8, -0.45, 40)])
-    pts[0] = [-0.2, 0.8]                                        # a start clear at gamma0
+    pts[0] = [-0.2, 0.8]  # a start clear at gamma0
     assert not pred(pts[0, 0], pts[0, 1], g0)
     lvl, bad = angle_observer(pts[None], pred, lv)
     g = g0
@@ -105,24 +110,28 @@ def test_angle_observer_takes_the_nearest_clear_tilt_like_the_paper_loop():
 
 
 def test_angle_observer_follows_a_face_from_below():
-    """gamma_s falls along x; a path at gamma0 below the face must end at the face's lower edge (on the grid)."""
+    """gamma_s falls along x; a path at gamma0 below the face must end at the face's lower edge
+    (on the grid)."""
     half = 2 * DEG
-    band = PlaneBand(a=-1.0, b=0.0, c=24 * DEG, half_width=half)    # gamma_s = 24 deg - x rad/m
+    band = PlaneBand(a=-1.0, b=0.0, c=24 * DEG, half_width=half)  # gamma_s = 24 deg - x rad/m
     pred = plane_band(band)
     g0 = 20 * DEG
     lv = tilt_levels(g0, -28 * DEG, TILT_STEP)
     x = np.linspace(0.0, 0.2, 400)
     lvl, bad = angle_observer(np.column_stack([x, np.zeros_like(x)])[None], pred, lv)
     tilt = lv[lvl[0]]
-    assert not bad.any() and np.all(np.diff(tilt) <= 0)             # only ever lowered
-    edge = 24 * DEG - x - half                                       # lower band edge
+    assert not bad.any() and np.all(np.diff(tilt) <= 0)  # only ever lowered
+    edge = 24 * DEG - x - half  # lower band edge
     below = edge < g0
-    assert np.all(tilt[below] <= edge[below] + 1e-12) and np.all(edge[below] - tilt[below] < TILT_STEP + 1e-12)
+    assert np.all(tilt[below] <= edge[below] + 1e-12) and np.all(
+        edge[below] - tilt[below] < TILT_STEP + 1e-12
+    )
     assert not crossings(np.column_stack([x, 0 * x]), lvl[0], pred, lv).any()
 
 
 def test_a_jump_over_the_band_is_flagged_as_a_crossing():
-    """From above the face, the nearest clear tilt is across it: points clear, the rotation between them not."""
+    """From above the face, the nearest clear tilt is across it: points clear, the rotation
+    between them not."""
     half = 2 * DEG
     pred = plane_band(PlaneBand(a=1.0, b=0.0, c=10 * DEG, half_width=half))  # gamma_s rises with x
     lv = tilt_levels(20 * DEG, -28 * DEG, TILT_STEP)

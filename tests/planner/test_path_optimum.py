@@ -17,7 +17,9 @@ from planner.path.singular import never, plane_band
 def test_around_disk_symmetric_closed_form():
     a, b, c, r = np.array([-2.0, 0.0]), np.array([2.0, 0.0]), np.zeros(2), 1.0
     p = around_disk(a, b, c, r)
-    want = 2 * math.sqrt(3) + r * (math.pi - 2 * math.acos(0.5))   # two tangents and the arc between them
+    want = 2 * math.sqrt(3) + r * (
+        math.pi - 2 * math.acos(0.5)
+    )  # two tangents and the arc between them
     assert p.wraps and abs(p.length - want) < 1e-12
     seg = np.hypot(*np.diff(p.xz, axis=0).T)
     assert abs(seg.sum() - want) < 1e-6 and np.all(np.hypot(*(p.xz - c).T) >= r - 1e-12)
@@ -41,10 +43,12 @@ def test_around_disk_beats_every_two_leg_detour():
     p = around_disk(a, b, c, r)
     g = np.linspace(-3, 3, 301)
     v = np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2)
-    ok = (_seg_dist(np.broadcast_to(a, v.shape), v, c) >= r) & (_seg_dist(v, np.broadcast_to(b, v.shape), c) >= r)
+    ok = (_seg_dist(np.broadcast_to(a, v.shape), v, c) >= r) & (
+        _seg_dist(v, np.broadcast_to(b, v.shape), c) >= r
+    )
     via = np.hypot(*(v - a).T) + np.hypot(*(b - v).T)
     assert ok.sum() > 100 and p.length <= via[ok].min() + 1e-12
-    assert via[ok].min() < p.length * 1.02                     # and the grid gets close to it
+    assert via[ok].min() < p.length * 1.02  # and the grid gets close to it
 
 
 def test_around_disk_rejects_an_end_inside():
@@ -60,8 +64,13 @@ def test_paper_case_optimum_is_certified_and_active():
 
 
 def test_lattice_is_exact_along_a_lattice_direction():
-    case = PathCase("free", (-0.140, -0.700), (-0.110, -0.640), 20 * DEG,
-                    cup=Cup(np.array([[1.0, 1.0], [1.1, 1.0], [1.1, 1.1]])))     # far away: no constraint
+    case = PathCase(
+        "free",
+        (-0.140, -0.700),
+        (-0.110, -0.640),
+        20 * DEG,
+        cup=Cup(np.array([[1.0, 1.0], [1.1, 1.0], [1.1, 1.1]])),
+    )  # far away: no constraint
     lp = lattice_optimum(case, never, 1.0, h=MM, margin=5 * MM)
     assert abs(lp.length - math.hypot(0.030, 0.060)) < 1e-12 and lp.tilt_steps == 0
 
@@ -74,14 +83,19 @@ def test_lattice_brackets_the_analytic_disk_optimum():
 
 
 def test_lattice_delta0_finds_the_least_tilt_change():
-    """gamma_s falls 8 deg along x between start and goal; from below the face the least total tilt change is
-    gamma0 - (gamma_s(goal) - half), rounded up to the 0.1 deg grid; delta = 0 must find exactly that."""
+    """gamma_s falls 8 deg along x between start and goal; from below the face the least total
+    tilt change is gamma0 - (gamma_s(goal) - half), rounded up to the 0.1 deg grid; delta = 0
+    must find exactly that."""
     half, g0 = 2 * DEG, 20 * DEG
     start, goal = (-0.140, -0.600), (-0.060, -0.600)
     a = -8 * DEG / 0.080
-    c = (g0 + half + 1.05 * DEG) - a * start[0]          # clear at the start; band edge off the 0.1 deg grid
+    c = (g0 + half + 1.05 * DEG) - a * start[
+        0
+    ]  # clear at the start; band edge off the 0.1 deg grid
     band = PlaneBand(a, 0.0, c, half)
-    case = PathCase("face", start, goal, g0, cup=Cup(np.array([[1.0, 1.0], [1.1, 1.0], [1.1, 1.1]])), band=band)
+    case = PathCase(
+        "face", start, goal, g0, cup=Cup(np.array([[1.0, 1.0], [1.1, 1.0], [1.1, 1.1]])), band=band
+    )
     lp = lattice_optimum(case, plane_band(band), 0.0, h=5 * MM, margin=5 * MM, span=12 * DEG)
     need = math.ceil(round((g0 - (a * goal[0] + c - half)) / TILT_STEP, 6))
     assert lp.tilt_steps == pytest.approx(need) and lp.cost == pytest.approx(need, abs=1e-6)

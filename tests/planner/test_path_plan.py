@@ -1,4 +1,5 @@
-"""End to end: every output point clear of the cup and of the singular set, ends exact, seed-reproducible."""
+"""End to end: every output point clear of the cup and of the singular set, ends exact,
+seed-reproducible."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from planner.path.plan import plan
 from planner.path.singular import case_predicate
 from robots.upu.singularity import UpuSingularSet
 
-UPU = UpuSingularSet()   # the paper's case has no synthetic band: the model's singular set
+UPU = UpuSingularSet()  # the paper's case has no synthetic band: the model's singular set
 
 QUICK = PlannerParams(max_iter=120)
 
@@ -30,7 +31,7 @@ def test_every_output_point_is_clear(result):
     assert np.all(clearance(p.xz, case.cup) >= case.r) and np.all(p.clearance >= 0)
     assert np.all(p.tilt <= case.gamma0) and np.all(p.tilt >= case.gamma_min)
     steps = (case.gamma0 - p.tilt) / TILT_STEP
-    np.testing.assert_allclose(steps, np.round(steps), atol=1e-6)           # tilts on the 0.1 deg grid
+    np.testing.assert_allclose(steps, np.round(steps), atol=1e-6)  # tilts on the 0.1 deg grid
 
 
 def test_ends_are_exact_and_the_record_is_consistent(result):
@@ -39,25 +40,31 @@ def test_ends_are_exact_and_the_record_is_consistent(result):
     assert np.array_equal(p.xz[0], case.start_xz) and np.array_equal(p.xz[-1], case.goal_xz)
     assert p.tilt[0] == case.gamma0
     seg = np.hypot(*np.diff(p.xz, axis=0).T)
-    assert np.all(seg <= 1.01e-3)                      # samples at <= 1 mm, stretched by the push out to r
+    assert np.all(seg <= 1.01e-3)  # samples at <= 1 mm, stretched by the push out to r
     assert p.s[-1] == pytest.approx(seg.sum()) and np.all(np.diff(p.s) >= 0)
     assert p.cost == pytest.approx(QUICK.delta * p.length / 1e-3 + (1 - QUICK.delta) * p.tilt_steps)
-    assert p.length >= shortest_around_cup(case).length - 1e-9              # nothing beats the certified optimum
+    assert (
+        p.length >= shortest_around_cup(case).length - 1e-9
+    )  # nothing beats the certified optimum
 
 
 def test_crossing_case_exercises_the_angle_observer(result):
-    """The observer tilts exactly where holding gamma0 would be singular: not before the first such point, and
-    away from gamma0 wherever gamma0 is singular. The crossing case needs it (its band meets the path at
-    gamma0), the paper's case does not (the model's set is never met, so no tilt at all)."""
+    """The observer tilts exactly where holding gamma0 would be singular: not before the first
+    such point, and away from gamma0 wherever gamma0 is singular. The crossing case needs it (its
+    band meets the path at gamma0), the paper's case does not (the model's set is never met, so
+    no tilt at all)."""
     case, res = result
     p = res.path
-    need = np.asarray(case_predicate(case, UPU)(p.xz[:, 0], p.xz[:, 1], np.full(len(p.tilt), case.gamma0)), dtype=bool)
+    need = np.asarray(
+        case_predicate(case, UPU)(p.xz[:, 0], p.xz[:, 1], np.full(len(p.tilt), case.gamma0)),
+        dtype=bool,
+    )
     tilted = p.tilt != case.gamma0
     first = int(np.argmax(need)) if need.any() else len(need)
-    assert not tilted[:first].any()                                         # no tilt before it is needed
-    assert np.all(tilted[need])                                             # tilted wherever gamma0 is singular
+    assert not tilted[:first].any()  # no tilt before it is needed
+    assert np.all(tilted[need])  # tilted wherever gamma0 is singular
     assert (p.tilt_steps > 0) == bool(need.any())
-    assert bool(need.any()) == (case.band is not None)                      # only the crossing case needs it
+    assert bool(need.any()) == (case.band is not None)  # only the crossing case needs it
     assert not p.crossing.any()
 
 
@@ -83,7 +90,9 @@ def test_plan_path_stage_writes_path_json_and_plots(tmp_path, capsys):
     xz = np.array(doc["path"]["xz"])
     assert np.allclose(xz[0], PAPER_CASE.start_xz) and np.allclose(xz[-1], PAPER_CASE.goal_xz)
     assert min(doc["path"]["clearance"]) >= 0 and doc["optimum_certified"]
-    assert all((tmp_path / f).stat().st_size > 0 for f in ("path_xz.png", "tilt_z.png", "tilt_x.png"))
+    assert all(
+        (tmp_path / f).stat().st_size > 0 for f in ("path_xz.png", "tilt_z.png", "tilt_x.png")
+    )
     assert "GA-IPSO [" not in capsys.readouterr().err, "no progress bar off a terminal"
 
 

@@ -1,5 +1,5 @@
-"""The path planner's search box is the paper's sec. 2 workspace, stated twice on purpose (the planner imports
-no robot): it must be the 4-UPU model's ranges, exactly."""
+"""The path planner's search box is the paper's sec. 2 workspace, stated twice on purpose (the
+planner imports no robot): it must be the 4-UPU model's ranges, exactly."""
 
 from __future__ import annotations
 

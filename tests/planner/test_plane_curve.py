@@ -1,4 +1,5 @@
-"""The paper's polyline with its corners restored as tangent arcs: same ends, C1, the arcs' total length."""
+"""The paper's polyline with its corners restored as tangent arcs: same ends, C1, the arcs' total
+length."""
 
 from __future__ import annotations
 
@@ -14,12 +15,16 @@ LENGTHS, ANGLES = [0.103, 0.014, 0.016, 0.044], [1.221, 1.954, 0.139, 0.872]
 
 def test_arcs_keep_the_polyline_s_ends_and_total_the_given_length() -> None:
     c = ArcPolyline.build(LENGTHS, ANGLES, 0.005)
-    end = sum(ln * np.array([math.cos(a), math.sin(a)]) for ln, a in zip(LENGTHS, ANGLES, strict=True))
+    end = sum(
+        ln * np.array([math.cos(a), math.sin(a)]) for ln, a in zip(LENGTHS, ANGLES, strict=True)
+    )
     s = np.linspace(0.0, c.length, 40001)
     x, d1, d2 = c.geometry(s)
     assert x[-1] == pytest.approx(end, abs=1e-12)
     turn = sum(abs(b - a) for a, b in zip(ANGLES, ANGLES[1:], strict=False))
-    assert c.radius == pytest.approx(0.005 / turn, rel=1e-12)            # ~1.52 mm: 5 mm of arc over the turns
+    assert c.radius == pytest.approx(
+        0.005 / turn, rel=1e-12
+    )  # ~1.52 mm: 5 mm of arc over the turns
     arc_len = sum(pc[2] for pc in c.pieces if pc[0] == "arc")
     assert arc_len == pytest.approx(0.005, rel=1e-12)
     # unit speed, continuous position and tangent (chord lengths sum to the arclength)

@@ -1,4 +1,5 @@
-"""The pendulum slosh model: exact integration, linear vs nonlinear, free decay, the paper's parameters."""
+"""The pendulum slosh model: exact integration, linear vs nonlinear, free decay, the paper's
+parameters."""
 
 from __future__ import annotations
 
@@ -12,7 +13,13 @@ from planner.slosh.excitation import Excitation
 from planner.slosh.linear import simulate_linear, state_space
 from planner.slosh.metrics import residual_amplitude
 from planner.slosh.nonlinear import simulate_nonlinear
-from planner.slosh.params import SloshParams, container_params, cylinder_omega, eq21_zeta, paper_params
+from planner.slosh.params import (
+    SloshParams,
+    container_params,
+    cylinder_omega,
+    eq21_zeta,
+    paper_params,
+)
 
 
 def _excitation(amp: float = 0.3, n: int = 2001, dt: float = 1e-3) -> Excitation:
@@ -34,8 +41,16 @@ def test_exact_foh_equals_dop853(variant: str) -> None:
         ui = np.array([np.interp(t, exc.t, u[:, k]) for k in range(3)])
         return a @ x + b @ ui
 
-    ref = solve_ivp(rhs, (0.0, exc.t[-1]), [0.01, -0.02], method="DOP853", t_eval=exc.t, rtol=1e-12,
-                    atol=1e-14, max_step=exc.dt)
+    ref = solve_ivp(
+        rhs,
+        (0.0, exc.t[-1]),
+        [0.01, -0.02],
+        method="DOP853",
+        t_eval=exc.t,
+        rtol=1e-12,
+        atol=1e-14,
+        max_step=exc.dt,
+    )
     got = simulate_linear(p, exc, (0.01, -0.02), variant=variant, hold="foh")
     assert np.max(np.abs(got.phi - ref.y[0])) < 1e-10
     assert np.max(np.abs(got.phi_dot - ref.y[1])) < 1e-9
@@ -43,23 +58,29 @@ def test_exact_foh_equals_dop853(variant: str) -> None:
 
 @pytest.mark.parametrize("variant", ["consistent", "paper"])
 def test_nonlinear_rk4_agrees_with_dop853(variant: str) -> None:
-    """The default fixed-step RK4 and adaptive DOP853 (rtol 1e-12) integrate the same eq. 18 with the same linear
-    inputs: from a displaced start, through translation and tilt, they agree to 1e-9 rad."""
+    """The default fixed-step RK4 and adaptive DOP853 (rtol 1e-12) integrate the same eq. 18 with
+    the same linear inputs: from a displaced start, through translation and tilt, they agree to
+    1e-9 rad."""
     p = paper_params()
     exc = _excitation()
-    ref = simulate_nonlinear(p, exc, (0.05, -0.1), variant=variant, method="dop853", rtol=1e-12, atol=1e-14)
+    ref = simulate_nonlinear(
+        p, exc, (0.05, -0.1), variant=variant, method="dop853", rtol=1e-12, atol=1e-14
+    )
     got = simulate_nonlinear(p, exc, (0.05, -0.1), variant=variant)
     assert np.max(np.abs(got.phi - ref.phi)) < 1e-9
     assert np.max(np.abs(got.phi_dot - ref.phi_dot)) < 1e-8
 
 
 def test_nonlinear_rk4_converges_at_fourth_order() -> None:
-    """Halving the substep (w h 0.08 -> 0.04 -> 0.02) divides the error against DOP853 by ~16 each time."""
+    """Halving the substep (w h 0.08 -> 0.04 -> 0.02) divides the error against DOP853 by ~16
+    each time."""
     p = paper_params()
     exc = _excitation(n=1001, dt=4e-3)
     ref = simulate_nonlinear(p, exc, (0.05, 0.0), method="dop853", rtol=1e-13, atol=1e-15)
-    errs = [np.max(np.abs(simulate_nonlinear(p, exc, (0.05, 0.0), rk4_wh=wh).phi - ref.phi))
-            for wh in (0.08, 0.04, 0.02)]
+    errs = [
+        np.max(np.abs(simulate_nonlinear(p, exc, (0.05, 0.0), rk4_wh=wh).phi - ref.phi))
+        for wh in (0.08, 0.04, 0.02)
+    ]
     ratios = [errs[0] / errs[1], errs[1] / errs[2]]
     assert all(12.0 < r < 20.0 for r in ratios), (errs, ratios)
 
@@ -73,7 +94,8 @@ def test_nonlinear_method_and_substep_are_checked() -> None:
 
 
 def test_zoh_is_exact_for_steps() -> None:
-    """A constant acceleration a gives phi -> -a/g (the pendulum hangs back); zoh and foh agree for it."""
+    """A constant acceleration a gives phi -> -a/g (the pendulum hangs back); zoh and foh agree
+    for it."""
     p = SloshParams(omega_n=10.0, zeta=0.3)
     t = np.arange(4001) * 1e-3
     exc = Excitation.translation(t, np.full_like(t, 2.0))
@@ -94,7 +116,8 @@ def test_linear_and_nonlinear_agree_for_small_input() -> None:
 
 
 def test_nonlinear_difference_grows_like_amplitude_squared() -> None:
-    """The neglected terms are O(phi^3) and a_z phi: the relative error scales with the input, not as noise."""
+    """The neglected terms are O(phi^3) and a_z phi: the relative error scales with the input,
+    not as noise."""
     p = paper_params()
     errs = []
     for amp in (0.05, 0.1):
@@ -119,19 +142,22 @@ def test_free_decay_frequency_and_damping() -> None:
 
 
 def test_paper_parameters() -> None:
-    """The pendulum every paper entry uses swings and decays as the printed numbers say: period of l_f = 0.04 m
-    at g = 9.81 and eq. 21's zeta = 6.06e-4, both measured on a simulated free decay, not read off the fields."""
+    """The pendulum every paper entry uses swings and decays as the printed numbers say: period
+    of l_f = 0.04 m at g = 9.81 and eq. 21's zeta = 6.06e-4, both measured on a simulated free
+    decay, not read off the fields."""
     assert eq21_zeta(0.37, 1.0067e-6, 0.486) == pytest.approx(6.06e-4, rel=1e-3)
     p = paper_params()
     dt = 1e-3
-    t = np.arange(40001) * dt                                   # 40 s: ~100 periods, amplitude falls ~4 %
+    t = np.arange(40001) * dt  # 40 s: ~100 periods, amplitude falls ~4 %
     r = simulate_linear(p, Excitation.translation(t, np.zeros_like(t)), (0.05, 0.0))
     up = np.flatnonzero((r.phi[:-1] < 0) & (r.phi[1:] >= 0))
     tz = t[up] - r.phi[up] * dt / (r.phi[up + 1] - r.phi[up])
     w_printed = math.sqrt(9.81 / 0.04)
-    assert 2 * math.pi / np.mean(np.diff(tz)) == pytest.approx(w_printed * math.sqrt(1 - 6.06e-4**2), rel=1e-5)
+    assert 2 * math.pi / np.mean(np.diff(tz)) == pytest.approx(
+        w_printed * math.sqrt(1 - 6.06e-4**2), rel=1e-5
+    )
     peaks = np.array([np.max(np.abs(r.phi[a:b])) for a, b in zip(up[:-1], up[1:], strict=True)])
-    rate = -np.polyfit(tz[:-1], np.log(peaks), 1)[0]           # envelope decay rate zeta w_n, 1/s
+    rate = -np.polyfit(tz[:-1], np.log(peaks), 1)[0]  # envelope decay rate zeta w_n, 1/s
     assert rate == pytest.approx(6.06e-4 * w_printed, rel=2e-3)
     # The water tank's first mode is within 0.3 % of the paper's l_f = 0.04 m pendulum
     assert cylinder_omega(0.073, 0.1) == pytest.approx(w_printed, rel=3e-3)
@@ -147,16 +173,21 @@ def test_tilt_lever_sign_differs_between_readings() -> None:
     assert abs(lever) == pytest.approx(1.997, abs=1e-3)
 
 
-@pytest.mark.parametrize(("kw", "name"), [({"omega_n": -1.0, "zeta": 0.1}, "omega_n"),
-                                          ({"omega_n": 1.0, "zeta": 1.5}, "zeta")])
+@pytest.mark.parametrize(
+    ("kw", "name"),
+    [({"omega_n": -1.0, "zeta": 0.1}, "omega_n"), ({"omega_n": 1.0, "zeta": 1.5}, "zeta")],
+)
 def test_bad_parameters_name_themselves(kw: dict, name: str) -> None:
     with pytest.raises(ValueError, match=name):
         SloshParams(**kw)
 
 
-@pytest.mark.parametrize("lam", [np.exp(-3.6e-5 + 0.0156j), np.exp(-0.15 + 0.3j), 0.5 + 0.1j, np.exp(-1e-9 + 0.01j)])
+@pytest.mark.parametrize(
+    "lam", [np.exp(-3.6e-5 + 0.0156j), np.exp(-0.15 + 0.3j), 0.5 + 0.1j, np.exp(-1e-9 + 0.01j)]
+)
 def test_the_vectorised_first_order_recursion_is_the_plain_loop(lam: complex) -> None:
-    """z_{k+1} = lam z_k + f_k, blocked and vectorised, against the loop it replaces (to 1e-12 relative)."""
+    """z_{k+1} = lam z_k + f_k, blocked and vectorised, against the loop it replaces (to 1e-12
+    relative)."""
     from planner.slosh.linear import first_order_recursion
 
     rng = np.random.default_rng(1)

@@ -17,9 +17,17 @@ ANGLES = (1.221, 1.954, 0.139, 0.872)
 
 
 def _rounded_polyline(radius: float, step: float = 2e-4) -> np.ndarray:
-    """The water-tank polyline with every corner replaced by a tangent arc of `radius`, sampled every `step`."""
-    corners = np.vstack([[0.0, 0.0], np.cumsum([[L * math.cos(a), L * math.sin(a)]
-                                               for L, a in zip(LENGTHS, ANGLES, strict=True)], axis=0)])
+    """The water-tank polyline with every corner replaced by a tangent arc of `radius`, sampled
+    every `step`."""
+    corners = np.vstack(
+        [
+            [0.0, 0.0],
+            np.cumsum(
+                [[L * math.cos(a), L * math.sin(a)] for L, a in zip(LENGTHS, ANGLES, strict=True)],
+                axis=0,
+            ),
+        ]
+    )
     pts = [corners[0]]
     for k in range(1, len(corners) - 1):
         d_in = (corners[k] - corners[k - 1]) / np.linalg.norm(corners[k] - corners[k - 1])
@@ -44,14 +52,22 @@ def test_rounded_polyline_splits_back_into_its_four_segments() -> None:
     pts = _rounded_polyline(radius=0.0015)  # three arcs, together about 0.005 m like the paper's
     segs = split_at_corners(pts)
     assert len(segs) == 4
-    assert [s.angle for s in segs] == pytest.approx(ANGLES, abs=1e-3)  # fitted lines, clear of the arcs
-    assert [s.length for s in segs] == pytest.approx(LENGTHS, abs=1e-4)  # corners where the lines meet
-    assert sum(s.length for s in segs) > np.sum(np.hypot(*np.diff(pts, axis=0).T))  # arcs cut corners
+    assert [s.angle for s in segs] == pytest.approx(
+        ANGLES, abs=1e-3
+    )  # fitted lines, clear of the arcs
+    assert [s.length for s in segs] == pytest.approx(
+        LENGTHS, abs=1e-4
+    )  # corners where the lines meet
+    assert sum(s.length for s in segs) > np.sum(
+        np.hypot(*np.diff(pts, axis=0).T)
+    )  # arcs cut corners
 
 
 def test_gentle_bends_below_the_threshold_stay_one_segment() -> None:
     x = np.linspace(0.0, 0.2, 400)
-    pts = np.column_stack([x, 0.02 * np.sin(x * 5.0) + 1e-5 * np.sin(x * 900)])  # a 5.7 deg wobble and noise
+    pts = np.column_stack(
+        [x, 0.02 * np.sin(x * 5.0) + 1e-5 * np.sin(x * 900)]
+    )  # a 5.7 deg wobble and noise
     assert len(split_at_corners(pts, angle_threshold=math.radians(10))) == 1
     assert len(split_at_corners(pts, tol=1e-5, angle_threshold=math.radians(2))) > 1
 
@@ -63,7 +79,9 @@ def test_tilt_follows_the_path_and_rests_with_it() -> None:
     tilt = TiltProfile.fit(s_knots, 0.35 * (s_knots / sum(LENGTHS)) ** 2, degree=3)
     out = with_tilt(traj, tilt, profs)
     s, v, a = path_parameter(traj.t, profs, 0.2)
-    assert out.tilt[-1] == pytest.approx(0.35, abs=1e-9) and out.tilt[0] == pytest.approx(0.0, abs=1e-9)
+    assert out.tilt[-1] == pytest.approx(0.35, abs=1e-9) and out.tilt[0] == pytest.approx(
+        0.0, abs=1e-9
+    )
     assert np.allclose(np.gradient(out.tilt, traj.t), out.tilt_rate, atol=2e-3)
     assert np.all(out.tilt_rate[traj.t < 0.2] == 0.0) and abs(out.tilt_rate[-1]) < 1e-9
     with pytest.raises(ValueError, match="degree"):

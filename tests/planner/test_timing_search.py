@@ -1,4 +1,5 @@
-"""The paper's search method: the largest segment acceleration that keeps the slosh below phi_max."""
+"""The paper's search method: the largest segment acceleration that keeps the slosh below
+phi_max."""
 
 from __future__ import annotations
 
@@ -27,11 +28,14 @@ def test_path_search_carries_the_state_and_respects_limits() -> None:
     run = path_response(P, r.profiles, ANGLES, tail=1.0)
     assert run.peak_motion <= 0.08 + 1e-9 and run.residual <= 0.05 + 1e-9
     fresh = search_segment(P, piecewise_profile, LENGTHS[1], ANGLES[1], 0.08, 0.08)
-    assert fresh.a_max != pytest.approx(r.a_max[1], rel=1e-2)  # the carried slosh changes the answer
+    assert fresh.a_max != pytest.approx(
+        r.a_max[1], rel=1e-2
+    )  # the carried slosh changes the answer
 
 
 def test_horizontal_segments_must_be_slower() -> None:
-    """The slosh sees a cos(theta_a): the same segment horizontal allows less acceleration than at 70 deg."""
+    """The slosh sees a cos(theta_a): the same segment horizontal allows less acceleration than
+    at 70 deg."""
     steep = search_segment(P, piecewise_profile, 0.05, 1.221, 0.08, 0.08)
     flat = search_segment(P, piecewise_profile, 0.05, 0.0, 0.08, 0.08)
     assert flat.a_max < 0.6 * steep.a_max

@@ -1,7 +1,8 @@
-"""The layout's promises, read from the code itself (benchmarks/imports.py): no import cycle, function-level
-imports included; no private name imported across modules; python-can, canopen and cantools only under
-drivers/can/; pybullet only under robots/physics/pybullet/; and a robot is its two folders plus a registry line
-each in scenarios/robots.py and bench/rigs/base.py (the linear stage shows it)."""
+"""The layout's promises, read from the code itself (benchmarks/imports.py): no import cycle,
+function-level imports included; no private name imported across modules; python-can, canopen and
+cantools only under drivers/can/; pybullet only under robots/physics/pybullet/; and a robot is
+its two folders plus a registry line each in scenarios/robots.py and bench/rigs/base.py (the
+linear stage shows it)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,9 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-_spec = importlib.util.spec_from_file_location("project_imports", ROOT / "benchmarks" / "imports.py")
+_spec = importlib.util.spec_from_file_location(
+    "project_imports", ROOT / "benchmarks" / "imports.py"
+)
 imports = importlib.util.module_from_spec(_spec)
 sys.modules["project_imports"] = imports
 _spec.loader.exec_module(imports)
@@ -44,11 +47,18 @@ def test_can_libraries_only_under_drivers_can_and_pybullet_only_under_its_engine
 
 def test_the_planner_imports_no_robot() -> None:
     edges = imports.graph(MODULES)
-    assert {(m, t) for m, ts in edges.items() if m.startswith("planner") for t in ts if t.startswith("robots")} == set()
+    assert {
+        (m, t)
+        for m, ts in edges.items()
+        if m.startswith("planner")
+        for t in ts
+        if t.startswith("robots")
+    } == set()
 
 
 def test_a_robot_is_its_folders_plus_one_registry_line_each() -> None:
-    """Outside robots/stage/, bench/rigs/stage/ and its scenario, the stage is named by two registry lines."""
+    """Outside robots/stage/, bench/rigs/stage/ and its scenario, the stage is named by two
+    registry lines."""
     own = ("robots/stage/", "bench/rigs/stage/")
     found = []
     for path in MODULES.values():
@@ -58,4 +68,6 @@ def test_a_robot_is_its_folders_plus_one_registry_line_each() -> None:
         for k, line in enumerate(path.read_text().splitlines(), start=1):
             if re.search(r"robots\.stage|rigs\.stage|\"stage\"\s*:", line):
                 found.append(f"{rel}:{k}")
-    assert [f.rsplit(":", 1)[0] for f in found] == ["bench/rigs/base.py", "scenarios/robots.py"], found
+    assert [f.rsplit(":", 1)[0] for f in found] == ["bench/rigs/base.py", "scenarios/robots.py"], (
+        found
+    )

@@ -1,4 +1,5 @@
-"""UR5e FK / analytic IK: round trips, branch count, seeding, named errors, joint paths, singularity criteria."""
+"""UR5e FK / analytic IK: round trips, branch count, seeding, named errors, joint paths,
+singularity criteria."""
 
 from __future__ import annotations
 
@@ -13,13 +14,18 @@ from robots.errors import JointLimitError, KinematicsError, SingularPoseError, U
 from robots.tank.container import DEFAULT_CONTAINER
 
 KIN = ArmKinematics()
-GENERIC_Q = np.array([[0.3, -1.2, 1.4, -1.0, 1.2, 0.5],
-                      [-2.0, -2.2, -0.8, 0.4, -1.9, 2.9],
-                      [1.1, -0.6, 0.9, 2.2, 0.7, -1.3]])
+GENERIC_Q = np.array(
+    [
+        [0.3, -1.2, 1.4, -1.0, 1.2, 0.5],
+        [-2.0, -2.2, -0.8, 0.4, -1.9, 2.9],
+        [1.1, -0.6, 0.9, 2.2, 0.7, -1.3],
+    ]
+)
 
 
 def regular_configurations(n: int, seed: int = 0) -> np.ndarray:
-    """Random q within the limits, at least 0.1 (|sin q3|, |sin q5|) and 0.05 m (shoulder) from singularities."""
+    """Random q within the limits, at least 0.1 (|sin q3|, |sin q5|) and 0.05 m (shoulder) from
+    singularities."""
     rng = np.random.default_rng(seed)
     q = rng.uniform(KIN.lower, KIN.upper, size=(4 * n, 6))
     rho = KIN.shoulder_margin(KIN.fk(q))
@@ -54,7 +60,9 @@ def test_generic_pose_has_eight_distinct_solutions():
 def test_ik_seeded_with_the_original_returns_it_exactly():
     q = regular_configurations(300, seed=1)
     for qi, Ti in zip(q, KIN.fk(q), strict=True):
-        np.testing.assert_allclose(KIN.ik(Ti, qi), qi, atol=1e-9)  # whole turns included: q may be beyond pi
+        np.testing.assert_allclose(
+            KIN.ik(Ti, qi), qi, atol=1e-9
+        )  # whole turns included: q may be beyond pi
 
 
 def test_ik_picks_the_solution_nearest_the_seed():
@@ -66,9 +74,12 @@ def test_ik_picks_the_solution_nearest_the_seed():
 
 
 def test_fk_is_ur_home_pose():
-    # all joints at zero: arm stretched along -x of the base, flange axis along -y (UR's DH zero pose)
+    # all joints at zero: arm stretched along -x of the base, flange axis along -y (UR's DH zero
+    # pose)
     T = KIN.fk(np.zeros(6))
-    np.testing.assert_allclose(T[:3, 3], [-0.425 - 0.3922, -0.1333 - 0.0996, 0.1625 - 0.0997], atol=1e-12)
+    np.testing.assert_allclose(
+        T[:3, 3], [-0.425 - 0.3922, -0.1333 - 0.0996, 0.1625 - 0.0997], atol=1e-12
+    )
     np.testing.assert_allclose(T[:3, 2], [0.0, -1.0, 0.0], atol=1e-12)
 
 
@@ -105,7 +116,8 @@ def test_wrist_singular_pose_raises_singular():
 
 
 def test_shoulder_singular_pose_raises_singular_and_is_singular():
-    # move the wrist centre p05 onto the cylinder of radius d4 around joint 1, keeping the orientation
+    # move the wrist centre p05 onto the cylinder of radius d4 around joint 1, keeping the
+    # orientation
     T = KIN.fk(GENERIC_Q[0])
     p05 = T[:3, 3] - KIN.d6 * T[:3, 2]
     u = p05[:2] / np.linalg.norm(p05[:2])
@@ -147,7 +159,9 @@ def test_joint_path_unwraps_across_pi():
     q0 = np.array([3.1, -1.2, 1.4, -1.0, 1.2, 3.1])
     T0 = KIN.fk(q0)
     Ts = np.repeat(T0[None], 200, axis=0)
-    for k, a in enumerate(np.linspace(0.0, 0.2, 200)):  # turn the flange about its own z: q6 crosses pi
+    for k, a in enumerate(
+        np.linspace(0.0, 0.2, 200)
+    ):  # turn the flange about its own z: q6 crosses pi
         c, s = np.cos(a), np.sin(a)
         Ts[k, :3, :3] = T0[:3, :3] @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
     q = KIN.joint_path(Ts, q0)
@@ -173,9 +187,12 @@ def test_container_and_sensor_frames_follow_the_flange():
     c = DEFAULT_CONTAINER
     q = GENERIC_Q
     F, C, S = KIN.fk(q), KIN.container_pose(q, c), KIN.sensor_poses(q, c)
-    np.testing.assert_allclose(C[:, :3, 3], F[:, :3, 3] + c.wall_thickness * F[:, :3, 2], atol=1e-12)
+    np.testing.assert_allclose(
+        C[:, :3, 3], F[:, :3, 3] + c.wall_thickness * F[:, :3, 2], atol=1e-12
+    )
     np.testing.assert_allclose(C[:, :3, :3], F[:, :3, :3], atol=1e-12)
     for k, sign in ((0, -1.0), (1, 1.0)):
-        np.testing.assert_allclose(S[:, k, :3, 3], C[:, :3, 3] + sign * c.sensor_spacing / 2 * C[:, :3, 0],
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            S[:, k, :3, 3], C[:, :3, 3] + sign * c.sensor_spacing / 2 * C[:, :3, 0], atol=1e-12
+        )
     np.testing.assert_allclose(KIN.flange_pose_for_container(C, c), F, atol=1e-12)

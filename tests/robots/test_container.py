@@ -16,7 +16,12 @@ C = DEFAULT_CONTAINER
 
 def test_defaults():
     assert (C.inner_radius, C.inner_height, C.wall_thickness, C.fill_depth, C.sensor_spacing) == (
-        0.073, 0.20, 0.003, 0.100, 0.12)
+        0.073,
+        0.20,
+        0.003,
+        0.100,
+        0.12,
+    )
     assert C.wall_density == 1190.0
 
 
@@ -34,16 +39,21 @@ def test_first_mode_matches_the_brief_formula_and_the_paper_pendulum():
 
 
 def test_first_mode_limits_deep_and_shallow():
-    deep = dataclasses.replace(C, fill_depth=0.19, inner_height=0.20, inner_radius=0.03, sensor_spacing=0.05)
+    deep = dataclasses.replace(
+        C, fill_depth=0.19, inner_height=0.20, inner_radius=0.03, sensor_spacing=0.05
+    )
     assert deep.first_mode_omega() == pytest.approx(math.sqrt(9.80665 * XI_11 / 0.03), rel=1e-6)
     shallow = dataclasses.replace(C, fill_depth=0.001)  # long waves: w = k sqrt(g h)
-    assert shallow.first_mode_omega() == pytest.approx(XI_11 / C.inner_radius * math.sqrt(9.80665 * 0.001),
-                                                       rel=1e-3)
+    assert shallow.first_mode_omega() == pytest.approx(
+        XI_11 / C.inner_radius * math.sqrt(9.80665 * 0.001), rel=1e-3
+    )
 
 
 def test_equivalent_pendulum_length_is_g_over_w_squared_for_any_g():
     for g in (9.81, 9.80665, 1.62):
-        assert C.equivalent_pendulum_length() == pytest.approx(g / C.first_mode_omega(g) ** 2, rel=1e-12)
+        assert C.equivalent_pendulum_length() == pytest.approx(
+            g / C.first_mode_omega(g) ** 2, rel=1e-12
+        )
     assert C.equivalent_pendulum_length() == pytest.approx(0.0402, abs=5e-5)
 
 
@@ -60,22 +70,41 @@ def test_mass_properties_agree_with_moments_taken_about_the_origin():
     mass, com, inertia = C.mass_properties()
     assert mass == pytest.approx(C.total_mass, rel=1e-12)
     assert com[0] == com[1] == 0.0 and 0.0 < com[2] < C.fill_depth
-    # independent route: second moments about the container origin, then Steiner back to the centre of mass
+    # independent route: second moments about the container origin, then Steiner back to the centre
+    # of mass
     t, ri, ro = C.wall_thickness, C.inner_radius, C.outer_radius
-    parts = [(C.bottom_mass, 0.0, ro, -t, 0.0), (C.wall_mass, ri, ro, 0.0, C.inner_height),
-             (C.water_mass, 0.0, ri, 0.0, C.fill_depth)]
-    ixx_o = sum(m * (ra**2 + rb**2) / 4 + m * (z1**2 + z1 * z0 + z0**2) / 3 for m, ra, rb, z0, z1 in parts)
+    parts = [
+        (C.bottom_mass, 0.0, ro, -t, 0.0),
+        (C.wall_mass, ri, ro, 0.0, C.inner_height),
+        (C.water_mass, 0.0, ri, 0.0, C.fill_depth),
+    ]
+    ixx_o = sum(
+        m * (ra**2 + rb**2) / 4 + m * (z1**2 + z1 * z0 + z0**2) / 3 for m, ra, rb, z0, z1 in parts
+    )
     izz = sum(m * (ra**2 + rb**2) / 2 for m, ra, rb, _, _ in parts)
-    np.testing.assert_allclose(np.diag(inertia), [ixx_o - mass * com[2] ** 2] * 2 + [izz], rtol=1e-12)
+    np.testing.assert_allclose(
+        np.diag(inertia), [ixx_o - mass * com[2] ** 2] * 2 + [izz], rtol=1e-12
+    )
     ev = np.linalg.eigvalsh(inertia)
     assert ev.min() > 0 and ev[0] + ev[1] >= ev[2]
 
 
-@pytest.mark.parametrize(("field", "value"), [
-    ("inner_radius", 0.0), ("inner_radius", float("nan")), ("inner_height", -0.1),
-    ("wall_thickness", 0.0), ("wall_thickness", 0.08), ("fill_depth", 0.0), ("fill_depth", 0.20),
-    ("sensor_spacing", 0.0), ("sensor_spacing", 0.146), ("wall_density", 0.0), ("liquid_density", -1.0),
-])
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("inner_radius", 0.0),
+        ("inner_radius", float("nan")),
+        ("inner_height", -0.1),
+        ("wall_thickness", 0.0),
+        ("wall_thickness", 0.08),
+        ("fill_depth", 0.0),
+        ("fill_depth", 0.20),
+        ("sensor_spacing", 0.0),
+        ("sensor_spacing", 0.146),
+        ("wall_density", 0.0),
+        ("liquid_density", -1.0),
+    ],
+)
 def test_validation_names_the_field_and_range(field, value):
     with pytest.raises(ValueError, match=rf"ContainerGeometry\.{field} = .*must be"):
         dataclasses.replace(C, **{field: value})

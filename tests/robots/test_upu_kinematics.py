@@ -1,4 +1,5 @@
-"""4-UPU kinematics: IK/FK round trip, Jacobian against finite differences, joint chain closes, named errors."""
+"""4-UPU kinematics: IK/FK round trip, Jacobian against finite differences, joint chain closes,
+named errors."""
 
 from __future__ import annotations
 
@@ -7,7 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robots.errors import ForwardKinematicsError, JointLimitError, KinematicsError, UnreachablePoseError
+from robots.errors import (
+    ForwardKinematicsError,
+    JointLimitError,
+    KinematicsError,
+    UnreachablePoseError,
+)
 from robots.upu.geometry import GEOMETRY, WORKSPACE
 from robots.upu.kinematics import (
     actuation_jacobian,
@@ -53,15 +59,26 @@ def test_fk_seed_is_the_exact_working_branch(pose: tuple[float, ...]) -> None:
 def test_jacobian_equals_central_differences() -> None:
     q = np.vstack([random_poses(300, seed=2), corners()])
     h = 1e-6
-    fd = np.stack([(inverse_kinematics(q + h * e, limits=False) - inverse_kinematics(q - h * e, limits=False))
-                   / (2 * h) for e in np.eye(4)], axis=-1)
+    fd = np.stack(
+        [
+            (
+                inverse_kinematics(q + h * e, limits=False)
+                - inverse_kinematics(q - h * e, limits=False)
+            )
+            / (2 * h)
+            for e in np.eye(4)
+        ],
+        axis=-1,
+    )
     assert np.max(np.abs(actuation_jacobian(q) - fd)) < 1e-6
 
 
 def _rot(axis: str, t: float) -> np.ndarray:
     c, s = np.cos(t), np.sin(t)
-    return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
-            "y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])}[axis]
+    return {
+        "x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
+        "y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+    }[axis]
 
 
 def test_leg_joint_chains_reach_the_platform_with_its_orientation() -> None:
@@ -80,7 +97,9 @@ def test_bad_input_raises_named_errors() -> None:
         inverse_kinematics([-0.1, 0.0, np.nan, 0.0])
     with pytest.raises(KinematicsError, match="must end in 4"):
         inverse_kinematics([0.0, 0.0, 0.0])
-    with pytest.raises(UnreachablePoseError, match=r"pose.gamma = 1.22173 outside the workspace \[-0.48"):
+    with pytest.raises(
+        UnreachablePoseError, match=r"pose.gamma = 1.22173 outside the workspace \[-0.48"
+    ):
         check_in_workspace([-0.1, 0.0, -0.6, np.radians(70)])
     with pytest.raises(JointLimitError, match=r"leg1_p = .* outside its stroke \[0.38, 0.89\]"):
         inverse_kinematics([-0.1, 0.0, -1.2, 0.0])

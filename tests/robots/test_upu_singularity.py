@@ -1,4 +1,5 @@
-"""4-UPU singularity: the closed forms are the screw-theory objects; sign changes; the paper's eq. 7 reading."""
+"""4-UPU singularity: the closed forms are the screw-theory objects; sign changes; the paper's
+eq. 7 reading."""
 
 from __future__ import annotations
 
@@ -41,8 +42,14 @@ def grid(n: int = 15) -> np.ndarray:
 def wide_poses(n: int = 400, seed: int = 0) -> np.ndarray:
     """Poses well beyond the workspace too, so the identities are tested where they vanish."""
     rng = np.random.default_rng(seed)
-    return np.column_stack([rng.uniform(-0.6, 0.4, n), rng.uniform(-0.1, 0.1, n), rng.uniform(-1.2, -0.05, n),
-                            rng.uniform(-np.pi, np.pi, n)])
+    return np.column_stack(
+        [
+            rng.uniform(-0.6, 0.4, n),
+            rng.uniform(-0.1, 0.1, n),
+            rng.uniform(-1.2, -0.05, n),
+            rng.uniform(-np.pi, np.pi, n),
+        ]
+    )
 
 
 def test_constraint_couples_are_reciprocal_to_every_leg_joint() -> None:
@@ -64,12 +71,17 @@ def test_actuation_determinant_is_the_closed_form() -> None:
 
 
 def test_four_prismatic_actuators_would_be_singular_everywhere() -> None:
-    """Legs 3-4 sense the same (oy, XZ length) as legs 1-2: why the paper's 4th actuator is a rotation."""
+    """Legs 3-4 sense the same (oy, XZ length) as legs 1-2: why the paper's 4th actuator is a
+    rotation."""
     q = wide_poses(100)
     legs = leg_vectors(q)
     s = legs / np.linalg.norm(legs, axis=-1, keepdims=True)
     wrenches = np.concatenate([s, np.cross(GEOMETRY.base_points + legs, s)], axis=-1)
-    J = np.einsum("nij,njk->nik", np.concatenate([wrenches[..., 3:], wrenches[..., :3]], axis=-1), motion_basis(q))
+    J = np.einsum(
+        "nij,njk->nik",
+        np.concatenate([wrenches[..., 3:], wrenches[..., :3]], axis=-1),
+        motion_basis(q),
+    )
     assert np.all(np.linalg.matrix_rank(J, tol=1e-9) == 3)
 
 

@@ -10,7 +10,9 @@ _runs: list[vcan_guest.GuestResult] = []
 
 def _unavailable(why: str):
     if vcan_guest.in_ci():
-        pytest.fail(f"{why}\n(CI is set: a vcan guest that does not come up is a failure)", pytrace=False)
+        pytest.fail(
+            f"{why}\n(CI is set: a vcan guest that does not come up is a failure)", pytrace=False
+        )
     pytest.skip(why)
 
 
@@ -33,12 +35,18 @@ def guest_run(pytestconfig) -> vcan_guest.GuestResult:
 def pytest_terminal_summary(terminalreporter):
     for result in _runs:
         tr = terminalreporter
-        tr.section(f"vcan guest (qemu TCG, kernel {result.release}, {result.seconds:.0f}s)", sep="-")
+        tr.section(
+            f"vcan guest (qemu TCG, kernel {result.release}, {result.seconds:.0f}s)", sep="-"
+        )
         for line in result.command_output:
             tr.write_line(line)
         n = result.junit_counts()
         if n:
-            tr.write_line(f"vcan guest: {n['passed']} passed, {n['failures']} failed, {n['errors']} errors, "
-                          f"{n['skipped']} skipped; exit {result.exit_code}; {result.results_dir}")
+            tr.write_line(
+                f"vcan guest: {n['passed']} passed, {n['failures']} failed, {n['errors']} errors, "
+                f"{n['skipped']} skipped; exit {result.exit_code}; {result.results_dir}"
+            )
         else:
-            tr.write_line(f"vcan guest: no junit report; exit {result.exit_code}; {result.results_dir}")
+            tr.write_line(
+                f"vcan guest: no junit report; exit {result.exit_code}; {result.results_dir}"
+            )

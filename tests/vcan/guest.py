@@ -47,21 +47,32 @@ INIT_TEMPLATE = HERE / "init.sh"
 
 # Modules the guest loads; their dependencies are added from each module's depends= field.
 WANTED_MODULES = [
-    "virtio_pci", "virtio_rng",          # the 9p transport, and entropy for Python's startup
-    "9pnet_virtio", "9p", "overlay",     # host root (9p, read-only) + tmpfs overlay
-    "can_raw", "can_bcm", "can_dev", "vcan",  # can_bcm: python-can's send_periodic uses the kernel's BCM
+    "virtio_pci",
+    "virtio_rng",  # the 9p transport, and entropy for Python's startup
+    "9pnet_virtio",
+    "9p",
+    "overlay",  # host root (9p, read-only) + tmpfs overlay
+    "can_raw",
+    "can_bcm",
+    "can_dev",
+    "vcan",  # can_bcm: python-can's send_periodic uses the kernel's BCM
 ]
 QEMU = "qemu-system-x86_64"
-APT_HOST_PACKAGES = ["qemu-system-x86", "can-utils"]   # can-utils: the guest's candump (host root is its root)
+APT_HOST_PACKAGES = [
+    "qemu-system-x86",
+    "can-utils",
+]  # can-utils: the guest's candump (host root is its root)
 HOST_TOOLS = (QEMU, "candump")
 MEMORY_MB = int(os.environ.get("VCAN_GUEST_MEMORY_MB", "2048"))
 CPUS = int(os.environ.get("VCAN_GUEST_CPUS", "2"))
-# The guest's tests take ~150 s on an idle host and ~250 s for most of them with the host's two cores busy
-# (TCG shares them); a timeout is no finding about the bus, so it is generous.
+# The guest's tests take ~150 s on an idle host and ~250 s for most of them with the host's two
+# cores busy (TCG shares them); a timeout is no finding about the bus, so it is generous.
 TIMEOUT_S = float(os.environ.get("VCAN_GUEST_TIMEOUT", "1800"))
 KERNEL_CMDLINE = "console=ttyS0 panic=-1 quiet loglevel=3 mitigations=off random.trust_cpu=on"
 MARK = "VCAN-GUEST:"
-HOST_VCAN_ITEMS: dict[str, str] = {}  # nodeid -> file, filled by tests/conftest.py in a host session
+HOST_VCAN_ITEMS: dict[
+    str, str
+] = {}  # nodeid -> file, filled by tests/conftest.py in a host session
 
 
 class GuestUnavailable(RuntimeError):
@@ -94,10 +105,14 @@ def log(msg: str) -> None:
 
 def _apt(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     if not shutil.which(args[0]):
-        raise GuestUnavailable(f"{args[0]} not found (a Debian-based host is needed to fetch the guest)")
+        raise GuestUnavailable(
+            f"{args[0]} not found (a Debian-based host is needed to fetch the guest)"
+        )
     opts = ["-o", "APT::Sandbox::User=root"] if os.geteuid() == 0 else []
     env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-    return subprocess.run([args[0], *opts, *args[1:]], cwd=cwd, env=env, capture_output=True, text=True)
+    return subprocess.run(
+        [args[0], *opts, *args[1:]], cwd=cwd, env=env, capture_output=True, text=True
+    )
 
 
 _apt_updated = False
@@ -127,14 +142,20 @@ def _resolve_kernel_package() -> str:
     """The package linux-image-amd64 depends on today (e.g. linux-image-6.1.0-58-amd64)."""
     for _ in range(2):
         r = _apt("apt-cache", "depends", "linux-image-amd64")
-        deps = [ln.split(":", 1)[1].strip() for ln in r.stdout.splitlines() if ln.strip().startswith("Depends:")]
+        deps = [
+            ln.split(":", 1)[1].strip()
+            for ln in r.stdout.splitlines()
+            if ln.strip().startswith("Depends:")
+        ]
         deps = [d for d in deps if d.startswith("linux-image-") and "cloud" not in d]
         if deps:
             return deps[0]
         if _apt_updated or os.geteuid() != 0:
             break
         _apt_update_once()
-    raise GuestUnavailable("cannot resolve linux-image-amd64 with apt-cache (run `apt-get update`?)")
+    raise GuestUnavailable(
+        "cannot resolve linux-image-amd64 with apt-cache (run `apt-get update`?)"
+    )
 
 
 def _download_deb(package: str, into: Path) -> Path:
@@ -149,18 +170,23 @@ def _download_deb(package: str, into: Path) -> Path:
 
 
 def ensure_host_tools() -> str:
-    """qemu, and can-utils for the guest (it runs the host's binaries: the host root is its root)."""
+    """qemu, and can-utils for the guest (it runs the host's binaries: the host root is its
+    root)."""
     if all(shutil.which(t) for t in HOST_TOOLS):
         return shutil.which(QEMU)
     missing = [t for t in HOST_TOOLS if not shutil.which(t)]
     if os.geteuid() != 0:
-        raise GuestUnavailable(f"{', '.join(missing)} not found: `sudo apt-get install {' '.join(APT_HOST_PACKAGES)}` "
-                               "(or use native vcan)")
+        raise GuestUnavailable(
+            f"{', '.join(missing)} not found: `sudo apt-get install {' '.join(APT_HOST_PACKAGES)}` "
+            "(or use native vcan)"
+        )
     log(f"{', '.join(missing)} not found: apt-get install " + " ".join(APT_HOST_PACKAGES))
     r = _apt_retry("apt-get", "install", "-y", "-q", "--no-install-recommends", *APT_HOST_PACKAGES)
     qemu = shutil.which(QEMU)
     if r.returncode != 0 or not all(shutil.which(t) for t in HOST_TOOLS):
-        raise GuestUnavailable(f"apt-get install {' '.join(APT_HOST_PACKAGES)} failed:\n{r.stderr[-2000:]}")
+        raise GuestUnavailable(
+            f"apt-get install {' '.join(APT_HOST_PACKAGES)} failed:\n{r.stderr[-2000:]}"
+        )
     return qemu
 
 
@@ -185,20 +211,22 @@ def modinfo(ko: bytes) -> dict[str, list[str]]:
     """The key=value strings of an ELF64 module's .modinfo section (what modinfo(8) prints)."""
     if ko[:4] != b"\x7fELF" or ko[4] != 2 or ko[5] != 1:
         raise ValueError("not a little-endian ELF64 module")
-    shoff, = struct.unpack_from("<Q", ko, 0x28)
+    (shoff,) = struct.unpack_from("<Q", ko, 0x28)
     shentsize, shnum, shstrndx = struct.unpack_from("<HHH", ko, 0x3A)
 
     def section(i: int) -> tuple[int, int, int]:
-        name, _type, _flags, _addr, off, size = struct.unpack_from("<IIQQQQ", ko, shoff + i * shentsize)
+        name, _type, _flags, _addr, off, size = struct.unpack_from(
+            "<IIQQQQ", ko, shoff + i * shentsize
+        )
         return name, off, size
 
     _, stroff, _ = section(shstrndx)
     info: dict[str, list[str]] = {}
     for i in range(shnum):
         name, off, size = section(i)
-        if ko[stroff + name: ko.index(b"\0", stroff + name)] != b".modinfo":
+        if ko[stroff + name : ko.index(b"\0", stroff + name)] != b".modinfo":
             continue
-        for entry in ko[off: off + size].split(b"\0"):
+        for entry in ko[off : off + size].split(b"\0"):
             if b"=" in entry:
                 key, value = entry.decode(errors="replace").split("=", 1)
                 info.setdefault(key, []).append(value)
@@ -224,7 +252,9 @@ def resolve_modules(moddir: Path, wanted: list[str]) -> list[tuple[str, Path]]:
         if state.get(name) == "visiting":
             raise GuestUnavailable(f"module dependency cycle at {name}")
         if name not in index:
-            raise GuestUnavailable(f"module {name} not in {moddir} (built in? check the kernel config)")
+            raise GuestUnavailable(
+                f"module {name} not in {moddir} (built in? check the kernel config)"
+            )
         state[name] = "visiting"
         for dep in modinfo(_read_module(index[name])).get("depends", [""])[0].split(","):
             if dep:
@@ -242,7 +272,9 @@ def resolve_modules(moddir: Path, wanted: list[str]) -> list[tuple[str, Path]]:
 
 def _is_static_elf(path: Path) -> bool:
     data = path.read_bytes()[:4096]
-    return data[:4] == b"\x7fELF" and b"/lib64/ld-linux" not in data and b"/lib/ld-linux" not in data
+    return (
+        data[:4] == b"\x7fELF" and b"/lib64/ld-linux" not in data and b"/lib/ld-linux" not in data
+    )
 
 
 def _cpio(entries: list[tuple[str, int, bytes, int]]) -> bytes:
@@ -266,7 +298,18 @@ def build_initramfs(busybox: Path, modules: list[tuple[str, Path]], dest: Path) 
     init = INIT_TEMPLATE.read_text().replace("@MODULES@", " ".join(n for n, _ in modules))
     entries: list[tuple[str, int, bytes, int]] = [
         (d, 0o040755, b"", 0)
-        for d in ["bin", "dev", "proc", "sys", "lower", "rw", "newroot", "results", "lib", "lib/modules"]
+        for d in [
+            "bin",
+            "dev",
+            "proc",
+            "sys",
+            "lower",
+            "rw",
+            "newroot",
+            "results",
+            "lib",
+            "lib/modules",
+        ]
     ]
     entries.append(("dev/console", 0o020600, b"", (5 << 8) | 1))
     entries.append(("init", 0o100755, init.encode(), 0))
@@ -313,7 +356,12 @@ def _fetch_kernel() -> Path:
         shutil.copy2(vmlinuz, staging / "vmlinuz")
         for name, path in modules:
             shutil.copy2(path, staging / "modules" / f"{name}{''.join(path.suffixes)}")
-        meta = {"package": pkg, "release": moddir.name, "deb": deb.name, "modules": [n for n, _ in modules]}
+        meta = {
+            "package": pkg,
+            "release": moddir.name,
+            "deb": deb.name,
+            "modules": [n for n, _ in modules],
+        }
         (staging / "kernel.json").write_text(json.dumps(meta, indent=1) + "\n")
         shutil.rmtree(kdir, ignore_errors=True)
         staging.rename(kdir)
@@ -385,11 +433,23 @@ class GuestResult:
     def command_output(self) -> list[str]:
         """Console lines after the guest came up, without the harness's own markers."""
         start = next((i + 1 for i, ln in enumerate(self.console) if ln.startswith(MARK + " up")), 0)
-        return [ln for ln in self.console[start:] if not ln.startswith(MARK) and not _KMSG.match(ln)]
+        return [
+            ln for ln in self.console[start:] if not ln.startswith(MARK) and not _KMSG.match(ln)
+        ]
 
 
 _KMSG = re.compile(r"^\[\s*\d+\.\d+\] ")  # kernel messages on the console ("reboot: Power down")
-_PASS_ENV = ("PATH", "HOME", "LANG", "LC_ALL", "TZ", "CI", "PYTHONPATH", "PYTHONHASHSEED", "PYTEST_ADDOPTS")
+_PASS_ENV = (
+    "PATH",
+    "HOME",
+    "LANG",
+    "LC_ALL",
+    "TZ",
+    "CI",
+    "PYTHONPATH",
+    "PYTHONHASHSEED",
+    "PYTEST_ADDOPTS",
+)
 
 
 def _new_results_dir() -> Path:
@@ -416,8 +476,18 @@ def vcan_test_files(also: list[str] | tuple[str, ...] = ()) -> list[str]:
 def pytest_command(args: list[str], results: Path) -> list[str]:
     """pytest -m vcan in the guest. Without hypothesis's pytest plugin unless a vcan test file uses
     hypothesis: loading it costs about 20 s under TCG (hypothesis itself works without it)."""
-    cmd = [sys.executable, "-m", "pytest", "-m", "vcan", "-q", "-ra", "-p", "no:cacheprovider",
-           f"--junitxml={results}/junit.xml"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "pytest",
+        "-m",
+        "vcan",
+        "-q",
+        "-ra",
+        "-p",
+        "no:cacheprovider",
+        f"--junitxml={results}/junit.xml",
+    ]
     files = [PROJECT / a for a in args if a.endswith(".py") and (PROJECT / a).is_file()]
     if files and not any("hypothesis" in f.read_text(errors="replace") for f in files):
         cmd += ["-p", "no:hypothesispytest"]
@@ -427,8 +497,14 @@ def pytest_command(args: list[str], results: Path) -> list[str]:
 _RUNNING: set[subprocess.Popen] = set()
 
 
-def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None,
-        image: GuestImage | None = None, echo=None, timeout: float = TIMEOUT_S) -> GuestResult:
+def run(
+    pytest_args: list[str] | tuple[str, ...] = (),
+    *,
+    cmd: str | None = None,
+    image: GuestImage | None = None,
+    echo=None,
+    timeout: float = TIMEOUT_S,
+) -> GuestResult:
     """Boot the guest and run ``pytest -m vcan PYTEST_ARGS`` (or the shell command `cmd`) in the
     project directory; stream the console to `echo` (a callable taking a line) and return."""
     image = image or ensure()
@@ -446,22 +522,54 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
         + f"cd {shlex.quote(str(PROJECT))} || exit 125\n{shell}\n"
     )
     argv = [
-        "timeout", "--kill-after=10", str(int(timeout)), qemu,
-        "-accel", "tcg", "-M", "pc", "-cpu", "max", "-smp", str(CPUS), "-m", str(MEMORY_MB),
-        "-nodefaults", "-no-reboot", "-display", "none", "-monitor", "none", "-serial", "stdio",
-        "-kernel", str(image.kernel), "-initrd", str(image.initramfs), "-append", KERNEL_CMDLINE,
-        "-fsdev", "local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap",
-        "-device", "virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot",
-        "-fsdev", f"local,id=results,path={results},security_model=none,multidevs=remap",
-        "-device", "virtio-9p-pci,fsdev=results,mount_tag=results",
-        "-device", "virtio-rng-pci",
+        "timeout",
+        "--kill-after=10",
+        str(int(timeout)),
+        qemu,
+        "-accel",
+        "tcg",
+        "-M",
+        "pc",
+        "-cpu",
+        "max",
+        "-smp",
+        str(CPUS),
+        "-m",
+        str(MEMORY_MB),
+        "-nodefaults",
+        "-no-reboot",
+        "-display",
+        "none",
+        "-monitor",
+        "none",
+        "-serial",
+        "stdio",
+        "-kernel",
+        str(image.kernel),
+        "-initrd",
+        str(image.initramfs),
+        "-append",
+        KERNEL_CMDLINE,
+        "-fsdev",
+        "local,id=hostroot,path=/,security_model=none,readonly=on,multidevs=remap",
+        "-device",
+        "virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot",
+        "-fsdev",
+        f"local,id=results,path={results},security_model=none,multidevs=remap",
+        "-device",
+        "virtio-9p-pci,fsdev=results,mount_tag=results",
+        "-device",
+        "virtio-rng-pci",
     ]
     (results / "qemu.argv").write_text(shlex.join(argv) + "\n")
     t0 = time.monotonic()
-    result = GuestResult(exit_code=None, came_up=False, timed_out=False, results_dir=results,
-                         release=image.release)
+    result = GuestResult(
+        exit_code=None, came_up=False, timed_out=False, results_dir=results, release=image.release
+    )
     with open(results / "console.log", "w") as console_log:
-        proc = subprocess.Popen(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(
+            argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT
+        )
         _RUNNING.add(proc)
         # The `timeout` wrapper is the hard stop; this watchdog also covers a stuck `timeout`.
         watchdog = threading.Timer(timeout + 30, proc.kill)
@@ -493,8 +601,9 @@ def run(pytest_args: list[str] | tuple[str, ...] = (), *, cmd: str | None = None
 
 
 def stop_running(grace: float = 10.0) -> int:
-    """Stop every guest still booted by this process (a session that ends before it waited for its guest):
-    SIGTERM to `timeout`, which passes it to qemu, then SIGKILL. Returns how many were stopped."""
+    """Stop every guest still booted by this process (a session that ends before it waited for
+    its guest): SIGTERM to `timeout`, which passes it to qemu, then SIGKILL. Returns how many
+    were stopped."""
     procs = list(_RUNNING)
     for proc in procs:
         with contextlib.suppress(ProcessLookupError):
@@ -512,9 +621,10 @@ BACKGROUND: concurrent.futures.Future | None = None
 
 
 def session_guest(live: bool) -> concurrent.futures.Future:
-    """The host session's one guest run (every vcan test file, plus those of the vcan items the session
-    collected), started in a daemon thread on first call; later calls return the same Future (`BACKGROUND`).
-    `live`: echo the guest's console (pytest -s). An exception comes out of .result()."""
+    """The host session's one guest run (every vcan test file, plus those of the vcan items the
+    session collected), started in a daemon thread on first call; later calls return the same
+    Future (`BACKGROUND`). `live`: echo the guest's console (pytest -s). An exception comes out
+    of .result()."""
     global BACKGROUND
     if BACKGROUND is not None:
         return BACKGROUND
@@ -525,7 +635,7 @@ def session_guest(live: bool) -> concurrent.futures.Future:
     def work() -> None:
         try:
             future.set_result(run(vcan_test_files(also), image=ensure(), echo=echo))
-        except BaseException as e:      # noqa: BLE001 - handed to whoever waits on the future
+        except BaseException as e:  # noqa: BLE001 - handed to whoever waits on the future
             future.set_exception(e)
 
     threading.Thread(target=work, name="vcan-guest", daemon=True).start()
@@ -534,21 +644,38 @@ def session_guest(live: bool) -> concurrent.futures.Future:
 
 
 def describe_failure(result: GuestResult, tail: int = 40) -> str:
-    why = "timed out" if result.timed_out else "never came up" if not result.came_up else "reported no exit code"
+    why = (
+        "timed out"
+        if result.timed_out
+        else "never came up"
+        if not result.came_up
+        else "reported no exit code"
+    )
     lines = "\n".join(result.console[-tail:])
-    return f"vcan guest {why} after {result.seconds:.0f}s (console: {result.results_dir}/console.log):\n{lines}"
+    return (
+        f"vcan guest {why} after {result.seconds:.0f}s (console: "
+        f"{result.results_dir}/console.log):\n{lines}"
+    )
 
 
 # ----------------------------------------------------------------------------- CLI
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = ap.add_subparsers(dest="action", required=True)
-    f = sub.add_parser("fetch", help="install qemu, fetch and cache kernel + busybox, build the initramfs")
-    f.add_argument("--refresh", action="store_true", help="re-resolve and re-download the kernel package")
+    f = sub.add_parser(
+        "fetch", help="install qemu, fetch and cache kernel + busybox, build the initramfs"
+    )
+    f.add_argument(
+        "--refresh", action="store_true", help="re-resolve and re-download the kernel package"
+    )
     f.add_argument("--force", action="store_true", help="fetch even when native vcan0 exists")
-    r = sub.add_parser("run", help="boot the guest and run pytest -m vcan (extra args go to pytest)")
+    r = sub.add_parser(
+        "run", help="boot the guest and run pytest -m vcan (extra args go to pytest)"
+    )
     r.add_argument("--cmd", help="run this shell command in the guest instead of pytest")
     r.add_argument("--timeout", type=float, default=TIMEOUT_S)
     args, extra = ap.parse_known_args(argv)
@@ -559,7 +686,10 @@ def main(argv: list[str] | None = None) -> int:
                 return 0
             t0 = time.monotonic()
             image = ensure(refresh=args.refresh)
-            log(f"ready: kernel {image.release}, {image.initramfs.name} ({time.monotonic() - t0:.1f}s)")
+            log(
+                f"ready: kernel {image.release}, {image.initramfs.name} "
+                f"({time.monotonic() - t0:.1f}s)"
+            )
             return 0
         if extra and extra[0] == "--":
             extra = extra[1:]
@@ -573,7 +703,10 @@ def main(argv: list[str] | None = None) -> int:
     if result.exit_code is None:
         log(describe_failure(result, tail=0))
         return 1 if (in_ci() or result.came_up) else 0
-    log(f"guest exit {result.exit_code} after {result.seconds:.1f}s; results in {result.results_dir}")
+    log(
+        f"guest exit {result.exit_code} after {result.seconds:.1f}s; results in "
+        f"{result.results_dir}"
+    )
     return result.exit_code
 
 

@@ -55,10 +55,16 @@ def test_frame_round_trips_between_two_sockets(open_bus, arbitration_id, extende
     msg = rx.recv(2.0)
     assert msg is not None, "frame sent on vcan0 never arrived on a second socket"
     assert (msg.arbitration_id, msg.is_extended_id, msg.dlc, bytes(msg.data)) == (
-        arbitration_id, extended, len(data), data)
+        arbitration_id,
+        extended,
+        len(data),
+        data,
+    )
     assert not (msg.is_fd or msg.is_remote_frame or msg.is_error_frame)
     assert msg.channel == CHANNEL
-    assert before - 0.5 <= msg.timestamp <= time.time() + 0.5  # kernel receive timestamp (SO_TIMESTAMPNS)
+    assert (
+        before - 0.5 <= msg.timestamp <= time.time() + 0.5
+    )  # kernel receive timestamp (SO_TIMESTAMPNS)
 
 
 def test_remote_frame_keeps_dlc_without_data(open_bus):
@@ -74,7 +80,9 @@ def test_own_frames_only_come_back_when_asked(open_bus):
     quiet.send(can.Message(arbitration_id=0x10, is_extended_id=False, data=b"\x01"))
     echoing.send(can.Message(arbitration_id=0x11, is_extended_id=False, data=b"\x02"))
     assert [m.arbitration_id for m in drain(rx)] == [0x10, 0x11]
-    assert [m.arbitration_id for m in drain(quiet)] == [0x11]  # the other socket's frame, not its own
+    assert [m.arbitration_id for m in drain(quiet)] == [
+        0x11
+    ]  # the other socket's frame, not its own
     assert [m.arbitration_id for m in drain(echoing)] == [0x10, 0x11]  # its own 0x11 too
 
 
@@ -101,30 +109,51 @@ def test_receive_filters_are_applied_in_the_kernel(open_bus):
 def test_can_fd_frames_reach_only_fd_sockets(open_bus):
     fd_tx, fd_rx, classic = open_bus(fd=True), open_bus(fd=True), open_bus()
     payload = bytes(range(64))
-    fd_tx.send(can.Message(arbitration_id=0x321, is_extended_id=False, is_fd=True, bitrate_switch=True,
-                           data=payload))
+    fd_tx.send(
+        can.Message(
+            arbitration_id=0x321,
+            is_extended_id=False,
+            is_fd=True,
+            bitrate_switch=True,
+            data=payload,
+        )
+    )
     msg = fd_rx.recv(2.0)
     assert msg is not None and msg.is_fd and msg.bitrate_switch
     assert (msg.dlc, bytes(msg.data)) == (64, payload)
     assert classic.recv(0.3) is None, "a socket without CAN_RAW_FD_FRAMES must not see FD frames"
     assert int(Path(f"/sys/class/net/{CHANNEL}/mtu").read_text()) == 72  # CANFD_MTU
     with pytest.raises(can.CanOperationError):
-        classic.send(can.Message(arbitration_id=0x321, is_extended_id=False, is_fd=True, data=payload))
+        classic.send(
+            can.Message(arbitration_id=0x321, is_extended_id=False, is_fd=True, data=payload)
+        )
 
 
 def test_error_frames_reach_only_sockets_with_an_error_mask(open_bus):
     tx, rx = open_bus(), open_bus()  # python-can sets CAN_RAW_ERR_FILTER to all classes
-    plain = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)  # no error mask: default 0
+    plain = socket.socket(
+        socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW
+    )  # no error mask: default 0
     plain.bind((CHANNEL,))
     plain.settimeout(0.3)
     try:
-        tx.send(can.Message(is_error_frame=True, arbitration_id=0x040, is_extended_id=False, data=bytes(8)))
+        tx.send(
+            can.Message(
+                is_error_frame=True, arbitration_id=0x040, is_extended_id=False, data=bytes(8)
+            )
+        )
         msg = rx.recv(2.0)
-        assert msg is not None and msg.is_error_frame and msg.arbitration_id == 0x040  # CAN_ERR_BUSOFF
+        assert (
+            msg is not None and msg.is_error_frame and msg.arbitration_id == 0x040
+        )  # CAN_ERR_BUSOFF
         with pytest.raises(TimeoutError):
             plain.recv(16)
         quiet = open_bus(ignore_rx_error_frames=True)
-        tx.send(can.Message(is_error_frame=True, arbitration_id=0x040, is_extended_id=False, data=bytes(8)))
+        tx.send(
+            can.Message(
+                is_error_frame=True, arbitration_id=0x040, is_extended_id=False, data=bytes(8)
+            )
+        )
         assert quiet.recv(0.3) is None
     finally:
         plain.close()
@@ -132,7 +161,9 @@ def test_error_frames_reach_only_sockets_with_an_error_mask(open_bus):
 
 def test_periodic_send_uses_the_kernel_broadcast_manager(open_bus):
     tx, rx = open_bus(), open_bus()
-    task = tx.send_periodic(can.Message(arbitration_id=0x700, is_extended_id=False, data=b"\x05"), 0.01)
+    task = tx.send_periodic(
+        can.Message(arbitration_id=0x700, is_extended_id=False, data=b"\x05"), 0.01
+    )
     try:
         assert type(task).__name__ == "CyclicSendTask" and task.bcm_socket.type == socket.SOCK_DGRAM
         time.sleep(0.3)
@@ -146,23 +177,38 @@ def test_periodic_send_uses_the_kernel_broadcast_manager(open_bus):
 def _candump_frames() -> list[can.Message]:
     return [
         can.Message(arbitration_id=0x080, is_extended_id=False, data=b""),
-        can.Message(arbitration_id=0x181, is_extended_id=False, data=bytes([0x37, 0x06, 0x10, 0x27, 0, 0])),
+        can.Message(
+            arbitration_id=0x181, is_extended_id=False, data=bytes([0x37, 0x06, 0x10, 0x27, 0, 0])
+        ),
         can.Message(arbitration_id=0x18FF50E5, is_extended_id=True, data=bytes(range(8))),
         can.Message(arbitration_id=0x601, is_extended_id=False, is_remote_frame=True, dlc=8),
-        can.Message(arbitration_id=0x123, is_extended_id=False, is_fd=True, bitrate_switch=True,
-                    data=bytes(range(12))),
+        can.Message(
+            arbitration_id=0x123,
+            is_extended_id=False,
+            is_fd=True,
+            bitrate_switch=True,
+            data=bytes(range(12)),
+        ),
     ]
 
 
 def _frame_record(msg: can.Message) -> dict:
     # python-can's candump writer puts no length after "#R", so a remote frame's DLC is not kept.
-    return {"id": msg.arbitration_id, "ext": msg.is_extended_id, "rtr": msg.is_remote_frame,
-            "fd": msg.is_fd, "brs": msg.bitrate_switch, "dlc": None if msg.is_remote_frame else msg.dlc,
-            "data": bytes(msg.data).hex()}
+    return {
+        "id": msg.arbitration_id,
+        "ext": msg.is_extended_id,
+        "rtr": msg.is_remote_frame,
+        "fd": msg.is_fd,
+        "brs": msg.bitrate_switch,
+        "dlc": None if msg.is_remote_frame else msg.dlc,
+        "data": bytes(msg.data).hex(),
+    }
 
 
 # (timestamp) vcan0 ID#DATA | ID#R | ID##<flags>DATA, then the direction (R/T) python-can appends.
-CANDUMP_LINE = re.compile(r"^\(\d+\.\d{6}\) vcan0 [0-9A-F]{3}(?:[0-9A-F]{5})?#(?:R|#[0-9A-F]+|[0-9A-F]*)(?: [RT])?$")
+CANDUMP_LINE = re.compile(
+    r"^\(\d+\.\d{6}\) vcan0 [0-9A-F]{3}(?:[0-9A-F]{5})?#(?:R|#[0-9A-F]+|[0-9A-F]*)(?: [RT])?$"
+)
 
 
 def check_candump_log(log: Path, expected: list[dict]) -> None:
@@ -171,7 +217,7 @@ def check_candump_log(log: Path, expected: list[dict]) -> None:
     assert lines and all(CANDUMP_LINE.match(ln) for ln in lines), lines
     got = [_frame_record(m) for m in can.LogReader(str(log))]
     assert got == expected
-    stamps = [float(ln[1:ln.index(")")]) for ln in lines]
+    stamps = [float(ln[1 : ln.index(")")]) for ln in lines]
     assert stamps == sorted(stamps)
 
 

@@ -1,5 +1,5 @@
-"""The arm's rig: the UR5e carrying the water tank (`bench.rigs.tank`), on the IK branch of the scenario's
-seed, seen from the front and above."""
+"""The arm's rig: the UR5e carrying the water tank (`bench.rigs.tank`), on the IK branch of the
+scenario's seed, seen from the front and above."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from bench.rigs.tank.rig import TankRig
 from robots.arm.robot import ArmRobot
 from scenarios import Scenario
 
-SHIPPED_SCENARIO = "water_tank"      # the scenario a log of this robot is reviewed against by default
+SHIPPED_SCENARIO = "water_tank"  # the scenario a log of this robot is reviewed against by default
 CAMERA = Camera(eye=(0.55, -0.75, 0.35))
 
 

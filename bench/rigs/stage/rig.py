@@ -1,5 +1,5 @@
-"""The linear stage's rig: the one-axis shake table carrying the water tank (`bench.rigs.tank`), its [path] a
-straight move along the rail, seen from the side."""
+"""The linear stage's rig: the one-axis shake table carrying the water tank (`bench.rigs.tank`),
+its [path] a straight move along the rail, seen from the side."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from bench.rigs.tank.rig import TankRig
 from robots.stage.robot import StageRobot
 from scenarios import Scenario
 
-SHIPPED_SCENARIO = "linear_stage"    # the scenario a log of this robot is reviewed against by default
+SHIPPED_SCENARIO = "linear_stage"  # the scenario a log of this robot is reviewed against by default
 CAMERA = Camera(eye=(0.0, -0.9, 0.3), lift=0.0)
 
 

@@ -1,6 +1,6 @@
-"""The tank rigs' `RunOutputs`: the rerun recording, the joint CSV, the plots and the summary keys of a finished
-run of any robot carrying the water tank, written into the run's staging folder (`bench.run.outputs` adds the
-keys every run has and summary.json)."""
+"""The tank rigs' `RunOutputs`: the rerun recording, the joint CSV, the plots and the summary
+keys of a finished run of any robot carrying the water tank, written into the run's staging
+folder (`bench.run.outputs` adds the keys every run has and summary.json)."""
 
 from __future__ import annotations
 
@@ -16,9 +16,15 @@ from bench.run.summary import RigFigures
 
 def write_joint_csv(path: Path, run: TankRun) -> None:
     axes = run.robot.axes
-    header = (["t_s"] + [f"{a.name}_cmd_{a.unit}" for a in axes] + [f"{a.name}_act_{a.unit}" for a in axes]
-              + ["container_x_m", "container_y_m", "container_z_m"])
-    data = np.column_stack([run.log.t, run.log.demand, run.log.position, run.container_actual[:, :3, 3]])
+    header = (
+        ["t_s"]
+        + [f"{a.name}_cmd_{a.unit}" for a in axes]
+        + [f"{a.name}_act_{a.unit}" for a in axes]
+        + ["container_x_m", "container_y_m", "container_z_m"]
+    )
+    data = np.column_stack(
+        [run.log.t, run.log.demand, run.log.position, run.container_actual[:, :3, 3]]
+    )
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
@@ -41,9 +47,12 @@ def summary(run: TankRun, wall_time: float) -> RigFigures:
         "motion_time_s": run.plan.trajectory.arrival - run.plan.trajectory.motion_start,
         "min_time_plan": _min_time_plan(run),
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
-        "review": {"root_frame": run.robot.root_frame, "carried_frame": run.robot.carried_link,
-                   "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
-                   "views": list(view_names(run.robot))},
+        "review": {
+            "root_frame": run.robot.root_frame,
+            "carried_frame": run.robot.carried_link,
+            "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
+            "views": list(view_names(run.robot)),
+        },
         "sensor_rate_hz": sc.bench.sensor_rate,
         "slosh_from_bus_rad": _bus_slosh(run),
         "liquid_model_invalid": run.liquid.invalid_reason or None,
@@ -51,7 +60,8 @@ def summary(run: TankRun, wall_time: float) -> RigFigures:
 
 
 def _min_time_plan(run: TankRun) -> dict | None:
-    """The whole-path plan's figures (a curved path), or None: the planner's summary is loaded only then."""
+    """The whole-path plan's figures (a curved path), or None: the planner's summary is loaded
+    only then."""
     if run.plan.timing is None:
         return None
     from bench.record.timing_summary import min_time_summary
@@ -60,16 +70,23 @@ def _min_time_plan(run: TankRun) -> dict | None:
 
 
 def axis_peaks(run: TankRun) -> dict[str, list[float]]:
-    """Per axis: peak following error, setpoint velocity and acceleration, keyed with the axes' unit (rad for
-    revolute axes, m for linear ones; a robot with both would need one key per unit, none has)."""
+    """Per axis: peak following error, setpoint velocity and acceleration, keyed with the axes'
+    unit (rad for revolute axes, m for linear ones; a robot with both would need one key per
+    unit, none has)."""
     units = {a.unit for a in run.robot.axes}
     if len(units) != 1:
-        raise ValueError(f"axes of {run.robot.name} mix units {sorted(units)}: one key per unit is not written")
+        raise ValueError(
+            f"axes of {run.robot.name} mix units {sorted(units)}: one key per unit is not written"
+        )
     u = units.pop()
     log = run.log
-    return {f"peak_following_error_{u}": [float(v) for v in np.abs(log.following_error).max(axis=0)],
-            f"peak_setpoint_velocity_{u}_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
-            f"peak_setpoint_acceleration_{u}_s2": [float(v) for v in run.setpoint_peaks["peak_acceleration"]]}
+    return {
+        f"peak_following_error_{u}": [float(v) for v in np.abs(log.following_error).max(axis=0)],
+        f"peak_setpoint_velocity_{u}_s": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
+        f"peak_setpoint_acceleration_{u}_s2": [
+            float(v) for v in run.setpoint_peaks["peak_acceleration"]
+        ],
+    }
 
 
 def _bus_slosh(run: TankRun) -> dict[str, float] | None:
@@ -78,19 +95,25 @@ def _bus_slosh(run: TankRun) -> dict[str, float] | None:
     if phi is None:
         return None
     moving = run.log.t <= run.plan.trajectory.arrival
-    return {"formula38_peak": float(np.max(np.abs(phi[moving]))) if moving.any() else 0.0,
-            "formula38_residual": float(np.max(np.abs(phi[~moving]))) if (~moving).any() else 0.0}
+    return {
+        "formula38_peak": float(np.max(np.abs(phi[moving]))) if moving.any() else 0.0,
+        "formula38_residual": float(np.max(np.abs(phi[~moving]))) if (~moving).any() else 0.0,
+    }
 
 
 class TankOutputs:
     def __init__(self, camera: Camera) -> None:
-        self.camera = camera    # the robot's view of its tank in the recording's 3D scene
+        self.camera = camera  # the robot's view of its tank in the recording's 3D scene
 
-    def write(self, run: TankRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
-        """Recording, CSV and (with `plots`: matplotlib is imported only then) plots of `run` into `stage`;
-        returns the tank rig's summary keys."""
+    def write(
+        self, run: TankRun, stage: Path, stamp: str, wall_time: float, plots: bool = True
+    ) -> dict:
+        """Recording, CSV and (with `plots`: matplotlib is imported only then) plots of `run`
+        into `stage`; returns the tank rig's summary keys."""
         (stage / f"{run.scenario.name}.urdf").write_text(run.urdf_text)
-        record_tank_run(run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf", self.camera)
+        record_tank_run(
+            run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf", self.camera
+        )
         write_joint_csv(stage / "joint_trajectory.csv", run)
         if plots:
             from bench.rigs.tank.plots import plot_acceleration, plot_container_tracking, plot_slosh
@@ -99,4 +122,3 @@ class TankOutputs:
             plot_slosh(run, stage / "slosh_phi.png")
             plot_acceleration(run, stage / "acceleration.png")
         return summary(run, wall_time)
-

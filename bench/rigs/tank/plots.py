@@ -17,9 +17,22 @@ def plot_container_tracking(run: TankRun, path: Path) -> None:
     """Planned vs actual container path in the XZ plane, and the tracking error over time."""
     traj = run.plan.trajectory
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-    ax1.plot(traj.position[:, 0] * 1e3, traj.position[:, 2] * 1e3, "-", lw=2.5, color="0.75", label="planned")
-    ax1.plot(run.container_actual[:, 0, 3] * 1e3, run.container_actual[:, 2, 3] * 1e3, "-", lw=1, color="C0",
-             label="actual (PyBullet)")
+    ax1.plot(
+        traj.position[:, 0] * 1e3,
+        traj.position[:, 2] * 1e3,
+        "-",
+        lw=2.5,
+        color="0.75",
+        label="planned",
+    )
+    ax1.plot(
+        run.container_actual[:, 0, 3] * 1e3,
+        run.container_actual[:, 2, 3] * 1e3,
+        "-",
+        lw=1,
+        color="C0",
+        label="actual (PyBullet)",
+    )
     ax1.set_xlabel("x [mm]")
     ax1.set_ylabel("z [mm]")
     ax1.set_aspect("equal")
@@ -37,15 +50,22 @@ def plot_container_tracking(run: TankRun, path: Path) -> None:
 
 
 def plot_slosh(run: TankRun, path: Path) -> None:
-    """Like the paper's Fig. 16: slosh angle over time, the planner's pendulum against the "measurement"."""
+    """Like the paper's Fig. 16: slosh angle over time, the planner's pendulum against the
+    "measurement"."""
     s = run.slosh
     fig, ax = plt.subplots(figsize=(10, 4.2))
-    ax.plot(s.t, s.model, color="0.2", lw=1.8, label="pendulum model on the planned motion (eq. 19)")
-    ax.plot(s.t, s.formula38, color="C3", lw=1, label="formula 38 as printed: arctan((dp2-dp1)/(Bp/2))")
+    ax.plot(
+        s.t, s.model, color="0.2", lw=1.8, label="pendulum model on the planned motion (eq. 19)"
+    )
+    ax.plot(
+        s.t, s.formula38, color="C3", lw=1, label="formula 38 as printed: arctan((dp2-dp1)/(Bp/2))"
+    )
     ax.plot(s.t, s.two_point, color="C0", lw=1, label="two-point: arctan((dp2-dp1)/Bp)")
     ax.plot(s.t, s.true, color="C2", lw=1.2, ls="--", label="plant: mean surface tilt (truth)")
     ax.axvline(run.plan.trajectory.arrival, color="0.5", ls=":", lw=1, label="arrival (plan)")
-    ax.text(run.plan.trajectory.arrival, ax.get_ylim()[1] * 0.9, " arrival", color="0.4", fontsize=8)
+    ax.text(
+        run.plan.trajectory.arrival, ax.get_ylim()[1] * 0.9, " arrival", color="0.4", fontsize=8
+    )
     ax.set_xlabel("t [s]")
     ax.set_ylabel("slosh angle [rad]")
     ax.set_title(f"{run.scenario.name}: slosh angle (cf. the paper's Fig. 16)")
@@ -57,7 +77,13 @@ def plot_slosh(run: TankRun, path: Path) -> None:
 
 
 def plot_acceleration(run: TankRun, path: Path) -> None:
-    """Like the paper's Fig. 13: the container's acceleration along the path, planned and actual (PyBullet)."""
-    plot_planned_vs_actual_acceleration(run.plan.trajectory, run.liquid,
-                                        f"{run.scenario.name}: container acceleration (cf. the paper's Fig. 13)",
-                                        "", "(PyBullet)", path)
+    """Like the paper's Fig. 13: the container's acceleration along the path, planned and actual
+    (PyBullet)."""
+    plot_planned_vs_actual_acceleration(
+        run.plan.trajectory,
+        run.liquid,
+        f"{run.scenario.name}: container acceleration (cf. the paper's Fig. 13)",
+        "",
+        "(PyBullet)",
+        path,
+    )

@@ -1,6 +1,7 @@
-"""The rerun recording of a run carrying the water tank: the robot from its URDF animated per joint, the planned
-and the actual container path, the liquid surface, and the time series a reviewer reads (tracking and following
-errors, planned acceleration, slosh, levels, spill margin)."""
+"""The rerun recording of a run carrying the water tank: the robot from its URDF animated per
+joint, the planned and the actual container path, the liquid surface, and the time series a
+reviewer reads (tracking and following errors, planned acceleration, slosh, levels, spill
+margin)."""
 
 from __future__ import annotations
 
@@ -18,29 +19,39 @@ from bench.rigs.tank.run import TankRun
 
 @dataclass(frozen=True)
 class Camera:
-    """Where the 3D view looks from: `eye` (m) from the middle of the planned path (plus `lift` up)."""
+    """Where the 3D view looks from: `eye` (m) from the middle of the planned path (plus `lift`
+    up)."""
 
     eye: tuple[float, float, float]
     lift: float = 0.05
 
 
 def following_scale(robot) -> tuple[float, str]:
-    """How the following errors are shown: deg for revolute axes, mm for linear ones (one unit per robot)."""
+    """How the following errors are shown: deg for revolute axes, mm for linear ones (one unit
+    per robot)."""
     return (180.0 / np.pi, "deg") if robot.axes[0].unit == "rad" else (1e3, "mm")
 
 
 def view_names(robot) -> tuple[str, ...]:
-    return ("3D scene", "slosh angle [rad]", "container acceleration [m/s^2]", "sensor levels [mm]",
-            f"following errors [{following_scale(robot)[1]}]", "container tracking error [mm]", "spill margin [mm]")
+    return (
+        "3D scene",
+        "slosh angle [rad]",
+        "container acceleration [m/s^2]",
+        "sensor levels [mm]",
+        f"following errors [{following_scale(robot)[1]}]",
+        "container tracking error [mm]",
+        "spill margin [mm]",
+    )
 
 
 def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
-    """3D scene beside the plots; the camera looks at the middle of the path from the robot's view point. Each
-    panel holds one unit, its y range leaves room for the legend above the data."""
+    """3D scene beside the plots; the camera looks at the middle of the path from the robot's
+    view point. Each panel holds one unit, its y range leaves room for the legend above the data."""
     path = run.plan.trajectory.position
     target = 0.5 * (path[0] + path[-1]) + np.array([0.0, 0.0, camera.lift])
-    eye = rrb.EyeControls3D(position=target + np.array(camera.eye), look_target=target,
-                            eye_up=[0.0, 0.0, 1.0])
+    eye = rrb.EyeControls3D(
+        position=target + np.array(camera.eye), look_target=target, eye_up=[0.0, 0.0, 1.0]
+    )
     traj, liq = run.plan.trajectory, run.liquid
     names = view_names(run.robot)
     scale = following_scale(run.robot)[0]
@@ -49,13 +60,24 @@ def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
             scene_view(eye, spacing=0.1),
             rrb.Vertical(
                 series_view("slosh angle [rad]", "/plots/slosh", list(run.slosh.series().values())),
-                series_view("container acceleration [m/s^2]", "/plots/acceleration",
-                            [traj.acceleration[:, [0, 2]], liq.accel_world[:, [0, 2]]]),
+                series_view(
+                    "container acceleration [m/s^2]",
+                    "/plots/acceleration",
+                    [traj.acceleration[:, [0, 2]], liq.accel_world[:, [0, 2]]],
+                ),
                 series_view("sensor levels [mm]", "/plots/levels", [liq.levels * 1e3]),
-                series_view(names[4], "/plots/following_error", [scale * run.log.following_error],
-                            floor_span=1e-6),
-                series_view("container tracking error [mm]", "/plots/tracking_error", [run.container_error * 1e3],
-                            floor_span=1e-6),
+                series_view(
+                    names[4],
+                    "/plots/following_error",
+                    [scale * run.log.following_error],
+                    floor_span=1e-6,
+                ),
+                series_view(
+                    "container tracking error [mm]",
+                    "/plots/tracking_error",
+                    [run.container_error * 1e3],
+                    floor_span=1e-6,
+                ),
                 series_view("spill margin [mm]", "/plots/spill", [liq.spill_margin * 1e3]),
             ),
             column_shares=[3, 2],
@@ -65,15 +87,25 @@ def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
 
 
 def log_surface(rec: RerunRecorder, run: TankRun) -> None:
-    """The free surface as a mesh on the container's actual pose, coloured by height (full scale +-10 mm)."""
+    """The free surface as a mesh on the container's actual pose, coloured by height (full scale
+    +-10 mm)."""
     liq = run.liquid
     idx = np.clip(np.searchsorted(run.log.t, liq.surface_t), 0, len(run.log.t) - 1)
-    log_surface_mesh(rec, "world/liquid_surface", liq.surface_t, liq.surface_points, liq.surface_height,
-                     run.plan.container.fill_depth, run.container_actual[idx], full_scale=0.01)
+    log_surface_mesh(
+        rec,
+        "world/liquid_surface",
+        liq.surface_t,
+        liq.surface_points,
+        liq.surface_height,
+        run.plan.container.fill_depth,
+        run.container_actual[idx],
+        full_scale=0.01,
+    )
 
 
 def log_lip(rec: RerunRecorder, run: TankRun, idx_of) -> None:
-    """The rim point nearest the surface at each sensor sample (where a spill would start), in the world."""
+    """The rim point nearest the surface at each sensor sample (where a spill would start), in
+    the world."""
     from bench.plant.spill_margin import Vessel
 
     liq = run.liquid
@@ -81,7 +113,9 @@ def log_lip(rec: RerunRecorder, run: TankRun, idx_of) -> None:
     rims = np.array([vessel.rim_point(a) for a in liq.spill_azimuth])
     frames = run.container_actual[idx_of(liq.t)]
     world = np.einsum("sij,sj->si", frames[:, :3, :3], rims) + frames[:, :3, 3]
-    rec.log_points_over_time("world/lowest_rim_point", liq.t, world, color=(255, 200, 0), radius=0.006)
+    rec.log_points_over_time(
+        "world/lowest_rim_point", liq.t, world, color=(255, 200, 0), radius=0.006
+    )
 
 
 def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camera) -> Path:
@@ -93,35 +127,74 @@ def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camer
     names, joints = robot.urdf_joints(run.log.position)
     rec.log_joint_columns(robot.name, t, names, joints)
     traj = run.plan.trajectory
-    for entity in ("world/planned_path", "world/container_actual", "world/liquid_surface", "world/lowest_rim_point"):
-        rec.place_in_frame(entity, robot.root_frame)   # the robot's base link is the world frame
+    for entity in (
+        "world/planned_path",
+        "world/container_actual",
+        "world/liquid_surface",
+        "world/lowest_rim_point",
+    ):
+        rec.place_in_frame(entity, robot.root_frame)  # the robot's base link is the world frame
     rec.log_static_path("world/planned_path", traj.position, color=(200, 200, 200), radius=0.002)
-    rec.log_points_over_time("world/container_actual", t, run.container_actual[:, :3, 3], color=(30, 120, 230),
-                             radius=0.008)
+    rec.log_points_over_time(
+        "world/container_actual",
+        t,
+        run.container_actual[:, :3, 3],
+        color=(30, 120, 230),
+        radius=0.008,
+    )
     acc = traj.acceleration
     liq = run.liquid
     for axis, col in (("x", 0), ("z", 2)):
-        rec.log_scalars(f"plots/acceleration/planned_{axis}", traj.t[::4], acc[::4, col],
-                        name=f"planned a_{axis} [m/s^2]")
-        rec.log_scalars(f"plots/acceleration/actual_{axis}", liq.t, liq.accel_world[:, col],
-                        name=f"actual a_{axis} (PyBullet) [m/s^2]")
-    labels = {"model": "pendulum eq. 19 (plan)", "formula38": "formula 38 (sensors)",
-              "two_point": "two-point (sensors)", "true": "plant: mean tilt", "centre": "plant: centre slope"}
+        rec.log_scalars(
+            f"plots/acceleration/planned_{axis}",
+            traj.t[::4],
+            acc[::4, col],
+            name=f"planned a_{axis} [m/s^2]",
+        )
+        rec.log_scalars(
+            f"plots/acceleration/actual_{axis}",
+            liq.t,
+            liq.accel_world[:, col],
+            name=f"actual a_{axis} (PyBullet) [m/s^2]",
+        )
+    labels = {
+        "model": "pendulum eq. 19 (plan)",
+        "formula38": "formula 38 (sensors)",
+        "two_point": "two-point (sensors)",
+        "true": "plant: mean tilt",
+        "centre": "plant: centre slope",
+    }
     for name, values in run.slosh.series().items():
         rec.log_scalars(f"plots/slosh/{name}", run.slosh.t, values, name=f"{labels[name]} [rad]")
     if run.bus_formula38 is not None:
-        rec.log_scalars("plots/slosh/formula38_bus", t, run.bus_formula38,
-                        name="formula 38 from the CAN master's decoded levels [rad]")
+        rec.log_scalars(
+            "plots/slosh/formula38_bus",
+            t,
+            run.bus_formula38,
+            name="formula 38 from the CAN master's decoded levels [rad]",
+        )
     for k in range(2):
-        rec.log_scalars(f"plots/levels/dp{k + 1}", liq.t, liq.levels[:, k] * 1e3, name=f"dp{k + 1} [mm]")
+        rec.log_scalars(
+            f"plots/levels/dp{k + 1}", liq.t, liq.levels[:, k] * 1e3, name=f"dp{k + 1} [mm]"
+        )
     log_surface(rec, run)
-    rec.log_scalars("plots/tracking_error/container", t, run.container_error * 1e3, name="|error| [mm]")
-    rec.log_scalars("plots/spill/margin", liq.t, liq.spill_margin * 1e3,
-                    name="lowest freeboard along the wall (plant) [mm]")
+    rec.log_scalars(
+        "plots/tracking_error/container", t, run.container_error * 1e3, name="|error| [mm]"
+    )
+    rec.log_scalars(
+        "plots/spill/margin",
+        liq.t,
+        liq.spill_margin * 1e3,
+        name="lowest freeboard along the wall (plant) [mm]",
+    )
     log_lip(rec, run, idx_of=lambda ts: np.clip(np.searchsorted(t, ts), 0, len(t) - 1))
     scale, unit = following_scale(robot)
     for k, axis in enumerate(robot.axes):
-        rec.log_scalars(f"plots/following_error/{axis.name}", t, scale * run.log.following_error[:, k],
-                        name=f"{axis.name} [{unit}]")
+        rec.log_scalars(
+            f"plots/following_error/{axis.name}",
+            t,
+            scale * run.log.following_error[:, k],
+            name=f"{axis.name} [{unit}]",
+        )
     rec.close()
     return rrd_path

@@ -1,6 +1,6 @@
-"""The rig of a robot carrying the water tank: plan ([path], [timing]), the spill check on the plan, and the
-plant. Shared by every robot that carries the tank (the arm, the linear stage); the shared pipeline
-(`bench.run.pipeline`) drives it; nothing is written here."""
+"""The rig of a robot carrying the water tank: plan ([path], [timing]), the spill check on the
+plan, and the plant. Shared by every robot that carries the tank (the arm, the linear stage); the
+shared pipeline (`bench.run.pipeline`) drives it; nothing is written here."""
 
 from __future__ import annotations
 
@@ -11,11 +11,11 @@ from scenarios import Scenario
 
 
 class TankRig:
-    """A robot carrying the water tank (`robot.container`), planned by [path] and [timing]; the robot's own rig
-    (bench/rigs/<robot>/) builds the robot from the scenario and names its view."""
+    """A robot carrying the water tank (`robot.container`), planned by [path] and [timing]; the
+    robot's own rig (bench/rigs/<robot>/) builds the robot from the scenario and names its view."""
 
     has_level_sensors = True
-    slosh_limits_section = "timing"      # where a scenario states phi_max / phi_res for this rig
+    slosh_limits_section = "timing"  # where a scenario states phi_max / phi_res for this rig
 
     def __init__(self, sc: Scenario, robot: Robot) -> None:
         self.scenario = sc
@@ -44,21 +44,34 @@ class TankRig:
 
         sc, t = self.scenario, self.scenario.timing
         geom = upright_geometry(sc)
-        return CurveCase(sc.name, slosh_params(sc), geom, Limits(t.a_max, t.j_max, t.phi_max, t.phi_res),
-                         AxisMap.of_robot(self.robot, geom)), geom
+        return CurveCase(
+            sc.name,
+            slosh_params(sc),
+            geom,
+            Limits(t.a_max, t.j_max, t.phi_max, t.phi_res),
+            AxisMap.of_robot(self.robot, geom),
+        ), geom
 
     def spill_model(self):
-        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a motion needs."""
+        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a
+        motion needs."""
         from bench.plant.liquid import MultiModeSlosh
         from bench.plant.spill_margin import Vessel
 
         sc, c = self.scenario, self.robot.container
-        plant = MultiModeSlosh(c.inner_radius, c.fill_depth, sc.liquid.n_modes, nu=sc.liquid.kinematic_viscosity,
-                               density=sc.liquid.density, damping=sc.liquid.damping)
+        plant = MultiModeSlosh(
+            c.inner_radius,
+            c.fill_depth,
+            sc.liquid.n_modes,
+            nu=sc.liquid.kinematic_viscosity,
+            density=sc.liquid.density,
+            damping=sc.liquid.damping,
+        )
         return Vessel.of_container(c), plant, None
 
     def check_spill(self, plan: TankPlan):
-        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the plan would spill."""
+        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the
+        plan would spill."""
         from bench.plant.spill_margin import check_plan
 
         vessel, plant, offset = self.spill_model()
@@ -66,4 +79,3 @@ class TankRig:
 
     def open_plant(self, plan: TankPlan, rows: int) -> TankPlant:
         return TankPlant(self.scenario, self.robot, plan, rows)
-

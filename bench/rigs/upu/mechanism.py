@@ -1,8 +1,9 @@
 """A rerun recording (.rrd) of the closed-loop 4-UPU with its ladle following a path in PyBullet.
 
 The URDF tree holds every leg joint, so logging all 20 joint values from the simulation (through
-`UrdfJoint.compute_transform_columns`) draws all four legs closed on the platform; the planned and the
-simulated platform paths and the tracking errors are logged beside it on the `sim_time` timeline.
+`UrdfJoint.compute_transform_columns`) draws all four legs closed on the platform; the planned and
+the simulated platform paths and the tracking errors are logged beside it on the `sim_time`
+timeline.
 """
 
 from __future__ import annotations
@@ -24,9 +25,15 @@ TIMELINE = "sim_time"
 PREFIX = "upu"
 
 
-def record_upu(rrd_path: Path, duration: float = 10.0, path: Callable = demo_path, fps: float = 50.0,
-               application_id: str = "pourbench_upu") -> dict[str, Any]:
-    """Simulate `path` at 1 kHz, log the mechanism at `fps` into rrd_path; return the tracking numbers."""
+def record_upu(
+    rrd_path: Path,
+    duration: float = 10.0,
+    path: Callable = demo_path,
+    fps: float = 50.0,
+    application_id: str = "pourbench_upu",
+) -> dict[str, Any]:
+    """Simulate `path` at 1 kHz, log the mechanism at `fps` into rrd_path; return the tracking
+    numbers."""
     every = max(int(round(1000.0 / fps)), 1)
     times: list[float] = []
     joints: list[dict[str, float]] = []
@@ -56,20 +63,37 @@ def record_upu(rrd_path: Path, duration: float = 10.0, path: Callable = demo_pat
             raise KeyError(f"joint {name!r} missing from {URDF_PATH}")
         cols = joint.compute_transform_columns([j[name] for j in joints], clamp=False)
         rec.send_columns(f"{PREFIX}/joint_transforms/{name}", indexes=index, columns=cols)
-    rec.log("paths/planned", rr.LineStrips3D([planned[:, :3]], colors=[[60, 160, 255]], radii=[0.004]),
-            static=True)
-    rec.send_columns("paths/actual", indexes=index,
-                     columns=rr.Points3D.columns(positions=actual[:, :3], radii=np.full(len(t), 0.012)))
+    rec.log(
+        "paths/planned",
+        rr.LineStrips3D([planned[:, :3]], colors=[[60, 160, 255]], radii=[0.004]),
+        static=True,
+    )
+    rec.send_columns(
+        "paths/actual",
+        indexes=index,
+        columns=rr.Points3D.columns(positions=actual[:, :3], radii=np.full(len(t), 0.012)),
+    )
     err_mm = np.linalg.norm(actual[:, :3] - planned[:, :3], axis=1) * 1e3
     err_deg = np.degrees(np.abs(actual[:, 3] - planned[:, 3]))
-    rec.send_columns("errors/position_mm", indexes=index, columns=rr.Scalars.columns(scalars=err_mm))
+    rec.send_columns(
+        "errors/position_mm", indexes=index, columns=rr.Scalars.columns(scalars=err_mm)
+    )
     rec.send_columns("errors/gamma_deg", indexes=index, columns=rr.Scalars.columns(scalars=err_deg))
-    rec.send_columns("pose/gamma_deg", indexes=index, columns=rr.Scalars.columns(scalars=np.degrees(actual[:, 3])))
+    rec.send_columns(
+        "pose/gamma_deg",
+        indexes=index,
+        columns=rr.Scalars.columns(scalars=np.degrees(actual[:, 3])),
+    )
     rec.flush()
     rec.disconnect()
-    return {"rrd": str(rrd_path), "frames": len(t), "position_error_m": tracking.position,
-            "gamma_error_rad": tracking.gamma, "loop_position_m": tracking.loop_position,
-            "loop_rotation_rad": tracking.loop_rotation}
+    return {
+        "rrd": str(rrd_path),
+        "frames": len(t),
+        "position_error_m": tracking.position,
+        "gamma_error_rad": tracking.gamma,
+        "loop_position_m": tracking.loop_position,
+        "loop_rotation_rad": tracking.loop_rotation,
+    }
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,5 +1,6 @@
-"""The 4-UPU's `RunOutputs`: the rerun recording, the actuator CSV, the plots and the pouring run's summary keys,
-written into the run's staging folder (`bench.run.outputs` adds the keys every run has and summary.json)."""
+"""The 4-UPU's `RunOutputs`: the rerun recording, the actuator CSV, the plots and the pouring
+run's summary keys, written into the run's staging folder (`bench.run.outputs` adds the keys
+every run has and summary.json)."""
 
 from __future__ import annotations
 
@@ -21,8 +22,8 @@ from robots.upu.urdf import URDF_PATH
 
 
 def free_slosh_omega(t: np.ndarray, phi: np.ndarray, after: float) -> float | None:
-    """rad/s from the mean spacing of upward zero crossings of phi(t) after `after` (None: fewer than 3, or a run
-    stopped before `after`)."""
+    """rad/s from the mean spacing of upward zero crossings of phi(t) after `after` (None: fewer
+    than 3, or a run stopped before `after`)."""
     keep = t > after
     if np.count_nonzero(keep) < 3:
         return None
@@ -36,12 +37,32 @@ def free_slosh_omega(t: np.ndarray, phi: np.ndarray, after: float) -> float | No
 
 def write_actuator_csv(path: Path, run: UpuRun) -> None:
     units = ["m" if a.endswith("_p") else "rad" for a in ACTUATORS]
-    header = (["t_s"] + [f"{a}_cmd_{u}" for a, u in zip(ACTUATORS, units, strict=True)]
-              + [f"{a}_act_{u}" for a, u in zip(ACTUATORS, units, strict=True)]
-              + ["ox_m", "oy_m", "oz_m", "gamma_rad", "ik_ox_m", "ik_oy_m", "ik_oz_m", "ik_gamma_rad",
-                 "loop_closure_m"])
-    data = np.column_stack([run.log.t, run.log.demand, run.log.position, run.pose_actual, run.pose_demand,
-                            run.loop_closure[:, 0]])
+    header = (
+        ["t_s"]
+        + [f"{a}_cmd_{u}" for a, u in zip(ACTUATORS, units, strict=True)]
+        + [f"{a}_act_{u}" for a, u in zip(ACTUATORS, units, strict=True)]
+        + [
+            "ox_m",
+            "oy_m",
+            "oz_m",
+            "gamma_rad",
+            "ik_ox_m",
+            "ik_oy_m",
+            "ik_oz_m",
+            "ik_gamma_rad",
+            "loop_closure_m",
+        ]
+    )
+    data = np.column_stack(
+        [
+            run.log.t,
+            run.log.demand,
+            run.log.position,
+            run.pose_actual,
+            run.pose_demand,
+            run.loop_closure[:, 0],
+        ]
+    )
     np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
 
 
@@ -61,17 +82,34 @@ def summary(run: UpuRun, wall_time: float) -> RigFigures:
         "arrival_s": traj.arrival,
         "timing_method": lm.timing,
         "motion_time_s": traj.arrival - traj.motion_start,
-        "peak_path_acceleration_m_s2": (lm.peak_path_acceleration if run.plan.timing is None
-                                        else float(np.max(np.abs(run.plan.timing.profile.evaluate(
-                                            np.linspace(0.0, run.plan.timing.duration, 2001))[2])))),
+        "peak_path_acceleration_m_s2": (
+            lm.peak_path_acceleration
+            if run.plan.timing is None
+            else float(
+                np.max(
+                    np.abs(
+                        run.plan.timing.profile.evaluate(
+                            np.linspace(0.0, run.plan.timing.duration, 2001)
+                        )[2]
+                    )
+                )
+            )
+        ),
         "min_time_plan": min_time_summary(run.plan.timing),
-        "path": {"method": sc.path_plan.method, "seed": sc.path_plan.seed, "length_m": run.plan.path.length,
-                 "iterations": run.plan.path_iterations, "cpu_time_s": run.plan.path_cpu_s,
-                 "tilt_range_rad": [float(run.plan.path.tilt.min()), float(run.plan.path.tilt.max())],
-                 "min_clearance_beyond_r_m": float(np.min(run.plan.path.clearance)),
-                 "timed_curve_max_deviation_m": run.plan.path_smoothing_m},
+        "path": {
+            "method": sc.path_plan.method,
+            "seed": sc.path_plan.seed,
+            "length_m": run.plan.path.length,
+            "iterations": run.plan.path_iterations,
+            "cpu_time_s": run.plan.path_cpu_s,
+            "tilt_range_rad": [float(run.plan.path.tilt.min()), float(run.plan.path.tilt.max())],
+            "min_clearance_beyond_r_m": float(np.min(run.plan.path.clearance)),
+            "timed_curve_max_deviation_m": run.plan.path_smoothing_m,
+        },
         "peak_platform_error_m": float(run.position_error.max()),
-        "peak_container_error_m": float(run.position_error.max()),   # the carried frame: the ladle's tilt centre
+        "peak_container_error_m": float(
+            run.position_error.max()
+        ),  # the carried frame: the ladle's tilt centre
         "peak_platform_tilt_error_rad": float(run.tilt_error.max()),
         "peak_off_axis_rotation_rad": float(run.off_axis.max()),
         "final_goal_error_m": float(np.linalg.norm(final[:2] - goal[:2])),
@@ -83,31 +121,45 @@ def summary(run: UpuRun, wall_time: float) -> RigFigures:
         "peak_setpoint_velocity": [float(v) for v in run.setpoint_peaks["peak_velocity"]],
         "peak_setpoint_acceleration": [float(v) for v in run.setpoint_peaks["peak_acceleration"]],
         "slosh_rad": slosh,
-        "slosh_labels": {"model": "pendulum eq. 19, planned motion, the paper's l_f = 40 mm",
-                         "ladle_mode": f"pendulum eq. 19, planned motion, the ladle's first mode (l_f = "
-                                       f"{own.length * 1e3:.0f} mm)",
-                         "true": "plant truth: mean surface tilt to the horizontal",
-                         "centre": "plant: surface slope at the centre, to the horizontal"},
+        "slosh_labels": {
+            "model": "pendulum eq. 19, planned motion, the paper's l_f = 40 mm",
+            "ladle_mode": f"pendulum eq. 19, planned motion, the ladle's first mode (l_f = "
+            f"{own.length * 1e3:.0f} mm)",
+            "true": "plant truth: mean surface tilt to the horizontal",
+            "centre": "plant: surface slope at the centre, to the horizontal",
+        },
         "peak_slosh_time_s": float(run.slosh.t[int(np.argmax(np.abs(run.slosh.true)))]),
-        "review": {"root_frame": "base", "carried_frame": "ladle",
-                   "planned_end_position_m": [float(v) for v in traj.position[-1]],
-                   "views": list(VIEW_NAMES)},
+        "review": {
+            "root_frame": "base",
+            "carried_frame": "ladle",
+            "planned_end_position_m": [float(v) for v in traj.position[-1]],
+            "views": list(VIEW_NAMES),
+        },
         "peak_phi_model_rad": slosh["model"]["peak"],
         "peak_phi_true_rad": slosh["true"]["peak"],
         "residual_phi_true_rad": slosh["true"]["residual"],
-        "liquid": {"equivalent_radius_m": lm.inner_radius_equivalent, "fill_depth_m": lm.fill_depth,
-                   "g_eff_at_goal_m_s2": g_end, "free_slosh_omega_measured_rad_s": w_meas,
-                   "first_mode_omega_at_goal_rad_s": w_pred,
-                   "first_mode_omega_upright_rad_s": cylinder_omega(lm.inner_radius_equivalent, lm.fill_depth,
-                                                                    GRAVITY),
-                   "paper_omega_n_rad_s": paper.omega_n, "paper_l_f_m": paper.length,
-                   "ladle_mode_l_f_m": own.length},
+        "liquid": {
+            "equivalent_radius_m": lm.inner_radius_equivalent,
+            "fill_depth_m": lm.fill_depth,
+            "g_eff_at_goal_m_s2": g_end,
+            "free_slosh_omega_measured_rad_s": w_meas,
+            "first_mode_omega_at_goal_rad_s": w_pred,
+            "first_mode_omega_upright_rad_s": cylinder_omega(
+                lm.inner_radius_equivalent, lm.fill_depth, GRAVITY
+            ),
+            "paper_omega_n_rad_s": paper.omega_n,
+            "paper_l_f_m": paper.length,
+            "ladle_mode_l_f_m": own.length,
+        },
     }
 
 
 class UpuOutputs:
-    def write(self, run: UpuRun, stage: Path, stamp: str, wall_time: float, plots: bool = True) -> dict:
-        """Recording, CSV and (with `plots`) plots of `run` into `stage`; returns the pouring run's summary keys."""
+    def write(
+        self, run: UpuRun, stage: Path, stamp: str, wall_time: float, plots: bool = True
+    ) -> dict:
+        """Recording, CSV and (with `plots`) plots of `run` into `stage`; returns the pouring
+        run's summary keys."""
         shutil.copyfile(URDF_PATH, stage / URDF_PATH.name)
         record_upu_run(run, stage / f"{stamp}.rrd")
         write_actuator_csv(stage / "actuator_trajectory.csv", run)

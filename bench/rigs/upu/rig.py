@@ -1,7 +1,8 @@
-"""The 4-UPU's rig: the pouring mechanism carrying the ladle, the ladle's liquid riding on its world, and the
-run's record (`UpuRun`). The shared pipeline (`bench.run.pipeline`) drives it; nothing is written here.
-The ladle has no level sensors in the paper, so the plant's mean surface tilt (least-squares plane) is compared
-with the planner's pendulum directly, and no sensor node is on its bus.
+"""The 4-UPU's rig: the pouring mechanism carrying the ladle, the ladle's liquid riding on its
+world, and the run's record (`UpuRun`). The shared pipeline (`bench.run.pipeline`) drives it;
+nothing is written here. The ladle has no level sensors in the paper, so the plant's mean surface
+tilt (least-squares plane) is compared with the planner's pendulum directly, and no sensor node is
+on its bus.
 """
 
 from __future__ import annotations
@@ -21,11 +22,12 @@ from drivers.base import Feedback
 from robots.upu.robot import UpuRobot
 from scenarios import Scenario
 
-SHIPPED_SCENARIO = "pouring"      # the scenario a log of this robot is reviewed against by default
+SHIPPED_SCENARIO = "pouring"  # the scenario a log of this robot is reviewed against by default
 
 
 class UpuPlant:
-    """The 4-UPU world at the plan's start, settled, with the ladle's liquid riding on it; no level sensors."""
+    """The 4-UPU world at the plan's start, settled, with the ladle's liquid riding on it; no
+    level sensors."""
 
     levels = None
 
@@ -47,9 +49,16 @@ class UpuPlant:
         values = world.joint_values()
         self.joints[k] = [values[j] for j in self.names]
 
-    def finish(self, log: CycleLog, urdf_text: str, peaks: dict[str, np.ndarray], levels_over_bus: bool,
-               levels: np.ndarray | None) -> UpuRun:
-        """On the plan's clock: a CAN bring-up's SYNC cycles before the first setpoint are taken out."""
+    def finish(
+        self,
+        log: CycleLog,
+        urdf_text: str,
+        peaks: dict[str, np.ndarray],
+        levels_over_bus: bool,
+        levels: np.ndarray | None,
+    ) -> UpuRun:
+        """On the plan's clock: a CAN bring-up's SYNC cycles before the first setpoint are taken
+        out."""
         sc, plan = self.scenario, self.plan
         m = len(log.t)
         offset = float(log.t[0] - plan.control_t[1]) if m else 0.0
@@ -58,16 +67,40 @@ class UpuPlant:
         if offset:
             rec = dataclasses.replace(rec, t=rec.t - offset, surface_t=rec.surface_t - offset)
             keep = rec.t >= 0.0
-            rec = dataclasses.replace(rec, **{f: getattr(rec, f)[keep] for f in
-                                              ("t", "plane_slope", "centre_slope", "tilt", "accel_world", "g_eff",
-                                               "spill_margin", "spill_azimuth")})
-        return UpuRun(scenario=sc, plan=plan, log=log, pose_actual=self.pose[:m], off_axis=self.off[:m],
-                      loop_closure=self.loop[:m], ladle_frames=self.frames[:m], joint_values=self.joints[:m],
-                      joint_names=self.names, setpoint_peaks=peaks, liquid=rec,
-                      slosh=ladle_slosh(sc, plan.trajectory, rec))
+            rec = dataclasses.replace(
+                rec,
+                **{
+                    f: getattr(rec, f)[keep]
+                    for f in (
+                        "t",
+                        "plane_slope",
+                        "centre_slope",
+                        "tilt",
+                        "accel_world",
+                        "g_eff",
+                        "spill_margin",
+                        "spill_azimuth",
+                    )
+                },
+            )
+        return UpuRun(
+            scenario=sc,
+            plan=plan,
+            log=log,
+            pose_actual=self.pose[:m],
+            off_axis=self.off[:m],
+            loop_closure=self.loop[:m],
+            ladle_frames=self.frames[:m],
+            joint_values=self.joints[:m],
+            joint_names=self.names,
+            setpoint_peaks=peaks,
+            liquid=rec,
+            slosh=ladle_slosh(sc, plan.trajectory, rec),
+        )
 
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
-        """The plant's own view (the ladle's surface tilt against the world horizontal) on the plant's clock."""
+        """The plant's own view (the ladle's surface tilt against the world horizontal) on the
+        plant's clock."""
         from bench.record.recorder import RerunRecorder
 
         try:
@@ -77,9 +110,15 @@ class UpuPlant:
         run_dir.mkdir(parents=True, exist_ok=True)
         path = run_dir / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-plant.rrd"
         out = RerunRecorder(path, "pourbench", recording_id=recording_id)
-        out.log_scalars("plots/slosh/plant_true", rec.t, np.arctan(rec.plane_slope) - rec.tilt,
-                        name="plant: mean surface tilt to the horizontal (truth) [rad]")
-        out.log_scalars("plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (PyBullet) [rad]")
+        out.log_scalars(
+            "plots/slosh/plant_true",
+            rec.t,
+            np.arctan(rec.plane_slope) - rec.tilt,
+            name="plant: mean surface tilt to the horizontal (truth) [rad]",
+        )
+        out.log_scalars(
+            "plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (PyBullet) [rad]"
+        )
         out.close()
         return path
 
@@ -89,7 +128,7 @@ class UpuPlant:
 
 class UpuRig:
     has_level_sensors = False
-    slosh_limits_section = "ladle"      # where a scenario states phi_max / phi_res for this rig
+    slosh_limits_section = "ladle"  # where a scenario states phi_max / phi_res for this rig
     sensor_spacing = None
 
     def __init__(self, sc: Scenario) -> None:
@@ -99,10 +138,11 @@ class UpuRig:
     def plan(self) -> UpuPlan:
         return plan_upu(self.scenario, self.robot)
 
-    timed_as_curve = True      # the GA-IPSO path is timed as a whole
+    timed_as_curve = True  # the GA-IPSO path is timed as a whole
 
     def curve_case(self):
-        """(CurveCase, geometry) of the pouring task: the ladle's tilt centre along the planned path."""
+        """(CurveCase, geometry) of the pouring task: the ladle's tilt centre along the planned
+        path."""
         from bench.planning.scenario_path import planned_path, tilted_geometry
         from bench.rigs.upu.ladle_slosh import ladle_mode_params
         from planner.curves.geometry import AxisMap
@@ -112,23 +152,41 @@ class UpuRig:
         sc, lm = self.scenario, self.scenario.ladle
         geom = tilted_geometry(planned_path(sc), lm.tilt_degree)
         lim = Limits(lm.a_max, lm.j_max, lm.phi_max, lm.phi_res)
-        return CurveCase(sc.name, ladle_mode_params(lm.inner_radius_equivalent, lm.fill_depth), geom, lim,
-                         AxisMap.of_robot(self.robot, geom), lm.peak_path_acceleration,
-                         "[ladle] peak_path_acceleration, a bench choice"), geom
+        return CurveCase(
+            sc.name,
+            ladle_mode_params(lm.inner_radius_equivalent, lm.fill_depth),
+            geom,
+            lim,
+            AxisMap.of_robot(self.robot, geom),
+            lm.peak_path_acceleration,
+            "[ladle] peak_path_acceleration, a bench choice",
+        ), geom
 
     def spill_model(self):
-        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a motion needs."""
+        """(vessel, liquid plant, plant origin in the carried frame): what the spill margin of a
+        motion needs."""
         from bench.plant.liquid import MultiModeSlosh
         from bench.rigs.upu.ladle_liquid import ladle_vessel
         from robots.upu.ladle import LADLE
 
         sc, lm = self.scenario, self.scenario.ladle
-        plant = MultiModeSlosh(lm.inner_radius_equivalent, lm.fill_depth, lm.n_modes, nu=lm.kinematic_viscosity,
-                               density=lm.density, damping=sc.liquid.damping)
-        return ladle_vessel(LADLE, lm.inner_radius_equivalent, lm.fill_depth), plant, LADLE.cavity_bottom
+        plant = MultiModeSlosh(
+            lm.inner_radius_equivalent,
+            lm.fill_depth,
+            lm.n_modes,
+            nu=lm.kinematic_viscosity,
+            density=lm.density,
+            damping=sc.liquid.damping,
+        )
+        return (
+            ladle_vessel(LADLE, lm.inner_radius_equivalent, lm.fill_depth),
+            plant,
+            LADLE.cavity_bottom,
+        )
 
     def check_spill(self, plan: UpuPlan):
-        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit) if it would spill."""
+        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit)
+        if it would spill."""
         from bench.plant.spill_margin import check_plan
 
         vessel, plant, offset = self.spill_model()
@@ -143,7 +201,8 @@ def rig(sc: Scenario) -> UpuRig:
 
 
 def outputs():
-    """The rig's `RunOutputs` (imported on use: the recording and the plots need rerun and matplotlib)."""
+    """The rig's `RunOutputs` (imported on use: the recording and the plots need rerun and
+    matplotlib)."""
     from bench.rigs.upu.outputs import OUTPUTS
 
     return OUTPUTS

@@ -1,5 +1,6 @@
-"""The record of a 4-UPU run: the plan, the loop's log, the platform's actual pose and loop closure, every
-leg joint for the recording, the ladle's liquid record and its slosh figures, on the plan's clock."""
+"""The record of a 4-UPU run: the plan, the loop's log, the platform's actual pose and loop
+closure, every leg joint for the recording, the ladle's liquid record and its slosh figures, on
+the plan's clock."""
 
 from __future__ import annotations
 
@@ -19,26 +20,32 @@ class UpuRun:
     scenario: Scenario
     plan: UpuPlan
     log: CycleLog
-    pose_actual: np.ndarray    # (M, 4) platform [ox, oy, oz, gamma] from the engine at the end of each cycle
-    off_axis: np.ndarray       # (M,) rad: platform rotation about any axis but y
-    loop_closure: np.ndarray   # (M, 2) worst loop mismatch: position m, rotation rad
-    ladle_frames: np.ndarray   # (M, 4, 4) the ladle link's world transform
-    joint_values: np.ndarray   # (M, J) every tree joint, for the recording
+    pose_actual: (
+        np.ndarray
+    )  # (M, 4) platform [ox, oy, oz, gamma] from the engine at the end of each cycle
+    off_axis: np.ndarray  # (M,) rad: platform rotation about any axis but y
+    loop_closure: np.ndarray  # (M, 2) worst loop mismatch: position m, rotation rad
+    ladle_frames: np.ndarray  # (M, 4, 4) the ladle link's world transform
+    joint_values: np.ndarray  # (M, J) every tree joint, for the recording
     joint_names: tuple[str, ...]
     setpoint_peaks: dict[str, np.ndarray]
     liquid: LadleLiquidRecord
     slosh: LadleSlosh
-    levels_over_bus: bool = False   # the ladle has no level sensors: nothing of its liquid crosses a bus
+    levels_over_bus: bool = (
+        False  # the ladle has no level sensors: nothing of its liquid crosses a bus
+    )
 
     @property
     def carried_frames(self) -> np.ndarray:
-        """(M, 4, 4) the carried frame (the ladle) from the engine per cycle, as every robot's record has it."""
+        """(M, 4, 4) the carried frame (the ladle) from the engine per cycle, as every robot's
+        record has it."""
         return self.ladle_frames
 
     @property
     def pose_demand(self) -> np.ndarray:
-        """(M, 4): the pose whose IK each cycle's setpoint is (the planned pose at the cycle's end)."""
-        return self.plan.pose[1:len(self.log.t) + 1]
+        """(M, 4): the pose whose IK each cycle's setpoint is (the planned pose at the cycle's
+        end)."""
+        return self.plan.pose[1 : len(self.log.t) + 1]
 
     @property
     def position_error(self) -> np.ndarray:

@@ -1,7 +1,9 @@
-"""PNG maps of the 4-UPU singular regions like the paper's Fig. 3 (ox, oz, gamma) and Fig. 4 (XZ projection).
+"""PNG maps of the 4-UPU singular regions like the paper's Fig. 3 (ox, oz, gamma) and Fig. 4 (XZ
+projection).
 
-Drawn for the model (robots/upu/singularity.py) and for the paper's eq. 7 read with n = f, plus a wider XZ map
-that shows where the model's singular sets actually lie relative to the workspace. mm and degrees only here.
+Drawn for the model (robots/upu/singularity.py) and for the paper's eq. 7 read with n = f, plus a
+wider XZ map that shows where the model's singular sets actually lie relative to the workspace. mm
+and degrees only here.
 """
 
 from __future__ import annotations
@@ -35,17 +37,36 @@ def _fig3(path: Path, title: str, margin: Margin, n: int, band: float) -> None:
     ax = fig.add_subplot(projection="3d")
     step = max(n // 15, 1)
     sub = (slice(None, None, step),) * 3
-    sc = ax.scatter(ox[sub] * 1e3, oz[sub] * 1e3, np.degrees(g[sub]), c=m[sub], cmap="viridis", s=4, alpha=0.25,
-                    vmin=0, vmax=1)
+    sc = ax.scatter(
+        ox[sub] * 1e3,
+        oz[sub] * 1e3,
+        np.degrees(g[sub]),
+        c=m[sub],
+        cmap="viridis",
+        s=4,
+        alpha=0.25,
+        vmin=0,
+        vmax=1,
+    )
     inside = m < band
     if inside.any():
-        ax.scatter(ox[inside] * 1e3, oz[inside] * 1e3, np.degrees(g[inside]), c="red", s=2, label=f"margin < {band}")
+        ax.scatter(
+            ox[inside] * 1e3,
+            oz[inside] * 1e3,
+            np.degrees(g[inside]),
+            c="red",
+            s=2,
+            label=f"margin < {band}",
+        )
         ax.legend(loc="upper left")
     ax.set_xlabel("ox [mm]")
     ax.set_ylabel("oz [mm]")
     ax.set_zlabel("gamma [deg]")
-    ax.set_title(f"{title}\n{100 * inside.mean():.2f} % of the workspace within band {band} "
-                 f"(min margin {m.min():.3f})", fontsize=9)
+    ax.set_title(
+        f"{title}\n{100 * inside.mean():.2f} % of the workspace within band {band} "
+        f"(min margin {m.min():.3f})",
+        fontsize=9,
+    )
     fig.colorbar(sc, ax=ax, shrink=0.6, label="normalised margin")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -55,12 +76,18 @@ def _fig4(path: Path, title: str, margin: Margin, n: int, band: float) -> None:
     ox, oz, g = workspace_grid(n)
     m = margin(ox, oz, g).min(axis=2)  # worst tilt for each (ox, oz): the XZ projection of the set
     fig, ax = plt.subplots(figsize=(6, 6))
-    cs = ax.contourf(ox[:, :, 0] * 1e3, oz[:, :, 0] * 1e3, m, levels=np.linspace(0, 1, 21), cmap="viridis")
+    cs = ax.contourf(
+        ox[:, :, 0] * 1e3, oz[:, :, 0] * 1e3, m, levels=np.linspace(0, 1, 21), cmap="viridis"
+    )
     if m.min() < band:
-        ax.contourf(ox[:, :, 0] * 1e3, oz[:, :, 0] * 1e3, m, levels=[0, band], colors="red", alpha=0.6)
+        ax.contourf(
+            ox[:, :, 0] * 1e3, oz[:, :, 0] * 1e3, m, levels=[0, band], colors="red", alpha=0.6
+        )
     ax.set_xlabel("ox [mm]")
     ax.set_ylabel("oz [mm]")
-    ax.set_title(f"{title}\nXZ projection: min over gamma in [-28, 62] deg (red: < band {band})", fontsize=9)
+    ax.set_title(
+        f"{title}\nXZ projection: min over gamma in [-28, 62] deg (red: < band {band})", fontsize=9
+    )
     fig.colorbar(cs, ax=ax, label="min normalised margin over gamma")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -72,8 +99,17 @@ def _xz_extended(path: Path) -> None:
     colours = plt.cm.plasma(np.linspace(0, 0.85, 4))
     for gdeg, col in zip((-28, 0, 20, 62), colours, strict=True):
         g = np.radians(gdeg)
-        ax.contour(ox * 1e3, oz * 1e3, actuation_sine(ox, oz, g), levels=[0], colors=[col], linestyles="-")
-        ax.contour(ox * 1e3, oz * 1e3, constraint_sine(ox, oz, g), levels=[0], colors=[col], linestyles="--")
+        ax.contour(
+            ox * 1e3, oz * 1e3, actuation_sine(ox, oz, g), levels=[0], colors=[col], linestyles="-"
+        )
+        ax.contour(
+            ox * 1e3,
+            oz * 1e3,
+            constraint_sine(ox, oz, g),
+            levels=[0],
+            colors=[col],
+            linestyles="--",
+        )
         ax.plot([], [], color=col, label=f"gamma = {gdeg} deg")
     lo_x, hi_x = (v * 1e3 for v in WORKSPACE.ox)
     lo_z, hi_z = (v * 1e3 for v in WORKSPACE.oz)
@@ -91,7 +127,8 @@ def _xz_extended(path: Path) -> None:
 
 
 def write_maps(out: Path, n: int = 60, band: float = 0.1) -> dict:
-    """Write fig3_/fig4_{model,paper_eq7}.png, xz_extended.png and summary.json under out; return the summary."""
+    """Write fig3_/fig4_{model,paper_eq7}.png, xz_extended.png and summary.json under out; return
+    the summary."""
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for key, (title, margin) in MODELS.items():

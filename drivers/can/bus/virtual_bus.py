@@ -1,11 +1,12 @@
 """python-can's in-process virtual bus with a cheap per-receiver copy of each frame.
 
-`can.interfaces.virtual.VirtualBus.send` gives every other bus on the channel its own copy of the frame through
-`copy.deepcopy`, whose generic machinery (memo, `__reduce_ex__` for the bytearray) was the largest single cost
-of a cycle with the master and the simulated drives in one process: ~17 % of all CPU time in
-`benchmarks/can_cycle.py fast` (yappi). This subclass makes the same copy directly: a new `Message` with its
-own bytearray, the bus's timestamp, channel and `is_rx`, for every receiver, as the parent does. It shares the
-parent's channel registry, so it talks to any plain `VirtualBus` on the same channel.
+`can.interfaces.virtual.VirtualBus.send` gives every other bus on the channel its own copy of the
+frame through `copy.deepcopy`, whose generic machinery (memo, `__reduce_ex__` for the bytearray) was
+the largest single cost of a cycle with the master and the simulated drives in one process: ~17 % of
+all CPU time in `benchmarks/can_cycle.py fast` (yappi). This subclass makes the same copy directly:
+a new `Message` with its own bytearray, the bus's timestamp, channel and `is_rx`, for every
+receiver, as the parent does. It shares the parent's channel registry, so it talks to any plain
+`VirtualBus` on the same channel.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from can.interfaces.virtual import VirtualBus, channels_lock
 
 
 class LeanVirtualBus(VirtualBus):
-    """`send_only=True`: a bus that only sends (a SYNC timer's): it takes itself off the channel's receivers, so
-    no frame queues up unread in it."""
+    """`send_only=True`: a bus that only sends (a SYNC timer's): it takes itself off the
+    channel's receivers, so no frame queues up unread in it."""
 
     def __init__(self, *args, send_only: bool = False, **kwargs) -> None:
         super().__init__(*args, **kwargs)
@@ -32,7 +33,7 @@ class LeanVirtualBus(VirtualBus):
     def shutdown(self) -> None:
         if not self._receiving and self._open:
             with channels_lock:
-                self.channel.append(self.queue)     # the parent's shutdown removes it again
+                self.channel.append(self.queue)  # the parent's shutdown removes it again
         super().shutdown()
 
     def send(self, msg: Message, timeout: float | None = None) -> None:
@@ -42,11 +43,20 @@ class LeanVirtualBus(VirtualBus):
         for bus_queue in self.channel:
             if bus_queue is self.queue and not self.receive_own_messages:
                 continue
-            copy = Message(timestamp=timestamp, arbitration_id=msg.arbitration_id,
-                           is_extended_id=msg.is_extended_id, is_remote_frame=msg.is_remote_frame,
-                           is_error_frame=msg.is_error_frame, channel=self.channel_id, dlc=msg.dlc,
-                           data=bytearray(msg.data), is_fd=msg.is_fd, is_rx=bus_queue is not self.queue,
-                           bitrate_switch=msg.bitrate_switch, error_state_indicator=msg.error_state_indicator)
+            copy = Message(
+                timestamp=timestamp,
+                arbitration_id=msg.arbitration_id,
+                is_extended_id=msg.is_extended_id,
+                is_remote_frame=msg.is_remote_frame,
+                is_error_frame=msg.is_error_frame,
+                channel=self.channel_id,
+                dlc=msg.dlc,
+                data=bytearray(msg.data),
+                is_fd=msg.is_fd,
+                is_rx=bus_queue is not self.queue,
+                bitrate_switch=msg.bitrate_switch,
+                error_state_indicator=msg.error_state_indicator,
+            )
             try:
                 bus_queue.put(copy, block=True, timeout=timeout)
             except queue.Full:

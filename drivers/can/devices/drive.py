@@ -1,13 +1,14 @@
-"""A simulated CiA 402 servo drive in cyclic synchronous position mode: a canopen `LocalNode` from the shipped EDS.
+"""A simulated CiA 402 servo drive in cyclic synchronous position mode: a canopen `LocalNode` from
+the shipped EDS.
 
-The drive keeps its own 402 state machine, checks the target against its software position limits (0x607D) and
-its max profile velocity (0x607F), monitors the following error window (0x6065), ramps down on quick stop (0x6085)
-and watches the master's heartbeat (0x1016); each fault sends an EMCY before that cycle's TPDOs and runs the fault
-reaction 0x605E in FAULT REACTION ACTIVE before FAULT. TPDOs go out by their CiA 301 transmission type on the
-drive's own clock (drivers/can/pdo/timing.py). Bus quantities
-are encoder counts; the drive converts them once, with its own scaling (0x608F, 0x6091, 0x6092, 0x60A8), to the
-SI units of the plant. The plant itself is stepped by the `DriveRack`, which calls `begin_cycle` and `end_cycle`
-of every drive on each SYNC.
+The drive keeps its own 402 state machine, checks the target against its software position limits
+(0x607D) and its max profile velocity (0x607F), monitors the following error window (0x6065), ramps
+down on quick stop (0x6085) and watches the master's heartbeat (0x1016); each fault sends an EMCY
+before that cycle's TPDOs and runs the fault reaction 0x605E in FAULT REACTION ACTIVE before FAULT.
+TPDOs go out by their CiA 301 transmission type on the drive's own clock
+(drivers/can/pdo/timing.py). Bus quantities are encoder counts; the drive converts them once, with
+its own scaling (0x608F, 0x6091, 0x6092, 0x60A8), to the SI units of the plant. The plant itself is
+stepped by the `DriveRack`, which calls `begin_cycle` and `end_cycle` of every drive on each SYNC.
 """
 
 from __future__ import annotations
@@ -27,19 +28,37 @@ from drivers.can.pdo.codec import PdoCodec, codec_or_none, read_mapped, write_ma
 from drivers.can.pdo.timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
 EDS_PATH = SHIPPED_EDS
-ABORT_VALUE_RANGE = 0x06090030          # SDO abort: value range of parameter exceeded
-_PARAMS = {c.SI_UNIT_POSITION, c.ENCODER_RESOLUTION, c.GEAR_RATIO, c.FEED_CONSTANT, c.FOLLOWING_ERROR_WINDOW,
-           c.FOLLOWING_ERROR_TIMEOUT, c.SOFTWARE_POSITION_LIMIT, c.MAX_PROFILE_VELOCITY, c.QUICK_STOP_DECELERATION,
-           c.QUICK_STOP_OPTION, c.FAULT_REACTION_OPTION, c.PROFILE_DECELERATION, c.MAX_DECELERATION}
+ABORT_VALUE_RANGE = 0x06090030  # SDO abort: value range of parameter exceeded
+_PARAMS = {
+    c.SI_UNIT_POSITION,
+    c.ENCODER_RESOLUTION,
+    c.GEAR_RATIO,
+    c.FEED_CONSTANT,
+    c.FOLLOWING_ERROR_WINDOW,
+    c.FOLLOWING_ERROR_TIMEOUT,
+    c.SOFTWARE_POSITION_LIMIT,
+    c.MAX_PROFILE_VELOCITY,
+    c.QUICK_STOP_DECELERATION,
+    c.QUICK_STOP_OPTION,
+    c.FAULT_REACTION_OPTION,
+    c.PROFILE_DECELERATION,
+    c.MAX_DECELERATION,
+}
 _DECELERATIONS = (c.PROFILE_DECELERATION, c.QUICK_STOP_DECELERATION, c.MAX_DECELERATION)
 _MOVING = (DriveState.OPERATION_ENABLED, DriveState.QUICK_STOP_ACTIVE)
 
 
 class DriveNode:
-    """One simulated drive; every method runs in the drive network's receive thread (one thread, no locks)."""
+    """One simulated drive; every method runs in the drive network's receive thread (one thread,
+    no locks)."""
 
-    def __init__(self, node_id: int, *, period_check: Callable[[float], bool] | None = None,
-                 eds: str | Path | None = None) -> None:
+    def __init__(
+        self,
+        node_id: int,
+        *,
+        period_check: Callable[[float], bool] | None = None,
+        eds: str | Path | None = None,
+    ) -> None:
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
 
@@ -48,21 +67,23 @@ class DriveNode:
         self._period_check = period_check
         self.faults: list[str] = []
         self._tpdo_clock = TpdoClock()
-        self._codecs: dict[int, PdoCodec | None] = {}    # per PDO map, rebuilt when the mappings are read
+        self._codecs: dict[
+            int, PdoCodec | None
+        ] = {}  # per PDO map, rebuilt when the mappings are read
         self._reset_application()
         self.node.add_read_callback(self._on_read)
         self.node.add_write_callback(self._on_write)
         for pdo_map in self.node.rpdo.map.values():
             pdo_map.add_callback(self._on_rpdo)
 
-    # --- life cycle -------------------------------------------------------------------------------------------------
+    # --- life cycle -------------------------------------------------------------------------------
     def _reset_application(self) -> None:
         self.state = DriveState.SWITCH_ON_DISABLED
         self._cw = self._prev_cw = self._rx_cw = 0
         self._target = self._rx_target = 0
         self._mode = 0
-        self._demand = 0.0           # counts: position demand at the end of the last cycle
-        self._v = 0.0                # counts/s: demand velocity of the last cycle
+        self._demand = 0.0  # counts: position demand at the end of the last cycle
+        self._v = 0.0  # counts/s: demand velocity of the last cycle
         self._hold_si: float | None = None
         self._actual_si = self._velocity_si = 0.0
         self._fe = 0
@@ -70,7 +91,7 @@ class DriveNode:
         self._error_code = 0
         self._fault_shown_at = 0
         self._sync_count = 0
-        self.clock = 0.0             # s: the drive's own clock, one interpolation period per SYNC (pdo_timing)
+        self.clock = 0.0  # s: the drive's own clock, one interpolation period per SYNC (pdo_timing)
         self._hb_master: int | None = None
         self._hb_timeout = 0.0
         self._hb_last: float | None = None
@@ -85,20 +106,22 @@ class DriveNode:
         self.boot()
 
     def boot(self) -> None:
-        self.node.nmt.send_command(0x81)   # INITIALISING: sends the boot-up frame 0x700+id [00]
-        self.node.nmt.send_command(0x80)   # PRE-OPERATIONAL: starts the heartbeat with 0x1017
+        self.node.nmt.send_command(0x81)  # INITIALISING: sends the boot-up frame 0x700+id [00]
+        self.node.nmt.send_command(0x80)  # PRE-OPERATIONAL: starts the heartbeat with 0x1017
 
     def _on_nmt(self, can_id: int, data: bytearray, timestamp: float) -> None:
         cmd, node_id = data[0], data[1]
         if node_id not in (0, self.id):
             return
-        if cmd == 0x01:                    # start: take the PDO configuration written in PRE-OPERATIONAL
+        if cmd == 0x01:  # start: take the PDO configuration written in PRE-OPERATIONAL
             self.node.rpdo.read()
             self.node.tpdo.read()
             self._codecs.clear()
             self._tpdo_clock.reset()
         elif cmd in (0x02, 0x80) and self.state in _MOVING:
-            self.state = DriveState.SWITCH_ON_DISABLED   # the bus went away under a moving axis: stop there
+            self.state = (
+                DriveState.SWITCH_ON_DISABLED
+            )  # the bus went away under a moving axis: stop there
         elif cmd in (0x81, 0x82):
             if cmd == 0x81:
                 self.node.data_store.clear()
@@ -108,21 +131,28 @@ class DriveNode:
                     del self.node.data_store[index]
             self.boot()
 
-    # --- object dictionary --------------------------------------------------------------------------------------------
+    # --- object dictionary ------------------------------------------------------------------------
     def _param(self, index: int, subindex: int = 0) -> int:
-        """A stored parameter (written over SDO, else the EDS default), without the live-value callbacks."""
+        """A stored parameter (written over SDO, else the EDS default), without the live-value
+        callbacks."""
         obj = self.node._find_object(index, subindex)
         stored = self.node.data_store.get(index, {}).get(subindex)
         return obj.decode_raw(stored) if stored is not None else obj.default
 
     def _refresh(self) -> None:
-        """Re-read the drive parameters after any of them was written (cheap enough: only when dirty)."""
+        """Re-read the drive parameters after any of them was written (cheap enough: only when
+        dirty)."""
         code = self._param(c.SI_UNIT_POSITION)
         self.unit = next(u for u, v in c.SI_UNIT_CODES.items() if v == code)
-        self.counts_per_unit = c.counts_per_unit(self.unit, *(self._param(i, s) for i, s in c.POSITION_SCALING))
+        self.counts_per_unit = c.counts_per_unit(
+            self.unit, *(self._param(i, s) for i, s in c.POSITION_SCALING)
+        )
         self._window = self._param(c.FOLLOWING_ERROR_WINDOW)
         self._fe_timeout = self._param(c.FOLLOWING_ERROR_TIMEOUT) * 1e-3
-        self._limits = (self._param(c.SOFTWARE_POSITION_LIMIT, 1), self._param(c.SOFTWARE_POSITION_LIMIT, 2))
+        self._limits = (
+            self._param(c.SOFTWARE_POSITION_LIMIT, 1),
+            self._param(c.SOFTWARE_POSITION_LIMIT, 2),
+        )
         self._max_v = self._param(c.MAX_PROFILE_VELOCITY)
         self._qs_decel = self._param(c.QUICK_STOP_DECELERATION)
         self._qs_stays = self._param(c.QUICK_STOP_OPTION) in (5, 6, 7, 8)
@@ -131,14 +161,21 @@ class DriveNode:
         self._dirty = False
 
     def interpolation_period(self) -> float:
-        return c.interpolation_period(self._param(c.INTERPOLATION_PERIOD, 1), self._param(c.INTERPOLATION_PERIOD, 2))
+        return c.interpolation_period(
+            self._param(c.INTERPOLATION_PERIOD, 1), self._param(c.INTERPOLATION_PERIOD, 2)
+        )
 
     def statusword(self) -> int:
-        return c.encode_statusword(self.state, following_error=self.state is DriveState.OPERATION_ENABLED
-                                   and self._window != 0xFFFFFFFF and abs(self._fe) > self._window)
+        return c.encode_statusword(
+            self.state,
+            following_error=self.state is DriveState.OPERATION_ENABLED
+            and self._window != 0xFFFFFFFF
+            and abs(self._fe) > self._window,
+        )
 
     def _live(self, index: int, subindex: int = 0) -> int | None:
-        """The value of a live object (what the TPDOs carry and SDO reads return), None for stored ones."""
+        """The value of a live object (what the TPDOs carry and SDO reads return), None for
+        stored ones."""
         if self._dirty:
             self._refresh()
         if index == c.STATUSWORD:
@@ -166,7 +203,9 @@ class DriveNode:
     def _on_read(self, index: int, subindex: int, od: object) -> int | None:
         return self._live(index, subindex)
 
-    def _on_write(self, index: int, subindex: int, od: canopen.objectdictionary.ODVariable, data: bytes) -> None:
+    def _on_write(
+        self, index: int, subindex: int, od: canopen.objectdictionary.ODVariable, data: bytes
+    ) -> None:
         value = od.decode_raw(data)
         if index == c.MODES_OF_OPERATION:
             if value not in (0, c.MODE_CSP):
@@ -175,16 +214,21 @@ class DriveNode:
         elif index == c.SI_UNIT_POSITION and value not in c.SI_UNIT_CODES.values():
             raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif index == c.FAULT_REACTION_OPTION and value not in c.FAULT_REACTIONS:
-            raise SdoAbortedError(ABORT_VALUE_RANGE)       # manufacturer specific, voltage limit (4), reserved
+            raise SdoAbortedError(
+                ABORT_VALUE_RANGE
+            )  # manufacturer specific, voltage limit (4), reserved
         elif index in _DECELERATIONS and value == 0:
-            raise SdoAbortedError(ABORT_VALUE_RANGE)       # a ramp at 0 counts/s^2 never stops
+            raise SdoAbortedError(ABORT_VALUE_RANGE)  # a ramp at 0 counts/s^2 never stops
         elif index == c.INTERPOLATION_PERIOD and self._period_check is not None:
-            sub = {1: value, 2: self._param(c.INTERPOLATION_PERIOD, 2)} if subindex == 1 else \
-                  {1: self._param(c.INTERPOLATION_PERIOD, 1), 2: value}
+            sub = (
+                {1: value, 2: self._param(c.INTERPOLATION_PERIOD, 2)}
+                if subindex == 1
+                else {1: self._param(c.INTERPOLATION_PERIOD, 1), 2: value}
+            )
             if not self._period_check(c.interpolation_period(sub[1], sub[2])):
                 raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif subindex == 2 and (0x1400 <= index < 0x1600 or 0x1800 <= index < 0x1A00):
-            if value not in (RPDO_TYPES if index < 0x1600 else TPDO_TYPES):   # reserved, or RTR-only
+            if value not in (RPDO_TYPES if index < 0x1600 else TPDO_TYPES):  # reserved, or RTR-only
                 raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif index == 0x1016 and subindex == 1:
             if self._hb_master is not None:
@@ -200,9 +244,10 @@ class DriveNode:
         self._hb_last = time.monotonic()
 
     def _on_rpdo(self, pdo_map: canopen.pdo.PdoMap) -> None:
-        """Keep the values; they take effect at the next SYNC. For a synchronous RPDO (type 0-240) that is CiA
-        301's rule; an asynchronous one (254/255) is passed to the application at once, and the application of
-        this CSP drive runs once per SYNC, so it too acts at the next SYNC."""
+        """Keep the values; they take effect at the next SYNC. For a synchronous RPDO (type
+        0-240) that is CiA 301's rule; an asynchronous one (254/255) is passed to the application
+        at once, and the application of this CSP drive runs once per SYNC, so it too acts at the
+        next SYNC."""
         if self.node.nmt.state != "OPERATIONAL":
             return
         for index, value in read_mapped(pdo_map, codec_or_none(self._codecs, pdo_map)):
@@ -213,7 +258,7 @@ class DriveNode:
             elif index == c.MODES_OF_OPERATION and value in (0, c.MODE_CSP):
                 self._mode = value
 
-    # --- the cycle ------------------------------------------------------------------------------------------------
+    # --- the cycle --------------------------------------------------------------------------------
     @property
     def operational(self) -> bool:
         return self.node.nmt.state == "OPERATIONAL"
@@ -222,13 +267,24 @@ class DriveNode:
         """Where the axis is held while not moving (SI); the rack sets it to the plant's start."""
         self._hold_si = self._actual_si = position
 
-    def _fault(self, code: int, text: str, actual_si: float, data: bytes = b"", *, shown_at: int | None = None
-               ) -> None:
-        """Enter FAULT REACTION ACTIVE (CiA 402 transition 13) and send the EMCY. The reaction (0x605E) runs from
-        the next cycle on, or from this one for a fault found at its start; FAULT follows once the axis is at rest,
-        never before the TPDO of SYNC `shown_at` (default this one) has reported the reaction."""
+    def _fault(
+        self,
+        code: int,
+        text: str,
+        actual_si: float,
+        data: bytes = b"",
+        *,
+        shown_at: int | None = None,
+    ) -> None:
+        """Enter FAULT REACTION ACTIVE (CiA 402 transition 13) and send the EMCY. The reaction
+        (0x605E) runs from the next cycle on, or from this one for a fault found at its start;
+        FAULT follows once the axis is at rest, never before the TPDO of SYNC `shown_at` (default
+        this one) has reported the reaction."""
         if self.state not in _MOVING or self._fault_decel is None:
-            self._demand, self._v = actual_si * self.counts_per_unit, 0.0   # at rest, or power off: it stays
+            self._demand, self._v = (
+                actual_si * self.counts_per_unit,
+                0.0,
+            )  # at rest, or power off: it stays
             self._hold_si = actual_si
         self.state = DriveState.FAULT_REACTION_ACTIVE
         self._fault_shown_at = self._sync_count if shown_at is None else shown_at
@@ -237,13 +293,19 @@ class DriveNode:
         self.node.emcy.send(code, 0x21, data)
 
     def inject_fault(self, code: int = 0x2310) -> None:
-        """Fault injection: fault as on an internal drive error (default EMCY 0x2310, over-current), wherever
-        the drive is; the EMCY goes out at once, the statusword says FAULT REACTION ACTIVE from the next TPDO on,
-        then FAULT when the reaction is over."""
-        self._fault(code, f"injected fault, EMCY 0x{code:04X}", self._actual_si, shown_at=self._sync_count + 1)
+        """Fault injection: fault as on an internal drive error (default EMCY 0x2310,
+        over-current), wherever the drive is; the EMCY goes out at once, the statusword says
+        FAULT REACTION ACTIVE from the next TPDO on, then FAULT when the reaction is over."""
+        self._fault(
+            code,
+            f"injected fault, EMCY 0x{code:04X}",
+            self._actual_si,
+            shown_at=self._sync_count + 1,
+        )
 
     def _ramp(self, decel: float, cycle_time: float) -> tuple[float, float]:
-        """One cycle of a stop ramp at `decel` counts/s^2 from the demand velocity: (start, end) in counts."""
+        """One cycle of a stop ramp at `decel` counts/s^2 from the demand velocity: (start, end)
+        in counts."""
         v_new = max(abs(self._v) - decel * cycle_time, 0.0) * (1.0 if self._v >= 0 else -1.0)
         start = self._demand
         self._demand += 0.5 * (self._v + v_new) * cycle_time
@@ -251,35 +313,44 @@ class DriveNode:
         return start, self._demand
 
     def _react(self, cycle_time: float) -> tuple[float, float, float]:
-        """One cycle of FAULT REACTION ACTIVE: the 0x605E ramp (or none); FAULT at rest (CiA 402 transition 14)."""
+        """One cycle of FAULT REACTION ACTIVE: the 0x605E ramp (or none); FAULT at rest (CiA 402
+        transition 14)."""
         cpu = self.counts_per_unit
-        start, end = self._ramp(self._fault_decel, cycle_time) if self._fault_decel is not None else \
-            (self._demand, self._demand)
+        start, end = (
+            self._ramp(self._fault_decel, cycle_time)
+            if self._fault_decel is not None
+            else (self._demand, self._demand)
+        )
         if self._v == 0.0 and self._sync_count > self._fault_shown_at:
             self.state = DriveState.FAULT
         self._hold_si = end / cpu
         return start / cpu, end / cpu, self._v / cpu
 
     def begin_cycle(self, actual_si: float, cycle_time: float) -> tuple[float, float, float]:
-        """Apply what the RPDOs brought since the last SYNC; the cycle's (start, end, velocity) in SI."""
+        """Apply what the RPDOs brought since the last SYNC; the cycle's (start, end, velocity)
+        in SI."""
         if self._dirty:
             self._refresh()
         self.clock += cycle_time
         cpu = self.counts_per_unit
         if not self.operational:
-            if self.state is DriveState.FAULT_REACTION_ACTIVE:   # no bus to report it on: the reaction ends
+            if (
+                self.state is DriveState.FAULT_REACTION_ACTIVE
+            ):  # no bus to report it on: the reaction ends
                 self.state = DriveState.FAULT
             hold = actual_si if self._hold_si is None else self._hold_si
             return hold, hold, 0.0
         self._sync_count += 1
         self._cw, self._target = self._rx_cw, self._rx_target
         prev = self.state
-        if prev is DriveState.FAULT_REACTION_ACTIVE:          # automatic transitions only: the controlword waits
+        if (
+            prev is DriveState.FAULT_REACTION_ACTIVE
+        ):  # automatic transitions only: the controlword waits
             self._prev_cw = self._cw
             return self._react(cycle_time)
         new = c.next_state(prev, self._cw, self._prev_cw, quick_stop_stays=self._qs_stays)
         if new is DriveState.OPERATION_ENABLED and prev is not new and self._mode != c.MODE_CSP:
-            new = prev                                 # enabling needs cyclic synchronous position (0x6060 = 8)
+            new = prev  # enabling needs cyclic synchronous position (0x6060 = 8)
         if prev is DriveState.FAULT and new is not DriveState.FAULT:
             self.faults.clear()
             self._error_code = 0
@@ -287,16 +358,31 @@ class DriveNode:
         self._prev_cw = self._cw
         self.state = new
         if new is DriveState.OPERATION_ENABLED:
-            if prev is not DriveState.OPERATION_ENABLED and prev is not DriveState.QUICK_STOP_ACTIVE:
-                self._demand, self._v = actual_si * cpu, 0.0   # enter where the axis is: nothing jumps
+            if (
+                prev is not DriveState.OPERATION_ENABLED
+                and prev is not DriveState.QUICK_STOP_ACTIVE
+            ):
+                self._demand, self._v = (
+                    actual_si * cpu,
+                    0.0,
+                )  # enter where the axis is: nothing jumps
             target, (lo, hi) = self._target, self._limits
             if not lo <= target <= hi:
-                self._fault(c.EMCY_POSITION_LIMIT, f"target {target} counts outside [{lo}, {hi}] counts", actual_si,
-                            struct.pack("<i", target))
+                self._fault(
+                    c.EMCY_POSITION_LIMIT,
+                    f"target {target} counts outside [{lo}, {hi}] counts",
+                    actual_si,
+                    struct.pack("<i", target),
+                )
                 return self._react(cycle_time)
             if abs(target - self._demand) > 1.02 * self._max_v * cycle_time + 2:
-                self._fault(c.EMCY_VELOCITY_LIMIT, f"target step {target - self._demand:+.0f} counts in one cycle "
-                            f"> {self._max_v} counts/s", actual_si, struct.pack("<i", target))
+                self._fault(
+                    c.EMCY_VELOCITY_LIMIT,
+                    f"target step {target - self._demand:+.0f} counts in one cycle "
+                    f"> {self._max_v} counts/s",
+                    actual_si,
+                    struct.pack("<i", target),
+                )
                 return self._react(cycle_time)
             else:
                 start = self._demand
@@ -306,11 +392,15 @@ class DriveNode:
         elif new is DriveState.QUICK_STOP_ACTIVE:
             start, end = self._ramp(self._qs_decel, cycle_time)
             if self._v == 0.0 and not self._qs_stays:
-                self.state = DriveState.SWITCH_ON_DISABLED       # quick stop option 1..4: ramp, then disabled
+                self.state = (
+                    DriveState.SWITCH_ON_DISABLED
+                )  # quick stop option 1..4: ramp, then disabled
                 self._hold_si = end / cpu
             return start / cpu, end / cpu, self._v / cpu
-        if prev in _MOVING and new not in _MOVING:             # just stopped: hold where it stands
-            self._hold_si = self._demand / cpu if prev is DriveState.QUICK_STOP_ACTIVE else actual_si
+        if prev in _MOVING and new not in _MOVING:  # just stopped: hold where it stands
+            self._hold_si = (
+                self._demand / cpu if prev is DriveState.QUICK_STOP_ACTIVE else actual_si
+            )
         if self._hold_si is None:
             self._hold_si = actual_si
         return self._hold_si, self._hold_si, 0.0
@@ -327,20 +417,35 @@ class DriveNode:
             self._fe = round(fe)
             exceeded = self._window != 0xFFFFFFFF and abs(fe) > self._window
             self._fe_time = self._fe_time + cycle_time if exceeded else 0.0
-            if self.state is DriveState.OPERATION_ENABLED and exceeded and self._fe_time > self._fe_timeout:
-                self._fault(c.EMCY_FOLLOWING_ERROR, f"following error {fe:.0f} counts > window {self._window} "
-                            "counts", actual_si, struct.pack("<i", round(fe)))
+            if (
+                self.state is DriveState.OPERATION_ENABLED
+                and exceeded
+                and self._fe_time > self._fe_timeout
+            ):
+                self._fault(
+                    c.EMCY_FOLLOWING_ERROR,
+                    f"following error {fe:.0f} counts > window {self._window} counts",
+                    actual_si,
+                    struct.pack("<i", round(fe)),
+                )
         else:
             self._fe = round((self._hold_si or 0.0) * cpu - actual)
-        if (self._hb_master is not None and self._hb_last is not None and not self._hb_lost
-                and time.monotonic() - self._hb_last > self._hb_timeout):
+        if (
+            self._hb_master is not None
+            and self._hb_last is not None
+            and not self._hb_lost
+            and time.monotonic() - self._hb_last > self._hb_timeout
+        ):
             self._hb_lost = True
             if self.state in _MOVING:
-                self._fault(c.EMCY_HEARTBEAT, f"heartbeat of node {self._hb_master} lost", actual_si)
+                self._fault(
+                    c.EMCY_HEARTBEAT, f"heartbeat of node {self._hb_master} lost", actual_si
+                )
         self.transmit_tpdos()
 
     def transmit_tpdos(self) -> None:
-        """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's clock."""
+        """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's
+        clock."""
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
             write_mapped(pdo_map, codec_or_none(self._codecs, pdo_map), self._live)

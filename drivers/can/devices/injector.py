@@ -1,10 +1,12 @@
-"""A python-can bus wrapper that injects bus faults between the drive rack and the master, deterministically.
+"""A python-can bus wrapper that injects bus faults between the drive rack and the master,
+deterministically.
 
-It wraps the bus the drive rack sends on, so every fault is something the master sees on the wire and the bus
-log records it as it happened. It passes everything through until the rack has received `at_sync` SYNCs (the
-drives are enabled and moving by then); from that SYNC on the fault is armed. Frames the rack sends while it
-handles a SYNC are buffered and released together when the rack calls `end_cycle()`, so drops, duplicates,
-reordering and delays act on whole cycles, with one seeded `numpy` generator: the same seed, the same frames.
+It wraps the bus the drive rack sends on, so every fault is something the master sees on the wire
+and the bus log records it as it happened. It passes everything through until the rack has received
+`at_sync` SYNCs (the drives are enabled and moving by then); from that SYNC on the fault is armed.
+Frames the rack sends while it handles a SYNC are buffered and released together when the rack calls
+`end_cycle()`, so drops, duplicates, reordering and delays act on whole cycles, with one seeded
+`numpy` generator: the same seed, the same frames.
 """
 
 from __future__ import annotations
@@ -18,10 +20,18 @@ import can
 import numpy as np
 
 SYNC_ID = 0x080
-CAN_ERR_CRTL = 0x004      # SocketCAN error class: controller problems (data[1] says which)
-CAN_ERR_BUSOFF = 0x040    # SocketCAN error class: bus off
-DEFAULT_PARAMS = {"drop": 0.01, "delay": 5, "duplicate": 0.1, "reorder": 1.0, "heartbeat": 1, "emcy": 1,
-                  "error": 1, "busoff": 0}
+CAN_ERR_CRTL = 0x004  # SocketCAN error class: controller problems (data[1] says which)
+CAN_ERR_BUSOFF = 0x040  # SocketCAN error class: bus off
+DEFAULT_PARAMS = {
+    "drop": 0.01,
+    "delay": 5,
+    "duplicate": 0.1,
+    "reorder": 1.0,
+    "heartbeat": 1,
+    "emcy": 1,
+    "error": 1,
+    "busoff": 0,
+}
 
 
 class FaultSpecError(ValueError):
@@ -31,8 +41,9 @@ class FaultSpecError(ValueError):
 @dataclass(frozen=True)
 class FaultSpec:
     kind: str
-    param: float          # drop/duplicate/reorder: probability per frame; delay: max cycles; heartbeat/emcy: node
-    at_sync: int = 50     # armed from this SYNC (counted by the rack) on
+    # drop/duplicate/reorder: probability per frame; delay: max cycles; heartbeat/emcy: node
+    param: float
+    at_sync: int = 50  # armed from this SYNC (counted by the rack) on
     seed: int = 0
 
     @property
@@ -41,13 +52,19 @@ class FaultSpec:
 
 
 def parse_fault(text: str, at_sync: int = 50, seed: int = 0) -> FaultSpec:
-    """'drop:0.01', 'drop:1%', 'delay:5', 'duplicate:0.1', 'reorder', 'heartbeat:2', 'emcy:1', 'error:3',
-    'busoff'; without a parameter the default of DEFAULT_PARAMS."""
+    """'drop:0.01', 'drop:1%', 'delay:5', 'duplicate:0.1', 'reorder', 'heartbeat:2', 'emcy:1',
+    'error:3', 'busoff'; without a parameter the default of DEFAULT_PARAMS."""
     kind, _, raw = text.strip().partition(":")
     if kind not in DEFAULT_PARAMS:
-        raise FaultSpecError(f"--inject {text!r}: unknown fault {kind!r}; one of {', '.join(DEFAULT_PARAMS)}")
+        raise FaultSpecError(
+            f"--inject {text!r}: unknown fault {kind!r}; one of {', '.join(DEFAULT_PARAMS)}"
+        )
     try:
-        param = float(raw.rstrip("%")) / (100 if raw.endswith("%") else 1) if raw else float(DEFAULT_PARAMS[kind])
+        param = (
+            float(raw.rstrip("%")) / (100 if raw.endswith("%") else 1)
+            if raw
+            else float(DEFAULT_PARAMS[kind])
+        )
     except ValueError:
         raise FaultSpecError(f"--inject {text!r}: parameter {raw!r} is not a number") from None
     if not np.isfinite(param):
@@ -66,15 +83,20 @@ def parse_fault(text: str, at_sync: int = 50, seed: int = 0) -> FaultSpec:
 
 
 class FaultInjector(can.BusABC):
-    """Wraps `bus`; `on_arm` runs once when the fault is armed (the rack makes a drive fault for 'emcy')."""
+    """Wraps `bus`; `on_arm` runs once when the fault is armed (the rack makes a drive fault for
+    'emcy')."""
 
-    def __init__(self, bus: can.BusABC, spec: FaultSpec, on_arm: Callable[[FaultSpec], None] | None = None) -> None:
+    def __init__(
+        self, bus: can.BusABC, spec: FaultSpec, on_arm: Callable[[FaultSpec], None] | None = None
+    ) -> None:
         self._bus = bus
         self.spec = spec
         self.on_arm = on_arm
         self.channel_info = f"fault injector ({spec.label}) on {bus.channel_info}"
-        self._rng = np.random.default_rng(spec.seed)            # cycle frames: the same every run
-        self._rng_async = np.random.default_rng(spec.seed + 1)  # heartbeats, whose timing is the wall clock's
+        self._rng = np.random.default_rng(spec.seed)  # cycle frames: the same every run
+        self._rng_async = np.random.default_rng(
+            spec.seed + 1
+        )  # heartbeats, whose timing is the wall clock's
         self._lock = threading.RLock()
         self._in_cycle = False
         self._buffer: list[can.Message] = []
@@ -82,10 +104,16 @@ class FaultInjector(can.BusABC):
         self.syncs = 0
         self.armed = False
         self.injected_at: dict | None = None
-        self.counts = {"dropped": 0, "delayed": 0, "duplicated": 0, "reordered_cycles": 0, "error_frames": 0}
+        self.counts = {
+            "dropped": 0,
+            "delayed": 0,
+            "duplicated": 0,
+            "reordered_cycles": 0,
+            "error_frames": 0,
+        }
         super().__init__(channel=bus.channel_info)
 
-    # --- receive: count SYNCs, arm on the chosen one -----------------------------------------------------------
+    # --- receive: count SYNCs, arm on the chosen one ----------------------------------------------
     def recv(self, timeout: float | None = None) -> can.Message | None:
         msg = self._bus.recv(timeout)
         if msg is not None and msg.arbitration_id == SYNC_ID and not msg.is_error_frame:
@@ -102,7 +130,7 @@ class FaultInjector(can.BusABC):
         if self.on_arm is not None:
             self.on_arm(self.spec)
 
-    # --- send: pass, buffer for the cycle, or drop ----------------------------------------------------------------
+    # --- send: pass, buffer for the cycle, or drop ------------------------------------------------
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         with self._lock:
             if self.armed and self._swallowed(msg):
@@ -112,19 +140,25 @@ class FaultInjector(can.BusABC):
             if self.armed and self._in_cycle and not heartbeat:
                 self._buffer.append(msg)
                 return
-            if self.armed and self.spec.kind == "drop" and self._rng_async.random() < self.spec.param:
+            if (
+                self.armed
+                and self.spec.kind == "drop"
+                and self._rng_async.random() < self.spec.param
+            ):
                 self.counts["dropped"] += 1
                 return
         self._bus.send(msg, timeout)
 
     def _swallowed(self, msg: can.Message) -> bool:
-        """Frames that never reach the wire: all of them after bus-off, a drive's heartbeat once it 'stopped'."""
+        """Frames that never reach the wire: all of them after bus-off, a drive's heartbeat once
+        it 'stopped'."""
         if self.spec.kind == "busoff":
             return True
         return self.spec.kind == "heartbeat" and msg.arbitration_id == 0x700 + int(self.spec.param)
 
     def end_cycle(self) -> None:
-        """The rack answered the SYNC: release this cycle's frames with the fault applied, late ones first."""
+        """The rack answered the SYNC: release this cycle's frames with the fault applied, late
+        ones first."""
         with self._lock:
             self._in_cycle = False
             frames, self._buffer = self._buffer, []
@@ -155,13 +189,22 @@ class FaultInjector(can.BusABC):
     def _error_frame(self) -> can.Message:
         self.counts["error_frames"] += 1
         cls = CAN_ERR_BUSOFF if self.spec.kind == "busoff" else CAN_ERR_CRTL
-        data = bytes([0, 0x10 if cls == CAN_ERR_CRTL else 0, 0, 0, 0, 0, 0, 0])   # 0x10: error passive (tx)
+        data = bytes(
+            [0, 0x10 if cls == CAN_ERR_CRTL else 0, 0, 0, 0, 0, 0, 0]
+        )  # 0x10: error passive (tx)
         return can.Message(arbitration_id=cls, is_error_frame=True, is_extended_id=False, data=data)
 
     def record(self) -> dict:
         """What was injected and when, for summary.json."""
-        return {"fault": self.spec.label, "kind": self.spec.kind, "param": self.spec.param, "seed": self.spec.seed,
-                "armed_at_sync": self.spec.at_sync, "injected": self.injected_at, "counts": dict(self.counts)}
+        return {
+            "fault": self.spec.label,
+            "kind": self.spec.kind,
+            "param": self.spec.param,
+            "seed": self.spec.seed,
+            "armed_at_sync": self.spec.at_sync,
+            "injected": self.injected_at,
+            "counts": dict(self.counts),
+        }
 
     def shutdown(self) -> None:
         super().shutdown()

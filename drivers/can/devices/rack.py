@@ -1,9 +1,11 @@
-"""The drive rack: the simulated drives and sensor on one CAN network, and the one owner of the plant's stepping.
+"""The drive rack: the simulated drives and sensor on one CAN network, and the one owner of the
+plant's stepping.
 
-On each SYNC every drive applies its latest RPDO (state machine, target), the plant runs the cycle exactly as
-under `SimDriver` (`JointPlant.move_cycle`: linear interpolation at the cycle's constant velocity, all axes
-together), and then each node sends its EMCY (if it faulted) and its TPDOs. A quick-stop ramp's cycle is
-interpolated the same way, at its mean velocity. Axis k of the plant belongs to the k-th node ID given.
+On each SYNC every drive applies its latest RPDO (state machine, target), the plant runs the cycle
+exactly as under `SimDriver` (`JointPlant.move_cycle`: linear interpolation at the cycle's constant
+velocity, all axes together), and then each node sends its EMCY (if it faulted) and its TPDOs. A
+quick-stop ramp's cycle is interpolated the same way, at its mean velocity. Axis k of the plant
+belongs to the k-th node ID given.
 """
 
 from __future__ import annotations
@@ -26,21 +28,33 @@ log = logging.getLogger(__name__)
 
 
 class DriveRack:
-    def __init__(self, network: canopen.Network, node_ids: Sequence[int], plant: JointPlant,
-                 level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID,
-                 eds: str | Path | None = None) -> None:
+    def __init__(
+        self,
+        network: canopen.Network,
+        node_ids: Sequence[int],
+        plant: JointPlant,
+        level_source: LevelSource | None = None,
+        sensor_id: int = SENSOR_NODE_ID,
+        eds: str | Path | None = None,
+    ) -> None:
         ids = list(node_ids)
         q, _ = plant.joint_state()
         if len(ids) != len(q):
-            raise ValueError(f"{len(ids)} node IDs for a plant with {len(q)} axes: one node per axis")
+            raise ValueError(
+                f"{len(ids)} node IDs for a plant with {len(q)} axes: one node per axis"
+            )
         if len(set(ids)) != len(ids) or sensor_id in ids:
             raise ValueError(f"node IDs {ids} (sensor {sensor_id}): must be distinct")
         self.network = network
         self.plant = plant
-        self.drives = [DriveNode(i, period_check=self._period_fits, eds=eds) for i in ids]   # eds: a vendor's
+        self.drives = [
+            DriveNode(i, period_check=self._period_fits, eds=eds) for i in ids
+        ]  # eds: a vendor's
         self.sensor = SensorNode(level_source, sensor_id) if level_source is not None else None
         self.sync_count = 0
-        self.errors: list[str] = []      # exceptions raised while handling a SYNC (the bus thread must not die)
+        self.errors: list[
+            str
+        ] = []  # exceptions raised while handling a SYNC (the bus thread must not die)
         self._synced = threading.Condition()
         for drive, q_k in zip(self.drives, q, strict=True):
             drive.hold_at(float(q_k))
@@ -56,7 +70,7 @@ class DriveRack:
     def _on_sync(self, can_id: int, data: bytearray, timestamp: float) -> None:
         try:
             self.step_cycle()
-        except Exception as exc:       # noqa: BLE001 - reported through .errors and the log, never swallowed
+        except Exception as exc:  # noqa: BLE001 - reported through .errors and the log, never swallowed
             log.exception("drive rack: SYNC handling failed")
             self.errors.append(f"{type(exc).__name__}: {exc}")
 
@@ -73,7 +87,9 @@ class DriveRack:
             d.end_cycle(float(q[k]), float(qd[k]), cycle)
         if self.sensor is not None:
             self.sensor.on_sync(cycle)
-        end_cycle = getattr(self.network.bus, "end_cycle", None)   # a FaultInjector releases the cycle's frames
+        end_cycle = getattr(
+            self.network.bus, "end_cycle", None
+        )  # a FaultInjector releases the cycle's frames
         if end_cycle is not None:
             end_cycle()
         with self._synced:
@@ -81,7 +97,8 @@ class DriveRack:
             self._synced.notify_all()
 
     def wait_syncs(self, count: int, timeout: float) -> bool:
-        """Block until `count` SYNCs were handled in total (for a process that only runs the drives)."""
+        """Block until `count` SYNCs were handled in total (for a process that only runs the
+        drives)."""
         with self._synced:
             return self._synced.wait_for(lambda: self.sync_count >= count, timeout)
 
@@ -102,20 +119,26 @@ class DriveRack:
             self.network.notifier = None
 
 
-def run_drive_rack(bus: can.BusABC, nodes: Sequence[int], plant: JointPlant,
-                   level_source: LevelSource | None = None, sensor_id: int = SENSOR_NODE_ID,
-                   eds: str | Path | None = None) -> DriveRack:
-    """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at once, the drives
-    answer from the bus's receive thread until `close()`. The plant is any `JointPlant` (ServoPlant, PyBullet).
-    `eds`: the drives' EDS (default the shipped one); an unusable file raises `EdsError` before anything starts."""
+def run_drive_rack(
+    bus: can.BusABC,
+    nodes: Sequence[int],
+    plant: JointPlant,
+    level_source: LevelSource | None = None,
+    sensor_id: int = SENSOR_NODE_ID,
+    eds: str | Path | None = None,
+) -> DriveRack:
+    """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at
+    once, the drives answer from the bus's receive thread until `close()`. The plant is any
+    `JointPlant` (ServoPlant, PyBullet). `eds`: the drives' EDS (default the shipped one); an
+    unusable file raises `EdsError` before anything starts."""
     if eds is not None:
         check_eds(eds, simulated=True)
     network = canopen.Network(bus)
-    network.NOTIFIER_CYCLE = 0.05     # receive timeout: bounds how long close() waits for the thread
+    network.NOTIFIER_CYCLE = 0.05  # receive timeout: bounds how long close() waits for the thread
     network.connect()
     try:
         return DriveRack(network, nodes, plant, level_source, sensor_id, eds)
     except BaseException:
-        network.notifier.stop(1.0)     # the bus stays open: it belongs to the caller
+        network.notifier.stop(1.0)  # the bus stays open: it belongs to the caller
         network.notifier = None
         raise

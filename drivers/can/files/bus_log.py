@@ -1,8 +1,9 @@
 """Recording the whole bus: a listening socket of its own on the channel, every frame to a log file.
 
-The writer is python-can's (`can.Logger` picks it by extension: .log candump format via `CanutilsLogWriter`,
-.asc, .blf, .csv). A separate bus instance sees every node's frames, the master's too (SocketCAN delivers other
-sockets' frames; python-can's virtual bus copies each frame to every other instance on the channel).
+The writer is python-can's (`can.Logger` picks it by extension: .log candump format via
+`CanutilsLogWriter`, .asc, .blf, .csv). A separate bus instance sees every node's frames, the
+master's too (SocketCAN delivers other sockets' frames; python-can's virtual bus copies each frame
+to every other instance on the channel).
 """
 
 from __future__ import annotations
@@ -19,21 +20,24 @@ import can
 from drivers.can.bus.bench_clock import BenchClock
 from drivers.can.bus.channel import open_bus
 
-#: s a frame is held before it is written, so that frames reach the file in the order of their timestamps
+#: s a frame is held before it is written, so that frames reach the file in the order of their
+#: timestamps
 REORDER_WINDOW = 0.25
 
 
 class BusLog:
-    """Start before the bring-up so the log holds it; `stop()` drains what is queued, then closes the file.
+    """Start before the bring-up so the log holds it; `stop()` drains what is queued, then closes
+    the file.
 
-    Frames are written in the order of their timestamps (send order: SocketCAN stamps a frame in its sender's
-    context, python-can's virtual bus in `send`), not of their arrival at this socket: two senders (the master,
-    the drives' thread) can be preempted between stamping a frame and queueing it, and a frame then arrives up
-    to a GIL switch later than a newer one. A reorder buffer of `REORDER_WINDOW` s puts them back in order;
-    equal stamps keep their arrival order.
+    Frames are written in the order of their timestamps (send order: SocketCAN stamps a frame in its
+    sender's context, python-can's virtual bus in `send`), not of their arrival at this socket: two
+    senders (the master, the drives' thread) can be preempted between stamping a frame and queueing
+    it, and a frame then arrives up to a GIL switch later than a newer one. A reorder buffer of
+    `REORDER_WINDOW` s puts them back in order; equal stamps keep their arrival order.
 
-    `bench_cycle` (an unpaced run): the file is stamped on the bench's clock (`drivers.can.bus.bench_clock`), so the
-    log shows the planned cycle; the run's bus layout says so (`paced` false)."""
+    `bench_cycle` (an unpaced run): the file is stamped on the bench's clock
+    (`drivers.can.bus.bench_clock`), so the log shows the planned cycle; the run's bus layout
+    says so (`paced` false)."""
 
     def __init__(self, channel: str, path: str | Path, bench_cycle: float | None = None) -> None:
         self.path = Path(path)
@@ -43,12 +47,15 @@ class BusLog:
         self._writer = can.Logger(str(self.path))
         self.count = 0
         self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, name=f"bus-log {self.path.name}", daemon=True)
+        self._thread = threading.Thread(
+            target=self._run, name=f"bus-log {self.path.name}", daemon=True
+        )
         self._thread.start()
 
     @classmethod
     def for_run(cls, channel: str, path: str | Path, cycle_time: float, realtime: bool) -> BusLog:
-        """A run's log: wall time for a paced (real-time) run, the bench clock of its cycle otherwise."""
+        """A run's log: wall time for a paced (real-time) run, the bench clock of its cycle
+        otherwise."""
         return cls(channel, path, bench_cycle=None if realtime else cycle_time)
 
     def _run(self) -> None:
@@ -66,7 +73,7 @@ class BusLog:
                 if self._stop.is_set():
                     deadline = deadline or time.monotonic() + 0.5
                     if msg is None or time.monotonic() > deadline:
-                        return               # stop asked: what was queued is written (a busy bus gets 0.5 s)
+                        return  # stop asked: what was queued is written (a busy bus gets 0.5 s)
         finally:
             while held:
                 self._write(heapq.heappop(held)[2])
@@ -74,7 +81,8 @@ class BusLog:
                 self._emit(m)
 
     def _write(self, msg: can.Message) -> None:
-        """A frame in wall-stamp order: onto the bench clock if the log keeps one, then to the file."""
+        """A frame in wall-stamp order: onto the bench clock if the log keeps one, then to the
+        file."""
         for m in self.bench.take(msg) if self.bench is not None else (msg,):
             self._emit(m)
 

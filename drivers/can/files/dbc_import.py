@@ -1,15 +1,17 @@
-"""The bus layout read back from a DBC (one `drivers.can.files.dbc_export` wrote, maybe edited by hand), via cantools.
+"""The bus layout read back from a DBC (one `drivers.can.files.dbc_export` wrote, maybe edited by
+hand), via cantools.
 
-`bench replay LOG --dbc FILE` decodes a log with it instead of the `.layout.json`. The DBC must describe what the
-replay decodes, as the bench's master maps it (`drivers.can.pdo.layout`): per drive node N, RxPDO1 0x200+N with
-Controlword_N (0|16 unsigned) and TargetPosition_N (16|32 signed), TxPDO1 0x180+N with Statusword_N and
-PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N with VelocityActual_N (and FollowingErrorActual_N), all
-little-endian. Each position signal has factor 1 / counts per unit and the axis's unit (rad or m; the velocity
-unit/s), offset 0; the RPDO's comment names the axis, its counts per unit and its limits, and every factor must
-agree with those counts. The SYNC's comment gives the cycle (and the physics step, and whether SYNC was paced);
-the level sensor (TxPDO1 with Level1_S, Level2_S) and the master's heartbeat are optional. Anything else - not
-a DBC, a missing message or signal, a moved signal, inconsistent scaling - is one `DbcLayoutError` naming the
-file, the message and the fault.
+`bench replay LOG --dbc FILE` decodes a log with it instead of the `.layout.json`. The DBC must
+describe what the replay decodes, as the bench's master maps it (`drivers.can.pdo.layout`): per
+drive node N, RxPDO1 0x200+N with Controlword_N (0|16 unsigned) and TargetPosition_N (16|32 signed),
+TxPDO1 0x180+N with Statusword_N and PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N with
+VelocityActual_N (and FollowingErrorActual_N), all little-endian. Each position signal has factor 1
+/ counts per unit and the axis's unit (rad or m; the velocity unit/s), offset 0; the RPDO's comment
+names the axis, its counts per unit and its limits, and every factor must agree with those counts.
+The SYNC's comment gives the cycle (and the physics step, and whether SYNC was paced); the level
+sensor (TxPDO1 with Level1_S, Level2_S) and the master's heartbeat are optional. Anything else - not
+a DBC, a missing message or signal, a moved signal, inconsistent scaling - is one `DbcLayoutError`
+naming the file, the message and the fault.
 """
 
 from __future__ import annotations
@@ -37,14 +39,22 @@ from drivers.can.tools.replay import ReplayError
 
 NUM = r"[-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?|inf|nan)"
 AXIS_COMMENT = re.compile(
-    rf"^axis (?P<name>.+): (?P<cpu>{NUM}) counts per (?P<unit>rad|m); limits \[(?P<lower>{NUM}), (?P<upper>{NUM})\] "
-    rf"(?P=unit); max velocity (?P<v>{NUM}) (?P=unit)/s; max acceleration (?P<a>{NUM}) (?P=unit)/s\^2; "
-    rf"following error window (?P<w>{NUM}) (?P=unit)$")
-CYCLE_COMMENT = re.compile(rf"cycle (?P<cycle>{NUM}) s(?:; physics step (?P<dt>{NUM}) s)?"
-                           r"(?:; (?P<pace>paced|unpaced))?")
+    rf"^axis (?P<name>.+): (?P<cpu>{NUM}) counts per (?P<unit>rad|m); limits \[(?P<lower>{NUM}), "
+    rf"(?P<upper>{NUM})\] "
+    rf"(?P=unit); max velocity (?P<v>{NUM}) (?P=unit)/s; max acceleration (?P<a>{NUM}) "
+    r"(?P=unit)/s\^2; "
+    rf"following error window (?P<w>{NUM}) (?P=unit)$"
+)
+CYCLE_COMMENT = re.compile(
+    rf"cycle (?P<cycle>{NUM}) s(?:; physics step (?P<dt>{NUM}) s)?"
+    r"(?:; (?P<pace>paced|unpaced))?"
+)
 _SCALED = {0x607A: "", 0x6064: "", 0x606C: "/s", 0x60F4: ""}
-_OPTIONAL = {0x6061, 0x60F4}           # carried in the PDO, not read by the replay: checked only when present
-REL_TOL = 1e-9                         # factor * counts per unit == 1 (the DBC writes 17 digits)
+_OPTIONAL = {
+    0x6061,
+    0x60F4,
+}  # carried in the PDO, not read by the replay: checked only when present
+REL_TOL = 1e-9  # factor * counts per unit == 1 (the DBC writes 17 digits)
 
 
 _cantools_log = logging.getLogger("cantools")
@@ -54,7 +64,8 @@ _MAX_BITS = 512
 
 
 class DbcLayoutError(ReplayError):
-    """A DBC the replay cannot decode a log with: names the file, the message (or signal) and what is wrong."""
+    """A DBC the replay cannot decode a log with: names the file, the message (or signal) and
+    what is wrong."""
 
 
 def _msg_label(frame_id: int, name: str) -> str:
@@ -65,23 +76,33 @@ def _load(path: Path):
     import cantools
 
     text = read_text(path, "DBC", DbcLayoutError)
-    # cantools builds a Python list as long as a signal's start bit before it checks the signal fits its frame: a
-    # start of 10**9 took minutes and gigabytes (found by tests/bench/test_fuzz_inputs.py); refused here, by name
+    # cantools builds a Python list as long as a signal's start bit before it checks the signal fits
+    # its frame: a start of 10**9 took minutes and gigabytes (found by
+    # tests/bench/test_fuzz_inputs.py); refused here, by name
     for m in _SG_BITS.finditer(text):
         name, start, length = m.group(1), int(m.group(2)), int(m.group(3))
         if start >= _MAX_BITS or length > _MAX_BITS:
-            raise DbcLayoutError(f"{path}: signal {name}: start bit {start}, length {length}: both must be below "
-                                 f"{_MAX_BITS} (a CAN FD frame's 64 bytes)")
+            raise DbcLayoutError(
+                f"{path}: signal {name}: start bit {start}, length {length}: both must be below "
+                f"{_MAX_BITS} (a CAN FD frame's 64 bytes)"
+            )
     # cantools logs what it overwrites (a repeated message): here that is refused below, in one line
-    db = parse_quietly(path, "DBC", DbcLayoutError, _cantools_log,
-                       lambda: cantools.database.load_string(text, database_format="dbc", strict=True))
+    db = parse_quietly(
+        path,
+        "DBC",
+        DbcLayoutError,
+        _cantools_log,
+        lambda: cantools.database.load_string(text, database_format="dbc", strict=True),
+    )
     for key, what in ((lambda m: m.frame_id, "frame ID"), (lambda m: m.name, "name")):
         seen: dict = {}
         for m in db.messages:
             if key(m) in seen:
                 first = seen[key(m)]
-                raise DbcLayoutError(f"{path}: {_msg_label(m.frame_id, m.name)}: the same {what} as "
-                                     f"{_msg_label(first.frame_id, first.name)}")
+                raise DbcLayoutError(
+                    f"{path}: {_msg_label(m.frame_id, m.name)}: the same {what} as "
+                    f"{_msg_label(first.frame_id, first.name)}"
+                )
             seen[key(m)] = m
     return db
 
@@ -93,14 +114,23 @@ def _message(db, path: Path, frame_id: int, what: str):
         raise DbcLayoutError(f"{path}: no message 0x{frame_id:03X} ({what})") from None
 
 
-def _check_pdo(db, path: Path, spec: PdoSpec, node_id: int, scale: tuple[float, str] | None,
-               level_factor: float | None = None) -> None:
-    """The message of `spec` for `node_id` maps its entries exactly where the layout decodes them."""
+def _check_pdo(
+    db,
+    path: Path,
+    spec: PdoSpec,
+    node_id: int,
+    scale: tuple[float, str] | None,
+    level_factor: float | None = None,
+) -> None:
+    """The message of `spec` for `node_id` maps its entries exactly where the layout decodes
+    them."""
     what = f"{'Rx' if spec.direction == 'rx' else 'Tx'}PDO{spec.number} of node {node_id}"
     msg = _message(db, path, spec.cob_id(node_id), what)
     label = f"{path}: {_msg_label(msg.frame_id, msg.name)}"
     if msg.length != spec.struct.size:
-        raise DbcLayoutError(f"{label}: {msg.length} bytes, the layout's {what} has {spec.struct.size}")
+        raise DbcLayoutError(
+            f"{label}: {msg.length} bytes, the layout's {what} has {spec.struct.size}"
+        )
     signals = {s.name: s for s in msg.signals}
     start = 0
     for e in spec.entries:
@@ -110,13 +140,19 @@ def _check_pdo(db, path: Path, spec: PdoSpec, node_id: int, scale: tuple[float, 
         if sig is None:
             if e.index in _OPTIONAL:
                 continue
-            raise DbcLayoutError(f"{label}: no signal {name} (0x{e.index:04X}); it has {sorted(signals) or 'none'}")
-        got = f"{sig.start}|{sig.length}@{'1' if sig.byte_order == 'little_endian' else '0'}" \
-              f"{'-' if sig.is_signed else '+'}"
+            raise DbcLayoutError(
+                f"{label}: no signal {name} (0x{e.index:04X}); it has {sorted(signals) or 'none'}"
+            )
+        got = (
+            f"{sig.start}|{sig.length}@{'1' if sig.byte_order == 'little_endian' else '0'}"
+            f"{'-' if sig.is_signed else '+'}"
+        )
         want = f"{where}|{e.bits}@1{'-' if e.signed else '+'}"
         if got != want or sig.is_float:
-            raise DbcLayoutError(f"{label}: signal {name} is {got}{' float' if sig.is_float else ''}, the layout "
-                                 f"maps 0x{e.index:04X} at {want}")
+            raise DbcLayoutError(
+                f"{label}: signal {name} is {got}{' float' if sig.is_float else ''}, the layout "
+                f"maps 0x{e.index:04X} at {want}"
+            )
         factor, unit = 1.0, ""
         if level_factor is not None:
             factor, unit = level_factor, "m"
@@ -125,10 +161,14 @@ def _check_pdo(db, path: Path, spec: PdoSpec, node_id: int, scale: tuple[float, 
         if sig.offset != 0:
             raise DbcLayoutError(f"{label}: signal {name} has offset {sig.offset}, must be 0")
         if not (math.isfinite(sig.scale) and math.isclose(sig.scale, factor, rel_tol=REL_TOL)):
-            raise DbcLayoutError(f"{label}: signal {name} has factor {sig.scale!r}, its scaling needs {factor!r}"
-                                 + (f" (1 / {scale[0]!r} counts per {scale[1]})" if factor != 1.0 and scale else ""))
+            raise DbcLayoutError(
+                f"{label}: signal {name} has factor {sig.scale!r}, its scaling needs {factor!r}"
+                + (f" (1 / {scale[0]!r} counts per {scale[1]})" if factor != 1.0 and scale else "")
+            )
         if (sig.unit or "") != unit:
-            raise DbcLayoutError(f"{label}: signal {name} has unit {sig.unit or ''!r}, must be {unit!r}")
+            raise DbcLayoutError(
+                f"{label}: signal {name} has unit {sig.unit or ''!r}, must be {unit!r}"
+            )
 
 
 def _number(label: str, field: str, text: str) -> float:
@@ -144,17 +184,24 @@ def _axis(db, path: Path, node_id: int) -> AxisBus:
     comment = msg.comment if isinstance(msg.comment, str) else None
     m = AXIS_COMMENT.match(comment or "")
     if m is None:
-        raise DbcLayoutError(f"{label}: comment {comment!r} must read 'axis NAME: C counts per UNIT; limits [LO, "
-                             "HI] UNIT; max velocity V UNIT/s; max acceleration A UNIT/s^2; following error window "
-                             "W UNIT' (as drivers/can/files/dbc_export.py writes it)")
+        raise DbcLayoutError(
+            f"{label}: comment {comment!r} must read 'axis NAME: C counts per UNIT; limits [LO, "
+            "HI] UNIT; max velocity V UNIT/s; max acceleration A UNIT/s^2; following error window "
+            "W UNIT' (as drivers/can/files/dbc_export.py writes it)"
+        )
     cpu = _number(label, "counts per unit", m["cpu"])
     if not cpu > 0:
         raise DbcLayoutError(f"{label}: {m['cpu']} counts per {m['unit']}: must be > 0")
     try:
-        axis = AxisLimits(m["name"], m["unit"], _number(label, "lower limit", m["lower"]),
-                          _number(label, "upper limit", m["upper"]), _number(label, "max velocity", m["v"]),
-                          _number(label, "max acceleration", m["a"]),
-                          _number(label, "following error window", m["w"]))
+        axis = AxisLimits(
+            m["name"],
+            m["unit"],
+            _number(label, "lower limit", m["lower"]),
+            _number(label, "upper limit", m["upper"]),
+            _number(label, "max velocity", m["v"]),
+            _number(label, "max acceleration", m["a"]),
+            _number(label, "following error window", m["w"]),
+        )
     except ValueError as exc:
         raise DbcLayoutError(f"{label}: {exc}") from None
     for spec in (RPDO_CONTROL, TPDO_STATUS, TPDO_MOTION):
@@ -164,38 +211,53 @@ def _axis(db, path: Path, node_id: int) -> AxisBus:
 
 def _drive_nodes(db) -> list[int]:
     """The drives, in the DBC's order: every RxPDO1 (0x201..0x27F) with a controlword signal."""
-    return [m.frame_id - 0x200 for m in db.messages if 0x201 <= m.frame_id <= 0x27F
-            and any(s.name.startswith("Controlword") for s in m.signals)]
+    return [
+        m.frame_id - 0x200
+        for m in db.messages
+        if 0x201 <= m.frame_id <= 0x27F and any(s.name.startswith("Controlword") for s in m.signals)
+    ]
 
 
 def _sensor(db, path: Path, drives: list[int]) -> int | None:
-    ids = [m.frame_id - 0x180 for m in db.messages if 0x181 <= m.frame_id <= 0x1FF
-           and any(s.name.startswith("Level1") for s in m.signals)]
+    ids = [
+        m.frame_id - 0x180
+        for m in db.messages
+        if 0x181 <= m.frame_id <= 0x1FF and any(s.name.startswith("Level1") for s in m.signals)
+    ]
     ids = [i for i in ids if i not in drives]
     if len(ids) > 1:
-        raise DbcLayoutError(f"{path}: level sensor TPDOs of nodes {ids}: the layout has at most one sensor")
+        raise DbcLayoutError(
+            f"{path}: level sensor TPDOs of nodes {ids}: the layout has at most one sensor"
+        )
     if ids:
         _check_pdo(db, path, TPDO_LEVELS, ids[0], None, 10.0**-DECIMAL_DIGITS)
     return ids[0] if ids else None
 
 
 def layout_from_dbc(path: str | Path) -> BusLayout:
-    """Read and check the layout of `path`; `DbcLayoutError` (a `ReplayError`) unless it is complete."""
+    """Read and check the layout of `path`; `DbcLayoutError` (a `ReplayError`) unless it is
+    complete."""
     path = Path(path)
     db = _load(path)
     sync = _message(db, path, SYNC_ID, "SYNC")
     label = f"{path}: {_msg_label(sync.frame_id, sync.name)}"
     m = CYCLE_COMMENT.search(sync.comment if isinstance(sync.comment, str) else "")
     if m is None:
-        raise DbcLayoutError(f"{label}: its comment must give the cycle, 'cycle T s' (as drivers/can/files/dbc_export.py "
-                             "writes it)")
+        raise DbcLayoutError(
+            f"{label}: its comment must give the cycle, 'cycle T s' (as "
+            "drivers/can/files/dbc_export.py writes it)"
+        )
     cycle = _number(label, "cycle", m["cycle"])
     physics_dt = _number(label, "physics step", m["dt"]) if m["dt"] is not None else None
     if not cycle > 0 or (physics_dt is not None and not 0 < physics_dt <= cycle):
-        raise DbcLayoutError(f"{label}: cycle {cycle} s, physics step {physics_dt} s: need 0 < physics step <= cycle")
+        raise DbcLayoutError(
+            f"{label}: cycle {cycle} s, physics step {physics_dt} s: need 0 < physics step <= cycle"
+        )
     drives = _drive_nodes(db)
     if not drives:
-        raise DbcLayoutError(f"{path}: no drive: no RxPDO1 message (0x201..0x27F) with a Controlword signal")
+        raise DbcLayoutError(
+            f"{path}: no drive: no RxPDO1 message (0x201..0x27F) with a Controlword signal"
+        )
     if len(set(drives)) != len(drives):
         raise DbcLayoutError(f"{path}: drive nodes {drives}: each node once")
     axes = tuple(_axis(db, path, n) for n in drives)
@@ -203,6 +265,10 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     masters = [m.frame_id - 0x700 for m in db.messages if m.name == "Heartbeat_master"]
     master = masters[0] if masters else MASTER_ID
     if not 1 <= master <= 127 or master in drives or master == sensor:
-        raise DbcLayoutError(f"{path}: master heartbeat 0x{0x700 + master:03X}: node {master} must be in 1..127 "
-                             "and not a drive or the sensor")
-    return BusLayout(cycle, axes, sensor, master, physics_dt, {"paced": True, "unpaced": False}.get(m["pace"]))
+        raise DbcLayoutError(
+            f"{path}: master heartbeat 0x{0x700 + master:03X}: node {master} must be in 1..127 "
+            "and not a drive or the sensor"
+        )
+    return BusLayout(
+        cycle, axes, sensor, master, physics_dt, {"paced": True, "unpaced": False}.get(m["pace"])
+    )

@@ -1,15 +1,16 @@
 """A drive's EDS (CiA 306), imported with canopen and checked for everything the bench uses of it.
 
-Both ends build their object dictionary here: the master's `BaseNode402`s (`CanDriver(eds=...)`) and the
-simulated drives' `LocalNode`s (`DriveRack(eds=...)`), from the shipped `cia402_csp_drive.eds` or a vendor's
-file (`bench drives --eds`, `bench run --driver can --eds`). Every object the bring-up writes or reads, every
-object the PDO layout maps and the PDO communication and mapping parameters must exist with a usable data type
-and access; anything else the file gets wrong (not an INI file, a bad number, a sub-index without its object),
-whatever canopen or configparser raise on it, is one `EdsError` naming the file, the object and the fault.
+Both ends build their object dictionary here: the master's `BaseNode402`s (`CanDriver(eds=...)`) and
+the simulated drives' `LocalNode`s (`DriveRack(eds=...)`), from the shipped `cia402_csp_drive.eds`
+or a vendor's file (`bench drives --eds`, `bench run --driver can --eds`). Every object the bring-up
+writes or reads, every object the PDO layout maps and the PDO communication and mapping parameters
+must exist with a usable data type and access; anything else the file gets wrong (not an INI file, a
+bad number, a sub-index without its object), whatever canopen or configparser raise on it, is one
+`EdsError` naming the file, the object and the fault.
 
-For a simulated drive (`simulated=True`) the defaults matter too: they are the drive's parameters until the
-master writes them (its encoder resolution, its device type, its fault reaction 0x605E and the ramps 0x6084,
-0x6085, 0x60C6 it may stop on), so they must be present and in range.
+For a simulated drive (`simulated=True`) the defaults matter too: they are the drive's parameters
+until the master writes them (its encoder resolution, its device type, its fault reaction 0x605E and
+the ramps 0x6084, 0x6085, 0x60C6 it may stop on), so they must be present and in range.
 """
 
 from __future__ import annotations
@@ -34,13 +35,27 @@ SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
 
 U8, U16, U32 = datatypes.UNSIGNED8, datatypes.UNSIGNED16, datatypes.UNSIGNED32
 I8, I16, I32 = datatypes.INTEGER8, datatypes.INTEGER16, datatypes.INTEGER32
-_TYPE_NAMES = {U8: "UNSIGNED8", U16: "UNSIGNED16", U32: "UNSIGNED32", I8: "INTEGER8", I16: "INTEGER16",
-               I32: "INTEGER32"}
-BITS_TYPE = {(8, False): U8, (16, False): U16, (32, False): U32, (8, True): I8, (16, True): I16, (32, True): I32}
+_TYPE_NAMES = {
+    U8: "UNSIGNED8",
+    U16: "UNSIGNED16",
+    U32: "UNSIGNED32",
+    I8: "INTEGER8",
+    I16: "INTEGER16",
+    I32: "INTEGER32",
+}
+BITS_TYPE = {
+    (8, False): U8,
+    (16, False): U16,
+    (32, False): U32,
+    (8, True): I8,
+    (16, True): I16,
+    (32, True): I32,
+}
 
 
 class EdsError(DriverError):
-    """An EDS the bench cannot use: the message names the file, the object (index:subindex) and what is wrong."""
+    """An EDS the bench cannot use: the message names the file, the object (index:subindex) and
+    what is wrong."""
 
 
 @dataclass(frozen=True)
@@ -48,9 +63,9 @@ class Need:
     index: int
     subindex: int
     data_type: int
-    access: str            # "r", "w" or "rw": what the bench does with it
+    access: str  # "r", "w" or "rw": what the bench does with it
     what: str
-    pdo: bool = False      # mapped into a PDO by the layout
+    pdo: bool = False  # mapped into a PDO by the layout
 
 
 def _needs() -> tuple[Need, ...]:
@@ -80,13 +95,16 @@ def _needs() -> tuple[Need, ...]:
     ]
     for specs, access in ((DRIVE_RPDOS, "w"), (DRIVE_TPDOS, "r")):
         for spec in specs:
-            needs += [Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
-                      for e in spec.entries]
+            needs += [
+                Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
+                for e in spec.entries
+            ]
     return tuple(needs)
 
 
 NEEDS = _needs()
-#: what only a simulated drive reads from its own dictionary: its fault reaction and the ramps it may use
+#: what only a simulated drive reads from its own dictionary: its fault reaction and the ramps it
+#: may use
 SIMULATED_NEEDS = (
     Need(c.FAULT_REACTION_OPTION, 0, I16, "rw", "fault reaction option code"),
     Need(c.PROFILE_DECELERATION, 0, U32, "rw", "profile deceleration"),
@@ -100,36 +118,50 @@ def _where(index: int, subindex: int) -> str:
 
 
 def import_od(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
-    """canopen's EDS import with every failure of the file named: the root where malformed input is caught
-    (canopen logs what it skips; the check below names what matters, in one line). Unchecked: for reading a
-    foreign EDS's PDO defaults (drivers.can.pdo.map)."""
+    """canopen's EDS import with every failure of the file named: the root where malformed input
+    is caught (canopen logs what it skips; the check below names what matters, in one line).
+    Unchecked: for reading a foreign EDS's PDO defaults (drivers.can.pdo.map)."""
     return _parse(path, read_text(path, "EDS", EdsError), node_id)
 
 
 def _parse(path: Path, text: str, node_id: int | None) -> canopen.ObjectDictionary:
-    return parse_quietly(path, "EDS", EdsError, _eds_log, lambda: import_eds(io.StringIO(text), node_id))
+    return parse_quietly(
+        path, "EDS", EdsError, _eds_log, lambda: import_eds(io.StringIO(text), node_id)
+    )
 
 
-def od_variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str) -> ODVariable:
+def od_variable(
+    od: canopen.ObjectDictionary, path: Path, index: int, subindex: int, what: str
+) -> ODVariable:
     if index not in od:
         raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing")
     obj = od[index]
     if isinstance(obj, (ODRecord, ODArray)):
         if isinstance(obj, ODArray) and subindex not in obj.subindices:
-            # canopen describes a missing array entry by sub-index 1; sub-index 0 says how many there are
+            # canopen describes a missing array entry by sub-index 1; sub-index 0 says how many
+            # there are
             count = obj.subindices[0].default if 0 in obj.subindices else None
             if 1 not in obj.subindices or not isinstance(count, int) or not 0 < subindex <= count:
-                raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing (array 0x{index:04X} "
-                               f"has sub-indices {sorted(obj.subindices)}, {count} entries)")
+                raise EdsError(
+                    f"{path}: object {_where(index, subindex)} ({what}) is missing (array "
+                    f"0x{index:04X} has sub-indices {sorted(obj.subindices)}, {count} entries)"
+                )
         elif subindex not in obj.subindices:
-            raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing (0x{index:04X} has "
-                           f"sub-indices {sorted(obj.subindices)})")
+            raise EdsError(
+                f"{path}: object {_where(index, subindex)} ({what}) is missing (0x{index:04X} has "
+                f"sub-indices {sorted(obj.subindices)})"
+            )
         try:
             var = obj[subindex]
         except (KeyError, ValueError):
-            raise EdsError(f"{path}: object {_where(index, subindex)} ({what}) is missing") from None
+            raise EdsError(
+                f"{path}: object {_where(index, subindex)} ({what}) is missing"
+            ) from None
     elif subindex != 0:
-        raise EdsError(f"{path}: object 0x{index:04X} is a variable, the bench needs sub-index {subindex} ({what})")
+        raise EdsError(
+            f"{path}: object 0x{index:04X} is a variable, the bench needs sub-index {subindex} "
+            f"({what})"
+        )
     else:
         var = obj
     if not isinstance(var, ODVariable):
@@ -137,12 +169,22 @@ def od_variable(od: canopen.ObjectDictionary, path: Path, index: int, subindex: 
     return var
 
 
-def _check_var(var: ODVariable, path: Path, index: int, subindex: int, what: str, types: set[int],
-               access: str, pdo: bool = False) -> None:
+def _check_var(
+    var: ODVariable,
+    path: Path,
+    index: int,
+    subindex: int,
+    what: str,
+    types: set[int],
+    access: str,
+    pdo: bool = False,
+) -> None:
     where = f"{path}: object {_where(index, subindex)} ({what})"
     if var.data_type not in types:
         want = " or ".join(_TYPE_NAMES.get(t, hex(t)) for t in sorted(types))
-        got = _TYPE_NAMES.get(var.data_type, f"0x{var.data_type:04X}" if isinstance(var.data_type, int) else "?")
+        got = _TYPE_NAMES.get(
+            var.data_type, f"0x{var.data_type:04X}" if isinstance(var.data_type, int) else "?"
+        )
         raise EdsError(f"{where}: data type {got}, the bench needs {want}")
     if "r" in access and not var.readable:
         raise EdsError(f"{where}: access {var.access_type!r} is not readable")
@@ -164,22 +206,29 @@ def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what
 
 
 def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> None:
-    """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's PdoMap uses."""
-    used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {("tx", s.number): len(s.entries)
-                                                                       for s in DRIVE_TPDOS}
+    """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's
+    PdoMap uses."""
+    used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {
+        ("tx", s.number): len(s.entries) for s in DRIVE_TPDOS
+    }
     for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
         for n in range(512):
             entries = used.get((direction, n + 1))
             name = f"{'R' if direction == 'rx' else 'T'}PDO{n + 1}"
             if com + n not in od:
                 if entries is not None:
-                    raise EdsError(f"{path}: object 0x{com + n:04X} ({name} communication parameter) is missing")
+                    raise EdsError(
+                        f"{path}: object 0x{com + n:04X} ({name} communication parameter) is "
+                        "missing"
+                    )
                 continue
             if mapping + n not in od:
-                raise EdsError(f"{path}: object 0x{mapping + n:04X} ({name} mapping parameter) is missing "
-                               f"(0x{com + n:04X} is there)")
+                raise EdsError(
+                    f"{path}: object 0x{mapping + n:04X} ({name} mapping parameter) is missing "
+                    f"(0x{com + n:04X} is there)"
+                )
             if n >= 4 and entries is None:
-                continue   # no pre-defined COB-ID: the master leaves these alone
+                continue  # no pre-defined COB-ID: the master leaves these alone
             for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
                 var = od_variable(od, path, com + n, sub, f"{name} {what}")
                 _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
@@ -191,11 +240,15 @@ def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> No
                 _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
             if simulated:
                 for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
-                    checked_default(od_variable(od, path, com + n, sub, what), path, com + n, sub, what)
+                    checked_default(
+                        od_variable(od, path, com + n, sub, what), path, com + n, sub, what
+                    )
 
 
 def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
-    """What a simulated drive reads from its own defaults before (or without) the master writing them."""
+    """What a simulated drive reads from its own defaults before (or without) the master writing
+    them."""
+
     def default(index: int, sub: int, what: str) -> int:
         return checked_default(od_variable(od, path, index, sub, what), path, index, sub, what)
 
@@ -207,50 +260,78 @@ def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
         _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access)
     reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
     if reaction not in c.FAULT_REACTIONS:
-        raise EdsError(f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the simulated "
-                       "drive has " + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items()))
-    for index, what in ((c.PROFILE_DECELERATION, "profile deceleration"),
-                        (c.QUICK_STOP_DECELERATION, "quick stop deceleration"),
-                        (c.MAX_DECELERATION, "max deceleration")):
+        raise EdsError(
+            f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the "
+            "simulated "
+            "drive has " + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items())
+        )
+    for index, what in (
+        (c.PROFILE_DECELERATION, "profile deceleration"),
+        (c.QUICK_STOP_DECELERATION, "quick stop deceleration"),
+        (c.MAX_DECELERATION, "max deceleration"),
+    ):
         if default(index, 0, what) < 1:
-            raise EdsError(f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 counts/s^2")
+            raise EdsError(
+                f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 "
+                "counts/s^2"
+            )
     device = default(0x1000, 0, "device type")
     if device & 0xFFFF != 402:
-        raise EdsError(f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word must be 402")
+        raise EdsError(
+            f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word must "
+            "be 402"
+        )
     if not default(c.SUPPORTED_DRIVE_MODES, 0, "supported drive modes") & c.SUPPORTED_CSP_BIT:
-        raise EdsError(f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
-                       "synchronous position)")
+        raise EdsError(
+            f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
+            "synchronous position)"
+        )
     unit = default(c.SI_UNIT_POSITION, 0, "SI unit position")
     if unit not in c.SI_UNIT_CODES.values():
-        raise EdsError(f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
-                       + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items()))
-    for index, sub, what in ((c.ENCODER_RESOLUTION, 1, "encoder increments"),
-                             (c.ENCODER_RESOLUTION, 2, "motor revolutions"),
-                             (c.GEAR_RATIO, 1, "gear ratio motor revolutions"),
-                             (c.GEAR_RATIO, 2, "gear ratio shaft revolutions"),
-                             (c.FEED_CONSTANT, 1, "feed"), (c.FEED_CONSTANT, 2, "feed shaft revolutions")):
+        raise EdsError(
+            f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
+            + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items())
+        )
+    for index, sub, what in (
+        (c.ENCODER_RESOLUTION, 1, "encoder increments"),
+        (c.ENCODER_RESOLUTION, 2, "motor revolutions"),
+        (c.GEAR_RATIO, 1, "gear ratio motor revolutions"),
+        (c.GEAR_RATIO, 2, "gear ratio shaft revolutions"),
+        (c.FEED_CONSTANT, 1, "feed"),
+        (c.FEED_CONSTANT, 2, "feed shaft revolutions"),
+    ):
         if default(index, sub, what) < 1:
-            raise EdsError(f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1")
+            raise EdsError(
+                f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1"
+            )
 
 
 def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool = False) -> None:
-    """Raise `EdsError` unless `od` has every object the bench uses, with a usable data type and access."""
+    """Raise `EdsError` unless `od` has every object the bench uses, with a usable data type and
+    access."""
     path = Path(path)
     for need in NEEDS:
         obj = od.get(need.index)
         if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
             kind = "a record" if isinstance(obj, ODRecord) else "an array"
-            raise EdsError(f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a variable")
+            raise EdsError(
+                f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a "
+                "variable"
+            )
         var = od_variable(od, path, need.index, need.subindex, need.what)
-        _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo)
+        _check_var(
+            var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo
+        )
     _check_pdos(od, path, simulated)
     if simulated:
         _check_simulated(od, path)
 
 
-def load_eds(path: str | Path | None = None, node_id: int | None = None, *,
-             simulated: bool = False) -> canopen.ObjectDictionary:
-    """The object dictionary of one node from `path` (default: the shipped EDS), checked; `EdsError` otherwise.
+def load_eds(
+    path: str | Path | None = None, node_id: int | None = None, *, simulated: bool = False
+) -> canopen.ObjectDictionary:
+    """The object dictionary of one node from `path` (default: the shipped EDS), checked; `EdsError`
+    otherwise.
 
     `node_id` resolves `$NODEID` in the file's values (COB-IDs), as canopen's own import does."""
     p = Path(path) if path is not None else SHIPPED_EDS
@@ -259,14 +340,16 @@ def load_eds(path: str | Path | None = None, node_id: int | None = None, *,
 
 @functools.lru_cache(maxsize=32)
 def _checked_od(path: Path, text: str, node_id: int | None, simulated: bool) -> bytes:
-    """The parsed and checked dictionary, pickled: each node gets its own copy (1 ms) of one parse (40-70 ms;
-    a bring-up parses the file twice per drive, master and drive side, ~60 % of a local pair's set-up time).
-    Keyed by the file's text, so an edited file is parsed again; a file that fails is never kept."""
+    """The parsed and checked dictionary, pickled: each node gets its own copy (1 ms) of one
+    parse (40-70 ms; a bring-up parses the file twice per drive, master and drive side, ~60 % of
+    a local pair's set-up time). Keyed by the file's text, so an edited file is parsed again; a
+    file that fails is never kept."""
     od = _parse(path, text, node_id)
     check_od(od, path, simulated=simulated)
     return pickle.dumps(od)
 
 
 def check_eds(path: str | Path, *, simulated: bool = False) -> None:
-    """Check a file once, before anything is started (the CLI: one line and exit 2 on `EdsError`)."""
+    """Check a file once, before anything is started (the CLI: one line and exit 2 on
+    `EdsError`)."""
     load_eds(path, 1, simulated=simulated)

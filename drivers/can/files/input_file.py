@@ -1,8 +1,9 @@
-"""A user's input file (an EDS, a DBC) read and parsed so that every failure is one named error, in one line.
+"""A user's input file (an EDS, a DBC) read and parsed so that every failure is one named error, in
+one line.
 
-The parsers (canopen, cantools) raise whatever their grammar does and log what they skip or overwrite; the bench
-names the file and the fault instead, so their loggers are silenced while they parse (process-wide, under one
-lock, for the few milliseconds a parse takes).
+The parsers (canopen, cantools) raise whatever their grammar does and log what they skip or
+overwrite; the bench names the file and the fault instead, so their loggers are silenced while they
+parse (process-wide, under one lock, for the few milliseconds a parse takes).
 """
 
 from __future__ import annotations
@@ -29,8 +30,11 @@ def read_text(path: Path, kind: str, error: type[Exception]) -> str:
         raise error(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
-def parse_quietly(path: Path, kind: str, error: type[Exception], logger: logging.Logger, parse: Callable[[], T]) -> T:
-    """`parse()` with `logger` (and its children) silenced; anything it raises is `error` naming the file."""
+def parse_quietly(
+    path: Path, kind: str, error: type[Exception], logger: logging.Logger, parse: Callable[[], T]
+) -> T:
+    """`parse()` with `logger` (and its children) silenced; anything it raises is `error` naming
+    the file."""
     with _log_lock:
         was = logger.level
         logger.setLevel(logging.CRITICAL + 1)

@@ -1,5 +1,6 @@
-"""What happened on a bus, as events a reviewer reads: EMCY frames with their CiA 301/402 meaning, each drive's
-CiA 402 state changes (from its statusword per SYNC), and the SYNC period with its jitter."""
+"""What happened on a bus, as events a reviewer reads: EMCY frames with their CiA 301/402
+meaning, each drive's CiA 402 state changes (from its statusword per SYNC), and the SYNC period
+with its jitter."""
 
 from __future__ import annotations
 
@@ -14,26 +15,45 @@ from drivers.base import DriveState
 from drivers.can import cia402 as c
 from drivers.can.cia402 import StatuswordError
 
-EMCY_BASE = 0x080        # EMCY COB-ID = 0x80 + node id (pre-defined connection set; 0x80 itself is SYNC)
+EMCY_BASE = 0x080  # EMCY COB-ID = 0x80 + node id (pre-defined connection set; 0x80 itself is SYNC)
 
 #: CiA 301 table 21 (emergency error code classes), by the code's high byte or high nibble
-_EMCY_CLASSES = ((0xFF00, 0x0000, "error reset or no error"), (0xFF00, 0x1000, "generic error"),
-                 (0xF000, 0x2000, "current"), (0xF000, 0x3000, "voltage"), (0xF000, 0x4000, "temperature"),
-                 (0xFF00, 0x5000, "device hardware"), (0xF000, 0x6000, "device software"),
-                 (0xFF00, 0x7000, "additional modules"), (0xFF00, 0x8100, "communication"),
-                 (0xFF00, 0x8200, "protocol error"), (0xFF00, 0x8300, "external (torque control)"),
-                 (0xFF00, 0x8400, "velocity speed controller"), (0xFF00, 0x8500, "position controller"),
-                 (0xFF00, 0x8600, "positioning controller"), (0xF000, 0x8000, "monitoring"),
-                 (0xFF00, 0x9000, "external error"), (0xFF00, 0xF000, "additional functions"),
-                 (0xFF00, 0xFF00, "device specific"))
-_EMCY_SPECIFIC = {0x2310: "continuous over-current (device output side)", 0x8110: "CAN overrun (objects lost)",
-                  0x8120: "CAN in error passive mode", 0x8140: "recovered from bus off",
-                  0x8210: "PDO not processed due to length error", **c.EMCY_DESCRIPTIONS}
+_EMCY_CLASSES = (
+    (0xFF00, 0x0000, "error reset or no error"),
+    (0xFF00, 0x1000, "generic error"),
+    (0xF000, 0x2000, "current"),
+    (0xF000, 0x3000, "voltage"),
+    (0xF000, 0x4000, "temperature"),
+    (0xFF00, 0x5000, "device hardware"),
+    (0xF000, 0x6000, "device software"),
+    (0xFF00, 0x7000, "additional modules"),
+    (0xFF00, 0x8100, "communication"),
+    (0xFF00, 0x8200, "protocol error"),
+    (0xFF00, 0x8300, "external (torque control)"),
+    (0xFF00, 0x8400, "velocity speed controller"),
+    (0xFF00, 0x8500, "position controller"),
+    (0xFF00, 0x8600, "positioning controller"),
+    (0xF000, 0x8000, "monitoring"),
+    (0xFF00, 0x9000, "external error"),
+    (0xFF00, 0xF000, "additional functions"),
+    (0xFF00, 0xFF00, "device specific"),
+)
+_EMCY_SPECIFIC = {
+    0x2310: "continuous over-current (device output side)",
+    0x8110: "CAN overrun (objects lost)",
+    0x8120: "CAN in error passive mode",
+    0x8140: "recovered from bus off",
+    0x8210: "PDO not processed due to length error",
+    **c.EMCY_DESCRIPTIONS,
+}
 
 
 def emcy_meaning(code: int) -> str:
-    """The code's own meaning where CiA 301/402 (or this bench's drives) name it, and always its class."""
-    cls = next((name for mask, value, name in _EMCY_CLASSES if code & mask == value), "unknown class")
+    """The code's own meaning where CiA 301/402 (or this bench's drives) name it, and always its
+    class."""
+    cls = next(
+        (name for mask, value, name in _EMCY_CLASSES if code & mask == value), "unknown class"
+    )
     own = _EMCY_SPECIFIC.get(code)
     return f"{own} ({cls})" if own else cls
 
@@ -51,7 +71,10 @@ class Emcy:
         return emcy_meaning(self.code)
 
     def text(self) -> str:
-        return f"node {self.node_id}: EMCY 0x{self.code:04X} {self.meaning}, error register 0x{self.register:02X}"
+        return (
+            f"node {self.node_id}: EMCY 0x{self.code:04X} {self.meaning}, error register "
+            f"0x{self.register:02X}"
+        )
 
 
 @dataclass(frozen=True)
@@ -59,13 +82,16 @@ class StateChange:
     time: float
     node_id: int
     axis: str
-    before: str | None         # None: the first statusword of the node in the log
+    before: str | None  # None: the first statusword of the node in the log
     after: str
     statusword: int
 
     def text(self) -> str:
         was = "first seen" if self.before is None else f"{self.before} ->"
-        return f"node {self.node_id} ({self.axis}): {was} {self.after} (statusword 0x{self.statusword:04X})"
+        return (
+            f"node {self.node_id} ({self.axis}): {was} {self.after} (statusword "
+            f"0x{self.statusword:04X})"
+        )
 
 
 def emcy_frames(frames: Iterable[can.Message], node_ids: Iterable[int]) -> list[Emcy]:
@@ -87,7 +113,9 @@ def state_name(sw: int) -> str:
         return f"invalid statusword 0x{int(sw):04X}"
 
 
-def state_changes(t: np.ndarray, statusword: np.ndarray, node_ids: list[int], axes: list[str]) -> list[StateChange]:
+def state_changes(
+    t: np.ndarray, statusword: np.ndarray, node_ids: list[int], axes: list[str]
+) -> list[StateChange]:
     """Each drive's CiA 402 state at each SYNC it answered, reduced to the instants it changed."""
     out = []
     for k, (nid, name) in enumerate(zip(node_ids, axes, strict=True)):
@@ -100,16 +128,23 @@ def state_changes(t: np.ndarray, statusword: np.ndarray, node_ids: list[int], ax
     return sorted(out, key=lambda e: (e.time, e.node_id))
 
 
-STATE_LEVELS = {s.value: i for i, s in enumerate(DriveState)}   # a state's row in the timeline plot
+STATE_LEVELS = {s.value: i for i, s in enumerate(DriveState)}  # a state's row in the timeline plot
 
 
 def sync_stats(stamps: np.ndarray, nominal: float) -> dict:
-    """Period, jitter (period - nominal) and missed cycles (a gap of n periods misses n - 1) of SYNC stamps."""
+    """Period, jitter (period - nominal) and missed cycles (a gap of n periods misses n - 1) of
+    SYNC stamps."""
     if len(stamps) < 2:
         return {"count": int(len(stamps)), "nominal_period_s": nominal}
     period = np.diff(stamps)
     jitter = period - nominal
     missed = np.maximum(np.round(period / nominal) - 1, 0)
-    return {"count": int(len(stamps)), "nominal_period_s": nominal, "mean_period_s": float(period.mean()),
-            "median_period_s": float(np.median(period)), "jitter_p99_s": float(np.percentile(np.abs(jitter), 99)),
-            "jitter_max_s": float(np.abs(jitter).max()), "missed_cycles": int(missed.sum())}
+    return {
+        "count": int(len(stamps)),
+        "nominal_period_s": nominal,
+        "mean_period_s": float(period.mean()),
+        "median_period_s": float(np.median(period)),
+        "jitter_p99_s": float(np.percentile(np.abs(jitter), 99)),
+        "jitter_max_s": float(np.abs(jitter).max()),
+        "missed_cycles": int(missed.sum()),
+    }

@@ -1,8 +1,10 @@
-"""A CAN log read whole, with what could not be read named: a capture cut short is a common thing to bring back.
+"""A CAN log read whole, with what could not be read named: a capture cut short is a common thing to
+bring back.
 
-python-can's readers (candump .log, .asc, .blf, .trc, .csv) stop with an exception at a cut record, or (BLF,
-compressed containers) silently at the last whole container. Both end in `LogFrames.truncated` naming what was
-read; a file with no readable frame at all is a `LogReadError`.
+python-can's readers (candump .log, .asc, .blf, .trc, .csv) stop with an exception at a cut record,
+or (BLF, compressed containers) silently at the last whole container. Both end in
+`LogFrames.truncated` naming what was read; a file with no readable frame at all is a
+`LogReadError`.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ class LogReadError(ValueError):
 class LogFrames:
     path: Path
     frames: list[can.Message]
-    truncated: str | None        # why the reading stopped early, or None: the whole file was read
+    truncated: str | None  # why the reading stopped early, or None: the whole file was read
 
 
 def read_frames(path: str | Path) -> LogFrames:
@@ -31,7 +33,9 @@ def read_frames(path: str | Path) -> LogFrames:
     if not path.is_file():
         raise LogReadError(f"{path}: no such file")
     if path.suffix.lower() not in FORMATS:
-        raise LogReadError(f"{path}: unknown log format {path.suffix!r} (python-can reads {', '.join(FORMATS)})")
+        raise LogReadError(
+            f"{path}: unknown log format {path.suffix!r} (python-can reads {', '.join(FORMATS)})"
+        )
     frames: list[can.Message] = []
     stopped = None
     try:
@@ -41,14 +45,24 @@ def read_frames(path: str | Path) -> LogFrames:
     except Exception as exc:  # noqa: BLE001 - every reader raises its own kinds (ValueError, struct.error, ...)
         stopped = f"{type(exc).__name__}: {exc}"
     truncated = None
-    if frames and stopped is None and path.suffix.lower() != ".blf" and not _ends_with_newline(path):
-        frames.pop()      # a text record cut inside its line may still parse, with its data cut short
-        truncated = f"the last line has no end (the capture was cut): its frame is dropped, {len(frames)} read"
+    if (
+        frames
+        and stopped is None
+        and path.suffix.lower() != ".blf"
+        and not _ends_with_newline(path)
+    ):
+        frames.pop()  # a text record cut inside its line may still parse, with its data cut short
+        truncated = (
+            "the last line has no end (the capture was cut): its frame is dropped, "
+            f"{len(frames)} read"
+        )
     if not frames:
         why = stopped or "the file holds no CAN frame"
         raise LogReadError(f"{path}: not a CAN log python-can reads as {path.suffix} ({why})")
     if stopped is not None:
-        truncated = f"reading stopped at an unreadable record after {len(frames)} frames ({stopped})"
+        truncated = (
+            f"reading stopped at an unreadable record after {len(frames)} frames ({stopped})"
+        )
     elif path.suffix.lower() == ".blf":
         truncated = _blf_short(path, len(frames))
     elif path.suffix.lower() == ".asc":
@@ -71,7 +85,10 @@ def _blf_short(path: Path, n: int) -> str | None:
         header.stop()
     actual = path.stat().st_size
     if actual < size or n < count:
-        return f"the BLF header promises {count} objects in {size} bytes; the file has {n} frames in {actual} bytes"
+        return (
+            f"the BLF header promises {count} objects in {size} bytes; the file has {n} "
+            f"frames in {actual} bytes"
+        )
     return None
 
 

@@ -1,8 +1,8 @@
 """SDO bring-up of the drives and the level sensor, with every written value read back and compared.
 
-Runs in NMT PRE-OPERATIONAL, one node at a time. A drive is refused (DriverError naming node, axis and object)
-when it is not a CiA 402 drive, has no cyclic synchronous position mode, cannot represent the axis's limits in
-counts, or reads back anything other than what was written.
+Runs in NMT PRE-OPERATIONAL, one node at a time. A drive is refused (DriverError naming node, axis
+and object) when it is not a CiA 402 drive, has no cyclic synchronous position mode, cannot
+represent the axis's limits in counts, or reads back anything other than what was written.
 """
 
 from __future__ import annotations
@@ -39,22 +39,36 @@ def wait_for_node(node: canopen.RemoteNode, timeout: float, who: str) -> int:
 
 def _in_range(who: str, field: str, value: float, bounds: tuple[int, int]) -> int:
     if not (math.isfinite(value) and bounds[0] <= round(value) <= bounds[1]):
-        raise DriverError(f"{who}: {field} = {value!r} counts: must be in [{bounds[0]}, {bounds[1]}]")
+        raise DriverError(
+            f"{who}: {field} = {value!r} counts: must be in [{bounds[0]}, {bounds[1]}]"
+        )
     return round(value)
 
 
 def axis_parameters(who: str, axis: AxisLimits, cpu: float) -> dict[tuple[int, int | None], int]:
-    """The axis's limits in drive counts (0x607D, 0x6065, 0x607F, 0x6085), each checked against its data type:
-    `DriverError` names the first that does not fit (a scaling too fine for the axis's travel)."""
+    """The axis's limits in drive counts (0x607D, 0x6065, 0x607F, 0x6085), each checked against
+    its data type: `DriverError` names the first that does not fit (a scaling too fine for the
+    axis's travel)."""
     return {
-        (c.SOFTWARE_POSITION_LIMIT, 1): _in_range(who, "0x607D:1 min position limit", axis.lower * cpu, INT32),
-        (c.SOFTWARE_POSITION_LIMIT, 2): _in_range(who, "0x607D:2 max position limit", axis.upper * cpu, INT32),
-        (c.FOLLOWING_ERROR_WINDOW, None): max(1, _in_range(who, "0x6065 following error window",
-                                                           axis.following_error_window * cpu, UINT32)),
+        (c.SOFTWARE_POSITION_LIMIT, 1): _in_range(
+            who, "0x607D:1 min position limit", axis.lower * cpu, INT32
+        ),
+        (c.SOFTWARE_POSITION_LIMIT, 2): _in_range(
+            who, "0x607D:2 max position limit", axis.upper * cpu, INT32
+        ),
+        (c.FOLLOWING_ERROR_WINDOW, None): max(
+            1,
+            _in_range(
+                who, "0x6065 following error window", axis.following_error_window * cpu, UINT32
+            ),
+        ),
         (c.FOLLOWING_ERROR_TIMEOUT, None): 0,
-        (c.MAX_PROFILE_VELOCITY, None): _in_range(who, "0x607F max profile velocity", axis.max_velocity * cpu, UINT32),
-        (c.QUICK_STOP_DECELERATION, None): _in_range(who, "0x6085 quick stop deceleration",
-                                                     axis.max_acceleration * cpu, UINT32),
+        (c.MAX_PROFILE_VELOCITY, None): _in_range(
+            who, "0x607F max profile velocity", axis.max_velocity * cpu, UINT32
+        ),
+        (c.QUICK_STOP_DECELERATION, None): _in_range(
+            who, "0x6085 quick stop deceleration", axis.max_acceleration * cpu, UINT32
+        ),
     }
 
 
@@ -64,7 +78,9 @@ def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, 
         try:
             var.raw = value
         except SdoAbortedError as exc:
-            raise DriverError(f"{who}: writing 0x{index:04X}:{sub or 0} = {value} refused: {exc}") from exc
+            raise DriverError(
+                f"{who}: writing 0x{index:04X}:{sub or 0} = {value} refused: {exc}"
+            ) from exc
     for (index, sub), value in values.items():
         var = node.sdo[index] if sub is None else node.sdo[index][sub]
         got = var.raw
@@ -73,12 +89,19 @@ def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, 
 
 
 def _pdo_snapshot(pdo_map: PdoMap) -> tuple:
-    return (pdo_map.cob_id, pdo_map.enabled, pdo_map.trans_type,
-            tuple((v.index, v.subindex, v.length) for v in pdo_map.map))
+    return (
+        pdo_map.cob_id,
+        pdo_map.enabled,
+        pdo_map.trans_type,
+        tuple((v.index, v.subindex, v.length) for v in pdo_map.map),
+    )
 
 
-def configure_pdos(node: canopen.RemoteNode, who: str, rx: tuple[PdoSpec, ...], tx: tuple[PdoSpec, ...]) -> None:
-    """Map the layout's PDOs (transmission type 1: on every SYNC), disable every other PDO, read it all back."""
+def configure_pdos(
+    node: canopen.RemoteNode, who: str, rx: tuple[PdoSpec, ...], tx: tuple[PdoSpec, ...]
+) -> None:
+    """Map the layout's PDOs (transmission type 1: on every SYNC), disable every other PDO, read
+    it all back."""
     wanted = {}
     for maps, specs in ((node.rpdo.map, rx), (node.tpdo.map, tx)):
         for number, pdo_map in maps.items():
@@ -102,27 +125,42 @@ def configure_pdos(node: canopen.RemoteNode, who: str, rx: tuple[PdoSpec, ...], 
         for number, pdo_map in maps.items():
             got = _pdo_snapshot(pdo_map)
             if got != wanted[(id(maps), number)]:
-                raise DriverError(f"{who}: {pdo_map.com_record.od.name} reads back {got}, "
-                                  f"written {wanted[(id(maps), number)]}")
+                raise DriverError(
+                    f"{who}: {pdo_map.com_record.od.name} reads back {got}, "
+                    f"written {wanted[(id(maps), number)]}"
+                )
 
 
-def configure_drive(node: canopen.RemoteNode, axis: AxisLimits, cycle_time: float, master_id: int,
-                    heartbeat_ms: int, consumer_ms: int, boot_timeout: float) -> AxisBus:
-    """CiA 402 CSP configuration of one drive; returns the axis with the drive's counts per SI unit."""
+def configure_drive(
+    node: canopen.RemoteNode,
+    axis: AxisLimits,
+    cycle_time: float,
+    master_id: int,
+    heartbeat_ms: int,
+    consumer_ms: int,
+    boot_timeout: float,
+) -> AxisBus:
+    """CiA 402 CSP configuration of one drive; returns the axis with the drive's counts per SI
+    unit."""
     who = _who(node, axis)
     device_type = wait_for_node(node, boot_timeout, who)
     if device_type & 0xFFFF != 402:
-        raise DriverError(f"{who}: device type 0x{device_type:08X} is not a CiA 402 drive (low word must be 402)")
+        raise DriverError(
+            f"{who}: device type 0x{device_type:08X} is not a CiA 402 drive (low word must be 402)"
+        )
     if not node.sdo[c.SUPPORTED_DRIVE_MODES].raw & c.SUPPORTED_CSP_BIT:
-        raise DriverError(f"{who}: 0x6502 supported drive modes lack cyclic synchronous position (bit 7)")
+        raise DriverError(
+            f"{who}: 0x6502 supported drive modes lack cyclic synchronous position (bit 7)"
+        )
     _write_verified(node, who, {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]})
     cpu = c.counts_per_unit(axis.unit, *(node.sdo[i][s].raw for i, s in c.POSITION_SCALING))
     value, index = c.interpolation_period_code(cycle_time)
     params = {
         (c.MODES_OF_OPERATION, None): c.MODE_CSP,
-        (c.INTERPOLATION_PERIOD, 1): value, (c.INTERPOLATION_PERIOD, 2): index,
+        (c.INTERPOLATION_PERIOD, 1): value,
+        (c.INTERPOLATION_PERIOD, 2): index,
         **axis_parameters(who, axis, cpu),
-        (c.QUICK_STOP_OPTION, None): 6,           # quick stop ramp, then stay in QUICK STOP ACTIVE
+        (c.QUICK_STOP_OPTION, None): 6,  # quick stop ramp, then stay in QUICK STOP ACTIVE
         (0x1006, None): round(cycle_time * 1e6),  # communication cycle period, us
         (0x1017, None): heartbeat_ms,
         (0x1016, 1): (master_id << 16) | consumer_ms,
@@ -130,7 +168,9 @@ def configure_drive(node: canopen.RemoteNode, axis: AxisLimits, cycle_time: floa
     _write_verified(node, who, params)
     mode = node.sdo[c.MODES_DISPLAY].raw
     if mode != c.MODE_CSP:
-        raise DriverError(f"{who}: 0x6061 modes of operation display = {mode}, expected {c.MODE_CSP} (CSP)")
+        raise DriverError(
+            f"{who}: 0x6061 modes of operation display = {mode}, expected {c.MODE_CSP} (CSP)"
+        )
     configure_pdos(node, who, DRIVE_RPDOS, DRIVE_TPDOS)
     return AxisBus(node.id, axis, cpu)
 
@@ -139,6 +179,8 @@ def configure_sensor(node: canopen.RemoteNode, heartbeat_ms: int, boot_timeout: 
     who = f"node {node.id} (level sensor)"
     device_type = wait_for_node(node, boot_timeout, who)
     if device_type & 0xFFFF != 404:
-        raise DriverError(f"{who}: device type 0x{device_type:08X} is not a CiA 404 measuring device")
+        raise DriverError(
+            f"{who}: device type 0x{device_type:08X} is not a CiA 404 measuring device"
+        )
     _write_verified(node, who, {(0x1017, None): heartbeat_ms})
     configure_pdos(node, who, (), SENSOR_TPDOS)

@@ -1,4 +1,5 @@
-"""Real-time pacing of SYNC: on a wall-clock grid, with missed deadlines counted rather than caught up."""
+"""Real-time pacing of SYNC: on a wall-clock grid, with missed deadlines counted rather than
+caught up."""
 
 from __future__ import annotations
 
@@ -6,8 +7,8 @@ import time
 
 
 class SyncPacer:
-    """`wait()` returns at the next deadline of a `period` grid (sleep, then spin the last 1.5 ms); a deadline
-    passed by more than a period counts as missed and the grid moves on."""
+    """`wait()` returns at the next deadline of a `period` grid (sleep, then spin the last 1.5
+    ms); a deadline passed by more than a period counts as missed and the grid moves on."""
 
     def __init__(self, period: float) -> None:
         self.period = period

@@ -1,14 +1,17 @@
-"""A drive survey before enable: read what each node says it is and how it is set, write nothing, and compare
-it with the robot's axes and the dictionary the bench expects (the shipped EDS, or `--eds`).
+"""A drive survey before enable: read what each node says it is and how it is set, write nothing,
+and compare it with the robot's axes and the dictionary the bench expects (the shipped EDS, or
+`--eds`).
 
-Read by SDO in PRE-OPERATIONAL, before the bench's bring-up writes anything: identity 0x1018, device type
-0x1000, supported modes 0x6502, the position scaling (0x608F encoder, 0x6091 gear, 0x6092 feed), software limits
-0x607D, max profile velocity 0x607F, following-error window 0x6065, quick-stop option 0x605A. A mismatch has a
-kind (`KINDS`) so a user can accept it by name (`--accept-survey KIND`), and says what was read and expected.
+Read by SDO in PRE-OPERATIONAL, before the bench's bring-up writes anything: identity 0x1018, device
+type 0x1000, supported modes 0x6502, the position scaling (0x608F encoder, 0x6091 gear, 0x6092
+feed), software limits 0x607D, max profile velocity 0x607F, following-error window 0x6065,
+quick-stop option 0x605A. A mismatch has a kind (`KINDS`) so a user can accept it by name
+(`--accept-survey KIND`), and says what was read and expected.
 
-Why the stored limits count although the bench writes its own at bring-up: they are the drive's protection
-when the bench is not the one commanding it (a power cycle, another tool, a bench that died mid-run); a drive
-that would follow a target beyond the robot's range on its own is named before the first enable on hardware.
+Why the stored limits count although the bench writes its own at bring-up: they are the drive's
+protection when the bench is not the one commanding it (a power cycle, another tool, a bench that
+died mid-run); a drive that would follow a target beyond the robot's range on its own is named
+before the first enable on hardware.
 """
 
 from __future__ import annotations
@@ -29,11 +32,13 @@ KINDS: dict[str, str] = {
     "not_402": "device type 0x1000: the low word is not 402 (not a CiA 402 drive)",
     "no_csp": "0x6502 lacks bit 7: no cyclic synchronous position mode",
     "missing_object": "an object the bench reads or writes is not in the drive's dictionary",
-    "encoder_scale": "counts per unit from 0x608F/0x6091/0x6092 differ from the expected dictionary's",
+    "encoder_scale": "counts per unit from 0x608F/0x6091/0x6092 differ from the expected "
+    "dictionary's",
     "unrepresentable": "the robot's limits do not fit the drive's 32-bit counts at its scale",
     "software_limits": "0x607D lets the drive go beyond the robot's position range",
     "max_velocity": "0x607F lets the drive run faster than the robot's axis",
-    "following_window": "0x6065 is wider than the robot's following-error window (or 0xFFFFFFFF: off)",
+    "following_window": "0x6065 is wider than the robot's following-error window (or 0xFFFFFFFF: "
+    "off)",
     "quick_stop": "0x605A is not a ramp to rest (1, 2, 5 or 6): a quick stop would coast",
 }
 RAMP_QUICK_STOPS = (1, 2, 5, 6)
@@ -55,7 +60,7 @@ class Mismatch:
 class NodeSurvey:
     node: int
     axis: str
-    read: dict = field(default_factory=dict)         # what the node answered, by object name
+    read: dict = field(default_factory=dict)  # what the node answered, by object name
     mismatches: list[Mismatch] = field(default_factory=list)
 
     def add(self, kind: str, text: str) -> None:
@@ -74,19 +79,41 @@ class Survey:
         return [m for m in self.mismatches if m.kind not in accepted and "all" not in accepted]
 
     def as_dict(self) -> dict:
-        return {"nodes": [{"node": n.node, "axis": n.axis, "read": n.read,
-                           "mismatches": [asdict(m) for m in n.mismatches]} for n in self.nodes],
-                "kinds": KINDS}
+        return {
+            "nodes": [
+                {
+                    "node": n.node,
+                    "axis": n.axis,
+                    "read": n.read,
+                    "mismatches": [asdict(m) for m in n.mismatches],
+                }
+                for n in self.nodes
+            ],
+            "kinds": KINDS,
+        }
 
     def table(self) -> str:
-        lines = ["| node | axis | identity (vendor/product/rev) | counts per unit | limits (drive) | mismatches |",
-                 "|---|---|---|---|---|---|"]
+        lines = [
+            "| node | axis | identity (vendor/product/rev) | counts per unit | limits (drive) | "
+            "mismatches |",
+            "|---|---|---|---|---|---|",
+        ]
         for n in self.nodes:
             r = n.read
-            ident = "/".join(f"0x{r[k]:X}" if isinstance(r.get(k), int) else "-" for k in
-                             ("vendor", "product", "revision"))
-            cpu = f"{r['counts_per_unit']:.6g}" if isinstance(r.get("counts_per_unit"), float) else "-"
-            lim = (f"[{r['limit_min_units']:.4g}, {r['limit_max_units']:.4g}]" if "limit_min_units" in r else "-")
+            ident = "/".join(
+                f"0x{r[k]:X}" if isinstance(r.get(k), int) else "-"
+                for k in ("vendor", "product", "revision")
+            )
+            cpu = (
+                f"{r['counts_per_unit']:.6g}"
+                if isinstance(r.get("counts_per_unit"), float)
+                else "-"
+            )
+            lim = (
+                f"[{r['limit_min_units']:.4g}, {r['limit_max_units']:.4g}]"
+                if "limit_min_units" in r
+                else "-"
+            )
             kinds = ", ".join(m.kind for m in n.mismatches) or "none"
             lines.append(f"| {n.node} | {n.axis} | {ident} | {cpu} | {lim} | {kinds} |")
         return "\n".join(lines)
@@ -98,7 +125,8 @@ def _read(node: canopen.RemoteNode, index: int, sub: int | None):
 
 
 def expected_counts_per_unit(od_node: canopen.RemoteNode, unit: str) -> float:
-    """Counts per unit from the expected dictionary's defaults (what the bench was told the drives are)."""
+    """Counts per unit from the expected dictionary's defaults (what the bench was told the
+    drives are)."""
     values = [od_node.object_dictionary[i][s].default for i, s in c.POSITION_SCALING]
     return c.counts_per_unit(unit, *values)
 
@@ -140,10 +168,15 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
         r["counts_per_unit"] = cpu
         r["expected_counts_per_unit"] = expected_cpu
         if not math.isclose(cpu, expected_cpu, rel_tol=1e-9):
-            out.add("encoder_scale", f"{cpu:.9g} counts/{axis.unit} read, {expected_cpu:.9g} expected")
+            out.add(
+                "encoder_scale", f"{cpu:.9g} counts/{axis.unit} read, {expected_cpu:.9g} expected"
+            )
         if not all(-(2**31) <= round(v * cpu) < 2**31 for v in (axis.lower, axis.upper)):
-            out.add("unrepresentable", f"[{axis.lower:.4g}, {axis.upper:.4g}] {axis.unit} x {cpu:.6g} counts/"
-                                       f"{axis.unit} exceeds 32 bits")
+            out.add(
+                "unrepresentable",
+                f"[{axis.lower:.4g}, {axis.upper:.4g}] {axis.unit} x {cpu:.6g} counts/"
+                f"{axis.unit} exceeds 32 bits",
+            )
     lo = get("limit_min", c.SOFTWARE_POSITION_LIMIT, 1)
     hi = get("limit_max", c.SOFTWARE_POSITION_LIMIT, 2)
     vmax = get("max_profile_velocity", c.MAX_PROFILE_VELOCITY, None)
@@ -154,24 +187,43 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
         if lo is not None and hi is not None:
             r["limit_min_units"], r["limit_max_units"] = lo / cpu, hi / cpu
             if lo / cpu < axis.lower - one or hi / cpu > axis.upper + one:
-                out.add("software_limits", f"0x607D [{lo / cpu:.6g}, {hi / cpu:.6g}] {axis.unit} is wider than the "
-                                           f"robot's [{axis.lower:.6g}, {axis.upper:.6g}] {axis.unit}")
+                out.add(
+                    "software_limits",
+                    f"0x607D [{lo / cpu:.6g}, {hi / cpu:.6g}] {axis.unit} is wider than the "
+                    f"robot's [{axis.lower:.6g}, {axis.upper:.6g}] {axis.unit}",
+                )
         if vmax is not None and vmax / cpu > axis.max_velocity * (1 + 1e-6) + one:
-            out.add("max_velocity", f"0x607F {vmax / cpu:.6g} {axis.unit}/s > the robot's "
-                                    f"{axis.max_velocity:.6g} {axis.unit}/s")
-        if window is not None and (window == 0xFFFFFFFF or window / cpu > axis.following_error_window + one):
-            shown = "0xFFFFFFFF (monitoring off)" if window == 0xFFFFFFFF else f"{window / cpu:.6g} {axis.unit}"
-            out.add("following_window", f"0x6065 {shown} > the robot's {axis.following_error_window:.6g} "
-                                        f"{axis.unit}")
+            out.add(
+                "max_velocity",
+                f"0x607F {vmax / cpu:.6g} {axis.unit}/s > the robot's "
+                f"{axis.max_velocity:.6g} {axis.unit}/s",
+            )
+        if window is not None and (
+            window == 0xFFFFFFFF or window / cpu > axis.following_error_window + one
+        ):
+            shown = (
+                "0xFFFFFFFF (monitoring off)"
+                if window == 0xFFFFFFFF
+                else f"{window / cpu:.6g} {axis.unit}"
+            )
+            out.add(
+                "following_window",
+                f"0x6065 {shown} > the robot's {axis.following_error_window:.6g} {axis.unit}",
+            )
     if qs is not None and qs not in RAMP_QUICK_STOPS:
         out.add("quick_stop", f"0x605A = {qs}")
     return out
 
 
 def survey_nodes(nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits]) -> Survey:
-    """Every drive in turn (the nodes already on a connected network, in PRE-OPERATIONAL or before)."""
-    return Survey(tuple(survey_node(n, a, expected_counts_per_unit(n, a.unit))
-                        for n, a in zip(nodes, axes, strict=True)))
+    """Every drive in turn (the nodes already on a connected network, in PRE-OPERATIONAL or
+    before)."""
+    return Survey(
+        tuple(
+            survey_node(n, a, expected_counts_per_unit(n, a.unit))
+            for n, a in zip(nodes, axes, strict=True)
+        )
+    )
 
 
 def require_accepted(survey: Survey, accepted: Sequence[str]) -> None:
@@ -181,23 +233,37 @@ def require_accepted(survey: Survey, accepted: Sequence[str]) -> None:
         by_kind: dict[str, list[Mismatch]] = {}
         for m in bad:
             by_kind.setdefault(m.kind, []).append(m)
-        listed = "; ".join(f"{kind} on node{'s' * (len(ms) > 1)} {','.join(str(m.node) for m in ms)} (node "
-                           f"{ms[0].node}, {ms[0].axis}: {ms[0].text})" for kind, ms in by_kind.items())
+        listed = "; ".join(
+            f"{kind} on node{'s' * (len(ms) > 1)} {','.join(str(m.node) for m in ms)} (node "
+            f"{ms[0].node}, {ms[0].axis}: {ms[0].text})"
+            for kind, ms in by_kind.items()
+        )
         kinds = ",".join(sorted(by_kind))
-        raise SurveyError(f"drive survey: {len(bad)} mismatch(es), not enabling: {listed} (resolve them on the "
-                          f"drives, or accept with --accept-survey {kinds})")
+        raise SurveyError(
+            f"drive survey: {len(bad)} mismatch(es), not enabling: {listed} (resolve them on the "
+            f"drives, or accept with --accept-survey {kinds})"
+        )
 
 
 def check_kinds(accepted: Sequence[str]) -> list[str]:
     bad = [k for k in accepted if k not in KINDS and k != "all"]
     if bad:
-        raise ValueError(f"--accept-survey {','.join(bad)}: unknown kind; kinds are all, {', '.join(KINDS)}")
+        raise ValueError(
+            f"--accept-survey {','.join(bad)}: unknown kind; kinds are all, {', '.join(KINDS)}"
+        )
     return list(accepted)
 
 
-def survey_channel(channel: str, node_ids: Sequence[int], axes: Sequence[AxisLimits], *, eds=None,
-                   sdo_timeout: float = 1.0) -> Survey:
-    """Survey the drives answering on `channel` (nothing is sent but SDO uploads: no NMT, no writes)."""
+def survey_channel(
+    channel: str,
+    node_ids: Sequence[int],
+    axes: Sequence[AxisLimits],
+    *,
+    eds=None,
+    sdo_timeout: float = 1.0,
+) -> Survey:
+    """Survey the drives answering on `channel` (nothing is sent but SDO uploads: no NMT, no
+    writes)."""
     from drivers.can.bus.channel import open_bus
     from drivers.can.files.eds import load_eds
 

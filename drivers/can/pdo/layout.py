@@ -1,7 +1,7 @@
 """The bus layout: which objects travel in which PDO, and how each axis's counts map to SI.
 
-One definition for the master's SDO configuration, the DBC export, the log decoder (replay, dry run) and the
-tests, so the frame bytes are described once. All PDO payloads are little-endian (CiA 301).
+One definition for the master's SDO configuration, the DBC export, the log decoder (replay, dry run)
+and the tests, so the frame bytes are described once. All PDO payloads are little-endian (CiA 301).
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ class Entry:
 
     @property
     def key(self) -> int:
-        """This entry's key in `PdoSpec.decode`'s result: the index, or index*256+sub for a sub-index."""
+        """This entry's key in `PdoSpec.decode`'s result: the index, or index*256+sub for a
+        sub-index."""
         return self.index if self.subindex == 0 else self.index * 256 + self.subindex
 
     @property
@@ -39,23 +40,32 @@ class Entry:
 
 @dataclass(frozen=True)
 class PdoSpec:
-    direction: str            # "rx" (master -> node) or "tx" (node -> master), seen from the node
-    number: int               # 1..4
+    direction: str  # "rx" (master -> node) or "tx" (node -> master), seen from the node
+    number: int  # 1..4
     entries: tuple[Entry, ...]
 
     def cob_id(self, node_id: int) -> int:
-        """Pre-defined connection set: RPDOn 0x200 + 0x100 (n-1) + id, TPDOn 0x180 + 0x100 (n-1) + id."""
+        """Pre-defined connection set: RPDOn 0x200 + 0x100 (n-1) + id, TPDOn 0x180 + 0x100 (n-1)
+        + id."""
         return (0x200 if self.direction == "rx" else 0x180) + 0x100 * (self.number - 1) + node_id
 
     @property
     def struct(self) -> struct.Struct:
-        codes = {(8, True): "b", (8, False): "B", (16, True): "h", (16, False): "H", (32, True): "i", (32, False): "I"}
+        codes = {
+            (8, True): "b",
+            (8, False): "B",
+            (16, True): "h",
+            (16, False): "H",
+            (32, True): "i",
+            (32, False): "I",
+        }
         return struct.Struct("<" + "".join(codes[(e.bits, e.signed)] for e in self.entries))
 
     def decode(self, data: bytes) -> dict[int, int]:
-        """Frame bytes -> {object index: raw value} (sub-indices of the same index get index*256+sub keys)."""
+        """Frame bytes -> {object index: raw value} (sub-indices of the same index get
+        index*256+sub keys)."""
         st = self.struct
-        if len(data) < st.size:   # a cut or corrupted frame: a named error, not struct.error
+        if len(data) < st.size:  # a cut or corrupted frame: a named error, not struct.error
             raise ValueError(f"PDO frame has {len(data)} data bytes: its mapping needs {st.size}")
         values = st.unpack(bytes(data[: st.size]))
         return dict(zip((e.key for e in self.entries), values, strict=True))
@@ -64,14 +74,35 @@ class PdoSpec:
         return self.struct.pack(*values)
 
 
-DRIVE_RPDOS = (PdoSpec("rx", 1, (Entry(0x6040, 0, 16, False, "Controlword"),
-                                  Entry(0x607A, 0, 32, True, "TargetPosition"))),)
-DRIVE_TPDOS = (PdoSpec("tx", 1, (Entry(0x6041, 0, 16, False, "Statusword"),
-                                  Entry(0x6064, 0, 32, True, "PositionActual"),
-                                  Entry(0x6061, 0, 8, True, "ModesDisplay"))),
-               PdoSpec("tx", 2, (Entry(0x606C, 0, 32, True, "VelocityActual"),
-                                  Entry(0x60F4, 0, 32, True, "FollowingErrorActual"))))
-SENSOR_TPDOS = (PdoSpec("tx", 1, (Entry(0x9130, 1, 32, True, "Level1"), Entry(0x9130, 2, 32, True, "Level2"))),)
+DRIVE_RPDOS = (
+    PdoSpec(
+        "rx",
+        1,
+        (Entry(0x6040, 0, 16, False, "Controlword"), Entry(0x607A, 0, 32, True, "TargetPosition")),
+    ),
+)
+DRIVE_TPDOS = (
+    PdoSpec(
+        "tx",
+        1,
+        (
+            Entry(0x6041, 0, 16, False, "Statusword"),
+            Entry(0x6064, 0, 32, True, "PositionActual"),
+            Entry(0x6061, 0, 8, True, "ModesDisplay"),
+        ),
+    ),
+    PdoSpec(
+        "tx",
+        2,
+        (
+            Entry(0x606C, 0, 32, True, "VelocityActual"),
+            Entry(0x60F4, 0, 32, True, "FollowingErrorActual"),
+        ),
+    ),
+)
+SENSOR_TPDOS = (
+    PdoSpec("tx", 1, (Entry(0x9130, 1, 32, True, "Level1"), Entry(0x9130, 2, 32, True, "Level2"))),
+)
 RPDO_CONTROL = DRIVE_RPDOS[0]
 TPDO_STATUS, TPDO_MOTION = DRIVE_TPDOS
 TPDO_LEVELS = SENSOR_TPDOS[0]
@@ -79,7 +110,8 @@ TPDO_LEVELS = SENSOR_TPDOS[0]
 
 @dataclass(frozen=True)
 class AxisBus:
-    """One axis as configured on the bus: its limits (SI), its node and its drive's counts per SI unit."""
+    """One axis as configured on the bus: its limits (SI), its node and its drive's counts per SI
+    unit."""
 
     node_id: int
     axis: AxisLimits
@@ -94,40 +126,59 @@ class AxisBus:
 
 @dataclass(frozen=True)
 class BusLayout:
-    """What a log needs beside its frames to be decoded and replayed (written next to it as JSON)."""
+    """What a log needs beside its frames to be decoded and replayed (written next to it as
+    JSON)."""
 
     cycle_time: float
     axes: tuple[AxisBus, ...]
     sensor_id: int | None = None
     master_id: int = MASTER_ID
-    physics_dt: float | None = None    # of the plant behind the drives, when the master knows it (local pair)
-    paced: bool | None = None          # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
+    physics_dt: float | None = (
+        None  # of the plant behind the drives, when the master knows it (local pair)
+    )
+    paced: bool | None = (
+        None  # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
+    )
 
     @property
     def clock(self) -> str:
-        """Whose time the log's stamps are: "wall" (paced), "bench" (unpaced: drivers.can.bus.bench_clock), "unknown"."""
+        """Whose time the log's stamps are: "wall" (paced), "bench" (unpaced:
+        drivers.can.bus.bench_clock), "unknown"."""
         return {True: "wall", False: "bench", None: "unknown"}[self.paced]
 
     def node(self, node_id: int) -> AxisBus:
         for a in self.axes:
             if a.node_id == node_id:
                 return a
-        raise KeyError(f"node {node_id} is not a drive of this layout (drives {[a.node_id for a in self.axes]})")
+        raise KeyError(
+            f"node {node_id} is not a drive of this layout (drives "
+            f"{[a.node_id for a in self.axes]})"
+        )
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=2) + "\n"
 
     @classmethod
     def from_json(cls, text: str) -> BusLayout:
-        """Parse a layout file; anything malformed (missing or extra fields, wrong types) is one ValueError."""
+        """Parse a layout file; anything malformed (missing or extra fields, wrong types) is one
+        ValueError."""
         try:
             d = json.loads(text)
-            axes = tuple(AxisBus(a["node_id"], AxisLimits(**a["axis"]), a["counts_per_unit"]) for a in d["axes"])
+            axes = tuple(
+                AxisBus(a["node_id"], AxisLimits(**a["axis"]), a["counts_per_unit"])
+                for a in d["axes"]
+            )
             paced = d.get("paced")
             if paced is not None and not isinstance(paced, bool):
                 raise TypeError(f"paced = {paced!r}: true, false or absent")
-            return cls(d["cycle_time"], axes, d.get("sensor_id"), d.get("master_id", MASTER_ID), d.get("physics_dt"),
-                       paced)
+            return cls(
+                d["cycle_time"],
+                axes,
+                d.get("sensor_id"),
+                d.get("master_id", MASTER_ID),
+                d.get("physics_dt"),
+                paced,
+            )
         except (json.JSONDecodeError, KeyError, TypeError, AttributeError, IndexError) as exc:
             raise ValueError(f"bus layout: malformed ({type(exc).__name__}: {exc})") from None
 

@@ -3,18 +3,20 @@
 Transmission type (0x1800 + n, sub 2):
 - 0 acyclic synchronous: at a SYNC, only if a mapped value changed since the PDO was last sent;
 - 1-240 cyclic synchronous: at every n-th SYNC;
-- 254 / 255 event-driven: when a mapped value changed, but not sooner than the inhibit time (sub 3, 100 us)
-  after the last transmission, and at the latest when the event timer (sub 5, ms; 0 = off) expired;
-- 241-251 are reserved and 252 / 253 (on remote request only) need RTR, which the bench does not use: the nodes
-  refuse them (`TPDO_TYPES`).
+- 254 / 255 event-driven: when a mapped value changed, but not sooner than the inhibit time (sub 3,
+  100 us) after the last transmission, and at the latest when the event timer (sub 5, ms; 0 = off)
+  expired;
+- 241-251 are reserved and 252 / 253 (on remote request only) need RTR, which the bench does not
+  use: the nodes refuse them (`TPDO_TYPES`).
 
-The clock: a simulated node's application runs once per SYNC (it samples its plant there), so its clock is the
-SYNC count times its cycle (the interpolation period 0x60C2 of a drive, the rack's cycle for the sensor). It is
-the clock a real CSP drive locks to SYNC, and it makes the timing the same whether the bench runs in real time
-(SYNC on the wall clock) or as fast as possible (SYNC as soon as the last cycle is done): an inhibit time or
-an event timer is a number of the node's cycles, never of host seconds. Its resolution is one cycle: a
-changed value waits for the first cycle at or after the inhibit time, an expired event timer is served at the
-first cycle at or after its expiry (a real drive's resolution is its own control cycle).
+The clock: a simulated node's application runs once per SYNC (it samples its plant there), so its
+clock is the SYNC count times its cycle (the interpolation period 0x60C2 of a drive, the rack's
+cycle for the sensor). It is the clock a real CSP drive locks to SYNC, and it makes the timing the
+same whether the bench runs in real time (SYNC on the wall clock) or as fast as possible (SYNC as
+soon as the last cycle is done): an inhibit time or an event timer is a number of the node's cycles,
+never of host seconds. Its resolution is one cycle: a changed value waits for the first cycle at or
+after the inhibit time, an expired event timer is served at the first cycle at or after its expiry
+(a real drive's resolution is its own control cycle).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ ACYCLIC_SYNC = 0
 EVENT_TYPES = (254, 255)
 TPDO_TYPES = frozenset({ACYCLIC_SYNC, *range(1, 241), *EVENT_TYPES})
 RPDO_TYPES = frozenset({*range(0, 241), *EVENT_TYPES})
-_EPS = 1e-9            # s: clock values are sums of cycle times; equal means within this
+_EPS = 1e-9  # s: clock values are sums of cycle times; equal means within this
 
 
 @dataclass
@@ -43,11 +45,13 @@ class TpdoClock:
         self._sent: dict[int, _Sent] = {}
 
     def reset(self) -> None:
-        """Forget what was sent (NMT start): every TPDO's first chance goes out, as on a fresh node."""
+        """Forget what was sent (NMT start): every TPDO's first chance goes out, as on a fresh
+        node."""
         self._sent.clear()
 
     def due(self, pdo_map: PdoMap, data: bytes, now: float, sync_count: int) -> bool:
-        """Whether `pdo_map`, carrying `data`, goes out at this SYNC (node clock `now` s, SYNC number)."""
+        """Whether `pdo_map`, carrying `data`, goes out at this SYNC (node clock `now` s, SYNC
+        number)."""
         n = pdo_map.trans_type
         if not pdo_map.enabled or n is None:
             return False

@@ -1,9 +1,10 @@
-"""PyBullet as the bench's `Engine`: one DIRECT (headless) client per world, fixed-base URDF bodies, joint groups
-driven by PyBullet's motors, link frames and velocities, JOINT_FIXED loop closures.
+"""PyBullet as the bench's `Engine`: one DIRECT (headless) client per world, fixed-base URDF bodies,
+joint groups driven by PyBullet's motors, link frames and velocities, JOINT_FIXED loop closures.
 
-Bodies load with URDF_USE_INERTIA_FROM_FILE (PyBullet otherwise recomputes the inertias from the collision
-shapes, or from a tiny default box), PyBullet's default link and joint damping zeroed, and the default velocity
-motors PyBullet puts on every joint switched off (zero force), so only the commanded motors drive a joint.
+Bodies load with URDF_USE_INERTIA_FROM_FILE (PyBullet otherwise recomputes the inertias from the
+collision shapes, or from a tiny default box), PyBullet's default link and joint damping zeroed, and
+the default velocity motors PyBullet puts on every joint switched off (zero force), so only the
+commanded motors drive a joint.
 """
 
 from __future__ import annotations
@@ -21,11 +22,11 @@ from robots.physics.stepping import GRAVITY
 
 
 def without_collisions(urdf_path: Path, out_dir: Path) -> Path:
-    """A copy of the URDF without its <collision> elements, in out_dir: for a body that touches nothing.
-    Self-collision is off (no URDF_USE_SELF_COLLISION) and there is no other body, so the shapes never make a
-    contact, yet PyBullet updates their bounds and pairs every step (the arm's container walls alone cost ~40 %
-    of a physics step). Masses and inertias come from the <inertial> elements either way, so the motion is bit
-    for bit the same."""
+    """A copy of the URDF without its <collision> elements, in out_dir: for a body that touches
+    nothing. Self-collision is off (no URDF_USE_SELF_COLLISION) and there is no other body, so
+    the shapes never make a contact, yet PyBullet updates their bounds and pairs every step (the
+    arm's container walls alone cost ~40 % of a physics step). Masses and inertias come from the
+    <inertial> elements either way, so the motion is bit for bit the same."""
     tree = ET.parse(urdf_path)
     for link in tree.getroot().iter("link"):
         for shape in link.findall("collision"):
@@ -36,18 +37,20 @@ def without_collisions(urdf_path: Path, out_dir: Path) -> Path:
 
 
 class PyBulletJoints:
-    """A group of one body's joints; its index and gain lists are built once (the hot path is one call).
+    """A group of one body's joints; its index and gain lists are built once (the hot path is one
+    call).
 
-    Force limits are per physics step: an engine call of n sub-steps (`PyBulletEngine.advance`) gives each
-    sub-step the impulse limit of the whole call's time step (maxForce x n dt), so a motor command's forces are
-    sent divided by the sub-step count, and sent again when the count changes."""
+    Force limits are per physics step: an engine call of n sub-steps (`PyBulletEngine.advance`)
+    gives each sub-step the impulse limit of the whole call's time step (maxForce x n dt), so a
+    motor command's forces are sent divided by the sub-step count, and sent again when the count
+    changes."""
 
     def __init__(self, body: PyBulletBody, names: Sequence[str]) -> None:
         self.names = tuple(names)
         self._body, self._client = body.id, body.client
         self.indices = [body.joint_index(n) for n in self.names]
         self._engine = body.engine
-        self._last: tuple | None = None          # (method, args) of the last motor command, forces unscaled
+        self._last: tuple | None = None  # (method, args) of the last motor command, forces unscaled
         if self._engine is not None:
             self._engine.groups.append(self)
 
@@ -74,32 +77,74 @@ class PyBulletJoints:
         states = pb.getJointStates(self._body, self.indices, physicsClientId=self._client)
         return np.array([s[3] for s in states])
 
-    def position_control(self, q: Sequence[float], qd: Sequence[float], forces: Sequence[float],
-                         kp: Sequence[float], kd: Sequence[float]) -> None:
+    def position_control(
+        self,
+        q: Sequence[float],
+        qd: Sequence[float],
+        forces: Sequence[float],
+        kp: Sequence[float],
+        kd: Sequence[float],
+    ) -> None:
         self._last = (self.position_control, (q, qd, forces, kp, kd))
-        pb.setJointMotorControlArray(self._body, self.indices, pb.POSITION_CONTROL, targetPositions=q,
-                                     targetVelocities=qd, forces=self._forces(forces), positionGains=kp,
-                                     velocityGains=kd, physicsClientId=self._client)
+        pb.setJointMotorControlArray(
+            self._body,
+            self.indices,
+            pb.POSITION_CONTROL,
+            targetPositions=q,
+            targetVelocities=qd,
+            forces=self._forces(forces),
+            positionGains=kp,
+            velocityGains=kd,
+            physicsClientId=self._client,
+        )
 
-    def position_control_capped(self, q: Sequence[float], qd: Sequence[float], forces: Sequence[float],
-                                kp: float, kd: float, max_velocity: Sequence[float]) -> None:
-        """Position control with PyBullet's per-joint speed clamp (one call per joint: not the hot path)."""
+    def position_control_capped(
+        self,
+        q: Sequence[float],
+        qd: Sequence[float],
+        forces: Sequence[float],
+        kp: float,
+        kd: float,
+        max_velocity: Sequence[float],
+    ) -> None:
+        """Position control with PyBullet's per-joint speed clamp (one call per joint: not the
+        hot path)."""
         self._last = (self.position_control_capped, (q, qd, forces, kp, kd, max_velocity))
         scaled = self._forces(forces)
         for k, j in enumerate(self.indices):
-            pb.setJointMotorControl2(self._body, j, pb.POSITION_CONTROL, targetPosition=q[k], targetVelocity=qd[k],
-                                     force=scaled[k], positionGain=kp, velocityGain=kd,
-                                     maxVelocity=max_velocity[k], physicsClientId=self._client)
+            pb.setJointMotorControl2(
+                self._body,
+                j,
+                pb.POSITION_CONTROL,
+                targetPosition=q[k],
+                targetVelocity=qd[k],
+                force=scaled[k],
+                positionGain=kp,
+                velocityGain=kd,
+                maxVelocity=max_velocity[k],
+                physicsClientId=self._client,
+            )
 
-    def velocity_control(self, qd: Sequence[float], forces: Sequence[float], kd: Sequence[float]) -> None:
+    def velocity_control(
+        self, qd: Sequence[float], forces: Sequence[float], kd: Sequence[float]
+    ) -> None:
         self._last = (self.velocity_control, (qd, forces, kd))
-        pb.setJointMotorControlArray(self._body, self.indices, pb.VELOCITY_CONTROL, targetVelocities=qd,
-                                     forces=self._forces(forces), velocityGains=kd, physicsClientId=self._client)
+        pb.setJointMotorControlArray(
+            self._body,
+            self.indices,
+            pb.VELOCITY_CONTROL,
+            targetVelocities=qd,
+            forces=self._forces(forces),
+            velocityGains=kd,
+            physicsClientId=self._client,
+        )
 
     def release(self) -> None:
         self._last = None
         for j in self.indices:
-            pb.setJointMotorControl2(self._body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=self._client)
+            pb.setJointMotorControl2(
+                self._body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=self._client
+            )
 
 
 class PyBulletBody:
@@ -111,7 +156,9 @@ class PyBulletBody:
         for j in range(pb.getNumJoints(body, physicsClientId=client)):
             info = pb.getJointInfo(body, j, physicsClientId=client)
             self._joints[info[1].decode()] = j
-            self._links[info[12].decode()] = j      # a link's index is the index of the joint leading to it
+            self._links[info[12].decode()] = (
+                j  # a link's index is the index of the joint leading to it
+            )
             if info[2] != pb.JOINT_FIXED:
                 movable.append(info[1].decode())
         self.joint_names = tuple(movable)
@@ -138,7 +185,9 @@ class PyBulletBody:
         if idx == -1:
             pos, quat = pb.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
         else:
-            st = pb.getLinkState(self.id, idx, computeForwardKinematics=True, physicsClientId=self.client)
+            st = pb.getLinkState(
+                self.id, idx, computeForwardKinematics=True, physicsClientId=self.client
+            )
             pos, quat = st[4], st[5]
         return np.array(pos), np.array(quat)
 
@@ -147,30 +196,41 @@ class PyBulletBody:
         return pos, np.reshape(pb.getMatrixFromQuaternion(quat.tolist()), (3, 3))
 
     def link_reader(self, link: str) -> Callable[[], LinkReading]:
-        """PyBullet gives a link's world velocity and angular velocity at its centre of mass; the frame's is
-        v_com + omega x (p_frame - p_com), written out on floats (numpy's per-call cost on 3-vectors was most of a
-        read)."""
+        """PyBullet gives a link's world velocity and angular velocity at its centre of mass; the
+        frame's is v_com + omega x (p_frame - p_com), written out on floats (numpy's per-call
+        cost on 3-vectors was most of a read)."""
         body, idx, client = self.id, self.link_index(link), self.client
         state, matrix = pb.getLinkState, pb.getMatrixFromQuaternion
 
         def read() -> LinkReading:
-            s = state(body, idx, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=client)
+            s = state(
+                body, idx, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=client
+            )
             (cx, cy, cz), frame, quat, (vx, vy, vz), w = s[0], s[4], s[5], s[6], s[7]
             rx, ry, rz = frame[0] - cx, frame[1] - cy, frame[2] - cz
             wx, wy, wz = w
-            return frame, matrix(quat), (vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx), w
+            return (
+                frame,
+                matrix(quat),
+                (vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx),
+                w,
+            )
 
         return read
 
     def push(self, link: str, force: Sequence[float], torque: Sequence[float]) -> None:
         o, _ = self.link_quaternion(link)
         idx = self.link_index(link)
-        pb.applyExternalForce(self.id, idx, list(force), list(o), pb.WORLD_FRAME, physicsClientId=self.client)
-        pb.applyExternalTorque(self.id, idx, list(torque), pb.WORLD_FRAME, physicsClientId=self.client)
+        pb.applyExternalForce(
+            self.id, idx, list(force), list(o), pb.WORLD_FRAME, physicsClientId=self.client
+        )
+        pb.applyExternalTorque(
+            self.id, idx, list(torque), pb.WORLD_FRAME, physicsClientId=self.client
+        )
 
     def inertial_offset(self, link: str) -> np.ndarray:
-        """The link's centre of mass in its URDF frame (PyBullet gives constraint frames relative to it); the
-        inertial frame must not be rotated."""
+        """The link's centre of mass in its URDF frame (PyBullet gives constraint frames relative
+        to it); the inertial frame must not be rotated."""
         info = pb.getDynamicsInfo(self.id, self.link_index(link), physicsClientId=self.client)
         if any(abs(v) > 1e-12 for v in pb.getEulerFromQuaternion(info[4])):
             raise ValueError(f"link {link}: inertial frame must not be rotated (URDF rpy 0)")
@@ -180,15 +240,21 @@ class PyBulletBody:
 class PyBulletEngine:
     """One DIRECT PyBullet client: the world of one robot."""
 
-    def __init__(self, physics_dt: float, *, gravity: float = GRAVITY, solver_iterations: int | None = None) -> None:
+    def __init__(
+        self, physics_dt: float, *, gravity: float = GRAVITY, solver_iterations: int | None = None
+    ) -> None:
         self.physics_dt = float(physics_dt)
         self.client: int | None = pb.connect(pb.DIRECT)
         pb.setTimeStep(self.physics_dt, physicsClientId=self.client)
         pb.setGravity(0.0, 0.0, -gravity, physicsClientId=self.client)
         if solver_iterations is not None:
-            pb.setPhysicsEngineParameter(numSolverIterations=solver_iterations, physicsClientId=self.client)
-        self.substeps = 1                        # physics steps per engine call (advance)
-        self.groups: list[PyBulletJoints] = []    # every joint group, re-commanded when `substeps` changes
+            pb.setPhysicsEngineParameter(
+                numSolverIterations=solver_iterations, physicsClientId=self.client
+            )
+        self.substeps = 1  # physics steps per engine call (advance)
+        self.groups: list[
+            PyBulletJoints
+        ] = []  # every joint group, re-commanded when `substeps` changes
 
     def load(self, urdf: Path, *, collisions: bool = True) -> PyBulletBody:
         if collisions:
@@ -199,34 +265,57 @@ class PyBulletEngine:
         out = PyBulletBody(self.client, body, self)
         for link in out.link_names:
             idx = out.link_index(link)
-            pb.changeDynamics(body, idx, linearDamping=0.0, angularDamping=0.0, physicsClientId=self.client)
+            pb.changeDynamics(
+                body, idx, linearDamping=0.0, angularDamping=0.0, physicsClientId=self.client
+            )
             if idx >= 0:
                 pb.changeDynamics(body, idx, jointDamping=0.0, physicsClientId=self.client)
         out.joints(out.joint_names).release()
         return out
 
     def _load(self, path: Path) -> int:
-        return pb.loadURDF(str(path), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE,
-                           physicsClientId=self.client)
+        return pb.loadURDF(
+            str(path),
+            useFixedBase=True,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=self.client,
+        )
 
-    def weld(self, body: PyBulletBody, parent: str, child: str, position: np.ndarray, quat_wxyz: np.ndarray,
-             max_force: float) -> int:
-        """child's frame (its origin, unrotated) on parent's frame at (position, quat): PyBullet wants both frames
-        relative to the links' centres of mass, whose frames are unrotated (`inertial_offset` checks it)."""
+    def weld(
+        self,
+        body: PyBulletBody,
+        parent: str,
+        child: str,
+        position: np.ndarray,
+        quat_wxyz: np.ndarray,
+        max_force: float,
+    ) -> int:
+        """child's frame (its origin, unrotated) on parent's frame at (position, quat): PyBullet
+        wants both frames relative to the links' centres of mass, whose frames are unrotated
+        (`inertial_offset` checks it)."""
         w, x, y, z = quat_wxyz
-        cid = pb.createConstraint(body.id, body.link_index(child), body.id, body.link_index(parent), pb.JOINT_FIXED,
-                                  [0, 0, 0], parentFramePosition=list(-body.inertial_offset(child)),
-                                  childFramePosition=list(np.asarray(position) - body.inertial_offset(parent)),
-                                  childFrameOrientation=[x, y, z, w], physicsClientId=self.client)
+        cid = pb.createConstraint(
+            body.id,
+            body.link_index(child),
+            body.id,
+            body.link_index(parent),
+            pb.JOINT_FIXED,
+            [0, 0, 0],
+            parentFramePosition=list(-body.inertial_offset(child)),
+            childFramePosition=list(np.asarray(position) - body.inertial_offset(parent)),
+            childFrameOrientation=[x, y, z, w],
+            physicsClientId=self.client,
+        )
         pb.changeConstraint(cid, maxForce=max_force, physicsClientId=self.client)
         return cid
 
     def advance(self, n: int) -> None:
         if n != self.substeps:
-            pb.setPhysicsEngineParameter(fixedTimeStep=n * self.physics_dt, numSubSteps=n,
-                                         physicsClientId=self.client)
+            pb.setPhysicsEngineParameter(
+                fixedTimeStep=n * self.physics_dt, numSubSteps=n, physicsClientId=self.client
+            )
             self.substeps = n
-            for group in self.groups:      # their force limits are per physics step
+            for group in self.groups:  # their force limits are per physics step
                 group.rescale()
         pb.stepSimulation(physicsClientId=self.client)
 

@@ -1,4 +1,5 @@
-"""Shared pieces of the CAN tests: the axes, the ideal plant behind the drives, a level source, a frame capture."""
+"""Shared pieces of the CAN tests: the axes, the ideal plant behind the drives, a level source, a
+frame capture."""
 
 from __future__ import annotations
 
@@ -14,8 +15,12 @@ import pytest
 from drivers.base import AxisLimits
 
 AXES = (
-    AxisLimits("rot", "rad", -3.0, 3.0, max_velocity=3.0, max_acceleration=30.0, following_error_window=0.5),
-    AxisLimits("lin", "m", -0.2, 0.5, max_velocity=0.5, max_acceleration=5.0, following_error_window=0.5),
+    AxisLimits(
+        "rot", "rad", -3.0, 3.0, max_velocity=3.0, max_acceleration=30.0, following_error_window=0.5
+    ),
+    AxisLimits(
+        "lin", "m", -0.2, 0.5, max_velocity=0.5, max_acceleration=5.0, following_error_window=0.5
+    ),
 )
 START = np.array([0.1, 0.05])
 CYCLE = 0.004
@@ -23,24 +28,40 @@ _names = itertools.count(1)
 
 
 def axes_with_window(window: float) -> list[AxisLimits]:
-    return [AxisLimits(a.name, a.unit, a.lower, a.upper, a.max_velocity, a.max_acceleration, window) for a in AXES]
+    return [
+        AxisLimits(a.name, a.unit, a.lower, a.upper, a.max_velocity, a.max_acceleration, window)
+        for a in AXES
+    ]
 
 
 def heartbeat_ms(channel: str) -> int:
-    """The node heartbeat period for a test on `channel` (the master's consumer time is three of them). 20 ms
-    in-process; 100 ms on vcan0, in the qemu TCG guest, whose threads can sleep past 60 ms when the host is busy
-    (a CI run quick-stopped a contract test mid-move for a bus fault it did not name; a heartbeat loss is the one
-    a stall of that length can cause there)."""
+    """The node heartbeat period for a test on `channel` (the master's consumer time is three of
+    them). 20 ms in-process; 100 ms on vcan0, in the qemu TCG guest, whose threads can sleep past
+    60 ms when the host is busy (a CI run quick-stopped a contract test mid-move for a bus fault
+    it did not name; a heartbeat loss is the one a stall of that length can cause there)."""
     return 100 if channel.startswith("vcan") else 20
 
 
-def drives_command_in_thread(channel: str, capsys, *extra: str) -> tuple[threading.Thread, list[int]]:
-    """`bench drives` for nodes 1-2 on `channel` (plus `extra` arguments) in a thread, until NMT stop or 20 s;
-    returned once it printed "ready" (at most 4 s); its exit code lands in the list."""
+def drives_command_in_thread(
+    channel: str, capsys, *extra: str
+) -> tuple[threading.Thread, list[int]]:
+    """`bench drives` for nodes 1-2 on `channel` (plus `extra` arguments) in a thread, until NMT
+    stop or 20 s; returned once it printed "ready" (at most 4 s); its exit code lands in the
+    list."""
     from bench.cli import main
 
     result: list[int] = []
-    args = ["drives", "--channel", channel, "--nodes", "1-2", *extra, "--exit-on-stop", "--duration", "20"]
+    args = [
+        "drives",
+        "--channel",
+        channel,
+        "--nodes",
+        "1-2",
+        *extra,
+        "--exit-on-stop",
+        "--duration",
+        "20",
+    ]
     t = threading.Thread(target=lambda: result.append(main(args)), daemon=True)
     t.start()
     for _ in range(200):
@@ -67,7 +88,8 @@ class Levels:
 
 
 class Capture:
-    """Every frame on a channel, read continuously by a bus of its own opened before anything is sent."""
+    """Every frame on a channel, read continuously by a bus of its own opened before anything is
+    sent."""
 
     def __init__(self, channel: str) -> None:
         from drivers.can.bus.channel import open_bus
@@ -84,18 +106,20 @@ class Capture:
             self._new.append(msg)
 
     def drain(self) -> list[can.Message]:
-        """The frames received since the last drain, after `settle` s for the ones still in the kernel queue
-        (python-can's virtual bus queues a frame to every listener when it is sent); all stay in `.frames`.
+        """The frames received since the last drain, after `settle` s for the ones still in the
+        kernel queue (python-can's virtual bus queues a frame to every listener when it is sent);
+        all stay in `.frames`.
 
-        In the order they were sent: by receive timestamp, which SocketCAN (and python-can's virtual bus) takes in
-        the sender's context before the frame is queued to anyone, so an answer is always stamped after the
-        frame it answers. The order of arrival is not enough on vcan with two CPUs: each frame reaches the other
-        sockets from its sender's CPU, and a capture can take in an answer just before its request (a real bus,
-        serialised on the wire, never shows that)."""
+        In the order they were sent: by receive timestamp, which SocketCAN (and python-can's
+        virtual bus) takes in the sender's context before the frame is queued to anyone, so an
+        answer is always stamped after the frame it answers. The order of arrival is not enough
+        on vcan with two CPUs: each frame reaches the other sockets from its sender's CPU, and a
+        capture can take in an answer just before its request (a real bus, serialised on the
+        wire, never shows that)."""
         time.sleep(self.settle)
         with self._lock:
             new, self._new = self._new, []
-        new.sort(key=lambda m: m.timestamp)      # stable: frames stamped alike keep their arrival order
+        new.sort(key=lambda m: m.timestamp)  # stable: frames stamped alike keep their arrival order
         self.frames += new
         return new
 
@@ -114,8 +138,9 @@ def capture_channel(request):
 
 
 def miss_next_sync(driver, timeout: float = 10.0) -> int:
-    """Hold a bus-timed master until the SYNC after the last one it handled is received (so its next RPDOs are
-    late by construction, whatever the host's or the emulated guest's timing); that SYNC's number."""
+    """Hold a bus-timed master until the SYNC after the last one it handled is received (so its
+    next RPDOs are late by construction, whatever the host's or the emulated guest's timing);
+    that SYNC's number."""
     bus_sync = driver.bus_sync
     want = bus_sync.handled + 1
     deadline = time.monotonic() + timeout

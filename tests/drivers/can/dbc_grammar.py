@@ -1,7 +1,9 @@
-"""A strict reader of the DBC subset the exporter writes (VERSION, NS_, BS_, BU_, BO_/SG_, CM_, VAL_).
+"""A strict reader of the DBC subset the exporter writes (VERSION, NS_, BS_, BU_, BO_/SG_, CM_,
+VAL_).
 
-Any line outside that grammar is an error, and so are duplicate IDs or names, signals beyond the frame or
-overlapping, and senders or receivers not declared in BU_. Stands in for cantools where it is not installed.
+Any line outside that grammar is an error, and so are duplicate IDs or names, signals beyond the
+frame or overlapping, and senders or receivers not declared in BU_. Stands in for cantools where it
+is not installed.
 """
 
 from __future__ import annotations
@@ -12,8 +14,10 @@ from dataclasses import dataclass, field
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 NUM = r"[-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)"
 RE_BO = re.compile(rf"^BO_ (\d+) ({IDENT}): (\d+) ({IDENT})$")
-RE_SG = re.compile(rf'^ SG_ ({IDENT}) : (\d+)\|(\d+)@([01])([+-]) \(({NUM}),({NUM})\) \[({NUM})\|({NUM})\] '
-                   rf'"([^"]*)" ({IDENT}(?:,{IDENT})*)$')
+RE_SG = re.compile(
+    rf"^ SG_ ({IDENT}) : (\d+)\|(\d+)@([01])([+-]) \(({NUM}),({NUM})\) \[({NUM})\|({NUM})\] "
+    rf'"([^"]*)" ({IDENT}(?:,{IDENT})*)$'
+)
 RE_CM = re.compile(r'^CM_ BO_ (\d+) "([^"]*)";$')
 RE_VAL = re.compile(rf'^VAL_ (\d+) ({IDENT})((?: -?\d+ "[^"]*")+) ;$')
 
@@ -55,7 +59,7 @@ class Message:
 def parse_dbc(text: str) -> tuple[list[str], dict[int, Message]]:
     lines = text.splitlines()
     if not lines or not re.fullmatch(r'VERSION "[^"]*"', lines[0]):
-        raise DbcError("line 1: must be VERSION \"...\"")
+        raise DbcError('line 1: must be VERSION "..."')
     nodes: list[str] = []
     messages: dict[int, Message] = {}
     current: Message | None = None
@@ -84,14 +88,33 @@ def parse_dbc(text: str) -> tuple[list[str], dict[int, Message]]:
         elif m := RE_SG.match(line):
             if current is None:
                 raise DbcError(f"line {no}: SG_ outside a BO_")
-            sig = Signal(m[1], int(m[2]), int(m[3]), m[4] == "1", m[5] == "-", float(m[6]), float(m[7]),
-                         float(m[8]), float(m[9]), m[10], m[11].split(","))
+            sig = Signal(
+                m[1],
+                int(m[2]),
+                int(m[3]),
+                m[4] == "1",
+                m[5] == "-",
+                float(m[6]),
+                float(m[7]),
+                float(m[8]),
+                float(m[9]),
+                m[10],
+                m[11].split(","),
+            )
             if sig.name in current.signals:
                 raise DbcError(f"line {no}: duplicate signal {sig.name}")
-            if not sig.little_endian or sig.start + sig.length > 8 * current.length or sig.length < 1:
-                raise DbcError(f"line {no}: {sig.name} does not fit {current.length} bytes little-endian")
-            if any(s.start < sig.start + sig.length and sig.start < s.start + s.length
-                   for s in current.signals.values()):
+            if (
+                not sig.little_endian
+                or sig.start + sig.length > 8 * current.length
+                or sig.length < 1
+            ):
+                raise DbcError(
+                    f"line {no}: {sig.name} does not fit {current.length} bytes little-endian"
+                )
+            if any(
+                s.start < sig.start + sig.length and sig.start < s.start + s.length
+                for s in current.signals.values()
+            ):
                 raise DbcError(f"line {no}: {sig.name} overlaps another signal")
             if not set(sig.receivers) <= set(nodes) or sig.minimum > sig.maximum:
                 raise DbcError(f"line {no}: {sig.name}: receivers not in BU_ or min > max")

@@ -17,7 +17,8 @@ def texts(frames: Iterable[can.Message]) -> list[str]:
 
 
 def index_of(frames: list[str], wanted: str, start: int = 0) -> int:
-    """Position of the first frame equal to `wanted` at or after `start` (AssertionError naming it if none)."""
+    """Position of the first frame equal to `wanted` at or after `start` (AssertionError naming
+    it if none)."""
     for i in range(start, len(frames)):
         if frames[i] == wanted:
             return i
@@ -25,9 +26,10 @@ def index_of(frames: list[str], wanted: str, start: int = 0) -> int:
 
 
 def sdo_answer(frames: list[str], node: int, request_at: int) -> str:
-    """The server's answer to the SDO request at `frames[request_at]`: the first response of `node` after it
-    (a client has one transfer outstanding: CiA 301). Frames in send order (`Capture.drain`)."""
-    for f in frames[request_at + 1:]:
+    """The server's answer to the SDO request at `frames[request_at]`: the first response of
+    `node` after it (a client has one transfer outstanding: CiA 301). Frames in send order
+    (`Capture.drain`)."""
+    for f in frames[request_at + 1 :]:
         if f.startswith(f"{0x580 + node:03X}#"):
             return f
     raise AssertionError(f"SDO request {frames[request_at]} has no answer after it")
@@ -37,7 +39,8 @@ def sdo_write(node: int, index: int, sub: int, value: int, size: int) -> str:
     """The expedited SDO download request: ccs 1, e = s = 1, n = 4 - size."""
     cmd = {1: 0x2F, 2: 0x2B, 4: 0x23}[size]
     body = value.to_bytes(size, "little", signed=value < 0).ljust(4, b"\0")
-    return f"{0x600 + node:03X}#{cmd:02X}{index & 0xFF:02X}{index >> 8:02X}{sub:02X}{body.hex().upper()}"
+    head = f"{0x600 + node:03X}#{cmd:02X}"
+    return f"{head}{index & 0xFF:02X}{index >> 8:02X}{sub:02X}{body.hex().upper()}"
 
 
 def sdo_write_ok(node: int, index: int, sub: int) -> str:
@@ -54,7 +57,8 @@ def rpdo1(node: int, cw: int, target: int) -> str:
 
 
 def cycles(frames: list[str]) -> list[list[str]]:
-    """The frames split at every SYNC ('080#'): cycles[k] is what followed the k-th SYNC up to the next."""
+    """The frames split at every SYNC ('080#'): cycles[k] is what followed the k-th SYNC up to
+    the next."""
     out: list[list[str]] = [[]]
     for f in frames:
         if f == "080#":

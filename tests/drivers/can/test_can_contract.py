@@ -1,7 +1,7 @@
-"""The CAN driver held to the same driver contract as the simulator: both ends in one process over python-can's
-virtual bus, the ideal servo plant behind the simulated drives; over SocketCAN vcan0 in the guest; and over
-`virtual` with the linear stage's PyBullet world behind its one drive (the plant of `bench run linear_stage
---driver can`)."""
+"""The CAN driver held to the same driver contract as the simulator: both ends in one process
+over python-can's virtual bus, the ideal servo plant behind the simulated drives; over SocketCAN
+vcan0 in the guest; and over `virtual` with the linear stage's PyBullet world behind its one
+drive (the plant of `bench run linear_stage --driver can`)."""
 
 from __future__ import annotations
 
@@ -26,8 +26,14 @@ class _CanContract(DriverContract):
     def make_driver(self, following_error_window: float = 0.5) -> CanDriver:
         plant = ServoPlant(2, 1e-3, initial=START.copy())
         channel = self.channel or fresh_channel()
-        driver, _ = local_can_pair(2, plant, axes_with_window(following_error_window), CYCLE,
-                                   channel=channel, heartbeat_ms=heartbeat_ms(channel))
+        driver, _ = local_can_pair(
+            2,
+            plant,
+            axes_with_window(following_error_window),
+            CYCLE,
+            channel=channel,
+            heartbeat_ms=heartbeat_ms(channel),
+        )
         return driver
 
 
@@ -37,7 +43,8 @@ class TestCanDriverVirtual(_CanContract):
 
 @pytest.mark.vcan
 class TestCanDriverVcan(_CanContract):
-    """The same contract over SocketCAN vcan0 (run in the qemu guest; one pair at a time on the channel)."""
+    """The same contract over SocketCAN vcan0 (run in the qemu guest; one pair at a time on the
+    channel)."""
 
     channel = "vcan0"
 
@@ -45,25 +52,42 @@ class TestCanDriverVcan(_CanContract):
 class TestCanDriverOnTheStageVirtual(_CanContract):
     """The stage's world as the plant of one simulated CiA 402 drive (node 1, axis `rail` in m)."""
 
-    # one count of the linear axis is 10 mm / 2**20 = 9.5e-9 m (the shipped EDS's feed and encoder): 10 counts
+    # one count of the linear axis is 10 mm / 2**20 = 9.5e-9 m (the shipped EDS's feed and encoder):
+    # 10 counts
     position_tolerance = 1e-7
-    tight_window = WEAK_STAGE.following_error_window   # the stage's 1 mm, exceeded by the 1 N drive (WEAK_STAGE)
+    tight_window = (
+        WEAK_STAGE.following_error_window
+    )  # the stage's 1 mm, exceeded by the 1 N drive (WEAK_STAGE)
     robot = stage_robot()
 
-    def make_driver(self, following_error_window: float = 0.5, robot: StageRobot | None = None) -> CanDriver:
+    def make_driver(
+        self, following_error_window: float = 0.5, robot: StageRobot | None = None
+    ) -> CanDriver:
         robot = robot or self.robot
         world = robot.open_world(STAGE_START, 1e-3)
-        axes = [AxisLimits(a.name, a.unit, a.lower, a.upper, a.max_velocity, a.max_acceleration,
-                           following_error_window) for a in robot.axes]
+        axes = [
+            AxisLimits(
+                a.name,
+                a.unit,
+                a.lower,
+                a.upper,
+                a.max_velocity,
+                a.max_acceleration,
+                following_error_window,
+            )
+            for a in robot.axes
+        ]
         channel = fresh_channel()
         try:
-            driver, _ = local_can_pair(1, world, axes, CYCLE, channel=channel, heartbeat_ms=heartbeat_ms(channel))
+            driver, _ = local_can_pair(
+                1, world, axes, CYCLE, channel=channel, heartbeat_ms=heartbeat_ms(channel)
+            )
         except BaseException:
             world.close()
             raise
         close_driver = driver.close
 
-        def close() -> None:          # the drives step the world: the world goes after the rack
+        def close() -> None:  # the drives step the world: the world goes after the rack
             close_driver()
             world.close()
 

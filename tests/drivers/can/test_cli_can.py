@@ -1,4 +1,5 @@
-"""`bench drives` answers a master and exits on NMT stop; `bench replay` prints the per-axis difference."""
+"""`bench drives` answers a master and exits on NMT stop; `bench replay` prints the per-axis
+difference."""
 
 from __future__ import annotations
 
@@ -25,7 +26,9 @@ def test_drives_command_serves_a_master_then_exits_on_nmt_stop(tmp_path, capsys)
     channel = fresh_channel()
     t, result = drives_command_in_thread(channel, capsys)
     log = tmp_path / "bus.log"
-    driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, log_path=log)
+    driver = CanDriver(
+        AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, log_path=log
+    )
     driver.configure()
     start = driver.enable().position
     for k in range(1, 26):

@@ -1,4 +1,5 @@
-"""A real-time CAN run pins every thread of its process to one CPU and gives the affinity back when it closes."""
+"""A real-time CAN run pins every thread of its process to one CPU and gives the affinity back
+when it closes."""
 
 from __future__ import annotations
 
@@ -14,8 +15,10 @@ from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
 from tests.drivers.can.conftest import AXES
 
-pytestmark = pytest.mark.skipif(not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
-                                reason="needs Linux affinity and two CPUs")
+pytestmark = pytest.mark.skipif(
+    not hasattr(os, "sched_setaffinity") or len(os.sched_getaffinity(0)) < 2,
+    reason="needs Linux affinity and two CPUs",
+)
 
 
 def _affinities() -> dict[int, set[int]]:
@@ -32,12 +35,12 @@ def test_every_thread_is_pinned_and_the_affinity_comes_back() -> None:
     before = os.sched_getaffinity(0)
     stop = threading.Event()
     early = threading.Thread(target=stop.wait, daemon=True)
-    early.start()                                            # a thread that exists before the pin
+    early.start()  # a thread that exists before the pin
     pin = CpuPin.pin()
     try:
         assert pin.cpu == max(before)
         late = threading.Thread(target=stop.wait, daemon=True)
-        late.start()                                         # one started after it inherits the pin
+        late.start()  # one started after it inherits the pin
         assert set(map(frozenset, _affinities().values())) == {frozenset({pin.cpu})}
     finally:
         pin.restore()
@@ -46,19 +49,25 @@ def test_every_thread_is_pinned_and_the_affinity_comes_back() -> None:
 
 
 def test_a_cpu_the_process_may_not_use_is_refused() -> None:
-    """The message lists the CPUs this process may use (its affinity, whatever the machine), and nothing is pinned."""
+    """The message lists the CPUs this process may use (its affinity, whatever the machine), and
+    nothing is pinned."""
     allowed = sorted(os.sched_getaffinity(0))
     bad = max(allowed) + 1
-    with pytest.raises(ValueError, match=re.escape(f"cpu = {bad}: this process may run on CPUs {allowed} only")):
+    with pytest.raises(
+        ValueError, match=re.escape(f"cpu = {bad}: this process may run on CPUs {allowed} only")
+    ):
         CpuPin.pin(bad)
     assert all(a == set(allowed) for a in _affinities().values())
 
 
 def test_a_real_time_can_run_says_where_it_ran() -> None:
     before = os.sched_getaffinity(0)
-    cpu = min(before)        # a CPU this process may use, and not the default (the highest): the one asked is kept
-    driver, rack = local_can_pair(len(AXES), ServoPlant(len(AXES), physics_dt=1e-3), AXES, 4e-3,
-                                  realtime=True, cpu=cpu)
+    cpu = min(
+        before
+    )  # a CPU this process may use, and not the default (the highest): the one asked is kept
+    driver, rack = local_can_pair(
+        len(AXES), ServoPlant(len(AXES), physics_dt=1e-3), AXES, 4e-3, realtime=True, cpu=cpu
+    )
     try:
         fb = driver.enable()
         for _ in range(25):

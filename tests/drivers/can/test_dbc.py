@@ -1,5 +1,5 @@
-"""The exported DBC parses under a strict grammar (and with cantools where installed) and decodes real frames
-of the bus to the SI values the master sent and received."""
+"""The exported DBC parses under a strict grammar (and with cantools where installed) and decodes
+real frames of the bus to the SI values the master sent and received."""
 
 from __future__ import annotations
 
@@ -18,8 +18,16 @@ from tests.drivers.can.dbc_grammar import DbcError, parse_dbc
 def run(tmp_path_factory):
     channel, log = fresh_channel(), tmp_path_factory.mktemp("dbc") / "bus.log"
     cap = Capture(channel)
-    driver, _ = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, Levels(),
-                               channel=channel, log_path=log, heartbeat_ms=20)
+    driver, _ = local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        Levels(),
+        channel=channel,
+        log_path=log,
+        heartbeat_ms=20,
+    )
     start = driver.enable().position
     cap.drain()
     q = start + np.array([2e-3, -1e-3])
@@ -38,8 +46,23 @@ def test_dbc_is_written_beside_the_log_and_parses_strictly(run) -> None:
     assert text == dbc_text(layout)
     nodes, messages = parse_dbc(text)
     assert nodes == ["Master", "Drive1", "Drive2", "Sensor32"]
-    assert {0x000, 0x080, 0x201, 0x202, 0x181, 0x182, 0x281, 0x282, 0x081, 0x701, 0x1A0, 0x77F} <= set(messages)
-    assert messages[0x201].length == 6 and messages[0x181].length == 7 and messages[0x281].length == 8
+    assert {
+        0x000,
+        0x080,
+        0x201,
+        0x202,
+        0x181,
+        0x182,
+        0x281,
+        0x282,
+        0x081,
+        0x701,
+        0x1A0,
+        0x77F,
+    } <= set(messages)
+    assert (
+        messages[0x201].length == 6 and messages[0x181].length == 7 and messages[0x281].length == 8
+    )
 
 
 def test_dbc_decodes_frames_to_si(run) -> None:
@@ -48,21 +71,33 @@ def test_dbc_decodes_frames_to_si(run) -> None:
     for k, node in enumerate((1, 2)):
         rx = messages[0x200 + node].signals
         assert rx[f"Controlword_{node}"].decode(frames[0x200 + node]) == 0x0F
-        assert rx[f"TargetPosition_{node}"].decode(frames[0x200 + node]) == pytest.approx(q[k], abs=1e-5)
+        assert rx[f"TargetPosition_{node}"].decode(frames[0x200 + node]) == pytest.approx(
+            q[k], abs=1e-5
+        )
         assert rx[f"TargetPosition_{node}"].unit == AXES[k].unit
         tx = messages[0x180 + node].signals
-        assert tx[f"PositionActual_{node}"].decode(frames[0x180 + node]) == pytest.approx(fb.position[k], rel=1e-12)
+        assert tx[f"PositionActual_{node}"].decode(frames[0x180 + node]) == pytest.approx(
+            fb.position[k], rel=1e-12
+        )
         assert messages[0x280 + node].signals[f"VelocityActual_{node}"].unit == AXES[k].unit + "/s"
     lv = messages[0x1A0].signals
-    assert (lv["Level1_32"].decode(frames[0x1A0]), lv["Level2_32"].decode(frames[0x1A0])) == pytest.approx(levels)
+    assert (
+        lv["Level1_32"].decode(frames[0x1A0]),
+        lv["Level2_32"].decode(frames[0x1A0]),
+    ) == pytest.approx(levels)
 
 
 def test_the_strict_reader_rejects_what_is_not_dbc() -> None:
     with pytest.raises(DbcError, match="not DBC"):
-        parse_dbc('VERSION ""\nBU_: Master\nBO_ 1 X: 8 Master\n SG_ a : 0|8@1+ (1,0) [0|255] "" Master\nnonsense\n')
+        parse_dbc(
+            'VERSION ""\nBU_: Master\nBO_ 1 X: 8 Master\n SG_ a : 0|8@1+ (1,0) [0|255] "" '
+            "Master\nnonsense\n"
+        )
     with pytest.raises(DbcError, match="overlaps"):
-        parse_dbc('VERSION ""\nBU_: Master\nBO_ 1 X: 8 Master\n SG_ a : 0|8@1+ (1,0) [0|255] "" Master\n'
-                  ' SG_ b : 4|8@1+ (1,0) [0|255] "" Master\n')
+        parse_dbc(
+            'VERSION ""\nBU_: Master\nBO_ 1 X: 8 Master\n SG_ a : 0|8@1+ (1,0) [0|255] "" Master\n'
+            ' SG_ b : 4|8@1+ (1,0) [0|255] "" Master\n'
+        )
 
 
 def test_cantools_decodes_it_too(run) -> None:

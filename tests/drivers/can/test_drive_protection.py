@@ -1,5 +1,5 @@
-"""The simulated drives protect themselves (limits, master heartbeat, refused modes) and the master refuses a
-bus it cannot configure; each failure names the node, axis and object."""
+"""The simulated drives protect themselves (limits, master heartbeat, refused modes) and the
+master refuses a bus it cannot configure; each failure names the node, axis and object."""
 
 from __future__ import annotations
 
@@ -20,8 +20,15 @@ from tests.drivers.can.conftest import AXES, CYCLE, START, axes_with_window, fre
 
 
 def _pair(**kw):
-    return local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(),
-                          heartbeat_ms=20, **kw)
+    return local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+        **kw,
+    )
 
 
 def test_drive_faults_on_target_beyond_its_software_limit_and_resets() -> None:
@@ -29,14 +36,14 @@ def test_drive_faults_on_target_beyond_its_software_limit_and_resets() -> None:
     try:
         fb = driver.enable()
         q = fb.position.copy()
-        q[1] = AXES[1].upper + 0.001                     # past the master's check: what the drive does with it
+        q[1] = AXES[1].upper + 0.001  # past the master's check: what the drive does with it
         driver._write(q)
         fb = driver.sync()
         assert fb.states[1] is DriveState.FAULT_REACTION_ACTIVE and "EMCY 0x8612" in fb.faults[0]
         assert "axis lin" in fb.faults[0]
         fb = driver.sync()
-        assert fb.states[0] is DriveState.QUICK_STOP_ACTIVE              # the others: quick stop, next SYNC
-        assert fb.states[1] is DriveState.FAULT                           # standing: the reaction took one cycle
+        assert fb.states[0] is DriveState.QUICK_STOP_ACTIVE  # the others: quick stop, next SYNC
+        assert fb.states[1] is DriveState.FAULT  # standing: the reaction took one cycle
         driver.fault_reset()
         assert driver.read().states[1] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
         assert driver.enable().enabled
@@ -75,16 +82,18 @@ def test_drive_refuses_a_mode_it_does_not_have() -> None:
     driver, rack = _pair()
     try:
         with pytest.raises(SdoAbortedError):
-            driver._nodes[0].sdo[0x6060].raw = 1           # profile position: not supported
+            driver._nodes[0].sdo[0x6060].raw = 1  # profile position: not supported
         assert driver._nodes[0].sdo[0x6061].raw == 8
     finally:
         driver.close()
 
 
 def test_bring_up_refuses_limits_beyond_int32_counts() -> None:
-    wide = (AxisLimits("huge", "m", -30.0, 30.0, 0.5, 5.0, 0.5), AXES[1])   # 30 m = 3.1e9 counts
+    wide = (AxisLimits("huge", "m", -30.0, 30.0, 0.5, 5.0, 0.5), AXES[1])  # 30 m = 3.1e9 counts
     with pytest.raises(DriverError, match=r"axis huge.*0x607D:1 min position limit"):
-        local_can_pair(2, ServoPlant(2, 1e-3), wide, CYCLE, channel=fresh_channel(), heartbeat_ms=20)
+        local_can_pair(
+            2, ServoPlant(2, 1e-3), wide, CYCLE, channel=fresh_channel(), heartbeat_ms=20
+        )
 
 
 def test_bring_up_names_a_node_that_does_not_answer() -> None:
@@ -93,7 +102,9 @@ def test_bring_up_names_a_node_that_does_not_answer() -> None:
     rack = run_drive_rack(bus, [1, 2], ServoPlant(2, 1e-3))
     try:
         with pytest.raises(DriverError, match="node 9 .*no SDO answer"):
-            CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 9], heartbeat_ms=20, boot_timeout=0.2).configure()
+            CanDriver(
+                AXES, CYCLE, channel=channel, node_ids=[1, 9], heartbeat_ms=20, boot_timeout=0.2
+            ).configure()
     finally:
         rack.close()
         bus.shutdown()
@@ -101,7 +112,9 @@ def test_bring_up_names_a_node_that_does_not_answer() -> None:
 
 def test_cycle_time_must_fit_the_plant_steps() -> None:
     with pytest.raises(DriverError, match="0x60C2"):
-        local_can_pair(2, ServoPlant(2, 1e-3), AXES, 0.0025, channel=fresh_channel(), heartbeat_ms=20)
+        local_can_pair(
+            2, ServoPlant(2, 1e-3), AXES, 0.0025, channel=fresh_channel(), heartbeat_ms=20
+        )
 
 
 def test_level_outside_the_sensor_range_is_named() -> None:
@@ -113,7 +126,7 @@ def test_level_outside_the_sensor_range_is_named() -> None:
 def test_sync_without_tpdos_names_the_missing_nodes() -> None:
     driver, rack = _pair(sync_timeout=0.1)
     try:
-        rack.close()                                        # the drives stop answering
+        rack.close()  # the drives stop answering
         with pytest.raises(DriverError, match=r"no TPDO 0x181, 0x182, 0x281, 0x282"):
             driver.sync()
     finally:
@@ -122,19 +135,29 @@ def test_sync_without_tpdos_names_the_missing_nodes() -> None:
 
 
 def test_fault_reset_during_the_fault_reaction_waits_for_fault_then_resets() -> None:
-    driver, _ = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), axes_with_window(1e-5), CYCLE,
-                               channel=fresh_channel(), heartbeat_ms=20)
+    driver, _ = local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        axes_with_window(1e-5),
+        CYCLE,
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+    )
     try:
         start = driver.enable().position
         fb = None
         for k in range(1, 100):
-            driver.write(start + np.array([0.004 * k, 0.0]))          # axis rot at 1 rad/s: a ramp of 9 cycles
+            driver.write(
+                start + np.array([0.004 * k, 0.0])
+            )  # axis rot at 1 rad/s: a ramp of 9 cycles
             fb = driver.sync()
             if fb.faults:
                 break
         assert fb is not None and fb.states[0] is DriveState.FAULT_REACTION_ACTIVE
         driver.fault_reset()
         assert driver.read().states[0] is DriveState.SWITCH_ON_DISABLED and not driver.read().faults
-        assert ("fault_reaction_active", "fault") in {(a, b) for _, node, a, b in driver.transitions if node == 1}
+        assert ("fault_reaction_active", "fault") in {
+            (a, b) for _, node, a, b in driver.transitions if node == 1
+        }
     finally:
         driver.close()

@@ -1,6 +1,6 @@
-"""A drive's EDS as input: the shipped one passes the check, a broken one is one `EdsError` naming the object,
-a vendor's copy drives the bus end to end (both ends built from it), and the CLI refuses a bad file in one line
-with exit 2 before anything is written."""
+"""A drive's EDS as input: the shipped one passes the check, a broken one is one `EdsError`
+naming the object, a vendor's copy drives the bus end to end (both ends built from it), and the
+CLI refuses a bad file in one line with exit 2 before anything is written."""
 
 from __future__ import annotations
 
@@ -23,7 +23,8 @@ SHIPPED = SHIPPED_EDS.read_text()
 
 
 def without_section(text: str, section: str) -> str:
-    """The EDS text with [section] (header and keys) removed; a regex, e.g. 1A01(sub.)? for an object whole."""
+    """The EDS text with [section] (header and keys) removed; a regex, e.g. 1A01(sub.)? for an
+    object whole."""
     return re.sub(rf"^\[(?:{section})\]\n(?:[^\[\n][^\n]*\n|\n)*", "", text, flags=re.M)
 
 
@@ -35,7 +36,8 @@ def with_key(text: str, section: str, key: str, value: str) -> str:
 
 
 def vendor_eds(tmp_path: Path, increments: int = 2**17) -> Path:
-    """A vendor's copy: another vendor and product, and an encoder of 2^17 increments per revolution."""
+    """A vendor's copy: another vendor and product, and an encoder of 2^17 increments per
+    revolution."""
     text = with_key(SHIPPED, "DeviceInfo", "VendorName", "Acme Motion GmbH")
     text = with_key(text, "DeviceInfo", "ProductName", "AM-402 servo")
     text = with_key(text, "608Fsub1", "DefaultValue", f"0x{increments:08X}")
@@ -54,9 +56,21 @@ def test_the_shipped_eds_has_everything_the_bench_needs() -> None:
     check_eds(SHIPPED_EDS, simulated=True)
     od = load_eds(None, 3, simulated=True)
     assert {n.index for n in NEEDS} <= set(od.indices)
-    assert od[0x1800][1].default == 0x183          # $NODEID resolved for the node
-    assert {0x6040, 0x6041, 0x607A, 0x6064, 0x606C, 0x6060, 0x6061, 0x60C2, 0x6065, 0x607D, 0x1017, 0x1016} <= \
-        {n.index for n in NEEDS}
+    assert od[0x1800][1].default == 0x183  # $NODEID resolved for the node
+    assert {
+        0x6040,
+        0x6041,
+        0x607A,
+        0x6064,
+        0x606C,
+        0x6060,
+        0x6061,
+        0x60C2,
+        0x6065,
+        0x607D,
+        0x1017,
+        0x1016,
+    } <= {n.index for n in NEEDS}
 
 
 def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
@@ -66,34 +80,74 @@ def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
     assert str(exc.value) == f"{p}: object 0x607A (TargetPosition) is missing"
 
 
-@pytest.mark.parametrize(("section", "key", "value", "message"), [
-    ("6064", "DataType", "0x0007", "object 0x6064 (PositionActual): data type UNSIGNED32, the bench needs INTEGER32"),
-    ("6040", "AccessType", "ro", "object 0x6040 (Controlword): access 'ro' is not writable"),
-    ("606C", "PDOMapping", "0", "object 0x606C (VelocityActual): PDOMapping=0"),
-    ("60C2sub2", "DataType", "0x0005", "object 0x60C2:2 (interpolation time index): data type UNSIGNED8"),
-    ("1A00sub0", "AccessType", "ro", "object 0x1A00 (TPDO1 number of mapped objects): access 'ro'"),
-    ("1016sub1", "DataType", "0x0006", "object 0x1016:1 (consumer heartbeat time): data type UNSIGNED16"),
-])
-def test_a_wrong_type_or_access_names_the_object(tmp_path: Path, section, key, value, message) -> None:
+@pytest.mark.parametrize(
+    ("section", "key", "value", "message"),
+    [
+        (
+            "6064",
+            "DataType",
+            "0x0007",
+            "object 0x6064 (PositionActual): data type UNSIGNED32, the bench needs INTEGER32",
+        ),
+        ("6040", "AccessType", "ro", "object 0x6040 (Controlword): access 'ro' is not writable"),
+        ("606C", "PDOMapping", "0", "object 0x606C (VelocityActual): PDOMapping=0"),
+        (
+            "60C2sub2",
+            "DataType",
+            "0x0005",
+            "object 0x60C2:2 (interpolation time index): data type UNSIGNED8",
+        ),
+        (
+            "1A00sub0",
+            "AccessType",
+            "ro",
+            "object 0x1A00 (TPDO1 number of mapped objects): access 'ro'",
+        ),
+        (
+            "1016sub1",
+            "DataType",
+            "0x0006",
+            "object 0x1016:1 (consumer heartbeat time): data type UNSIGNED16",
+        ),
+    ],
+)
+def test_a_wrong_type_or_access_names_the_object(
+    tmp_path: Path, section, key, value, message
+) -> None:
     p = write(tmp_path, with_key(SHIPPED, section, key, value))
     with pytest.raises(EdsError, match=re.escape(message)):
         check_eds(p)
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    (without_section(SHIPPED, "1A01(?:sub.)?"), "object 0x1A01 (TPDO2 mapping parameter) is missing (0x1801 is there)"),
-    (without_section(SHIPPED, "1017"), "object 0x1017 (producer heartbeat time) is missing"),
-    (with_key(SHIPPED, "1017", "ObjectType", "0x9"), "object 0x1017 (producer heartbeat time) is a record, the bench "
-                                                      "needs a variable"),
-    (without_section(SHIPPED, "60C2sub2"), "object 0x60C2:2 (interpolation time index) is missing (0x60C2 has "
-                                           "sub-indices [0, 1])"),
-    (with_key(without_section(SHIPPED, "607Dsub2"), "607Dsub0", "DefaultValue", "1"),
-     "object 0x607D:2 (max position limit) is missing (array"),
-    (without_section(SHIPPED, "1A01"), "not a usable EDS (KeyError: '0x1A01 was not found"),
-    ("[1000\nParameterName=x\n", "not a usable EDS (MissingSectionHeaderError"),
-    (SHIPPED.replace("[6041]\n", "[6041]\nDataType=0x0006\n", 1), "not a usable EDS (DuplicateOptionError"),
-    (with_key(SHIPPED, "6041", "DataType", "sixteen"), "not a usable EDS (ValueError"),
-])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            without_section(SHIPPED, "1A01(?:sub.)?"),
+            "object 0x1A01 (TPDO2 mapping parameter) is missing (0x1801 is there)",
+        ),
+        (without_section(SHIPPED, "1017"), "object 0x1017 (producer heartbeat time) is missing"),
+        (
+            with_key(SHIPPED, "1017", "ObjectType", "0x9"),
+            "object 0x1017 (producer heartbeat time) is a record, the bench needs a variable",
+        ),
+        (
+            without_section(SHIPPED, "60C2sub2"),
+            "object 0x60C2:2 (interpolation time index) is missing (0x60C2 has sub-indices [0, 1])",
+        ),
+        (
+            with_key(without_section(SHIPPED, "607Dsub2"), "607Dsub0", "DefaultValue", "1"),
+            "object 0x607D:2 (max position limit) is missing (array",
+        ),
+        (without_section(SHIPPED, "1A01"), "not a usable EDS (KeyError: '0x1A01 was not found"),
+        ("[1000\nParameterName=x\n", "not a usable EDS (MissingSectionHeaderError"),
+        (
+            SHIPPED.replace("[6041]\n", "[6041]\nDataType=0x0006\n", 1),
+            "not a usable EDS (DuplicateOptionError",
+        ),
+        (with_key(SHIPPED, "6041", "DataType", "sixteen"), "not a usable EDS (ValueError"),
+    ],
+)
 def test_a_malformed_file_is_one_named_error(tmp_path: Path, text: str, message: str) -> None:
     p = write(tmp_path, text)
     with pytest.raises(EdsError, match=re.escape(f"{p}: {message}")):
@@ -102,8 +156,10 @@ def test_a_malformed_file_is_one_named_error(tmp_path: Path, text: str, message:
 
 def test_a_simulated_drive_also_needs_usable_defaults(tmp_path: Path) -> None:
     p = write(tmp_path, with_key(SHIPPED, "60A8", "DefaultValue", "0x00FA0000"))
-    check_eds(p)                                   # a master only reads and writes it
-    with pytest.raises(EdsError, match=re.escape("object 0x60A8 (SI unit position) DefaultValue 0x00FA0000")):
+    check_eds(p)  # a master only reads and writes it
+    with pytest.raises(
+        EdsError, match=re.escape("object 0x60A8 (SI unit position) DefaultValue 0x00FA0000")
+    ):
         check_eds(p, simulated=True)
     p = write(tmp_path, with_key(SHIPPED, "1000", "DefaultValue", "0x00020191"), "v2.eds")
     with pytest.raises(EdsError, match="0x1000 .* low word must be 402"):
@@ -119,9 +175,12 @@ def test_not_a_file_and_not_text(tmp_path: Path) -> None:
         check_eds(p)
 
 
-def _vendor_encoder_and_a_short_move(driver: CanDriver, steps: int, step: float) -> tuple[np.ndarray, Feedback]:
-    """The master read the vendor's encoder over SDO (2^17 counts per revolution, not the shipped 2^20), and
-    `steps` cycles of a move by `step` per cycle end enabled, without a fault: (start, last feedback)."""
+def _vendor_encoder_and_a_short_move(
+    driver: CanDriver, steps: int, step: float
+) -> tuple[np.ndarray, Feedback]:
+    """The master read the vendor's encoder over SDO (2^17 counts per revolution, not the shipped
+    2^20), and `steps` cycles of a move by `step` per cycle end enabled, without a fault: (start,
+    last feedback)."""
     assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
     start = driver.enable().position
     for k in range(1, steps + 1):
@@ -133,10 +192,21 @@ def _vendor_encoder_and_a_short_move(driver: CanDriver, steps: int, step: float)
 
 def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
     eds = vendor_eds(tmp_path)
-    driver, rack = local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE,
-                                  channel=fresh_channel(), heartbeat_ms=20, eds=eds, log_path=tmp_path / "bus.log")
+    driver, rack = local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+        eds=eds,
+        log_path=tmp_path / "bus.log",
+    )
     try:
-        assert rack.drives[0].node.object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
+        assert (
+            rack.drives[0].node.object_dictionary.device_information.vendor_name
+            == "Acme Motion GmbH"
+        )
         assert driver._nodes[0].object_dictionary.device_information.product_name == "AM-402 servo"
         q, fb = _vendor_encoder_and_a_short_move(driver, 20, 1e-4)
         np.testing.assert_allclose(fb.position, q + 2e-3 * np.array([1.0, 0.5]), atol=2e-3)
@@ -149,20 +219,37 @@ def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
 def test_a_bad_eds_is_refused_before_any_bus_is_opened(tmp_path: Path) -> None:
     p = write(tmp_path, without_section(SHIPPED, "607A"))
     with pytest.raises(EdsError, match="0x607A"):
-        local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(), eds=p)
+        local_can_pair(
+            2,
+            ServoPlant(2, 1e-3, initial=START.copy()),
+            AXES,
+            CYCLE,
+            channel=fresh_channel(),
+            eds=p,
+        )
     with pytest.raises(EdsError, match="0x607A"):
         CanDriver(AXES, CYCLE, channel=fresh_channel(), eds=p)
 
 
 def test_a_scaling_too_fine_for_the_axes_travel_is_refused_before_any_bus(tmp_path: Path) -> None:
-    """2^31 - 1 increments per revolution put the rotary axis's quick-stop deceleration (30 rad/s^2) at 1.0e10
-    counts/s^2, beyond 0x6085's uint32 (the fuzz test found the like on 0x607D): the pair refuses the file by name
-    instead of failing half-way through a bring-up."""
+    """2^31 - 1 increments per revolution put the rotary axis's quick-stop deceleration (30
+    rad/s^2) at 1.0e10 counts/s^2, beyond 0x6085's uint32 (the fuzz test found the like on
+    0x607D): the pair refuses the file by name instead of failing half-way through a bring-up."""
     p = write(tmp_path, with_key(SHIPPED, "608Fsub1", "DefaultValue", "0x7FFFFFFF"))
-    check_eds(p, simulated=True)                    # the file alone is well-formed
-    message = r"position scaling: node 1 \(axis rot\): 0x6085 quick stop deceleration = 1025347\d{4}\.\d+ counts"
+    check_eds(p, simulated=True)  # the file alone is well-formed
+    message = (
+        r"position scaling: node 1 \(axis rot\): 0x6085 quick stop deceleration = "
+        r"1025347\d{4}\.\d+ counts"
+    )
     with pytest.raises(EdsError, match=message):
-        local_can_pair(2, ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE, channel=fresh_channel(), eds=p)
+        local_can_pair(
+            2,
+            ServoPlant(2, 1e-3, initial=START.copy()),
+            AXES,
+            CYCLE,
+            channel=fresh_channel(),
+            eds=p,
+        )
 
 
 def _one_line(capsys) -> str:
@@ -177,12 +264,41 @@ def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path,
     assert main(["drives", "--channel", fresh_channel(), "--eds", str(p), "--out", str(out)]) == 2
     assert _one_line(capsys) == f"bench drives: {p}: object 0x607A (TargetPosition) is missing"
     for drives in ("local", "remote"):
-        assert main(["run", "water_tank", "--driver", "can", "--drives", drives, "--eds", str(p),
-                     "--out", str(out)]) == 2
+        assert (
+            main(
+                [
+                    "run",
+                    "water_tank",
+                    "--driver",
+                    "can",
+                    "--drives",
+                    drives,
+                    "--eds",
+                    str(p),
+                    "--out",
+                    str(out),
+                ]
+            )
+            == 2
+        )
         assert _one_line(capsys) == f"bench run: {p}: object 0x607A (TargetPosition) is missing"
     assert main(["run", "water_tank", "--eds", str(SHIPPED_EDS), "--out", str(out)]) == 2
     assert _one_line(capsys).startswith(f"bench run: --eds {SHIPPED_EDS}: needs --driver can")
-    assert main(["run", "water_tank", "--driver", "can", "--eds", str(tmp_path / "none.eds"), "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "run",
+                "water_tank",
+                "--driver",
+                "can",
+                "--eds",
+                str(tmp_path / "none.eds"),
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     assert "no such EDS file" in _one_line(capsys)
     assert not out.exists()
 
@@ -190,7 +306,9 @@ def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path,
 def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, capsys) -> None:
     eds, channel = vendor_eds(tmp_path), fresh_channel()
     t, result = drives_command_in_thread(channel, capsys, "--eds", str(eds))
-    driver = CanDriver(AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, eds=eds)
+    driver = CanDriver(
+        AXES, CYCLE, channel=channel, node_ids=[1, 2], sensor_id=0x20, heartbeat_ms=20, eds=eds
+    )
     driver.configure()
     try:
         _vendor_encoder_and_a_short_move(driver, 10, 1e-3)
@@ -200,24 +318,38 @@ def test_bench_drives_from_a_vendor_eds_serves_a_master_from_it(tmp_path: Path, 
     assert not t.is_alive() and result == [0]
 
 
-def test_a_drive_request_with_an_eds_builds_both_ends_of_the_local_pair_from_it(tmp_path: Path) -> None:
-    """`bench run --driver can --eds F` asks the registry for a local pair whose both ends come from F."""
+def test_a_drive_request_with_an_eds_builds_both_ends_of_the_local_pair_from_it(
+    tmp_path: Path,
+) -> None:
+    """`bench run --driver can --eds F` asks the registry for a local pair whose both ends come
+    from F."""
     from drivers.registry import DriveRequest, open_driver
 
-    request = DriveRequest(axes=tuple(AXES), cycle_time=CYCLE, physics_dt=1e-3,
-                           plant=ServoPlant(2, 1e-3, initial=START.copy()), eds=vendor_eds(tmp_path))
+    request = DriveRequest(
+        axes=tuple(AXES),
+        cycle_time=CYCLE,
+        physics_dt=1e-3,
+        plant=ServoPlant(2, 1e-3, initial=START.copy()),
+        eds=vendor_eds(tmp_path),
+    )
     driver = open_driver("can", request)
     try:
-        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**17 / (2 * math.pi), rel=1e-12)
-        assert driver._nodes[1].object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
+        assert driver.layout.axes[0].counts_per_unit == pytest.approx(
+            2**17 / (2 * math.pi), rel=1e-12
+        )
+        assert (
+            driver._nodes[1].object_dictionary.device_information.vendor_name == "Acme Motion GmbH"
+        )
         assert driver.enable().enabled
     finally:
         driver.close()
 
 
-def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_read_again(tmp_path: Path) -> None:
-    """load_eds parses a file once per text and node id (a bring-up asked twice per drive); every caller still
-    gets its own dictionary, and a changed file is parsed anew."""
+def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_read_again(
+    tmp_path: Path,
+) -> None:
+    """load_eds parses a file once per text and node id (a bring-up asked twice per drive); every
+    caller still gets its own dictionary, and a changed file is parsed anew."""
     from drivers.can.files.eds import SHIPPED_EDS, load_eds
 
     p = tmp_path / "drive.eds"
@@ -225,11 +357,16 @@ def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_re
     p.write_text(text)
     a, b = load_eds(p, 3), load_eds(p, 3)
     assert a is not b and a[0x6065].default == b[0x6065].default == 0xFFFFFFFF
-    assert a[0x1800][1].default == b[0x1800][1].default == 0x183          # $NODEID resolved per node id
+    assert a[0x1800][1].default == b[0x1800][1].default == 0x183  # $NODEID resolved per node id
     a[0x6065].default = 7
     assert b[0x6065].default == load_eds(p, 3)[0x6065].default == 0xFFFFFFFF
     assert load_eds(p, 4)[0x1800][1].default == 0x184
-    p.write_text(text.replace("ParameterName=Following error window\nObjectType=0x7\nDataType=0x0007\n"
-                              "AccessType=rw\nDefaultValue=0xFFFFFFFF", "ParameterName=Following error window\n"
-                              "ObjectType=0x7\nDataType=0x0007\nAccessType=rw\nDefaultValue=1000"))
+    p.write_text(
+        text.replace(
+            "ParameterName=Following error window\nObjectType=0x7\nDataType=0x0007\n"
+            "AccessType=rw\nDefaultValue=0xFFFFFFFF",
+            "ParameterName=Following error window\n"
+            "ObjectType=0x7\nDataType=0x0007\nAccessType=rw\nDefaultValue=1000",
+        )
+    )
     assert load_eds(p, 3)[0x6065].default == 1000

@@ -1,9 +1,10 @@
-"""Over SocketCAN vcan0 (the qemu guest): a real-time run whose SYNC the kernel's broadcast manager sends on its
-own timer (python-can's `send_periodic`, a CAN_BCM socket), the master running its cycle on each SYNC it
-receives. Checked: the run says which timer it used; the log's SYNC periods are the timer's; a master late
-on purpose is counted at the SYNC its RPDOs missed, by the master and from the log alike. The counts and the
-period statistics go to `$VCAN_RESULTS_DIR/kernel_sync/` for the host and the docs; under TCG they are no real-
-time figure (docs/can_bus.md)."""
+"""Over SocketCAN vcan0 (the qemu guest): a real-time run whose SYNC the kernel's broadcast
+manager sends on its own timer (python-can's `send_periodic`, a CAN_BCM socket), the master
+running its cycle on each SYNC it receives. Checked: the run says which timer it used; the log's
+SYNC periods are the timer's; a master late on purpose is counted at the SYNC its RPDOs missed,
+by the master and from the log alike. The counts and the period statistics go to
+`$VCAN_RESULTS_DIR/kernel_sync/` for the host and the docs; under TCG they are no real- time
+figure (docs/can_bus.md)."""
 
 from __future__ import annotations
 
@@ -23,22 +24,35 @@ from drivers.sim.servo_plant import ServoPlant
 from tests.drivers.can.conftest import AXES, START, miss_next_sync
 
 pytestmark = pytest.mark.vcan
-CYCLE = 0.1             # 10 Hz: the TCG guest runs Python ~50x slower; the simulated drives must answer in a cycle
-LATE_AT = (10, 20)      # cycles after which the master waits for the next SYNC: its RPDOs miss it
+CYCLE = (
+    0.1  # 10 Hz: the TCG guest runs Python ~50x slower; the simulated drives must answer in a cycle
+)
+LATE_AT = (10, 20)  # cycles after which the master waits for the next SYNC: its RPDOs miss it
 
 
 def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tmp_path) -> None:
     out_dir = Path(os.environ.get("VCAN_RESULTS_DIR", tmp_path)) / "kernel_sync"
     out_dir.mkdir(parents=True, exist_ok=True)
     log = out_dir / "bus.log"
-    driver, rack = local_can_pair(2, ServoPlant(2, 1e-2, initial=START.copy()), AXES, CYCLE, channel="vcan0",
-                                  log_path=log, heartbeat_ms=200, realtime=True, sync_timeout=2.0)
+    driver, rack = local_can_pair(
+        2,
+        ServoPlant(2, 1e-2, initial=START.copy()),
+        AXES,
+        CYCLE,
+        channel="vcan0",
+        log_path=log,
+        heartbeat_ms=200,
+        realtime=True,
+        sync_timeout=2.0,
+    )
     induced = []
     try:
         fb = driver.enable()
         for k in range(30):
             if k in LATE_AT:
-                induced.append(miss_next_sync(driver))   # the master is late: its RPDOs go out after it
+                induced.append(
+                    miss_next_sync(driver)
+                )  # the master is late: its RPDOs go out after it
             driver.write(fb.position)
             fb = driver.sync()
             assert not fb.faults, fb.faults
@@ -52,17 +66,29 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
     from_log = late_rpdo_syncs(cycles, layout)
     master = driver.bus_sync.late
     assert set(induced) <= set(master) & set(from_log)
-    # beyond the induced ones (sent after their SYNC was received), a cycle that ends right at a SYNC may be
-    # judged either way: the master sees the SYNC when its notifier has read it, the log orders frames by their
-    # kernel stamps, which two vCPUs take (seen in a full guest session beside the host suite: master
-    # {15, 25, 26}, log {15, 16, 25})
+    # beyond the induced ones (sent after their SYNC was received), a cycle that ends right at a
+    # SYNC may be judged either way: the master sees the SYNC when its notifier has read it, the log
+    # orders frames by their kernel stamps, which two vCPUs take (seen in a full guest session
+    # beside the host suite: master {15, 25, 26}, log {15, 16, 25})
     assert all(min(abs(k - j) for j in from_log) <= 1 for k in master), (master, from_log)
     assert all(min(abs(k - j) for j in master) <= 1 for k in from_log), (master, from_log)
     periods = np.diff([cy.time for cy in cycles])
-    assert np.median(periods) == pytest.approx(CYCLE, rel=0.05)      # the kernel's period, stamped by the kernel
+    assert np.median(periods) == pytest.approx(
+        CYCLE, rel=0.05
+    )  # the kernel's period, stamped by the kernel
     report = dry_run_report(log)
     assert report["rpdo_late"]["cycles"] == len(from_log)
-    (out_dir / "result.json").write_text(json.dumps({
-        "cycle_s": CYCLE, "pacing": pacing, "induced_late_syncs": induced,
-        "master_late_syncs": driver.bus_sync.late, "log_late_syncs": from_log, "sync": report["sync"],
-        "period_p99_abs_dev_s": float(np.percentile(np.abs(periods - CYCLE), 99))}, indent=2))
+    (out_dir / "result.json").write_text(
+        json.dumps(
+            {
+                "cycle_s": CYCLE,
+                "pacing": pacing,
+                "induced_late_syncs": induced,
+                "master_late_syncs": driver.bus_sync.late,
+                "log_late_syncs": from_log,
+                "sync": report["sync"],
+                "period_p99_abs_dev_s": float(np.percentile(np.abs(periods - CYCLE), 99)),
+            },
+            indent=2,
+        )
+    )

@@ -19,19 +19,24 @@ def test_a_batched_call_runs_exactly_its_sub_steps_of_physics_dt() -> None:
     try:
         seen: list[int] = []
         world.observers.append(lambda w: seen.append(w.steps))
-        world.arm.set_velocity_targets(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))   # wrist 3 at 1 rad/s
+        world.arm.set_velocity_targets(
+            np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+        )  # wrist 3 at 1 rad/s
         for k in range(300):
             world.step(1 if k % 7 == 0 else 4)
         assert seen[-1] == world.steps == 43 * 1 + 257 * 4 and len(seen) == 300
         moved = world.joint_state()[0][5] - Q0[5]
-        assert abs(moved - world.time * 1.0) < 1e-4       # one missing or extra 1 ms sub-step would be 1e-3
+        assert (
+            abs(moved - world.time * 1.0) < 1e-4
+        )  # one missing or extra 1 ms sub-step would be 1e-3
     finally:
         world.close()
 
 
 def test_a_velocity_cycle_tracks_like_the_step_by_step_position_motor() -> None:
-    """The same CSP stream (a smooth 0.2 rad move of every joint in 1 s) through `move_cycle` (one call,
-    velocity motor) and through `interpolate_cycle` (four position-motor steps): the actual joints agree."""
+    """The same CSP stream (a smooth 0.2 rad move of every joint in 1 s) through `move_cycle`
+    (one call, velocity motor) and through `interpolate_cycle` (four position-motor steps): the
+    actual joints agree."""
     t = np.arange(0.0, 1.0 + 1e-9, 0.004)
     s = 0.2 * (10 * t**3 - 15 * t**4 + 6 * t**5)
     finals, errors = [], []
@@ -51,14 +56,15 @@ def test_a_velocity_cycle_tracks_like_the_step_by_step_position_motor() -> None:
             errors.append(worst)
         finally:
             world.close()
-    assert max(errors) < 1e-4                                # following error below 0.006 deg either way
+    assert max(errors) < 1e-4  # following error below 0.006 deg either way
     assert np.abs(finals[0] - finals[1]).max() < 1e-5
 
 
 def test_a_split_liquid_step_equals_the_whole_step() -> None:
-    """The rig advances to a sensor instant inside a cycle and on to its end with the same held input: the
-    zero-order-hold solution over a + b is the one over a, then over b (also across the cached exponentials).
-    Without spin: a spin about the axis turns the inputs at each step's mid-yaw, a second-order rule."""
+    """The rig advances to a sensor instant inside a cycle and on to its end with the same held
+    input: the zero-order-hold solution over a + b is the one over a, then over b (also across
+    the cached exponentials). Without spin: a spin about the axis turns the inputs at each step's
+    mid-yaw, a second-order rule."""
     whole, split = MultiModeSlosh(), MultiModeSlosh()
     f, w, a = (0.8, -0.3, G0 + 0.2), (0.0, 0.0, 0.0), (0.5, -0.4, 0.0)
     for _ in range(50):

@@ -1,4 +1,5 @@
-"""The closed-loop PyBullet model: shipped URDF is the generator's, tracking along a 10 s path, 3T1R mobility."""
+"""The closed-loop PyBullet model: shipped URDF is the generator's, tracking along a 10 s path,
+3T1R mobility."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""One short CAN run with a fault injected: two drives and the level sensor on a ServoPlant, a smooth motion
-streamed through `bench.run.loop.run_setpoints`, every frame captured by a bus of its own."""
+"""One short CAN run with a fault injected: two drives and the level sensor on a ServoPlant, a
+smooth motion streamed through `bench.run.loop.run_setpoints`, every frame captured by a bus of
+its own."""
 
 from __future__ import annotations
 
@@ -24,8 +25,8 @@ class FaultRun:
     log: CycleLog
     driver: CanDriver
     record: dict
-    frames: list[str]            # candump text of every frame, in order
-    frames_after: list[str]      # those sent after the master detected the fault
+    frames: list[str]  # candump text of every frame, in order
+    frames_after: list[str]  # those sent after the master detected the fault
 
     @property
     def latency_cycles(self) -> int:
@@ -35,21 +36,36 @@ class FaultRun:
 
 
 def motion(cycles: int) -> np.ndarray:
-    """0.01 (1 - cos 2 pi t) rad / m from START: starts at rest, peak 0.4 rad/s^2 (limits 30 and 5)."""
+    """0.01 (1 - cos 2 pi t) rad / m from START: starts at rest, peak 0.4 rad/s^2 (limits 30 and
+    5)."""
     t = np.arange(1, cycles + 1) * CYCLE
     return START + 0.01 * (1 - np.cos(2 * np.pi * t))[:, None]
 
 
-def run_with_fault(fault: str, cycles: int = 150, at_sync: int = 20, seed: int = 0, heartbeat_ms: int = 20,
-                   realtime: bool = False, channel: str | None = None) -> FaultRun:
+def run_with_fault(
+    fault: str,
+    cycles: int = 150,
+    at_sync: int = 20,
+    seed: int = 0,
+    heartbeat_ms: int = 20,
+    realtime: bool = False,
+    channel: str | None = None,
+) -> FaultRun:
     """channel None: a fresh python-can virtual channel; else e.g. "vcan0" (SocketCAN)."""
     ch = channel or fresh_channel()
     cap = Capture(ch)
     try:
-        driver, _rack, injector = injected_can_pair(parse_fault(fault, at_sync, seed),
-                                                    ServoPlant(2, 1e-3, initial=START.copy()), AXES, CYCLE,
-                                                    Levels(), channel=ch, heartbeat_ms=heartbeat_ms,
-                                                    realtime=realtime, sync_timeout=2.0)
+        driver, _rack, injector = injected_can_pair(
+            parse_fault(fault, at_sync, seed),
+            ServoPlant(2, 1e-3, initial=START.copy()),
+            AXES,
+            CYCLE,
+            Levels(),
+            channel=ch,
+            heartbeat_ms=heartbeat_ms,
+            realtime=realtime,
+            sync_timeout=2.0,
+        )
         try:
             log = run_setpoints(driver, motion(cycles))
         finally:
@@ -61,7 +77,9 @@ def run_with_fault(fault: str, cycles: int = 150, at_sync: int = 20, seed: int =
         cap.close()
     after: list[str] = []
     if driver.detected is not None:
-        after = [f for f, t in zip(frames, stamps, strict=True) if t >= driver.detected["unix_time"]]
+        after = [
+            f for f, t in zip(frames, stamps, strict=True) if t >= driver.detected["unix_time"]
+        ]
     return FaultRun(log, driver, injector.record(), frames, after)
 
 
