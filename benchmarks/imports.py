@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import ast
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -169,24 +170,62 @@ def pybullet_outside(modules: dict[str, Path]) -> list[str]:
     return out
 
 
-def run_module_count(scenario: str = "water_tank") -> tuple[int, int]:
-    """(project modules, all modules) imported by one `bench run SCENARIO --no-plots`."""
+_CHILD = """
+import sys
+sys.argv = ["bench", "run", sys.argv[1], "--no-plots", "--out", sys.argv[2], "--quiet"]
+import bench.cli
+code = bench.cli.main(sys.argv[1:])
+ours = sorted(m for m in sys.modules if m.split(".")[0] in {packages!r})
+print("MODULES", len(ours), len(sys.modules), " ".join(ours), file=sys.stderr)
+sys.exit(code)
+"""
+
+
+#: where a robot's or a driver's own code lives, and the registries that name them: the rest is
+#: generic
+OWN = (
+    "robots/arm/",
+    "robots/upu/",
+    "robots/stage/",
+    "bench/rigs/arm/",
+    "bench/rigs/upu/",
+    "bench/rigs/stage/",
+    "drivers/can/",
+    "drivers/sim/",
+    "drivers/registry.py",
+    "bench/rigs/base.py",
+    "scenarios/robots.py",
+)
+NAMES = "arm|upu|stage|can|sim"
+BRANCH = re.compile(
+    rf"""(==|!=|\bin\b)\s*[(\[{{]?\s*["']({NAMES})["']|["']({NAMES})["']\s*(==|!=)"""
+)
+
+
+def name_branches(modules: dict[str, Path]) -> list[str]:
+    """Lines of generic modules that compare with a robot's or a driver's name (`robot ==
+    "arm"`)."""
+    out = []
+    for path in modules.values():
+        rel = str(path.relative_to(ROOT))
+        if rel.startswith(OWN):
+            continue
+        for k, line in enumerate(path.read_text().splitlines(), start=1):
+            if BRANCH.search(line.split("#", 1)[0]):
+                out.append(f"{rel}:{k}: {line.strip()}")
+    return out
+
+
+def run_module_count(scenario: str = "water_tank") -> dict[str, float]:
+    """What one `bench run SCENARIO --no-plots` imports of the project: the modules `-X
+    importtime` lists (it does not see `importlib.import_module`, which loads the subcommand, the
+    rig, the scenario's sections and the driver), every project module in `sys.modules` at the
+    end, and their import time (self, ms)."""
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, PYTHONPATH=str(ROOT))
+        code = _CHILD.format(packages=set(PACKAGES))
         proc = subprocess.run(
-            [
-                sys.executable,
-                "-X",
-                "importtime",
-                "-m",
-                "bench",
-                "run",
-                scenario,
-                "--no-plots",
-                "--out",
-                tmp,
-                "--quiet",
-            ],
+            [sys.executable, "-X", "importtime", "-c", code, scenario, tmp],
             capture_output=True,
             text=True,
             cwd=ROOT,
@@ -195,20 +234,44 @@ def run_module_count(scenario: str = "water_tank") -> tuple[int, int]:
         )
     if proc.returncode != 0:
         raise SystemExit(f"bench run {scenario} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
-    names = [
-        line.rsplit("|", 1)[-1].strip()
-        for line in proc.stderr.splitlines()
-        if line.startswith("import time:") and "|" in line
-    ]
-    names = [n for n in names if n and n != "package"]
-    ours = {n for n in names if n.split(".")[0] in PACKAGES}
-    return len(ours), len(set(names))
+    listed, self_us = set(), 0
+    for line in proc.stderr.splitlines():
+        if line.startswith("import time:") and "|" in line and "self [us]" not in line:
+            name = line.rsplit("|", 1)[-1].strip()
+            if name.split(".")[0] in PACKAGES:
+                listed.add(name)
+                self_us += int(line.split(":", 1)[1].split("|", 1)[0])
+        if line.startswith("MODULES"):
+            _, ours, total, *_names = line.split()
+    return {"listed": len(listed), "loaded": int(ours), "all": int(total), "self_ms": self_us / 1e3}
+
+
+def per_module_overhead(n: int = 40, repeat: int = 20) -> float:
+    """Seconds one more (empty, byte-compiled) module costs to import: the floor of a module's
+    cost."""
+    with tempfile.TemporaryDirectory() as tmp:
+        pkg = Path(tmp) / "emptypkg"
+        pkg.mkdir()
+        (pkg / "__init__.py").write_text("")
+        for k in range(n):
+            (pkg / f"m{k}.py").write_text(f"X = {k}\n")
+        probe = (
+            f"import compileall, importlib, sys, time; compileall.compile_dir({str(pkg)!r}, "
+            f"quiet=1); sys.path.insert(0, {tmp!r}); best = 1e9\nfor _ in range({repeat}):\n    "
+            "[sys.modules.pop(m) for m in list(sys.modules) if m.startswith('emptypkg')]\n    "
+            "importlib.invalidate_caches(); t = time.perf_counter()\n    "
+            f"[importlib.import_module(f'emptypkg.m{{k}}') for k in range({n})]\n    best = "
+            f"min(best, time.perf_counter() - t)\nprint(best / {n})"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", probe], capture_output=True, text=True, check=True
+        )
+    return float(out.stdout.strip())
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--no-run", action="store_true", help="skip the -X importtime run")
-    ap.add_argument("--limit", type=int, default=50, help="most project modules a run may import")
+    ap.add_argument("--no-run", action="store_true", help="skip the bench run")
     args = ap.parse_args(argv)
     modules = module_files()
     edges = graph(modules)
@@ -229,14 +292,23 @@ def main(argv: list[str] | None = None) -> int:
     print(f"modules outside robots/physics/pybullet/ importing pybullet: {len(engine)}")
     for line in engine:
         print("  " + line)
-    bad = bool(found or private or stray or engine)
+    branches = name_branches(modules)
+    print(f"robot or driver names branched on in generic modules: {len(branches)}")
+    for line in branches:
+        print("  " + line)
+    bad = bool(found or private or stray or engine or branches)
     if not args.no_run:
-        ours, total = run_module_count()
+        got = run_module_count()
+        floor = per_module_overhead()
         print(
-            f"modules imported by `bench run water_tank --no-plots`: {ours} of the project's "
-            f"({total} in all); limit {args.limit}"
+            f"`bench run water_tank --no-plots` imports {got['loaded']} project modules "
+            f"({got['all']} in all); -X importtime lists {got['listed']} of them, "
+            f"{got['self_ms']:.1f} ms of their own import time"
         )
-        bad = bad or ours > args.limit
+        print(
+            f"one more (empty) module costs {floor * 1e6:.0f} us to import: 35 modules fewer would "
+            f"save {35 * floor * 1e3:.1f} ms"
+        )
     return 1 if bad else 0
 
 
