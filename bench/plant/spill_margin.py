@@ -223,6 +223,14 @@ def evaluate_plan(
     return SpillMargin(np.array(ts), np.array(ms), np.array(zs), float(limit))
 
 
+def check_rig_plan(model: tuple, traj: Trajectory) -> SpillMargin:
+    """A rig's `spill_model()` (vessel, plant, origin) on its planned motion, before anything
+    starts: `SpillRefused` naming the time, the margin and the limit if the liquid would go over
+    the rim."""
+    vessel, plant, offset = model
+    return check_plan(traj, vessel, plant, limit=0.0, offset=offset, every=10)
+
+
 def check_plan(
     traj: Trajectory,
     vessel: Vessel,

@@ -80,6 +80,16 @@ def _same_columns(cols: rr.ComponentColumnList, reference: rr.ComponentColumnLis
     return True
 
 
+def plant_recorder(run_dir: Path, recording_id: str | None) -> tuple[RerunRecorder, Path]:
+    """The recording a plant process writes of its own view (a two-process run's truth), named by
+    the UTC second it starts, in `run_dir`; `recording_id` merges it with the master's."""
+    import time
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    path = run_dir / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-plant.rrd"
+    return RerunRecorder(path, "pourbench", recording_id=recording_id), path
+
+
 class RerunRecorder:
     """One recording, saved to `rrd_path`. Call the `log_*` methods, then `close()`."""
 

@@ -58,14 +58,9 @@ class Rig(Protocol):
     def plan(self) -> Plan: ...
 
     def spill_model(self) -> tuple[Any, Any, Any]:
-        """(vessel, liquid plant, plant origin in the carried frame or None) for
-        `spill_margin.evaluate_plan`: the same model `check_spill` refuses plans with, for any
-        motion (the timing table's rows too)."""
-        ...
-
-    def check_spill(self, plan: Plan) -> Any:
-        """The liquid's model on the planned motion, before anything starts: a `SpillMargin`, or
-        `bench.plant.spill_margin.SpillRefused` naming the time, the margin and the limit."""
+        """(vessel, liquid plant, plant origin in the carried frame or None): the liquid's model
+        a plan is refused with before anything starts (`spill_margin.check_rig_plan`), and any
+        motion is judged in (the timing table's rows too)."""
         ...
 
     def open_plant(self, plan: Plan, rows: int) -> Plant:

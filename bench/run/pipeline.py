@@ -4,7 +4,7 @@
              -> check_setpoint_stream (the whole stream against the robot's axes, before anything
              starts;
                 with --max-travel, each axis's travel from the start against its cap)
-             -> rig.check_spill() (the liquid's model on the planned motion: a plan that spills is
+             -> check_rig_plan() (the liquid's model on the planned motion: a plan that spills is
              refused) -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the
              level sensors) -> open_driver(options.driver, DriveRequest) (sim | can: local drives on
              this plant, or remote) -> run_setpoints (enable, the axes at the stream's start and
@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from bench.plant.spill_margin import check_rig_plan
 from bench.rigs.base import Plan, rig_for
 from bench.run.loop import CycleLog, run_setpoints, stream_rows
 from bench.run.options import RunOptions, max_travel_caps
@@ -80,7 +81,8 @@ def run_scenario(
         check_travel(
             plan.control_t, plan.q, robot.axes, max_travel_caps(options.max_travel, robot.axes)
         )
-    planned_spill = rig.check_spill(plan)  # refuses a plan whose liquid would go over the rim
+    # refuses a plan whose liquid would go over the rim, in the rig's liquid model
+    planned_spill = check_rig_plan(rig.spill_model(), plan.trajectory)
     stream = plan.q[
         1:
     ]  # setpoint k is the pose at the END of cycle k: the drive interpolates toward it

@@ -5,7 +5,6 @@ cycle into the record."""
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 
 import numpy as np
@@ -128,15 +127,13 @@ class TankPlant:
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
         """The plant's own view (true surface tilt, sensor levels) on the plant's clock; None if
         nothing ran."""
-        from bench.record.recorder import RerunRecorder
+        from bench.record.recorder import plant_recorder
 
         try:
             rec = self.rig.record()
         except RuntimeError:
             return None
-        run_dir.mkdir(parents=True, exist_ok=True)
-        path = run_dir / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-plant.rrd"
-        out = RerunRecorder(path, "pourbench", recording_id=recording_id)
+        out, path = plant_recorder(run_dir, recording_id)
         out.log_scalars(
             "plots/slosh/plant_true",
             rec.t,

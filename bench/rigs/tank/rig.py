@@ -69,13 +69,6 @@ class TankRig:
         )
         return Vessel.of_container(c), plant, None
 
-    def check_spill(self, plan: TankPlan):
-        """The plant's model on the planned motion: `SpillRefused` (time, margin, limit) if the
-        plan would spill."""
-        from bench.plant.spill_margin import check_plan
-
-        vessel, plant, offset = self.spill_model()
-        return check_plan(plan.trajectory, vessel, plant, limit=0.0, offset=offset, every=10)
 
     def open_plant(self, plan: TankPlan, rows: int) -> TankPlant:
         return TankPlant(self.scenario, self.robot, plan, rows)

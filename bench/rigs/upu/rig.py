@@ -8,7 +8,6 @@ on its bus.
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 
 import numpy as np
@@ -101,15 +100,13 @@ class UpuPlant:
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
         """The plant's own view (the ladle's surface tilt against the world horizontal) on the
         plant's clock."""
-        from bench.record.recorder import RerunRecorder
+        from bench.record.recorder import plant_recorder
 
         try:
             rec = self.liquid.record()
         except RuntimeError:
             return None
-        run_dir.mkdir(parents=True, exist_ok=True)
-        path = run_dir / f"{time.strftime('%Y%m%dT%H%M%SZ', time.gmtime())}-plant.rrd"
-        out = RerunRecorder(path, "pourbench", recording_id=recording_id)
+        out, path = plant_recorder(run_dir, recording_id)
         out.log_scalars(
             "plots/slosh/plant_true",
             rec.t,
@@ -184,13 +181,6 @@ class UpuRig:
             LADLE.cavity_bottom,
         )
 
-    def check_spill(self, plan: UpuPlan):
-        """The ladle's liquid model on the planned motion: `SpillRefused` (time, margin, limit)
-        if it would spill."""
-        from bench.plant.spill_margin import check_plan
-
-        vessel, plant, offset = self.spill_model()
-        return check_plan(plan.trajectory, vessel, plant, limit=0.0, offset=offset, every=10)
 
     def open_plant(self, plan: UpuPlan, rows: int) -> UpuPlant:
         return UpuPlant(self.scenario, self.robot, plan, rows)
