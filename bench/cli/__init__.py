@@ -73,6 +73,14 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse's errors in one line (the command and what is wrong), exit 2, like every other
+    refusal of the bench; `--help` still prints the usage."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: {one_line(message)} (see {self.prog} --help)\n")
+
+
 class CliError(Exception):
     """A user-facing failure: printed as one line, exit code 2."""
 
@@ -81,7 +89,7 @@ def build_parser(commands: Iterable[str] | None = None) -> argparse.ArgumentPars
     """The parser with the arguments of `commands` (None: every subcommand's), importing only
     their modules."""
     wanted = set(SUBCOMMANDS) if commands is None else set(commands)
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="bench",
         description="HIL test bench for a foundry pouring robot (4-UPU ladle mechanism, 6-axis "
         "verification arm, linear stage).",
@@ -160,11 +168,18 @@ def _dispatch(argv: Sequence[str] | None) -> int:
     from scenarios import ScenarioError  # the scenario layer's one named error
 
     words = sys.argv[1:] if argv is None else list(argv)
-    args = build_parser(_command(words)).parse_args(words)
+    try:
+        args = build_parser(_command(words)).parse_args(words)
+    except SystemExit as exc:  # argparse: --help (0) or its one-line error (2), already printed
+        return int(exc.code or 0)
     try:
         return int(args._run(args))
     except (CliError, ScenarioError) as exc:
         print(f"bench {args.command}: {one_line(str(exc))}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a path that could not be read or written after the checks passed
+        what = (f"{exc.filename}: " if exc.filename else "") + (exc.strerror or str(exc))
+        print(f"bench {args.command}: {one_line(what)}", file=sys.stderr)
         return 2
 
 

@@ -12,10 +12,15 @@ import json
 from pathlib import Path
 
 from bench.cli import CliError
+from bench.cli.paths import address, input_file, output_folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("campaign", help="campaign TOML file (see campaigns/water_tank_fill.toml)")
+    p.add_argument(
+        "campaign",
+        type=input_file("campaign file"),
+        help="campaign TOML file (see campaigns/water_tank_fill.toml)",
+    )
     p.add_argument(
         "--workers",
         type=int,
@@ -24,12 +29,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--scheduler",
+        type=address(),
         default=None,
         metavar="tcp://HOST:PORT",
         help="a running Dask scheduler to submit to instead of a local cluster",
     )
     p.add_argument(
-        "--out", default="runs/campaigns", help="root of campaign folders (default runs/campaigns/)"
+        "--out",
+        type=output_folder(),
+        default="runs/campaigns",
+        help="root of campaign folders (default runs/campaigns/)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 

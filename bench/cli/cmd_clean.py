@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from bench.cli.paths import folder
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--keep", type=int, required=True, help="runs to keep per scenario (>= 0)")
-    p.add_argument("--root", default="runs", help="where the runs are (default runs/)")
+    p.add_argument(
+        "--root", type=folder(), default="runs", help="where the runs are (default runs/)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

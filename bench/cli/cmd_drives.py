@@ -16,6 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from bench.cli import CliError, scenario_args
+from bench.cli.paths import input_file, output_file, output_folder
 
 
 def _servo_plant(n_axes: int, physics_dt: float):
@@ -83,6 +84,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--eds",
+        type=input_file("EDS"),
         metavar="FILE",
         default=None,
         help="build the simulated drives from this EDS (a vendor's) instead of "
@@ -97,10 +99,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "default the shipped one); exit 1 on a mismatch",
     )
     p.add_argument(
-        "--json", default=None, metavar="FILE", help="--survey: also write the survey as JSON here"
+        "--json",
+        type=output_file("survey JSON"),
+        default=None,
+        metavar="FILE",
+        help="--survey: also write the survey as JSON here",
     )
     p.add_argument(
-        "--out", default="runs", help="--scenario: where the plant's ground-truth recording goes"
+        "--out",
+        type=output_folder(),
+        default="runs",
+        help="--scenario: where the plant's ground-truth recording goes",
     )
     p.add_argument(
         "--recording-id", default=None, help="--scenario: rerun recording id shared with the master"

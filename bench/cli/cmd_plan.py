@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from bench.cli import CliError
+from bench.cli.paths import output_folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -21,7 +22,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "the table over water_tank, water_tank_arcs, water_tank_smooth and pouring",
     )
     p.add_argument(
-        "--out", default=None, help="output folder (default runs/<scenario>/plan-<stage>/)"
+        "--out",
+        type=output_folder(),
+        default=None,
+        help="output folder (default runs/<scenario>/plan-<stage>/)",
     )
     p.add_argument(
         "--phi-max",

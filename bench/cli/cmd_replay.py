@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from bench.cli import CliError
-from bench.cli.paths import bus_log_path
+from bench.cli.paths import bus_log_path, input_file, output_file
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -19,10 +19,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     src = p.add_mutually_exclusive_group()
     src.add_argument(
-        "--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)"
+        "--layout",
+        type=input_file("layout JSON"),
+        default=None,
+        help="bus layout JSON (default: LOG's stem + .layout.json)",
     )
     src.add_argument(
         "--dbc",
+        type=input_file("DBC"),
         metavar="FILE",
         default=None,
         help="read the layout from a DBC instead (one bench exported, e.g. another run's bus.dbc)",
@@ -30,7 +34,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--bandwidth-hz", type=float, default=30.0, help="ServoPlant bandwidth of the simulator"
     )
-    p.add_argument("--json", default=None, help="also write the report as JSON here")
+    p.add_argument(
+        "--json",
+        type=output_file("report JSON"),
+        default=None,
+        help="also write the report as JSON here",
+    )
 
 
 def run(args: argparse.Namespace) -> int:

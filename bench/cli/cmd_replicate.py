@@ -13,12 +13,13 @@ import textwrap
 import time
 from pathlib import Path
 
+from bench.cli.paths import output_file, output_folder
 from bench.replication import golden
 from bench.replication.registry import Entry, collect
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", default="runs/replication", help="output folder")
+    p.add_argument("--out", type=output_folder(), default="runs/replication", help="output folder")
     p.add_argument(
         "--update",
         action="store_true",
@@ -26,7 +27,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "message)",
     )
     p.add_argument(
-        "--golden", default=str(golden.GOLDEN), help="golden file to compare with or to --update"
+        "--golden",
+        type=output_file("golden file"),
+        default=str(golden.GOLDEN),
+        help="golden file to compare with or to --update",
     )
 
 

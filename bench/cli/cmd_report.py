@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from bench.cli import CliError
+from bench.cli.paths import folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -14,7 +15,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="run folders, files inside them, runs/<scenario> (its latest run) or "
         "latest (default: latest)",
     )
-    p.add_argument("--root", default="runs", help="where 'latest' is looked up (default runs/)")
+    p.add_argument(
+        "--root", type=folder(), default="runs", help="where 'latest' is looked up (default runs/)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -12,6 +12,7 @@ import argparse
 from pathlib import Path
 
 from bench.cli import CliError, scenario_args
+from bench.cli.paths import input_file, output_folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -26,13 +27,21 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     scenario_args.add_arguments(p)
     src = p.add_mutually_exclusive_group()
     src.add_argument(
-        "--layout", default=None, help="bus layout JSON (default: LOG's stem + .layout.json)"
+        "--layout",
+        type=input_file("layout JSON"),
+        default=None,
+        help="bus layout JSON (default: LOG's stem + .layout.json)",
     )
     src.add_argument(
-        "--dbc", metavar="FILE", default=None, help="the PDO layout and scaling from a DBC"
+        "--dbc",
+        type=input_file("DBC"),
+        metavar="FILE",
+        default=None,
+        help="the PDO layout and scaling from a DBC",
     )
     src.add_argument(
         "--eds",
+        type=input_file("EDS"),
         metavar="FILE",
         default=None,
         help="the PDO mapping and position scaling from the drives' EDS defaults (with --nodes)",
@@ -47,6 +56,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--levels",
+        type=input_file("levels CSV"),
         metavar="CSV",
         default=None,
         help="level sensors from a DAQ CSV (time, dp1, dp2; units in the header or the flags "
@@ -69,7 +79,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="S",
         help="the plan's t = 0 this many s after the log's first enabled cycle (e.g. a --hold)",
     )
-    p.add_argument("--out", default="runs", help="root of the run folders (default runs/)")
+    p.add_argument(
+        "--out",
+        type=output_folder(),
+        default="runs",
+        help="root of the run folders (default runs/)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -19,6 +19,7 @@ from pathlib import Path
 import scenarios
 from bench.cli import CliError, scenario_args
 from bench.cli.bus_args import add_bus_arguments
+from bench.cli.paths import output_folder
 from drivers.registry import BACKENDS
 
 
@@ -62,7 +63,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="no PNG plots (the .rrd, CSV and summary.json are written; saves matplotlib's ~1.5 s)",
     )
-    p.add_argument("--out", default="runs", help="root folder of run outputs (default runs/)")
+    p.add_argument(
+        "--out",
+        type=output_folder(),
+        default="runs",
+        help="root folder of run outputs (default runs/)",
+    )
     out = p.add_mutually_exclusive_group()
     out.add_argument("--quiet", action="store_true", help="print nothing but errors")
     out.add_argument(
@@ -92,7 +98,7 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     _refuse_foreign_bus_options(args)
     if args.spawn:
         _check_display()
-    out_root = _check_out(args.out)
+    out_root = args.out  # a folder, checked when parsed (bench.cli.paths)
     # the driver's own options are parsed and checked by its registry entry, before any planning
     try:
         opts = RunOptions(
@@ -258,14 +264,6 @@ def _refuse_foreign_bus_options(args: argparse.Namespace) -> None:
         refuse_foreign_options(args.driver, vars(args))
     except DriverOptionError as exc:
         raise CliError(str(exc)) from None
-
-
-def _check_out(out: str) -> Path:
-    """--out must be a folder (or not exist yet): checked before anything runs."""
-    p = Path(out)
-    if p.exists() and not p.is_dir():
-        raise CliError(f"--out {out}: is a file; give a folder for the run folders (default runs/)")
-    return p
 
 
 def _check_display() -> None:

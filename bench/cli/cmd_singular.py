@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from bench.cli.paths import output_folder
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", default="runs/singular", help="output folder")
+    p.add_argument("--out", type=output_folder(), default="runs/singular", help="output folder")
     p.add_argument(
         "--grid", type=int, default=60, help="grid points per axis of (ox, oz, gamma) (default 60)"
     )

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 
 from bench.cli import CliError
+from bench.cli.paths import folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -16,7 +17,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="a run folder, a file inside one, runs/<scenario> (its latest run) or latest "
         "(default)",
     )
-    p.add_argument("--root", default="runs", help="where 'latest' is looked up (default runs/)")
+    p.add_argument(
+        "--root", type=folder(), default="runs", help="where 'latest' is looked up (default runs/)"
+    )
     p.add_argument(
         "--at",
         type=float,

@@ -51,13 +51,20 @@ def staged_run_folder(out_root: Path, name: str, rid: str) -> Iterator[tuple[Pat
     """Yields (staging folder, the run id); on success the files are `out_root/name/<run id>/`
     and the `latest` links point there."""
     scenario_dir = Path(out_root) / name
-    final = scenario_dir / rid
-    n = 2
-    while final.exists():  # the same run twice within a second
-        final = scenario_dir / f"{rid}-{n}"
-        n += 1
-    stage = scenario_dir / f".staging-{final.name}"
-    stage.mkdir(parents=True)
+    scenario_dir.mkdir(parents=True, exist_ok=True)
+    stage = final = None
+    for n in range(1, 1000):  # the same run twice within a second, in one process or several
+        final = scenario_dir / (rid if n == 1 else f"{rid}-{n}")
+        if final.exists():
+            continue
+        stage = scenario_dir / f".staging-{final.name}"
+        try:
+            stage.mkdir()  # atomic: the process that makes it owns the name
+        except FileExistsError:
+            continue
+        break
+    else:
+        raise RunFolderError(f"{scenario_dir}: no free run folder name for {rid}")
     try:
         yield stage, final.name
         os.replace(stage, final)

@@ -87,8 +87,8 @@ def prepare(values: dict) -> dict:
 
         try:
             check_eds(out["eds"], simulated=not remote)
-        except EdsError as exc:
-            raise DriverOptionError(str(exc)) from None
+        except EdsError as exc:  # its message starts with the file: say which option gave it
+            raise DriverOptionError(f"--eds {exc}") from None
     channel = out.get("channel")
     if out.get("hardware") and channel is not None and not out.get("realtime"):
         from drivers.can.bus.channel import is_virtual_channel

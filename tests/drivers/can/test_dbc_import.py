@@ -136,7 +136,7 @@ TEXT = dbc_text(LAYOUTS[0])
             "message 0x182 (TxPDO1_node2): 8 bytes, the layout's TxPDO1 of node 2 has 7",
         ),
         (
-            TEXT.replace("; cycle 0.0040000000000000001 s", ""),
+            TEXT.replace("; cycle 0.004 s", ""),
             "message 0x080 (SYNC): its comment must give the cycle",
         ),
         (
@@ -188,10 +188,11 @@ def test_cli_bad_dbc_is_one_line_and_exit_2(recorded: Path, tmp_path: Path, caps
     ]
     assert not (tmp_path / "r.json").exists()
     assert main(["replay", str(recorded), "--dbc", str(tmp_path / "none.dbc")]) == 2
-    assert (
-        capsys.readouterr().err.strip()
-        == f"bench replay: {tmp_path / 'none.dbc'}: no such DBC file"
+    none = tmp_path / "none.dbc"
+    assert capsys.readouterr().err.strip() == (
+        f"bench replay: argument --dbc: {none}: no such DBC (see bench replay --help)"
     )
-    with pytest.raises(SystemExit) as exc:  # one layout source only: argparse's usage line
-        main(["replay", str(recorded), "--dbc", str(p), "--layout", "x.json"])
-    assert exc.value.code == 2 and "not allowed with" in capsys.readouterr().err
+    # one layout source only: argparse's one-line refusal
+    layout = recorded.with_name("bus.layout.json")
+    assert main(["replay", str(recorded), "--dbc", str(p), "--layout", str(layout)]) == 2
+    assert "not allowed with" in capsys.readouterr().err

@@ -281,7 +281,8 @@ def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path,
             )
             == 2
         )
-        assert _one_line(capsys) == f"bench run: {p}: object 0x607A (TargetPosition) is missing"
+        missing = "object 0x607A (TargetPosition) is missing"
+        assert _one_line(capsys) == f"bench run: --eds {p}: {missing}"
     assert main(["run", "water_tank", "--eds", str(SHIPPED_EDS), "--out", str(out)]) == 2
     assert _one_line(capsys).startswith(f"bench run: --eds {SHIPPED_EDS}: needs --driver can")
     assert (
