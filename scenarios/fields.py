@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import types
 import typing
 from typing import Any
@@ -74,14 +75,26 @@ def range_text(meta: dict[str, Any]) -> str:
 
 
 class Where:
-    """Names the place of a value in a file, so each error message can say file, key and value."""
+    """Names the place of a value, so each error message can say file (or the `--set` that gave
+    it), key and value. `overridden`: key -> the `--set` text of the keys an override set."""
 
-    def __init__(self, file: str, section: str) -> None:
-        self.file, self.section = file, section
+    def __init__(self, file: str, section: str, overridden: dict[str, str] | None = None) -> None:
+        self.file, self.section, self.overridden = file, section, overridden or {}
 
     def fail(self, key: str, value: Any, unit: str, why: str) -> ScenarioError:
-        u = "" if unit in ("1", "") else f" {unit}"
-        return ScenarioError(f"{self.file}: {self.section}.{key} = {value!r}{u}: {why}")
+        u = "" if unit in ("1", "") or isinstance(value, Written) else f" {unit}"
+        shown = value if isinstance(value, Written) else repr(value)
+        base = key.split("[", 1)[0]
+        if base in self.overridden:
+            return ScenarioError(
+                f"--set {self.section}.{base}={self.overridden[base]}: {self.section}.{key} = "
+                f"{shown}{u}: {why}"
+            )
+        return ScenarioError(f"{self.file}: {self.section}.{key} = {shown}{u}: {why}")
+
+
+class Written(str):
+    """A value as the user wrote it with its unit (`100 mm`): shown as written, not as a repr."""
 
 
 def _is_number(v: Any) -> bool:
@@ -98,8 +111,45 @@ def _check_number(where: Where, key: str, v: Any, meta: dict[str, Any], shown: A
         hi is not None and (x > hi or (meta["hi_open"] and x == hi))
     )
     if bad:
-        raise where.fail(key, shown, unit, f"must be in {range_text(meta)}")
+        in_unit = f" {unit}" if isinstance(shown, Written) and unit != "1" else ""
+        raise where.fail(key, shown, unit, f"must be in {range_text(meta)}{in_unit}")
     return to_si(x, unit)
+
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_UNIT = r"[A-Za-z][A-Za-z0-9/^]*"
+_SCALAR = re.compile(rf"^\s*({_NUMBER})\s*({_UNIT})\s*$")
+_LIST = re.compile(rf"^\s*\[\s*((?:{_NUMBER}\s*,\s*)*{_NUMBER})?\s*,?\s*\]\s*({_UNIT})\s*$")
+
+
+def from_si(x: float, unit: str) -> float:
+    """The inverse of `to_si`: an SI value in the unit a key is written in."""
+    if unit in ("mm", "ms"):
+        return x * 1000.0
+    if unit == "deg":
+        return math.degrees(x)
+    return x / UNIT_TO_SI[unit][1]
+
+
+def with_unit(text: str, unit: str, key: str = "this key") -> float | list[float] | None:
+    """A number or a list written with its unit (`100 mm`, `60mm`, `[70, 112, 8, 50] deg`), in the
+    unit the key is written in (`unit`); None when `text` is not such a value. The grammar of the
+    scenario files and of `--set` alike."""
+    m = _SCALAR.match(text)
+    if m is not None:
+        values, given, scalar = [float(m.group(1))], m.group(2), True
+    else:
+        m = _LIST.match(text)
+        if m is None:
+            return None
+        items = m.group(1) or ""
+        values, given, scalar = [float(v) for v in items.split(",") if v.strip()], m.group(2), False
+    if given not in UNIT_TO_SI:
+        raise ValueError(f"unknown unit {given!r}; known units are {', '.join(UNIT_TO_SI)}")
+    if UNIT_TO_SI[given][0] != UNIT_TO_SI[unit][0]:
+        raise ValueError(f"{given} is not a unit of {key} (written in {unit})")
+    out = values if given == unit else [from_si(to_si(v, given), unit) for v in values]
+    return out[0] if scalar else out
 
 
 def to_si(x: float, unit: str) -> float:
@@ -120,12 +170,31 @@ def _base_type(tp: Any) -> Any:
     return tp
 
 
+def _unit_value(where: Where, key: str, raw: str, tp: Any, unit: str) -> Any:
+    """A string holding a number (or list) with its unit, in the key's own unit; the raw string if
+    it is not one (the type check then names what is wrong)."""
+    try:
+        value = with_unit(raw, unit, f"{where.section}.{key}")
+    except ValueError as exc:
+        raise where.fail(key, Written(raw), "", str(exc)) from None
+    if value is None or isinstance(value, list) != (typing.get_origin(tp) is tuple):
+        return raw
+    return value
+
+
 def convert_value(where: Where, key: str, raw: Any, tp: Any, meta: dict[str, Any]) -> Any:
-    """Check one raw TOML value against its declared type and spec; return it in SI."""
+    """Check one raw TOML value against its declared type and spec; return it in SI. A number may
+    be written with its unit as a string (`"100 mm"`, `"[70, 112] deg"`); a bare number is in the
+    unit the schema states."""
     tp = _base_type(tp)
     unit = meta["unit"]
+    shown: Any = None  # the value as written, when it came with its unit
+    if isinstance(raw, str) and tp is not str:
+        converted = _unit_value(where, key, raw, tp, unit)
+        if converted is not raw:
+            raw, shown = converted, Written(raw)
     if tp is float:
-        return _check_number(where, key, raw, meta, raw)
+        return _check_number(where, key, raw, meta, raw if shown is None else shown)
     if tp is int:
         if not isinstance(raw, int) or isinstance(raw, bool):
             raise where.fail(key, raw, unit, "must be a whole number")
@@ -152,7 +221,10 @@ def convert_value(where: Where, key: str, raw: Any, tp: Any, meta: dict[str, Any
                 else f"{n_lo} to {n_hi if n_hi is not None else 'any'}"
             )
             raise where.fail(key, raw, unit, f"must have {want} entries")
-        return tuple(_check_number(where, f"{key}[{i}]", v, meta, v) for i, v in enumerate(raw))
+        return tuple(
+            _check_number(where, f"{key}[{i}]", v, meta, v if shown is None else shown)
+            for i, v in enumerate(raw)
+        )
     raise TypeError(f"unsupported field type {tp!r} for {key}")
 
 

@@ -46,10 +46,12 @@ def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> S
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{file}: not valid TOML: {exc}") from None
+    given: dict[str, dict[str, str]] = {}
     if overrides:
-        from scenarios.overrides import apply_overrides
+        from scenarios.overrides import apply_overrides, overridden_keys
 
         data = apply_overrides(data, overrides)
+        given = overridden_keys(overrides)
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise ScenarioError(
@@ -58,7 +60,9 @@ def loads(text: str, file: str = "<string>", overrides: Sequence[str] = ()) -> S
     built = {}
     for table in SECTIONS:
         if table in data:
-            built[table] = build_section(SECTIONS[table][0], data[table], Where(file, table))
+            built[table] = build_section(
+                SECTIONS[table][0], data[table], Where(file, table, given.get(table))
+            )
         elif SECTIONS.required(table) or table in ("bench", "liquid", "sensors", "accept"):
             built[table] = build_section(SECTIONS[table][0], {}, Where(file, table))
     meta = built.pop("scenario")

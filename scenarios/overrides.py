@@ -9,19 +9,15 @@ with a unit (`60mm`, `0.06m`, `20deg`): a unit is converted to the unit the key 
 from __future__ import annotations
 
 import dataclasses
-import math
-import re
 import tomllib
 from collections.abc import Sequence
 from typing import Any
 
 from scenarios.errors import ScenarioError
-from scenarios.fields import UNIT_TO_SI, to_si
+from scenarios.fields import from_si, with_unit
 from scenarios.schema import SECTIONS
 
-_WITH_UNIT = re.compile(
-    r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z][A-Za-z0-9/^]*)\s*$"
-)
+__all__ = ["apply_overrides", "field_meta", "from_si", "parse_value"]
 
 
 def field_meta(section: str, key: str) -> dict:
@@ -39,30 +35,15 @@ def field_meta(section: str, key: str) -> dict:
     return dict(fields[key].metadata)
 
 
-def from_si(x: float, unit: str) -> float:
-    """The inverse of `scenarios.fields.to_si`: an SI value in the unit a key is written in."""
-    if unit in ("mm", "ms"):
-        return x * 1000.0
-    if unit == "deg":
-        return math.degrees(x)
-    return x / UNIT_TO_SI[unit][1]
-
-
 def parse_value(text: str, meta: dict, where: str) -> Any:
-    m = _WITH_UNIT.match(text)
-    if m is not None:
-        value, unit = float(m.group(1)), m.group(2)
-        if unit not in UNIT_TO_SI:
-            raise ScenarioError(
-                f"--set {where}={text}: unknown unit {unit!r}; known units are "
-                f"{', '.join(UNIT_TO_SI)}"
-            )
-        want = meta["unit"]
-        if UNIT_TO_SI[unit][0] != UNIT_TO_SI[want][0]:
-            raise ScenarioError(
-                f"--set {where}={text}: {unit} is not a unit of {where} (written in {want})"
-            )
-        return from_si(to_si(value, unit), want)
+    """VALUE of `--set where=VALUE`: a number or list with its unit (in the key's unit), a TOML
+    value, or a bare word (a choice)."""
+    try:
+        value = with_unit(text, meta["unit"], where)
+    except ValueError as exc:
+        raise ScenarioError(f"--set {where}={text}: {exc}") from None
+    if value is not None:
+        return value
     try:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
@@ -82,4 +63,15 @@ def apply_overrides(data: dict, overrides: Sequence[str]) -> dict:
             )
         meta = field_meta(section, key)
         out.setdefault(section, {})[key] = parse_value(text.strip(), meta, f"{section}.{key}")
+    return out
+
+
+def overridden_keys(overrides: Sequence[str]) -> dict[str, dict[str, str]]:
+    """section -> key -> the `--set` text that gave it (the last one wins, as in
+    `apply_overrides`)."""
+    out: dict[str, dict[str, str]] = {}
+    for item in overrides:
+        name, _, text = item.partition("=")
+        section, _, key = name.strip().partition(".")
+        out.setdefault(section, {})[key] = text.strip()
     return out

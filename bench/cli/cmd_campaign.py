@@ -12,7 +12,7 @@ import json
 from pathlib import Path
 
 from bench.cli import CliError
-from bench.cli.paths import address, input_file, output_folder
+from bench.cli.paths import address, input_file, output_file, output_folder
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -41,6 +41,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="root of campaign folders (default runs/campaigns/)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--junit",
+        type=output_file("JUnit XML report"),
+        default=None,
+        metavar="FILE",
+        help="also write the points as JUnit XML for CI: a testcase per point (not on exit 2)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -82,6 +89,10 @@ def run(args: argparse.Namespace) -> int:
         "summary": summary,
     }
     (folder / "summary.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
+    if args.junit is not None:
+        from bench.run.junit import write_campaign
+
+        write_campaign(args.junit, campaign, result)
     print(worst_text(summary))
     print(
         f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote "

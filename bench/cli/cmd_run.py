@@ -19,7 +19,7 @@ from pathlib import Path
 import scenarios
 from bench.cli import CliError, scenario_args
 from bench.cli.bus_args import add_bus_arguments
-from bench.cli.paths import output_folder
+from bench.cli.paths import output_file, output_folder
 from drivers.registry import BACKENDS
 
 
@@ -69,6 +69,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default="runs",
         help="root folder of run outputs (default runs/)",
     )
+    p.add_argument(
+        "--junit",
+        type=output_file("JUnit XML report"),
+        default=None,
+        metavar="FILE",
+        help="also write the verdict as JUnit XML for CI: a testcase per gate (not on exit 2)",
+    )
     out = p.add_mutually_exclusive_group()
     out.add_argument("--quiet", action="store_true", help="print nothing but errors")
     out.add_argument(
@@ -78,6 +85,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     code, s, run_dir = execute(args, Say(args))
+    if args.junit is not None:  # a refused input raised above: no report of a run not made
+        _write_junit(args, code, s, run_dir)
     if args.spawn and code in (0, 1) and s is not None:
         _spawn_viewer(run_dir, s["recording"])
     return code
@@ -115,12 +124,15 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     received: list[int] = []
     try:
         with staged_run_folder(out_root, sc.name, rid) as (stage, rid):
-            say.stage(
-                f"{sc.name}: planning and running ({opts.driver} driver) into "
-                f"{out_root}/{sc.name}/{rid}/"
-            )
+            say.stage(f"{sc.name}: planning")
+            folder = f"{out_root}/{sc.name}/{rid}/"
+
+            def started() -> None:  # the plan passed its checks: now it runs
+                say.stage(f"{sc.name}: running ({opts.driver} driver) into {folder}")
+
             result, code = _guarded(
-                sc, lambda: run_scenario(sc, opts, stage, held_signals=received)
+                sc,
+                lambda: run_scenario(sc, opts, stage, held_signals=received, on_start=started),
             )
             if result is None:
                 raise _NothingToKeep(code)
@@ -309,7 +321,9 @@ def _guarded(sc, body):
             file=sys.stderr,
         )
         return None, EXIT_CODES[exc.signum]
-    except (KinematicsError, DriverError, ValueError) as exc:
+    except DriverError as exc:  # the drives or the bus refused: the message names the option
+        raise CliError(str(exc)) from None
+    except (KinematicsError, ValueError) as exc:
         # the planners and models name the parameter and its range in a ValueError: one line, no
         # traceback
         raise CliError(f"{sc.file}: {exc}") from None
@@ -322,3 +336,12 @@ def _spawn_viewer(run_dir: Path, recording: str) -> None:
     from bench.review.viewer import rerun_executable
 
     subprocess.Popen([rerun_executable(), str(run_dir / recording)], start_new_session=True)
+
+
+def _write_junit(args: argparse.Namespace, code: int, s: dict | None, run_dir: Path | None) -> None:
+    """--junit FILE (bench.run.junit); a run stopped before its motion has no summary, so its
+    scenario's name is read again."""
+    from bench.run.junit import write_run
+
+    name = s["scenario"] if s else scenarios.load(args.scenario, scenario_args.overrides(args)).name
+    write_run(args.junit, name, code, s, run_dir)

@@ -19,6 +19,7 @@ Remote drives (`options.remote`): no plant in this process; the record is what c
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -67,11 +68,13 @@ def run_scenario(
     work_dir: Path | None = None,
     *,
     held_signals: list[int] | None = None,
+    on_start: Callable[[], None] | None = None,
 ) -> RunResult:
     """The whole run. `work_dir`: where the bus files go (the run's staging folder). Inside
     `bench.run.signals.interrupt_on_signals`, SIGINT/SIGTERM during the loop quick-stop the
     drives and the run ends early with what was recorded; after the loop, signals are held in
-    `held_signals`."""
+    `held_signals`. `on_start` is called once the plan passed every check, before anything
+    starts (what a refused plan never reaches)."""
     options = options or RunOptions()
     rig = rig_for(sc)
     plan = rig.plan()
@@ -83,9 +86,10 @@ def run_scenario(
         )
     # refuses a plan whose liquid would go over the rim, in the rig's liquid model
     planned_spill = check_rig_plan(rig.spill_model(), plan.trajectory)
-    stream = plan.q[
-        1:
-    ]  # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
+    if on_start is not None:
+        on_start()
+    # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
+    stream = plan.q[1:]
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
     plant = None if options.remote else rig.open_plant(plan, rows)
     levels = np.full((rows, 2), np.nan) if rig.has_level_sensors else None

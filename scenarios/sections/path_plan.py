@@ -12,6 +12,10 @@ from dataclasses import dataclass
 
 from scenarios.fields import Where, spec
 
+#: the paper's sec. 2 workspace (ox, oz) in mm: the box the path planner searches
+#: (planner/path/layout.py)
+WORKSPACE_MM = ((-150.0, -50.0), (-825.0, -425.0))
+
 
 @dataclass(frozen=True, kw_only=True)
 class PathPlan:
@@ -21,10 +25,15 @@ class PathPlan:
         length=(2, 2),
         lo=-1000.0,
         hi=0.0,
-        doc="platform start (ox, oz)",
+        doc="platform start (ox, oz): ox in [-150, -50] mm, oz in [-825, -425] mm",
     )
     goal: tuple[float, ...] = spec(
-        (-65.0, -545.0), unit="mm", length=(2, 2), lo=-1000.0, hi=0.0, doc="platform goal (ox, oz)"
+        (-65.0, -545.0),
+        unit="mm",
+        length=(2, 2),
+        lo=-1000.0,
+        hi=0.0,
+        doc="platform goal (ox, oz): ox in [-150, -50] mm, oz in [-825, -425] mm",
     )
     gamma0: float = spec(
         20.0, unit="deg", lo=-28.0, hi=62.0, doc="initial tilt; the angle observer never exceeds it"
@@ -79,6 +88,17 @@ class PathPlan:
     stall_window: int = spec(50, lo=1, hi=100000, doc="... over this many iterations")
 
     def check(self, where: Where) -> None:
+        for key in ("start", "goal"):
+            point_mm = tuple(round(v * 1e3, 9) for v in getattr(self, key))
+            for name, v, (lo, hi) in zip(("ox", "oz"), point_mm, WORKSPACE_MM, strict=True):
+                if not lo <= v <= hi:
+                    raise where.fail(
+                        key,
+                        list(point_mm),
+                        "mm",
+                        f"{name} = {v:g} mm must be in [{lo:g}, {hi:g}] mm (the "
+                        "paper's sec. 2 workspace the planner searches)",
+                    )
         if self.gamma_min > self.gamma0:
             raise where.fail(
                 "gamma_min",

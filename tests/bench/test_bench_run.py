@@ -100,3 +100,15 @@ def test_free_sloshing_after_arrival_is_the_containers_first_mode(water_run) -> 
         c.inner_radius, c.inner_height, c.wall_thickness, c.fill_depth, c.sensor_spacing
     ).first_mode_omega(9.81)
     assert 2 * np.pi / period == pytest.approx(w1, rel=0.01)
+
+
+def test_a_refused_plan_says_nothing_of_running(tmp_path, capsys) -> None:
+    """A plan refused by its checks (here: an axis would travel too far) prints only that it
+    planned."""
+    from bench.cli import main
+
+    argv = ["run", "water_tank", "--max-travel", "1deg", "--out", str(tmp_path)]
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out.strip() == "water_tank: planning" and "running" not in out + err
+    assert len(err.strip().splitlines()) == 1 and not any(tmp_path.iterdir())

@@ -40,8 +40,10 @@ def test_a_signal_mid_run_stops_the_drives_and_keeps_every_file(
     ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = proc.stdout.readline()  # printed once the imports are done, before planning
-    assert "planning and running" in first, first
-    time.sleep(8.0)  # imports, planning, the plan's checks: 2-5 s; the loop runs 20 s
+    assert first.strip().endswith(": planning"), first
+    second = proc.stdout.readline()  # printed once the plan passed its checks
+    assert ": running (sim driver) into " in second, second
+    time.sleep(2.0)  # the world opens, the loop runs 20 s
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err

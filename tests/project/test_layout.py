@@ -80,3 +80,13 @@ def test_no_generic_module_branches_on_a_robot_or_driver_name() -> None:
     for line in ('RIGS = {"arm": "bench.rigs.arm.rig"}', 'name = "can"', 'p.add_argument("stage")'):
         assert not imports.BRANCH.search(line), line
     assert imports.name_branches(MODULES) == []
+
+
+def test_the_scenario_states_the_planners_workspace() -> None:
+    """[path_plan] refuses a start or goal outside the box the planner searches, in the user's mm:
+    the same box as planner/path/layout.py's (the scenario layer imports nothing of ours)."""
+    from planner.path.layout import OX_RANGE, OZ_RANGE
+    from scenarios.sections.path_plan import WORKSPACE_MM
+
+    in_m = tuple(tuple(v * 1e-3 for v in r) for r in WORKSPACE_MM)
+    assert in_m == (OX_RANGE, OZ_RANGE)

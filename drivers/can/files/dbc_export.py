@@ -35,7 +35,15 @@ _SCALED = {
 
 
 def _fmt(x: float) -> str:
+    """A signal's factor or range: 17 significant digits, exactly the float cantools parses."""
     return f"{x:.17g}"
+
+
+def _num(x: float) -> str:
+    """A number in a comment: the shortest text that reads back as the same float (`repr`: 0.004,
+    not 0.0040000000000000001), whole numbers without ".0"; `dbc_import` parses it exactly."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
 
 
 def _signal(
@@ -105,13 +113,13 @@ def dbc_text(layout: BusLayout) -> str:
         "",
     ]
     out += [f"BO_ {SYNC_ID} SYNC: 0 Master", ""]
-    physics = f"; physics step {_fmt(layout.physics_dt)} s" if layout.physics_dt is not None else ""
+    physics = f"; physics step {_num(layout.physics_dt)} s" if layout.physics_dt is not None else ""
     pace = {None: "", True: "; paced", False: "; unpaced"}[
         layout.paced
     ]  # SYNC on the wall clock or not
     comments = [
         f'CM_ BO_ {SYNC_ID} "SYNC: every drive applies its RPDO and answers with its TPDOs; '
-        f'cycle {_fmt(layout.cycle_time)} s{physics}{pace}";'
+        f'cycle {_num(layout.cycle_time)} s{physics}{pace}";'
     ]
     values = []
     for a in layout.axes:
@@ -163,10 +171,10 @@ def axis_comment(a: AxisBus) -> str:
     (`drivers.can.files.dbc_import` reads it back)."""
     ax, u = a.axis, a.axis.unit
     return (
-        f"axis {ax.name}: {_fmt(a.counts_per_unit)} counts per {u}; limits [{_fmt(ax.lower)}, "
-        f"{_fmt(ax.upper)}] {u}; max velocity {_fmt(ax.max_velocity)} {u}/s; max acceleration "
-        f"{_fmt(ax.max_acceleration)} {u}/s^2; following error window "
-        f"{_fmt(ax.following_error_window)} {u}"
+        f"axis {ax.name}: {_num(a.counts_per_unit)} counts per {u}; limits [{_num(ax.lower)}, "
+        f"{_num(ax.upper)}] {u}; max velocity {_num(ax.max_velocity)} {u}/s; max acceleration "
+        f"{_num(ax.max_acceleration)} {u}/s^2; following error window "
+        f"{_num(ax.following_error_window)} {u}"
     )
 
 

@@ -233,7 +233,7 @@ class BusMonitor:
                 out.append(
                     Fault(
                         FaultCode.HEARTBEAT_LOST,
-                        f"node {node}: heartbeat lost: none for {(now - last) * 1e3:.0f} ms > "
+                        f"node {node}: heartbeat lost: none for {(now - last) * 1e3:.0f} ms ≥ "
                         f"consumer time {self.consumer_s * 1e3:.0f} ms",
                     )
                 )

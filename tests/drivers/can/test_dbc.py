@@ -3,6 +3,8 @@ real frames of the bus to the SI values the master sent and received."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -106,3 +108,31 @@ def test_cantools_decodes_it_too(run) -> None:
     db = cantools.database.load_file(str(dbc_path(log)))
     decoded = db.decode_message(0x201, frames[0x201])
     assert decoded["TargetPosition_1"] == pytest.approx(q[0], abs=1e-5)
+
+
+#: a number in a comment (not the digits of a name such as wrist_1_joint)
+COMMENT_NUMBER = re.compile(r"(?<![\w.^])[-+]?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
+
+
+def _significant(text: str) -> int:
+    return len(text.lstrip("+-").split("e")[0].replace(".", "").strip("0"))
+
+
+def test_comments_print_each_number_in_its_shortest_exact_form(run_of) -> None:
+    """A run's bus.dbc says `cycle 0.004 s`, not the 17-digit `0.0040000000000000001`: every
+    number in a comment has the fewest significant digits that read back as the same float (so
+    `dbc_import` still gets the layout exactly); only values such as 2 pi need more than 12."""
+    text = (run_of("water_tank", "can").folder / "bus.dbc").read_text()
+    comments = re.findall(r'^CM_ BO_ \d+ "([^"]*)";$', text, re.MULTILINE)
+    assert len(comments) == 7  # SYNC and the six axes of the arm
+    assert "cycle 0.004 s; physics step 0.001 s" in comments[0]
+    assert (
+        "limits [-6.283185307179586, 6.283185307179586] rad; max velocity 3.141592653589793 rad/s; "
+        "max acceleration 15 rad/s^2; following error window 0.02 rad" in comments[1]
+    )
+    numbers = [n for c in comments for n in COMMENT_NUMBER.findall(c)]
+    assert len(numbers) == 2 + 6 * 6
+    for n in numbers:
+        x, digits = float(n), _significant(n)
+        assert all(float(f"{x:.{k}g}") != x for k in range(1, digits)), n
+        assert digits <= 12 or float(f"{x:.12g}") != x, n

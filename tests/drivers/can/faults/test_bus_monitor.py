@@ -140,7 +140,7 @@ def test_a_node_whose_heartbeat_stops_is_named_once_the_bus_clock_passes_the_con
     assert mon.check(2) == []  # 40 ms of bus time since node 2's last: within 60 ms
     for t in (0.24, 0.26):
         _stamped(mon, 0x701, t)
-    assert mon.check(3) == ["node 2: heartbeat lost: none for 80 ms > consumer time 60 ms"]
+    assert mon.check(3) == ["node 2: heartbeat lost: none for 80 ms ≥ consumer time 60 ms"]
     assert mon.cause_sync == 3
 
 
@@ -148,4 +148,4 @@ def test_a_node_never_heard_is_timed_from_the_first_frame_the_monitor_took_in() 
     mon = BusMonitor(TPDOS, consumer_s=0.06)
     for t in (0.0, 0.03, 0.061):
         _stamped(mon, 0x701, t)
-    assert mon.check(1) == ["node 2: heartbeat lost: none for 61 ms > consumer time 60 ms"]
+    assert mon.check(1) == ["node 2: heartbeat lost: none for 61 ms ≥ consumer time 60 ms"]

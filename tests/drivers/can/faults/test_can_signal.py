@@ -47,8 +47,10 @@ def test_sigint_mid_can_run_stops_every_drive_and_keeps_every_file(tmp_path: Pat
     ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = proc.stdout.readline()  # printed once the imports are done, before planning
-    assert "planning and running" in first, first
-    time.sleep(8.0)  # plan, its checks, PyBullet, CAN bring-up: then well inside the 20 s run
+    assert first.strip().endswith(": planning"), first
+    second = proc.stdout.readline()  # printed once the plan passed its checks
+    assert ": running (can driver) into " in second, second
+    time.sleep(3.0)  # PyBullet, CAN bring-up: then well inside the 20 s run
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
