@@ -73,8 +73,8 @@ def run_scenario(
     """The whole run. `work_dir`: where the bus files go (the run's staging folder). Inside
     `bench.run.signals.interrupt_on_signals`, SIGINT/SIGTERM during the loop quick-stop the
     drives and the run ends early with what was recorded; after the loop, signals are held in
-    `held_signals`. `on_start` is called once the plan passed every check, before anything
-    starts (what a refused plan never reaches)."""
+    `held_signals`. `on_start` is called once the plan passed every check and the drives are
+    configured, right before the motion (a refused plan or option never reaches it)."""
     options = options or RunOptions()
     rig = rig_for(sc)
     plan = rig.plan()
@@ -86,8 +86,6 @@ def run_scenario(
         )
     # refuses a plan whose liquid would go over the rim, in the rig's liquid model
     planned_spill = check_rig_plan(rig.spill_model(), plan.trajectory)
-    if on_start is not None:
-        on_start()
     # setpoint k is the pose at the END of cycle k: the drive interpolates toward it
     stream = plan.q[1:]
     rows = stream_rows(robot.axes, sc.bench.control_period, len(stream))
@@ -112,6 +110,8 @@ def run_scenario(
             survey=options.survey,
         )
         driver = open_driver(options.driver, request)
+        if on_start is not None:  # the plan passed its checks and the drives are up: it runs now
+            on_start()
 
         def on_cycle(k: int, fb) -> None:
             if plant is not None:
