@@ -82,8 +82,9 @@ class Robot(Protocol):
 
     def write_urdf(self, path: Path) -> Path: ...
 
-    def open_world(self, q0: np.ndarray, physics_dt: float) -> RobotWorld:
-        """The physics world at rest at axis positions `q0`."""
+    def open_world(self, q0: np.ndarray, physics_dt: float, engine: str = "pybullet") -> RobotWorld:
+        """The physics world at rest at axis positions `q0`, in the named engine
+        (`robots.physics.ENGINES`)."""
         ...
 
     def setpoint_guard(self, q0: np.ndarray) -> SetpointGuard | None:

@@ -89,7 +89,7 @@ def _folder(text: str, what: str) -> Path:
 def _address(text: str, what: str) -> str:
     """tcp://HOST:PORT or tls://HOST:PORT (what Dask and the bench's servers take), or inproc://."""
     parts = urlsplit(text)
-    if parts.scheme == "inproc" and parts.netloc:    # Dask's in-process transport
+    if parts.scheme == "inproc" and parts.netloc:  # Dask's in-process transport
         return text
     try:
         port = parts.port

@@ -27,17 +27,35 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="run the planned motion at S (0.01..1) of its speed, path unchanged: velocities x S, "
         "accelerations x S^2 (= --set bench.speed_scale=S); for a first run on real drives",
     )
+    p.add_argument(
+        "--physics",
+        default=None,
+        metavar="ENGINE",
+        help="the physics engine of the robot's world: pybullet (default) or mujoco "
+        "(= --set bench.physics=ENGINE)",
+    )
+
+
+#: shortcut flag -> the scenario key it sets
+SHORTCUTS = {
+    "speed_scale": ("--speed-scale", "bench.speed_scale"),
+    "physics": ("--physics", "bench.physics"),
+}
 
 
 def overrides(args: argparse.Namespace) -> list[str]:
-    """The --set list, with --speed-scale as one more; both for the same key is refused."""
+    """The --set list, with --speed-scale and --physics as more; a shortcut and --set of its key
+    together are refused."""
     out = list(args.overrides)
-    if args.speed_scale is not None:
-        if any(o.split("=", 1)[0].strip() == "bench.speed_scale" for o in out):
-            raise CliError("--speed-scale and --set bench.speed_scale: give one of them")
-        out.append(f"bench.speed_scale={args.speed_scale!r}")
+    for dest, (flag, key) in SHORTCUTS.items():
+        value = getattr(args, dest, None)
+        if value is None:
+            continue
+        if any(o.split("=", 1)[0].strip() == key for o in out):
+            raise CliError(f"{flag} and --set {key}: give one of them")
+        out.append(f"{key}={value!r}" if isinstance(value, float) else f"{key}={value}")
     return out
 
 
 def given(args: argparse.Namespace) -> bool:
-    return bool(args.overrides) or args.speed_scale is not None
+    return bool(args.overrides) or any(getattr(args, d, None) is not None for d in SHORTCUTS)

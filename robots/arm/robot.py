@@ -70,10 +70,10 @@ class ArmRobot:
     def write_urdf(self, path: Path) -> Path:
         return Path(write_arm_urdf(path, self.container))
 
-    def open_world(self, q0: np.ndarray, physics_dt: float) -> ArmWorld:
+    def open_world(self, q0: np.ndarray, physics_dt: float, engine: str = "pybullet") -> ArmWorld:
         with tempfile.TemporaryDirectory(prefix="pourbench-") as tmp:
             urdf = self.write_urdf(Path(tmp) / "arm.urdf")
-            return ArmWorld(urdf, q0, physics_dt)
+            return ArmWorld(urdf, q0, physics_dt, engine=engine)
 
     def setpoint_guard(self, q0: np.ndarray) -> None:
         """The arm's axis limits say it all: no interlock beyond them."""

@@ -10,7 +10,7 @@ from robots.physics.engine import Engine
 from robots.physics.stepping import GRAVITY
 
 #: name -> module with `open_engine(physics_dt, *, gravity, solver_iterations) -> Engine`
-ENGINES = {"pybullet": "robots.physics.pybullet"}
+ENGINES = {"pybullet": "robots.physics.pybullet", "mujoco": "robots.physics.mujoco"}
 
 
 def open_engine(

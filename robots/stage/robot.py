@@ -79,10 +79,10 @@ class StageRobot:
     def write_urdf(self, path: Path) -> Path:
         return write_stage_urdf(path, self.container, self.spec)
 
-    def open_world(self, q0: np.ndarray, physics_dt: float) -> StageWorld:
+    def open_world(self, q0: np.ndarray, physics_dt: float, engine: str = "pybullet") -> StageWorld:
         with tempfile.TemporaryDirectory(prefix="pourbench-") as tmp:
             urdf = self.write_urdf(Path(tmp) / "stage.urdf")
-            return StageWorld(urdf, q0, physics_dt, self.spec)
+            return StageWorld(urdf, q0, physics_dt, self.spec, engine=engine)
 
     def setpoint_guard(self, q0: np.ndarray) -> None:
         """The stroke and the rates say it all: no interlock beyond them."""

@@ -145,10 +145,9 @@ class UpuRobot:
         Path(path).write_text(self.urdf_text())
         return Path(path)
 
-    def open_world(self, q0: np.ndarray, physics_dt: float) -> UpuWorld:
-        return UpuWorld(
-            forward_kinematics(np.asarray(q0, dtype=float)), physics_dt, settle=self.settle
-        )
+    def open_world(self, q0: np.ndarray, physics_dt: float, engine: str = "pybullet") -> UpuWorld:
+        pose = forward_kinematics(np.asarray(q0, dtype=float))
+        return UpuWorld(pose, physics_dt, settle=self.settle, engine=engine)
 
     def setpoint_guard(self, q0: np.ndarray) -> SingularBandGuard:
         return SingularBandGuard(forward_kinematics(np.asarray(q0, dtype=float)), self.band)

@@ -16,6 +16,11 @@ class Clock:
         4.0, unit="ms", lo=0.1, hi=100.0, doc="control cycle (drive setpoint period)"
     )
     sensor_rate: float = spec(100.0, unit="Hz", lo=1.0, hi=10000.0, doc="level sensor sample rate")
+    physics: str = spec(
+        "pybullet",
+        choices=("pybullet", "mujoco"),
+        doc="the physics engine of the robot's world (robots/physics/: the same URDFs in both)",
+    )
     speed_scale: float = spec(
         1.0,
         lo=0.01,

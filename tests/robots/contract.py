@@ -38,6 +38,8 @@ def time_named(t: float) -> str:
 class RobotContract:
     #: the robot's shipped scenario: its rig plans the motion the facts are checked on
     scenario: str = ""
+    #: the physics engine the world is opened in (robots.physics.ENGINES)
+    engine: str = "pybullet"
     #: FK of the joint stream against the planned carried frame (m, rad): the IKs are closed form or
     #: Newton to 1e-12; the brief's bound
     fk_position_tolerance: float = 1e-9
@@ -96,7 +98,7 @@ class RobotContract:
     def opened(cls, rig, plan):
         """The world at rest at the stream's first setpoint, read once as it opened (the 4-UPU's
         costs 0.44 s)."""
-        world = rig.robot.open_world(plan.q[0], 1e-3)
+        world = rig.robot.open_world(plan.q[0], 1e-3, cls.engine)
         q, qd = world.joint_state()
         reading = {
             "q": np.array(q),
@@ -266,7 +268,7 @@ class RobotContract:
         # the segment ends well beyond the windows from where it starts: a world left standing fails
         # below
         assert np.max(np.abs(q[k1] - q[k0]) / windows) > 5, "the segment must move several windows"
-        world = robot.open_world(q[k0], dt)
+        world = robot.open_world(q[k0], dt, self.engine)
         try:
             worst, frame_off, rot_off = np.zeros(len(windows)), np.zeros(3), 0.0
             for k in range(k0, k1):

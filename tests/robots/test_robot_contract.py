@@ -111,3 +111,21 @@ class TestStageRobot(RobotContract):
     def make_unreachable(self, position: np.ndarray, tilt: np.ndarray, k: int) -> str:
         position[k, 0] = 0.7  # the carriage at 0.7 m: past the 0.5 m end of its stroke
         return r"carriage position 0.7000 m is outside the stroke \[0, 0.5\] m"
+
+
+class TestArmRobotMujoco(TestArmRobot):
+    """The arm's world in MuJoCo: the same URDF, the motors' forces solved per step."""
+
+    engine = "mujoco"
+
+
+class TestUpuRobotMujoco(TestUpuRobot):
+    """The 4-UPU's world in MuJoCo: the loops closed by weld equalities."""
+
+    engine = "mujoco"
+
+
+class TestStageRobotMujoco(TestStageRobot):
+    """The stage's world in MuJoCo."""
+
+    engine = "mujoco"

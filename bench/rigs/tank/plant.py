@@ -60,7 +60,7 @@ class TankPlant:
 
     def __init__(self, sc: Scenario, robot: Robot, plan: TankPlan, rows: int) -> None:
         self.scenario, self.plan, self.robot = sc, plan, robot
-        self.world = robot.open_world(plan.q[0], sc.bench.physics_dt)
+        self.world = robot.open_world(plan.q[0], sc.bench.physics_dt, sc.bench.physics)
         self.rig = liquid_rig(sc, self.world, plan)
         self.world.observers.append(self.rig)
         self.levels = self.rig

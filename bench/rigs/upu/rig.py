@@ -32,7 +32,7 @@ class UpuPlant:
 
     def __init__(self, sc: Scenario, robot: UpuRobot, plan: UpuPlan, rows: int) -> None:
         self.scenario, self.plan = sc, plan
-        self.world = robot.open_world(plan.q[0], sc.bench.physics_dt)
+        self.world = robot.open_world(plan.q[0], sc.bench.physics_dt, sc.bench.physics)
         self.liquid = LadleLiquid(sc, self.world)
         self.world.observers.append(self.liquid)
         self.names = tuple(self.world.joint_values())
