@@ -66,6 +66,11 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "bench.cli.cmd_runs",
         "list the run folders under runs/ (scenario, run id, driver, verdict, simulated time)",
     ),
+    "physics": (
+        "bench.cli.cmd_physics",
+        "compare a scenario's run in every physics engine (PyBullet, MuJoCo): one table of the "
+        "differences and the tolerances they are held to",
+    ),
     "clean": (
         "bench.cli.cmd_clean",
         "remove all but the newest N runs of each scenario under runs/",

@@ -102,6 +102,7 @@ def write_outputs(
         "cycles": int(len(log.t)),
         "control_period_s": sc.bench.control_period,
         "physics_dt_s": sc.bench.physics_dt,
+        "physics": sc.bench.physics,
         # the plan as streamed: [bench] speed_scale stretches the motion (path unchanged), the
         # checks saw this one
         "speed_scale": sc.bench.speed_scale,
