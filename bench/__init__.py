@@ -1,4 +1,4 @@
-"""The bench: plant (PyBullet world, liquid, sensors), clock and loop, recorder, reports and the
+"""The bench: plant (physics world, liquid, sensors), clock and loop, recorder, reports and the
 CLI.
 
 It composes every other package of the project and nothing imports it back (see

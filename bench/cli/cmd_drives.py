@@ -1,8 +1,8 @@
 """`bench drives`: simulated CiA 402 drives (and the level sensor) answering on a CAN channel, over
 a plant.
 
-With `--scenario` the plant is the scenario's own (`bench.plant.host`: the arm or the 4-UPU in
-PyBullet, the liquid riding on it); without, the ideal `ServoPlant` (`PLANT_FACTORY`) with flat
+With `--scenario` the plant is the scenario's own (`bench.plant.host`: the arm or the 4-UPU in the
+physics world, the liquid riding on it); without, the ideal `ServoPlant` (`PLANT_FACTORY`) with flat
 levels.
 """
 
@@ -32,7 +32,7 @@ class FlatLevels:
         return 0.0, 0.0
 
 
-#: (n_axes, physics_dt) -> JointPlant; the lead swaps in the PyBullet bench plant here
+#: (n_axes, physics_dt) -> JointPlant; the lead swaps in the bench plant here
 PLANT_FACTORY: Callable = _servo_plant
 #: () -> LevelSource for the sensor node
 LEVEL_SOURCE_FACTORY: Callable = FlatLevels
@@ -79,7 +79,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--scenario",
         default=None,
-        help="host this scenario's plant (the robot's PyBullet world, its liquid, its level "
+        help="host this scenario's plant (the robot's physics world, its liquid, its level "
         "sensors if any) instead of ideal servos",
     )
     p.add_argument(

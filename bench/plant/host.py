@@ -1,4 +1,4 @@
-"""The plant side of a two-process HIL run, as hardware would be: the robot's PyBullet world, the
+"""The plant side of a two-process HIL run, as hardware would be: the robot's physics world, the
 liquid and the level sensors (where the rig has them) live behind the bus, in the process that
 runs the simulated drives (`bench drives --scenario`). It is the same `Plant` the one-process run
 opens (`bench.rigs`), at the plan's start; at the end it writes its ground truth into a recording

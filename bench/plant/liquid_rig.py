@@ -1,9 +1,9 @@
-"""The liquid plant and the level sensors riding on the PyBullet world, advanced once per control
+"""The liquid plant and the level sensors riding on the physics world, advanced once per control
 cycle.
 
-The plant sees the container's ACTUAL motion (PyBullet), never the plan: this is what makes the
-slosh figures of a run an independent check of the planner's pendulum. Sampled at the sensor rate
-for the recorder.
+The plant sees the container's ACTUAL motion (the physics engine), never the plan: this is what
+makes the slosh figures of a run an independent check of the planner's pendulum. Sampled at the
+sensor rate for the recorder.
 
 One call per advance of the world (a control cycle of CSP interpolation): the input is the cycle's
 mean acceleration (velocity difference over the cycle, see bench/plant/container_motion.py), held
@@ -45,7 +45,7 @@ class LiquidRecord:
     true_levels: np.ndarray  # (K, 2) m: noise-free levels at the sensor points
     slope: np.ndarray  # (K, 2): true free-surface slope at the centre (container x, y)
     plane_slope: np.ndarray  # (K,): x slope of the least-squares plane through the whole surface
-    accel_world: np.ndarray  # (K, 3) m/s^2: container acceleration from PyBullet
+    accel_world: np.ndarray  # (K, 3) m/s^2: container acceleration from the physics engine
     g_eff: np.ndarray  # (K,) m/s^2: specific force along the container axis
     surface_t: np.ndarray  # (S,) s
     surface_points: np.ndarray  # (P, 2) m: container-frame grid points of the snapshots

@@ -13,9 +13,9 @@ plant for a cylinder). The surface meets the wall at height h + eta; the rim is 
 wall whose generator leans by `wall_lean` from the axis that vertical gap is (H - h - eta) /
 cos(wall_lean). The margin at an instant is its minimum over the wall; negative = a spill.
 
-`evaluate_plan` runs the plant's model on a planned motion (no PyBullet, no tracking) so that a plan
-can be refused before anything is streamed; `check_plan` raises `SpillRefused` naming time, margin
-and limit.
+`evaluate_plan` runs the plant's model on a planned motion (no physics engine, no tracking) so that
+a plan can be refused before anything is streamed; `check_plan` raises `SpillRefused` naming time,
+margin and limit.
 """
 
 from __future__ import annotations

@@ -32,8 +32,8 @@ HEAD_ROWS: tuple[tuple[str, str, float, str], ...] = (
         1.0,
         "rad",
     ),
-    ("peak tracking error, carried frame (PyBullet)", "peak_container_error_m", 1e3, "mm"),
-    ("final tracking error, carried frame (PyBullet)", "final_container_error_m", 1e3, "mm"),
+    ("peak tracking error, carried frame (simulated)", "peak_container_error_m", 1e3, "mm"),
+    ("final tracking error, carried frame (simulated)", "final_container_error_m", 1e3, "mm"),
 )
 TAIL_ROWS: tuple[tuple[str, str, float, str], ...] = (
     ("real-time factor (unpaced loop)", "real_time_factor", 1.0, "x"),

@@ -2,7 +2,7 @@
 `scenario.robot`.
 
 A `Rig` plans the scenario for its robot (the planner stage and the robot's IK) and opens its
-`Plant` (the robot's PyBullet world with the liquid riding on it and the level sensors, if any). The
+`Plant` (the robot's physics world with the liquid riding on it and the level sensors, if any). The
 plant samples the world once per cycle and finally turns the loop's log into the robot's record
 (`TankRun`, `UpuRun`). `RunOutputs` writes a finished record into a run folder. The arm
 (`bench.rigs.tank.rig`) and the 4-UPU (`bench.rigs.upu.rig`) each implement all three.

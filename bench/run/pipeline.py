@@ -5,7 +5,7 @@
              starts;
                 with --max-travel, each axis's travel from the start against its cap)
              -> check_rig_plan() (the liquid's model on the planned motion: a plan that spills is
-             refused) -> rig.open_plant() (the robot's PyBullet world, the liquid riding on it, the
+             refused) -> rig.open_plant() (the robot's physics world, the liquid riding on it, the
              level sensors) -> open_driver(options.driver, DriveRequest) (sim | can: local drives on
              this plant, or remote) -> run_setpoints (enable, the axes at the stream's start and
              held there (--hold), one setpoint per

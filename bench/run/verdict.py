@@ -129,7 +129,7 @@ def verdict(result: RunResult, summary: Summary) -> list[GateRow]:
         rows.append(
             GateRow(
                 "tracking_error",
-                f"peak distance of the {carried} from the plan (PyBullet or FK of the bus)",
+                f"peak distance of the {carried} from the plan (physics world or bus FK)",
                 acc.tracking_error,
                 got,
                 "m",

@@ -26,7 +26,7 @@ def test_compares_runs_column_by_column(tmp_path: Path, capsys: pytest.CaptureFi
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "| | a | b |"
     row = next(line for line in out if line.startswith("| peak tracking error"))
-    assert row == "| peak tracking error, carried frame (PyBullet) [mm] | 0.002 | 0.35 |"
+    assert row == "| peak tracking error, carried frame (simulated) [mm] | 0.002 | 0.35 |"
 
 
 def test_the_latest_run_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

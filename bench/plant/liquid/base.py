@@ -90,7 +90,7 @@ def container_inputs(
     alpha_world: ArrayLike,
     g: float = G0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """World-frame kinematics of the container origin (e.g. from PyBullet, z up) -> the plant's
+    """World-frame kinematics of the container origin (from the physics engine, z up) -> the plant's
     inputs.
 
     `accel_world` must be the acceleration of the container frame's origin (inner bottom centre),

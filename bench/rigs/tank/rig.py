@@ -69,6 +69,5 @@ class TankRig:
         )
         return Vessel.of_container(c), plant, None
 
-
     def open_plant(self, plan: TankPlan, rows: int) -> TankPlant:
         return TankPlant(self.scenario, self.robot, plan, rows)

@@ -54,7 +54,7 @@ class LadleLiquidRecord:
     t: np.ndarray  # (K,) s, at the sensor rate
     plane_slope: np.ndarray  # (K,) x slope of the least-squares plane of the surface, ladle axes
     centre_slope: np.ndarray  # (K,) slope at the centre
-    tilt: np.ndarray  # (K,) rad: the ladle's actual tilt about +y (PyBullet)
+    tilt: np.ndarray  # (K,) rad: the ladle's actual tilt about +y (physics engine)
     accel_world: np.ndarray  # (K, 3) m/s^2 of the cylinder's bottom centre
     g_eff: np.ndarray  # (K,) m/s^2 along the ladle axis
     surface_t: np.ndarray  # (S,) s

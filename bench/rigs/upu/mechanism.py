@@ -1,4 +1,5 @@
-"""A rerun recording (.rrd) of the closed-loop 4-UPU with its ladle following a path in PyBullet.
+"""A rerun recording (.rrd) of the closed-loop 4-UPU with its ladle following a path in the physics
+engine.
 
 The URDF tree holds every leg joint, so logging all 20 joint values from the simulation (through
 `UrdfJoint.compute_transform_columns`) draws all four legs closed on the platform; the planned and

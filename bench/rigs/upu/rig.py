@@ -181,7 +181,6 @@ class UpuRig:
             LADLE.cavity_bottom,
         )
 
-
     def open_plant(self, plan: UpuPlan, rows: int) -> UpuPlant:
         return UpuPlant(self.scenario, self.robot, plan, rows)
 
