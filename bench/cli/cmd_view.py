@@ -26,7 +26,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         nargs="+",
         default=None,
         metavar="T",
-        help="simulated times in s (default: start, peak slosh, arrival, end)",
+        help="simulated times in s, to the millisecond (default: start, peak slosh, arrival, end)",
     )
     p.add_argument(
         "--views", nargs="+", default=None, help="names of the views to picture (default: all)"
@@ -47,8 +47,18 @@ def run(args: argparse.Namespace) -> int:
         f"{len(rev.pictures)} pictures at t = {', '.join(f'{t:g}' for t in rev.times)} s in "
         f"{run_dir}/views/ ({rev.seconds:.1f} s)"
     )
+    if rev.pose_errors:
+        from bench.review.checks import POSE_TOLERANCE
+
+        worst = max(rev.pose_errors.values())
+        print(
+            f"carried frame in the 3D view: at most {worst * 1e6:.3f} um from the run's record "
+            f"at the picture times (tolerance {POSE_TOLERANCE * 1e6:g} um)"
+        )
     if rev.end_pose_error is not None:
         print(f"carried frame at the end: {rev.end_pose_error * 1e3:.3f} mm from the planned end")
+    for n in rev.notes:
+        print(f"note: {n}")
     if rev.failures:
         for f in rev.failures:
             print(f"FAIL: {f}")

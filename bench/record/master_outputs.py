@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.estimates.formula38 import phi_formula38, phi_two_point
-from bench.record.recorder import RerunRecorder
+from bench.record.recorder import RerunRecorder, at_start
 from bench.run.summary import MasterFigures
 
 
@@ -20,7 +20,6 @@ def write_master_outputs(result, stage: Path, stamp: str) -> MasterFigures:
     """Recording, CSV of `result` (a remote `RunResult`) into `stage`; returns its summary keys."""
     sc, log, robot, plan = result.scenario, result.log, result.robot, result.plan
     urdf = robot.write_urdf(stage / f"{sc.name}.urdf")
-    names, joints = robot.urdf_joints(log.position)
     carried = robot.carried_pose(log.position)[:, :3, 3]
     offset = (
         float(log.t[0] - plan.control_t[1]) if len(log.t) else 0.0
@@ -35,7 +34,8 @@ def write_master_outputs(result, stage: Path, stamp: str) -> MasterFigures:
         stage / f"{stamp}-master.rrd", "pourbench", recording_id=result.options.recording_id
     )
     rec.log_urdf(urdf, robot.name)
-    rec.log_joint_columns(robot.name, log.t, names, joints)
+    t_rec, q_rec = at_start(log.t, log.position, plan.q[0])  # the plant starts at plan.q[0]
+    rec.log_joint_columns(robot.name, t_rec, *robot.urdf_joints(q_rec))
     columns = [log.t, log.demand, log.position, carried]
     header = (
         ["t_s"]
@@ -102,7 +102,12 @@ def write_master_outputs(result, stage: Path, stamp: str) -> MasterFigures:
         "review": {
             "root_frame": robot.root_frame,
             "carried_frame": robot.carried_link,
+            "planned_start_position_m": [float(v) for v in plan.trajectory.position[0]],
             "planned_end_position_m": [float(v) for v in plan.trajectory.position[-1]],
+            "carried_record": {
+                "file": "joint_trajectory.csv",
+                "columns": [f"{robot.carried_link}_{a}_m" for a in "xyz"],
+            },
             "views": [],
         },
     }

@@ -80,6 +80,19 @@ def _same_columns(cols: rr.ComponentColumnList, reference: rr.ComponentColumnLis
     return True
 
 
+def at_start(t: np.ndarray, rows: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`t` (M,) and `rows` (M, ...) with `start` put first at t = 0, unless a row is already at
+    or before 0. A run's record begins at the end of its first cycle (t = 0.004 s) and the viewer
+    shows what was logged at or before its cursor: without this row its t = 0 is the URDF's zero
+    pose and no liquid surface."""
+    t = np.asarray(t, dtype=float)
+    rows = np.asarray(rows, dtype=float)
+    if len(t) and t[0] <= 0.0:
+        return t, rows
+    start = np.asarray(start, dtype=float).reshape((1,) + rows.shape[1:])
+    return np.concatenate([[0.0], t]), np.concatenate([start, rows])
+
+
 def plant_recorder(run_dir: Path, recording_id: str | None) -> tuple[RerunRecorder, Path]:
     """The recording a plant process writes of its own view (a two-process run's truth), named by
     the UTC second it starts, in `run_dir`; `recording_id` merges it with the master's."""

@@ -20,6 +20,7 @@ from drivers.can.files.log_events import STATE_LEVELS
 from robots.seam import Robot
 
 ROBOT_PREFIX = "robot"
+STATE_VIEW = "drive state [0 not ready ... 4 enabled, 7 fault]"  # the y axis: a state's row
 DISPLAY_UNITS = {
     "rad": (np.degrees(1.0), "deg"),
     "m": (1e3, "mm"),
@@ -35,19 +36,29 @@ def shown_slosh(slosh: dict | None, sim: SimBeside | None) -> dict[str, np.ndarr
     return out
 
 
+def _axis_panels(rev: ReviewedLog, sim: bool) -> list[rrb.View]:
+    """Commanded vs actual, one panel per axis (each axis at its own place in its own range):
+    two or three series, each with its legend row."""
+    panels = []
+    for k, a in enumerate(rev.axes):
+        f, unit = DISPLAY_UNITS[a.unit]
+        panels.append(
+            series_view(
+                f"{a.name}: commanded vs actual [{unit}]",
+                f"/plots/axes_{a.unit}/{a.name}",
+                [rev.target[:, k] * f, rev.actual[:, k] * f],
+                legend_rows=3 if sim else 2,
+            )
+        )
+    return panels
+
+
 def _panels(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[rrb.View]:
-    """Every view but the 3D scene, one unit per panel; their names are what `bench view` checks."""
+    """Every view but the 3D scene and the axes' panels, one unit per panel."""
     panels = []
     for u in sorted({a.unit for a in rev.axes}):
         k = [i for i, a in enumerate(rev.axes) if a.unit == u]
         f, name = DISPLAY_UNITS[u]
-        panels.append(
-            series_view(
-                f"commanded vs actual [{name}]",
-                f"/plots/axes_{u}",
-                [rev.target[:, k] * f, rev.actual[:, k] * f],
-            )
-        )
         panels.append(
             series_view(
                 f"following error [{name}]",
@@ -57,7 +68,12 @@ def _panels(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[rrb.View]:
             )
         )
     panels.append(
-        series_view("drive state", "/plots/state", [np.array(list(STATE_LEVELS.values()), float)])
+        series_view(
+            STATE_VIEW,
+            "/plots/state",
+            [np.array(list(STATE_LEVELS.values()), float)],
+            legend_rows=len(rev.node_ids),
+        )
     )
     panels.append(
         series_view(
@@ -72,13 +88,18 @@ def _panels(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[rrb.View]:
     return panels
 
 
-def view_names(rev: ReviewedLog, slosh: dict[str, np.ndarray]) -> list[str]:
-    return ["3D scene"] + [str(v.name) for v in _panels(rev, slosh)]
+def view_names(rev: ReviewedLog, slosh: dict[str, np.ndarray], sim: bool) -> list[str]:
+    """Names of the recording's views, the order `blueprint` lays them out in."""
+    views = _axis_panels(rev, sim) + _panels(rev, slosh)
+    return ["3D scene"] + [str(v.name) for v in views]
 
 
-def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict[str, np.ndarray]) -> rrb.Blueprint:
+def blueprint(
+    rev: ReviewedLog, carried: np.ndarray, slosh: dict[str, np.ndarray], sim: bool
+) -> rrb.Blueprint:
     """The camera from the front and above, at a distance that scales with the robot's reach (the
-    carried frame's distance from the root), looking between the root and the carried frame."""
+    carried frame's distance from the root), looking between the root and the carried frame. The
+    axes' panels are tabs: the window shows one, `bench view` pictures each."""
     middle = carried.mean(axis=0)
     reach = max(0.5, float(np.linalg.norm(middle)))
     target = 0.5 * middle
@@ -87,7 +108,9 @@ def blueprint(rev: ReviewedLog, carried: np.ndarray, slosh: dict[str, np.ndarray
     )
     return rrb.Blueprint(
         rrb.Horizontal(
-            scene_view(eye, spacing=0.1), rrb.Vertical(*_panels(rev, slosh)), column_shares=[3, 2]
+            scene_view(eye, spacing=0.1),
+            rrb.Vertical(rrb.Tabs(*_axis_panels(rev, sim)), *_panels(rev, slosh)),
+            column_shares=[3, 2],
         ),
         collapse_panels=True,
     )
@@ -103,7 +126,7 @@ def record_review(
     sim: SimBeside | None,
 ) -> Path:
     rec = RerunRecorder(rrd, application_id="pourbench")
-    rec.log_blueprint(blueprint(rev, carried, shown_slosh(slosh, sim)))
+    rec.log_blueprint(blueprint(rev, carried, shown_slosh(slosh, sim), sim is not None))
     rec.log_urdf(urdf, ROBOT_PREFIX)
     names, q = robot.urdf_joints(rev.filled_actual())
     rec.log_joint_columns(ROBOT_PREFIX, rev.t, names, q)
@@ -168,13 +191,13 @@ def _axes(rec: RerunRecorder, rev: ReviewedLog, sim: SimBeside | None) -> None:
             f"plots/axes_{a.unit}/{a.name}/commanded",
             rev.t,
             rev.target[:, k] * f,
-            name=f"{a.name} commanded [{unit}]",
+            name=f"commanded [{unit}]",
         )
         rec.log_scalars(
             f"plots/axes_{a.unit}/{a.name}/actual",
             rev.t,
             rev.actual[:, k] * f,
-            name=f"{a.name} actual [{unit}]",
+            name=f"actual [{unit}]",
         )
         rec.log_scalars(
             f"plots/following_error_{a.unit}/{a.name}",
@@ -188,7 +211,7 @@ def _axes(rec: RerunRecorder, rev: ReviewedLog, sim: SimBeside | None) -> None:
                 f"plots/axes_{a.unit}/{a.name}/simulated",
                 sim.sim_t[inside],
                 sim.sim_actual[inside, k] * f,
-                name=f"{a.name} simulated [{unit}]",
+                name=f"simulated [{unit}]",
             )
 
 
@@ -206,7 +229,7 @@ def _states(rec: RerunRecorder, rev: ReviewedLog) -> None:
             f"plots/state/node{nid}",
             rev.t,
             level,
-            name=f"node {nid} state (0 not ready ... 4 enabled, 7 fault)",
+            name=f"node {nid}",
         )
 
 

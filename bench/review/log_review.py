@@ -187,8 +187,10 @@ def summary(
         "review": {
             "root_frame": robot.root_frame,
             "carried_frame": robot.carried_link,
+            "planned_start_position_m": [float(v) for v in carried[0]],
             "planned_end_position_m": [float(v) for v in carried[-1]],
-            "views": view_names(rev, shown_slosh(slosh, sim)),
+            "carried_record": None,  # the log's own positions animate the recording
+            "views": view_names(rev, shown_slosh(slosh, sim), sim is not None),
         },
     }
     if slosh:

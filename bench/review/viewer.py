@@ -8,6 +8,7 @@ process group on success, error or Ctrl-C (the `rerun` script starts the real bi
 
 from __future__ import annotations
 
+import io
 import os
 import signal
 import socket
@@ -27,6 +28,11 @@ from rerun import (
 
 WINDOW = "1600x1000"
 TIMELINE = "sim_time"
+BACKGROUND = (13, 13, 13)  # the viewer's dark theme behind its plots
+TEXT = (225, 225, 225)
+TITLE_PX = 40  # px: the band above every picture, with its title
+LABEL_PX = 34  # px: the band left of a time series, with its y axis's quantity and unit
+FONT_PX = 22
 
 
 class ViewerError(RuntimeError):
@@ -140,3 +146,63 @@ def chain_pose(graph: dict[str, Any], root: str, frame: str) -> np.ndarray:
         pose = np.asarray(edge["source"]["parent_from_child"], dtype=float) @ pose
         node = edge["parent"]
     return pose
+
+
+def picture_mode(client: ViewerClient) -> None:
+    """The viewer as `bench view` pictures it: no notices (its notification toasts off, a setting
+    kept in the viewer's scratch HOME; its top panel, with the software-rasterizer badge,
+    hidden) and the side panels collapsed, as the rigs' blueprints have them (a recording without
+    a blueprint, e.g. a master's, gets rerun's heuristic one with them open)."""
+    client.set_settings({"show_notification_toasts": False})
+    client.set_blueprint(
+        {
+            "/top_panel": {"PanelBlueprint": {"state": "Hidden"}},
+            "/blueprint_panel": {"PanelBlueprint": {"state": "Collapsed"}},
+            "/selection_panel": {"PanelBlueprint": {"state": "Collapsed"}},
+            "/time_panel": {"TimePanelBlueprint": {"state": "Collapsed"}},
+        },
+        of="recording",
+        mode="partial",
+    )
+
+
+def show_legends(client: ViewerClient, view_ids: list[str], visible: bool) -> None:
+    """Legends of these time-series views on or off: a panel of the whole window is too small
+    for its legend; the view's own picture (maximized) has room for it above the data."""
+    client.set_blueprint(
+        {f"/view/{v}/PlotLegend": {"PlotLegend": {"visible": visible}} for v in view_ids},
+        of="recording",
+        mode="partial",
+    )
+
+
+def maximize(client: ViewerClient, view_id: str | None) -> None:
+    """The view alone in the viewport (None: the layout again), as a double click on it does."""
+    client.set_blueprint(
+        {"/viewport": {"ViewportBlueprint": {"maximized": view_id}}},
+        of="recording",
+        mode="partial",
+    )
+
+
+def titled(png: bytes, title: str, y_label: str | None = None) -> bytes:
+    """`png` below a TITLE_PX band with `title`, and with `y_label` up the left (a LABEL_PX
+    band): rerun's screenshot of a view has neither its name nor an axis title."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    shot = Image.open(io.BytesIO(png)).convert("RGB")
+    font = ImageFont.load_default(size=FONT_PX)
+    left = LABEL_PX if y_label else 0
+    out = Image.new("RGB", (shot.width + left, shot.height + TITLE_PX), BACKGROUND)
+    out.paste(shot, (left, TITLE_PX))
+    draw = ImageDraw.Draw(out)
+    draw.text((left + 8, TITLE_PX // 2), title, fill=TEXT, font=font, anchor="lm")
+    if y_label:
+        w = int(draw.textlength(y_label, font=font)) + 4
+        label = Image.new("RGB", (w, LABEL_PX), BACKGROUND)
+        ImageDraw.Draw(label).text((2, LABEL_PX // 2), y_label, fill=TEXT, font=font, anchor="lm")
+        label = label.rotate(90, expand=True)
+        out.paste(label, (0, TITLE_PX + max(0, (shot.height - label.height) // 2)))
+    buf = io.BytesIO()
+    out.save(buf, format="PNG", compress_level=1)
+    return buf.getvalue()

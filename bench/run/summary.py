@@ -27,10 +27,17 @@ class BusSlosh(TypedDict, total=False):
     two_point_residual: float
 
 
+class CarriedRecord(TypedDict):
+    file: str  # a CSV in the run folder with a t_s column, one row per control cycle
+    columns: list[str]  # its columns of the carried frame's x, y, z (m, in the root frame)
+
+
 class Review(TypedDict):
     root_frame: str  # the robot's URDF root link
     carried_frame: str  # the URDF link of the carried frame (container, ladle)
+    planned_start_position_m: list[float]  # the start pose's, which the recording shows at t = 0
     planned_end_position_m: list[float]
+    carried_record: CarriedRecord | None  # the run's own per-cycle record (None: a log review)
     views: list[str]  # the recording's panel names, in the viewer's order
 
 

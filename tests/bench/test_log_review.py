@@ -439,3 +439,16 @@ def test_bench_view_renders_a_reviewed_log_and_its_checks_hold(can_run, tmp_path
     rev = review_run(run_dir, times=[doc["peak_slosh_time_s"]], views=["3D scene"])
     assert rev.failures == []
     assert rev.end_pose_error is not None and rev.end_pose_error < 1e-3
+
+
+def test_commanded_vs_actual_is_a_panel_per_axis(beside) -> None:
+    """Each panel names its series once in its legend: an axis's commanded, actual and simulated
+    positions (18 series in one panel had 3 legend rows in view)."""
+    from bench.review.log_recording import shown_slosh, view_names
+
+    rev, _, slosh, sim = beside
+    names = view_names(rev, shown_slosh(slosh, sim), sim is not None)
+    assert [n for n in names if "commanded vs actual" in n] == [
+        f"{a.name}: commanded vs actual [deg]" for a in rev.axes
+    ]
+    assert len(rev.axes) == 6 and sim is not None

@@ -50,7 +50,12 @@ def summary(run: TankRun, wall_time: float) -> RigFigures:
         "review": {
             "root_frame": run.robot.root_frame,
             "carried_frame": run.robot.carried_link,
+            "planned_start_position_m": [float(v) for v in run.plan.trajectory.position[0]],
             "planned_end_position_m": [float(v) for v in run.plan.trajectory.position[-1]],
+            "carried_record": {
+                "file": "joint_trajectory.csv",
+                "columns": ["container_x_m", "container_y_m", "container_z_m"],
+            },
             "views": list(view_names(run.robot)),
         },
         "sensor_rate_hz": sc.bench.sensor_rate,

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import rerun.blueprint as rrb
 
-from bench.record.recorder import RerunRecorder
+from bench.record.recorder import RerunRecorder, at_start
 from bench.record.surface import log_surface_mesh
 from bench.record.views import scene_view, series_view
 from bench.rigs.tank.run import TankRun
@@ -59,7 +59,12 @@ def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
         rrb.Horizontal(
             scene_view(eye, spacing=0.1),
             rrb.Vertical(
-                series_view("slosh angle [rad]", "/plots/slosh", list(run.slosh.series().values())),
+                series_view(
+                    "slosh angle [rad]",
+                    "/plots/slosh",
+                    list(run.slosh.series().values()),
+                    legend_rows=len(run.slosh.series()) + (run.bus_formula38 is not None),
+                ),
                 series_view(
                     "container acceleration [m/s^2]",
                     "/plots/acceleration",
@@ -86,19 +91,29 @@ def default_blueprint(run: TankRun, camera: Camera) -> rrb.Blueprint:
     )
 
 
+def start_frame(run: TankRun) -> np.ndarray:
+    """(4, 4) the container's frame in the start pose (the plan's first setpoint, where the plant
+    starts): what the recording shows at t = 0, before the first cycle's record."""
+    return run.robot.carried_pose(run.plan.q[:1])[0]
+
+
 def log_surface(rec: RerunRecorder, run: TankRun) -> None:
     """The free surface as a mesh on the container's actual pose, coloured by height (full scale
-    +-10 mm)."""
+    +-10 mm). The plant records its first snapshot at 0.04 s; it starts at rest with a surface
+    parallel to the container's bottom (`LiquidRig`: zero modal state), which is logged at t = 0
+    on the start pose (the first snapshot differs from it by 0.6 um on the arm, 0 on the stage)."""
     liq = run.liquid
     idx = np.clip(np.searchsorted(run.log.t, liq.surface_t), 0, len(run.log.t) - 1)
+    t, height = at_start(liq.surface_t, liq.surface_height, np.zeros(len(liq.surface_points)))
+    _, frames = at_start(liq.surface_t, run.container_actual[idx], start_frame(run))
     log_surface_mesh(
         rec,
         "world/liquid_surface",
-        liq.surface_t,
+        t,
         liq.surface_points,
-        liq.surface_height,
+        height,
         run.plan.container.fill_depth,
-        run.container_actual[idx],
+        frames,
         full_scale=0.01,
     )
 
@@ -124,8 +139,9 @@ def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camer
     rec.log_blueprint(default_blueprint(run, camera))
     rec.log_urdf(urdf_path, robot.name)
     t = run.log.t
-    names, joints = robot.urdf_joints(run.log.position)
-    rec.log_joint_columns(robot.name, t, names, joints)
+    t0, position = at_start(t, run.log.position, run.plan.q[0])
+    names, joints = robot.urdf_joints(position)
+    rec.log_joint_columns(robot.name, t0, names, joints)
     traj = run.plan.trajectory
     for entity in (
         "world/planned_path",
@@ -137,8 +153,7 @@ def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camer
     rec.log_static_path("world/planned_path", traj.position, color=(200, 200, 200), radius=0.002)
     rec.log_points_over_time(
         "world/container_actual",
-        t,
-        run.container_actual[:, :3, 3],
+        *at_start(t, run.container_actual[:, :3, 3], start_frame(run)[:3, 3]),
         color=(30, 120, 230),
         radius=0.008,
     )

@@ -132,7 +132,12 @@ def summary(run: UpuRun, wall_time: float) -> RigFigures:
         "review": {
             "root_frame": "base",
             "carried_frame": "ladle",
+            "planned_start_position_m": [float(v) for v in traj.position[0]],
             "planned_end_position_m": [float(v) for v in traj.position[-1]],
+            "carried_record": {  # the platform's origin o is the ladle frame's (the tilt centre)
+                "file": "actuator_trajectory.csv",
+                "columns": ["ox_m", "oy_m", "oz_m"],
+            },
             "views": list(VIEW_NAMES),
         },
         "peak_phi_model_rad": slosh["model"]["peak"],

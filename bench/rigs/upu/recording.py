@@ -11,11 +11,12 @@ from pathlib import Path
 import numpy as np
 import rerun.blueprint as rrb
 
-from bench.record.recorder import RerunRecorder
+from bench.record.recorder import RerunRecorder, at_start
 from bench.record.surface import log_surface_mesh
 from bench.record.views import scene_view, series_view
 from bench.rigs.upu.run import UpuRun
 from robots.upu.geometry import ACTUATORS
+from robots.upu.robot import UpuRobot
 from robots.upu.urdf import URDF_PATH
 
 UPU_PREFIX = "upu"
@@ -117,26 +118,53 @@ def log_scene(rec: RerunRecorder, run: UpuRun) -> None:
     )
     rec.log_points_over_time(
         "world/platform_actual",
-        run.log.t,
-        run.pose_actual[:, :3],
+        *at_start(run.log.t, run.pose_actual[:, :3], start_frame(run)[:3, 3]),
         color=(30, 120, 230),
         radius=0.008,
     )
 
 
+def start_frame(run: UpuRun) -> np.ndarray:
+    """(4, 4) the ladle's frame in the start pose (FK of the plan's first setpoint, where the
+    plant is assembled): what the recording shows at t = 0, before the first cycle's record."""
+    return UpuRobot().carried_pose(run.plan.q[:1])[0]
+
+
+def start_joints(run: UpuRun) -> np.ndarray:
+    """(J,) every leg joint of `run.joint_names` in the start pose, closed form (as the plant
+    assembles it before settling)."""
+    names, values = UpuRobot().urdf_joints(run.plan.q[:1])
+    at = dict(zip(names, values[0], strict=True))
+    return np.array([at[n] for n in run.joint_names])
+
+
+def still_surface(points: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """(P,) elevation above the still level at `points` (P, 2) of a vessel at rest in `frame`:
+    level in the world, the plane -(f_x x + f_y y) / f_z with f = R^T e_z. The ladle's liquid
+    starts at rest in equilibrium at the start tilt (`LadleLiquid`); its first snapshot (0.04 s)
+    is this plane to 3.4 um, where the modal state alone is 2.2 mm off (measured on pouring)."""
+    f = frame[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    return -(f[0] * points[:, 0] + f[1] * points[:, 1]) / f[2]
+
+
 def log_surface(rec: RerunRecorder, run: UpuRun) -> None:
     """The equivalent cylinder's free surface as a mesh on the ladle's actual pose, coloured by
-    height (full scale +-20 mm)."""
+    height (full scale +-20 mm); at t = 0 the still surface on the start pose."""
     liq = run.liquid
     idx = np.clip(np.searchsorted(run.log.t, liq.surface_t), 0, len(run.log.t) - 1)
+    start = start_frame(run)
+    t, height = at_start(
+        liq.surface_t, liq.surface_height, still_surface(liq.surface_points, start)
+    )
+    _, frames = at_start(liq.surface_t, run.ladle_frames[idx], start)
     log_surface_mesh(
         rec,
         "world/liquid_surface",
-        liq.surface_t,
+        t,
         liq.surface_points,
-        liq.surface_height,
+        height,
         run.scenario.ladle.fill_depth,
-        run.ladle_frames[idx],
+        frames,
         offset=liq.bottom_offset,
         full_scale=0.02,
     )
@@ -211,7 +239,8 @@ def record_upu_run(run: UpuRun, rrd_path: Path) -> Path:
     rec = RerunRecorder(rrd_path, application_id="pourbench")
     rec.log_blueprint(default_blueprint(run))
     rec.log_urdf(URDF_PATH, UPU_PREFIX)
-    rec.log_joint_columns(UPU_PREFIX, run.log.t, run.joint_names, run.joint_values)
+    t, joints = at_start(run.log.t, run.joint_values, start_joints(run))
+    rec.log_joint_columns(UPU_PREFIX, t, run.joint_names, joints)
     log_scene(rec, run)
     log_surface(rec, run)
     log_series(rec, run)
