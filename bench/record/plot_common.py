@@ -22,8 +22,8 @@ def legend_below(ax, ncol: int = 2) -> None:
 def plot_planned_vs_actual_acceleration(
     traj: Trajectory, liq: LiquidRecord, title: str, planned: str, actual: str, path: Path
 ) -> None:
-    """Planned acceleration (wide, pale) against what PyBullet did (thin), x and z, like the
-    paper's Fig. 13."""
+    """Planned acceleration (wide, pale) against what the physics engine did (thin), x and z,
+    like the paper's Fig. 13."""
     fig, ax = plt.subplots(figsize=(10, 3.8))
     for col, name, c in ((0, "x", "C0"), (2, "z", "C1")):
         ax.plot(

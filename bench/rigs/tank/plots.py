@@ -31,7 +31,7 @@ def plot_container_tracking(run: TankRun, path: Path) -> None:
         "-",
         lw=1,
         color="C0",
-        label="actual (PyBullet)",
+        label="actual (simulated)",
     )
     ax1.set_xlabel("x [mm]")
     ax1.set_ylabel("z [mm]")
@@ -78,12 +78,12 @@ def plot_slosh(run: TankRun, path: Path) -> None:
 
 def plot_acceleration(run: TankRun, path: Path) -> None:
     """Like the paper's Fig. 13: the container's acceleration along the path, planned and actual
-    (PyBullet)."""
+    (simulated)."""
     plot_planned_vs_actual_acceleration(
         run.plan.trajectory,
         run.liquid,
         f"{run.scenario.name}: container acceleration (cf. the paper's Fig. 13)",
         "",
-        "(PyBullet)",
+        "(simulated)",
         path,
     )

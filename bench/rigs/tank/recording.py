@@ -170,7 +170,7 @@ def record_tank_run(run: TankRun, rrd_path: Path, urdf_path: Path, camera: Camer
             f"plots/acceleration/actual_{axis}",
             liq.t,
             liq.accel_world[:, col],
-            name=f"actual a_{axis} (PyBullet) [m/s^2]",
+            name=f"actual a_{axis} (simulated) [m/s^2]",
         )
     labels = {
         "model": "pendulum eq. 19 (plan)",

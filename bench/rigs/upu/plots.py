@@ -47,7 +47,7 @@ def plot_path_xz(run: UpuRun, path: Path) -> None:
         "-",
         lw=1,
         color="C0",
-        label="actual platform origin (PyBullet)",
+        label="actual platform origin (simulated)",
     )
     a, b = case.start_xz * MM, case.goal_xz * MM
     ax1.plot(*a, "ko", ms=4)
@@ -107,7 +107,7 @@ def plot_slosh(run: UpuRun, path: Path) -> None:
 
 
 def plot_tilt(run: UpuRun, path: Path) -> None:
-    """The ladle's tilt: the planner's (against path length), the timed plan and PyBullet's
+    """The ladle's tilt: the planner's (against path length), the timed plan and the simulated
     (against time)."""
     p, traj = run.plan.path, run.plan.trajectory
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
@@ -118,7 +118,7 @@ def plot_tilt(run: UpuRun, path: Path) -> None:
     ax1.grid(alpha=0.3)
     ax2.plot(traj.t, np.degrees(traj.tilt), lw=2.5, color="0.7", label="planned gamma(s(t))")
     ax2.plot(
-        run.log.t, np.degrees(run.pose_actual[:, 3]), lw=1, color="C0", label="actual (PyBullet)"
+        run.log.t, np.degrees(run.pose_actual[:, 3]), lw=1, color="C0", label="actual (simulated)"
     )
     ax2.set_xlabel("t [s]")
     ax2.set_ylabel("tilt gamma [deg]")
@@ -131,7 +131,7 @@ def plot_tilt(run: UpuRun, path: Path) -> None:
 
 
 def plot_acceleration(run: UpuRun, path: Path) -> None:
-    """The tilt centre's planned acceleration and the cylinder bottom's actual one (PyBullet)."""
+    """The tilt centre's planned acceleration and the cylinder bottom's actual one (simulated)."""
     plot_planned_vs_actual_acceleration(
         run.plan.trajectory,
         run.liquid,

@@ -1,5 +1,5 @@
 """The rerun recording of a pouring run: the closed-loop 4-UPU and its ladle animated from
-PyBullet's joint values (every leg joint, so all four legs close on the platform), the planned
+the simulated joint values (every leg joint, so all four legs close on the platform), the planned
 and the actual platform path, the pouring cup and its safety circle, the liquid surface riding on
 the ladle, and the time series a reviewer reads. Every world entity sits in the URDF's root frame
 `base` (= O-XYZ)."""
@@ -191,7 +191,7 @@ def log_series(rec: RerunRecorder, run: UpuRun) -> None:
             f"plots/acceleration/actual_{axis}",
             liq.t,
             liq.accel_world[:, col],
-            name=f"actual a_{axis}, liquid bottom (PyBullet) [m/s^2]",
+            name=f"actual a_{axis}, liquid bottom (simulated) [m/s^2]",
         )
     rec.log_scalars(
         "plots/tilt/planned", traj.t[::4], np.degrees(traj.tilt[::4]), name="planned [deg]"

@@ -114,7 +114,7 @@ class UpuPlant:
             name="plant: mean surface tilt to the horizontal (truth) [rad]",
         )
         out.log_scalars(
-            "plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (PyBullet) [rad]"
+            "plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (simulated) [rad]"
         )
         out.close()
         return path
