@@ -55,6 +55,12 @@ class RobotWorld(Protocol):
         """Every moving URDF joint's actual value (a closed-loop mechanism's passive joints too)."""
         ...
 
+    def axis_efforts(self) -> np.ndarray:
+        """(n_axes,) the force (N) or torque (N m) each axis's motor applied over the last physics
+        step, in node order: in a cycle of constant target velocity, the load it holds against
+        (gravity, the motion's inertia)."""
+        ...
+
     def close(self) -> None: ...
 
 

@@ -22,6 +22,7 @@ TOLERANCE = {
     "carried frame": (1e-4, 0.0),  # m: 0.1 mm
     "following error": (0.0, 0.10),  # of the larger peak, per axis (and 1e-3 of the window)
     "acceleration": (0.0, 0.02),  # of the peak carried-frame acceleration
+    "effort": (0.0, 0.02),  # of the larger peak, per axis (and 1 % of the robot's largest peak)
     "slosh": (0.0, 0.01),  # 1 % of each estimate's peak and residual
     "spill margin": (5e-4, 0.0),  # m: 0.5 mm of freeboard
 }
@@ -112,6 +113,7 @@ def _rows(results: dict) -> list[Row]:
                 "per-step force solution",
             )
         )
+    rows += _effort_rows(pb, mj, axes, n)
     acc = [r.liquid.accel_world for r in (pb, mj)]
     m = min(len(acc[0]), len(acc[1]))
     peaks = tuple(float(np.max(np.linalg.norm(x[:m], axis=1))) for x in acc)
@@ -155,6 +157,40 @@ def _rows(results: dict) -> list[Row]:
         )
     )
     return rows
+
+
+def _effort_rows(pb, mj, axes, n: int) -> list[Row]:
+    """Per axis the motor's force at the end of each cycle (the load held at the cycle's
+    velocity): peaks, and the largest difference at one cycle."""
+    eff = (pb.axis_effort[:n], mj.axis_effort[:n])
+    floor = 0.01 * max(float(np.max(np.abs(e))) for e in eff) if n else 0.0
+    follow = [float(np.max(np.abs(r.log.following_error[:n]))) for r in (pb, mj)]
+    rows = []
+    for k, axis in enumerate(axes):
+        a, b = (float(np.max(np.abs(e[:, k]))) for e in eff)
+        unit = "N m" if axis.unit == "rad" else "N"
+        rows.append(
+            Row(
+                f"effort, {axis.name} (peak; |diff|: largest)",
+                "effort",
+                unit,
+                (a, b),
+                _tol("effort", a, b, floor),
+                "the motors' model and, in a closed loop, the closures' compliance: how the legs "
+                f"share the load is the constraint solution ({_closure(pb, mj)}peak following "
+                f"error PyBullet {follow[0] * 1e6:.2g} um, MuJoCo {follow[1] * 1e6:.2g} um)",
+                between=float(np.max(np.abs(eff[0][:, k] - eff[1][:, k]))) if n else 0.0,
+            )
+        )
+    return rows
+
+
+def _closure(pb, mj) -> str:
+    """The loops' peak closure error in each engine, for a closed-loop robot's record."""
+    if not hasattr(pb, "loop_closure"):
+        return ""
+    lp = [float(np.max(r.loop_closure[:, 0])) * 1e6 for r in (pb, mj)]
+    return f"loops open {lp[0]:.2g} um in PyBullet, {lp[1]:.2g} um in MuJoCo; "
 
 
 def _tracking(record) -> float:

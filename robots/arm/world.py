@@ -83,5 +83,8 @@ class ArmWorld(SteppedWorld):
         q, _ = self.joint_state()
         return dict(zip(self.arm.spec.joint_names, q.tolist(), strict=True))
 
+    def axis_efforts(self) -> np.ndarray:
+        return self.arm.joints.efforts()
+
 
 __all__ = ["ArmWorld", "LinkReading"]

@@ -73,3 +73,6 @@ class StageWorld(SteppedWorld):
 
     def joint_values(self) -> dict[str, float]:
         return {self.spec.joint: float(self.joint_state()[0][0])}
+
+    def axis_efforts(self) -> np.ndarray:
+        return self.joints.efforts()

@@ -95,6 +95,10 @@ class UpuSim:
     def actuator_state(self) -> tuple[np.ndarray, np.ndarray]:
         return self._actuators.state()
 
+    def actuator_efforts(self) -> np.ndarray:
+        """(4,) N: each leg's motor force over the last physics step."""
+        return self._actuators.efforts()
+
     def joint_values(self) -> dict[str, float]:
         return dict(zip(self._legs.names, self._legs.state()[0].tolist(), strict=True))
 

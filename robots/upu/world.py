@@ -72,6 +72,9 @@ class UpuWorld(SteppedWorld):
         """Every leg joint's value (the passive ones too): what the recording animates."""
         return self.sim.joint_values()
 
+    def axis_efforts(self) -> np.ndarray:
+        return self.sim.actuator_efforts()
+
     def platform_pose(self) -> tuple[np.ndarray, float]:
         return self.sim.platform_pose()
 

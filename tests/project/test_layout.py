@@ -74,8 +74,12 @@ def test_a_robot_is_its_folders_plus_one_registry_line_each() -> None:
 
 
 def test_no_generic_module_branches_on_a_robot_or_driver_name() -> None:
-    for line in ('if sc.meta.robot == "arm":', "section = 'ladle' if robot == 'upu' else 'timing'",
-                 'if values.get("driver") in ("can", "x"):', 'assert "stage" != robot'):
+    for line in (
+        'if sc.meta.robot == "arm":',
+        "section = 'ladle' if robot == 'upu' else 'timing'",
+        'if values.get("driver") in ("can", "x"):',
+        'assert "stage" != robot',
+    ):
         assert imports.BRANCH.search(line), line
     for line in ('RIGS = {"arm": "bench.rigs.arm.rig"}', 'name = "can"', 'p.add_argument("stage")'):
         assert not imports.BRANCH.search(line), line

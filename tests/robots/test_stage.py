@@ -166,6 +166,15 @@ def test_the_rail_motor_is_capped_at_the_peak_force_in_a_batched_cycle(world):
     assert _saturated_mean_force(world, 4) == pytest.approx(STAGE.max_force, rel=1e-6)
 
 
+@pytest.mark.parametrize("substeps", [1, 4])
+def test_a_saturated_motor_reports_its_force_limit(world, substeps):
+    """The effort the world reports is the force of the call's last sub-step, whatever the call's
+    sub-step count: a motor held at its limit reports the limit (PyBullet divides the sub-step's
+    impulse by the whole call's time step; robots/physics/pybullet scales it back)."""
+    _saturated_mean_force(world, substeps)
+    assert world.axis_efforts()[0] == pytest.approx(STAGE.max_force, rel=1e-9)
+
+
 # --- what the rail cannot do ----------------------------------------------------------------------
 @pytest.mark.parametrize(
     ("field", "offset"),

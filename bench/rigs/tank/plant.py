@@ -65,11 +65,13 @@ class TankPlant:
         self.world.observers.append(self.rig)
         self.levels = self.rig
         self.poses = np.tile(np.eye(4), (rows, 1, 1))
+        self.efforts = np.zeros((rows, len(robot.axes)))
 
     def sample(self, k: int, _fb: Feedback) -> None:
         self.rig.motion.pose_into(
             self.poses[k]
         )  # the container frame as the rig read it at the end of cycle k
+        self.efforts[k] = self.world.axis_efforts()
 
     def finish(
         self,
@@ -114,6 +116,7 @@ class TankPlant:
             plan=plan,
             log=log,
             container_actual=poses,
+            axis_effort=self.efforts[: len(log.t)],
             container_planned=planned,
             urdf_text=urdf_text,
             robot=self.robot,

@@ -26,6 +26,7 @@ class TankRun:
         np.ndarray
     )  # (M, 4, 4): container frame from the engine at the end of each cycle
     container_planned: np.ndarray  # (M, 3): planned container position at the same times
+    axis_effort: np.ndarray  # (M, n_axes) N or N m: each motor's force over the cycle's last step
     urdf_text: str
     robot: Robot  # the robot that carried the tank: axes, URDF root and joints
     setpoint_peaks: dict[str, np.ndarray]

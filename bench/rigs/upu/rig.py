@@ -38,6 +38,7 @@ class UpuPlant:
         self.names = tuple(self.world.joint_values())
         self.pose, self.off = np.empty((rows, 4)), np.empty(rows)
         self.loop = np.empty((rows, 2))
+        self.efforts = np.empty((rows, len(robot.axes)))
         self.frames, self.joints = np.empty((rows, 4, 4)), np.empty((rows, len(self.names)))
 
     def sample(self, k: int, _fb: Feedback) -> None:
@@ -45,6 +46,7 @@ class UpuPlant:
         self.pose[k], self.off[k] = world.platform_pose()
         self.loop[k] = world.loop_closure_error()
         self.frames[k] = world.carried_frame()
+        self.efforts[k] = world.axis_efforts()
         values = world.joint_values()
         self.joints[k] = [values[j] for j in self.names]
 
@@ -90,6 +92,7 @@ class UpuPlant:
             off_axis=self.off[:m],
             loop_closure=self.loop[:m],
             ladle_frames=self.frames[:m],
+            axis_effort=self.efforts[:m],
             joint_values=self.joints[:m],
             joint_names=self.names,
             setpoint_peaks=peaks,

@@ -26,6 +26,7 @@ class UpuRun:
     off_axis: np.ndarray  # (M,) rad: platform rotation about any axis but y
     loop_closure: np.ndarray  # (M, 2) worst loop mismatch: position m, rotation rad
     ladle_frames: np.ndarray  # (M, 4, 4) the ladle link's world transform
+    axis_effort: np.ndarray  # (M, 4) N: each leg's motor force over the cycle's last step
     joint_values: np.ndarray  # (M, J) every tree joint, for the recording
     joint_names: tuple[str, ...]
     setpoint_peaks: dict[str, np.ndarray]

@@ -74,8 +74,11 @@ class PyBulletJoints:
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def efforts(self) -> np.ndarray:
+        """PyBullet reports the last sub-step's motor impulse over the whole call's time step
+        (n dt): times n, the force of that sub-step."""
         states = pb.getJointStates(self._body, self.indices, physicsClientId=self._client)
-        return np.array([s[3] for s in states])
+        n = 1 if self._engine is None else self._engine.substeps
+        return np.array([s[3] for s in states]) * n
 
     def position_control(
         self,

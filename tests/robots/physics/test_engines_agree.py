@@ -54,7 +54,7 @@ def test_the_stage_moves_alike_in_both(tmp_path: Path) -> None:
     urdf = write_stage_urdf(tmp_path / "stage.urdf")
     stream = (0.1 + 0.3 * S)[:, None]
     pb, mj = _follow(lambda e: StageWorld(urdf, stream[0], 1e-3, engine=e), stream)
-    assert np.abs(pb - mj).max() < 1e-7          # measured 1.5e-8 m: both reach each step's speed
+    assert np.abs(pb - mj).max() < 1e-7  # measured 1.5e-8 m: both reach each step's speed
 
 
 def test_the_arm_moves_alike_in_both(tmp_path: Path) -> None:
@@ -81,3 +81,41 @@ def test_the_closed_loop_mechanism_moves_alike_in_both() -> None:
     # measured 8.6e-5 m: the welds are soft in both (PyBullet's solver, MuJoCo's solref), and the
     # ladle's weight sags the loops differently
     assert np.abs(pb - mj).max() < 1e-4
+
+
+def _holding_efforts(make) -> dict[str, np.ndarray]:
+    """Each engine's motor efforts after 50 cycles holding the world's opening pose."""
+    out = {}
+    for engine in ("pybullet", "mujoco"):
+        world = make(engine)
+        try:
+            q = world.joint_state()[0].copy()
+            for _ in range(50):
+                world.move_cycle(q, q, 4)
+            out[engine] = world.axis_efforts()
+        finally:
+            world.close()
+    return out
+
+
+def test_the_arm_holds_the_same_gravity_load_in_both(tmp_path: Path) -> None:
+    """At rest the motors carry the links' and the tank's weight alone: the same torques in both
+    engines (measured: shoulder 48.5 N m in each, within 2e-7 relative; a PyBullet call of 4
+    sub-steps reported a quarter of it until the sub-step count was taken into account)."""
+    urdf = write_arm_urdf(tmp_path / "arm.urdf")
+    q0 = np.array([0.7, -2.27, -1.57, 2.27, 1.57, 0.87])
+    e = _holding_efforts(lambda engine: ArmWorld(urdf, q0, 1e-3, engine=engine))
+    assert np.max(np.abs(e["pybullet"])) > 1.0  # the shoulder lifts the arm: not a world at rest
+    np.testing.assert_allclose(e["pybullet"], e["mujoco"], rtol=1e-3, atol=1e-3)
+
+
+def test_the_closed_loop_holds_the_same_load_in_both() -> None:
+    """The legs' forces holding the platform and the ladle still: within 2 % of the largest
+    (measured: legs 3 and 4 within 0.02 %, legs 1 and 2 share their 6.0 kN differently by 63 N,
+    1.6 %)."""
+    pose0 = WORKSPACE.centre.copy()
+    pose0[1] = 0.0
+    e = _holding_efforts(lambda engine: UpuWorld(pose0, 1e-3, settle=1.0, engine=engine))
+    scale = float(np.max(np.abs(e["mujoco"])))
+    assert scale > 100.0
+    assert np.max(np.abs(e["pybullet"] - e["mujoco"])) < 0.02 * scale, e
