@@ -3,6 +3,8 @@ measured in one run.
 
 Targets:
 - overhead: wall time of the 24-run example on 2 workers / (sum of the runs' loop times / 2) <= 1.5;
+- a point after start-up: its wall time in the worker / its loop time <= 1.3 (the median over the
+  rows; the whole campaign on a ready cluster, over its loops / workers, beside it);
 - scaling: the same campaign on 2 workers vs 1 worker >= 1.7x;
 - `bench run water_tank` (recording on): (wall - the unavoidable imports, timed here) / its loop
   time <= 2;
@@ -101,6 +103,7 @@ def campaign(workers: int, folder: Path) -> dict:
     wall = time.perf_counter() - t0
     loops = sum(r.get("loop_s") or 0.0 for r in res.rows)
     ideal = loops / workers
+    per_point = [r["wall_s"] / r["loop_s"] for r in res.rows if r.get("loop_s")]
     return {
         "workers": workers,
         "runs": len(res.rows),
@@ -114,6 +117,9 @@ def campaign(workers: int, folder: Path) -> dict:
         "ready_s": t_ready,
         "overhead_floor": (t_ready + ideal) / ideal,
         "overhead_after_start": (wall - t_ready) / ideal,
+        # run_campaign on the ready cluster (planning, every point, its rows): no start, no close
+        "campaign_on_ready_cluster": res.wall_s / ideal,
+        "point_cost_median": statistics.median(per_point),
         "worker_rss_mb": sorted(rss.values()),
     }
 
@@ -121,14 +127,13 @@ def campaign(workers: int, folder: Path) -> dict:
 def _warm_up() -> float:
     """What a worker imports for its first water_tank run, timed in the worker."""
     t0 = time.perf_counter()
-    import pybullet  # noqa: F401
-
     import bench.cli.cmd_run  # noqa: F401
     import bench.rigs.tank.outputs  # noqa: F401
     import bench.rigs.tank.rig  # noqa: F401
     import bench.run.outputs  # noqa: F401
     import bench.run.pipeline  # noqa: F401
     import planner.min_time.polyline  # noqa: F401
+    import robots.physics.pybullet.quiet  # noqa: F401  (PyBullet without its banner)
 
     return time.perf_counter() - t0
 
@@ -205,8 +210,9 @@ def main() -> None:
             f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; "
             f"cluster start {c['cluster_start_s']:.1f} s + worker imports "
             f"{c['worker_imports_s']:.1f} s alone give {c['overhead_floor']:.2f}, after them "
-            f"{c['overhead_after_start']:.2f}; worker RSS "
-            f"{', '.join(f'{m:.0f}' for m in c['worker_rss_mb'])} MB"
+            f"{c['overhead_after_start']:.2f} ({c['campaign_on_ready_cluster']:.2f} without the "
+            f"close); a point {c['point_cost_median']:.2f}x its loop (median)   [goal <= 1.3]; "
+            f"worker RSS {', '.join(f'{m:.0f}' for m in c['worker_rss_mb'])} MB"
         )
     print(f"scaling 2 vs 1 worker: {out['scaling']:.2f}x   [goal >= 1.7x]")
     if "soak" in out:

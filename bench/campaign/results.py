@@ -150,12 +150,32 @@ def write_tables(rows: list[dict], folder: Path) -> tuple[Path, Path]:
     return csv, md
 
 
+LINE_STYLES = ("-", "--", ":", "-.")
+MARKERS = ("o", "s", "^", "D", "v", "P")
+
+
 def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | None:
-    """Each measured gate (with its limit) against the first numeric axis; one line per
-    combination of the other axes, coloured by the first of them and dashed by the second (e.g.
-    peak slosh and spill margin against fill depth, a colour per timing method, a dash per
-    damping law). Count gates (no_fault) are the table's."""
+    """`gates_figure` saved to `path` (None: nothing to plot)."""
+    from bench.record.plot_common import plt
+
+    fig = gates_figure(rows, axes)
+    if fig is None:
+        return None
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def gates_figure(rows: list[dict], axes: dict[str, list]):
+    """Each measured gate (with its limit) against the first numeric axis, its unit on the x
+    label; one line per combination of the other axes: a colour per value of the first of them,
+    a line style and an open marker per value of the second (a third takes the markers), so
+    lines that lie on each other stay told apart (e.g. peak slosh and spill margin against fill
+    depth, a colour per timing method, a dash and marker per damping law). The legend names each
+    value once, by its axis. Count gates (no_fault) are the table's."""
     from itertools import product
+
+    from matplotlib.lines import Line2D
 
     from bench.record.plot_common import plt
 
@@ -172,7 +192,14 @@ def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | No
     if not gates:
         return None
     levels = [sorted({str(r["values"].get(k)) for r in rows}) for k in others]
-    styles = ("-", "--", ":", "-.")
+    by_marker = 2 if len(others) > 2 else 1  # the axis whose values the markers tell apart
+
+    def style(combo: tuple) -> dict:
+        colour = f"C{levels[0].index(combo[0]) % 10}" if combo else "C0"
+        dash = LINE_STYLES[levels[1].index(combo[1]) % len(LINE_STYLES)] if len(combo) > 1 else "-"
+        m = levels[by_marker].index(combo[by_marker]) if len(combo) > by_marker else 0
+        return {"color": colour, "ls": dash, "marker": MARKERS[m % len(MARKERS)]}
+
     fig, axs = plt.subplots(
         len(gates), 1, figsize=(8, 2.8 * len(gates)), squeeze=False, sharex=True
     )
@@ -187,19 +214,15 @@ def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | No
             if not sel:
                 continue
             sel.sort(key=lambda r: r["values"][x_key])
-            colour = f"C{levels[0].index(combo[0]) % 10}" if combo else "C0"
-            dash = styles[levels[1].index(combo[1]) % len(styles)] if len(combo) > 1 else "-"
             ax.plot(
                 [r["values"][x_key] for r in sel],
                 [r["gates"][g]["value"] for r in sel],
-                marker="o",
-                ms=3,
-                color=colour,
-                ls=dash,
-                label=", ".join(
-                    f"{k.split('.')[-1]} = {v}" for k, v in zip(others, combo, strict=True)
-                )
+                ms=6,
+                mfc="none",
+                lw=1.2,
+                label=", ".join(f"{_short(k)} = {v}" for k, v in zip(others, combo, strict=True))
                 or None,
+                **style(combo),
             )
         limit = next(
             (
@@ -221,14 +244,34 @@ def plot_gates(rows: list[dict], axes: dict[str, list], path: Path) -> Path | No
             )
         ax.set_ylabel(f"{g} [{gate_unit(rows, g) or ''}]")
         ax.grid(alpha=0.3)
-    axs[0, 0].legend(
-        fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 1.45), ncol=2, frameon=False
-    )
-    axs[-1, 0].set_xlabel(f"{x_key} (as written in the scenario)")
+    if others:  # a column per axis, each value once (blank rows even the columns out)
+        rows_n = max(len(lv) for lv in levels)
+        handles = []
+        for i, k in enumerate(others):
+            for j, v in enumerate(levels[i]):
+                kind = {"color": f"C{j % 10}", "ls": "-"} if i == 0 else {"color": "0.35"}
+                if i == 1:
+                    kind["ls"] = LINE_STYLES[j % len(LINE_STYLES)]
+                if i == by_marker:
+                    kind |= {"marker": MARKERS[j % len(MARKERS)], "mfc": "none", "ms": 6}
+                handles.append(Line2D([], [], lw=1.2, label=f"{_short(k)} = {v}", **kind))
+            handles += [Line2D([], [], alpha=0.0, label=" ")] * (rows_n - len(levels[i]))
+        fig.legend(
+            handles=handles,
+            loc="lower center",
+            bbox_to_anchor=(0.5, 1.0),
+            ncol=len(others),
+            fontsize=8,
+            handlelength=4,
+            frameon=False,
+        )
+    axs[-1, 0].set_xlabel(axis_column(x_key, rows[0]["values"][x_key]) if rows else x_key)
     fig.tight_layout()
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    return fig
+
+
+def _short(key: str) -> str:
+    return key.split(".")[-1]
 
 
 def worst_text(summary: dict) -> str:

@@ -1,16 +1,19 @@
 """A campaign file: a base scenario, the axes to vary, the gates, expanded into one `bench run` per
 combination.
 
-    [campaign] name = "water_tank_fill" scenario = "water_tank"          # shipped name or a path
-    (relative to the campaign file) seed = 1                         # of the random axes' samples
-    plots = false                    # each run's PNG plots (the .rrd and summary.json are always
-    written)
+    [campaign]
+    name = "water_tank_fill"
+    scenario = "water_tank"          # shipped name or a path (relative to the campaign file)
+    seed = 1                         # of the random axes' samples
+    plots = false                    # each kept run's PNG plots
+    keep = "failed"                  # which runs keep their recording, CSV and plots (KEEP)
 
     [axes]                           # every combination of every axis is one run
-    "container.fill_depth" = { start = "60mm", stop = "120mm", steps = 4 } "timing.method" =
-    ["paper_piecewise", "min_time"] "liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", high =
-    "1.2e-6m^2/s", samples = 3 }   # seeded driver = ["sim", "can"]          # bench run options as
-    axes too: driver, inject, eds inject = ["none", "drop:0.01"]
+    "container.fill_depth" = { start = "60mm", stop = "120mm", steps = 4 }
+    "timing.method" = ["paper_piecewise", "min_time"]
+    "liquid.kinematic_viscosity" = { low = "0.8e-6m^2/s", high = "1.2e-6m^2/s", samples = 3 }
+    driver = ["sim", "can"]          # bench run options as axes too: driver, inject, eds
+    inject = ["none", "drop:0.01"]
 
     [gates]                          # [accept] keys, for every run
     peak_slosh = "0.3rad"
@@ -34,6 +37,9 @@ from drivers.registry import BACKENDS
 
 OPTION_AXES = {"driver": "--driver", "inject": "--inject", "eds": "--eds"}
 NO_FAULT = "none"
+#: [campaign] keep: which runs keep their recording, CSV and plots (every run keeps summary.json)
+KEEP = ("all", "failed", "worst")
+HEAD_KEYS = ("name", "scenario", "seed", "plots", "keep")
 
 
 class CampaignError(ValueError):
@@ -58,6 +64,7 @@ class Campaign:
     scenario: str
     seed: int
     plots: bool
+    keep: str  # one of KEEP
     axes: dict[str, list[Any]]
     gates: dict[str, Any]
     points: list[Point] = field(default_factory=list)
@@ -185,12 +192,10 @@ def load_campaign(path: str | Path) -> Campaign:
             "unknown section; a campaign has [campaign], [axes], [gates]",
         )
     head = data.get("campaign", {})
-    unknown = set(head) - {"name", "scenario", "seed", "plots"}
+    unknown = set(head) - set(HEAD_KEYS)
     if unknown:
         raise _fail(
-            path,
-            f"campaign.{sorted(unknown)[0]}",
-            "unknown key; allowed: name, scenario, seed, plots",
+            path, f"campaign.{sorted(unknown)[0]}", f"unknown key; allowed: {', '.join(HEAD_KEYS)}"
         )
     for key in ("name", "scenario"):
         if not isinstance(head.get(key), str) or not head[key]:
@@ -201,6 +206,9 @@ def load_campaign(path: str | Path) -> Campaign:
     plots = head.get("plots", False)
     if not isinstance(plots, bool):
         raise _fail(path, "campaign.plots", f"{plots!r}: must be true or false")
+    keep = head.get("keep", "failed")
+    if keep not in KEEP:
+        raise _fail(path, "campaign.keep", f"{keep!r}: must be one of {', '.join(map(repr, KEEP))}")
     scenario = head["scenario"]
     if scenario.endswith(".toml") and not Path(scenario).is_absolute():
         scenario = str((path.parent / scenario).resolve())
@@ -237,4 +245,4 @@ def load_campaign(path: str | Path) -> Campaign:
         )
         for i, combo in enumerate(itertools.product(*axes.values()))
     ]
-    return Campaign(path, head["name"], scenario, seed, plots, axes, gates, points)
+    return Campaign(path, head["name"], scenario, seed, plots, keep, axes, gates, points)

@@ -4,24 +4,38 @@ raises: a run that fails or raises is a row with its reason."""
 
 from __future__ import annotations
 
+import argparse
 import contextlib
+import functools
 import io
 import time
 import traceback
+
+
+@functools.cache
+def _parser() -> argparse.ArgumentParser:
+    """`bench run`'s parser, built once per worker process (~2 ms a point otherwise), with the
+    modules a run imports first loaded outside the run's stderr capture: PyBullet's banner is
+    silenced on the process's real stderr (`robots.physics.pybullet.quiet`), which a
+    `redirect_stderr` hides from it."""
+    import robots.physics.pybullet.quiet  # noqa: F401
+    from bench.cli import build_parser
+
+    return build_parser(["run"])
 
 
 def run_point(argv: list[str], out_root: str, plots: bool) -> dict:
     """`bench run ARGV --out OUT_ROOT --quiet` as a row: status (pass | fail | error), exit code,
     every gate's measured value, limit and verdict, run folder, wall and loop time, the seeds the
     scenario used."""
-    from bench.cli import CliError, build_parser
+    from bench.cli import CliError
     from bench.cli.cmd_run import Say, execute
     from scenarios import ScenarioError
 
     t0 = time.perf_counter()
     err = io.StringIO()
     try:
-        args = build_parser().parse_args(
+        args = _parser().parse_args(
             ["run", *argv, "--out", out_root, "--quiet", *([] if plots else ["--no-plots"])]
         )
         with contextlib.redirect_stderr(err):  # the run's one-line reasons: into the row

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from bench.cli import CliError
@@ -42,6 +43,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
+        "--dashboard",
+        action="store_true",
+        help="print the link to the scheduler's Dask dashboard (a local cluster serves one only "
+        "then, on a random port of 127.0.0.1; it needs bokeh)",
+    )
+    p.add_argument(
         "--junit",
         type=output_file("JUnit XML report"),
         default=None,
@@ -50,9 +57,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _print_dashboard(addresses: dict[str, list[str]]) -> None:
+    """The link as the campaign starts (a local cluster's port is random)."""
+    import importlib.util
+
+    note = "" if importlib.util.find_spec("bokeh") else " (bokeh is not installed: no plots there)"
+    print(f"dashboard: {addresses['dashboard'][0]}{note}", flush=True)
+
+
 def run(args: argparse.Namespace) -> int:
     from bench.campaign.engine import run_campaign
-    from bench.campaign.results import worst_text, write_report
+    from bench.campaign.results import summarise, worst_text, write_report
     from bench.campaign.spec import CampaignError, load_campaign
 
     if args.workers < 1:
@@ -72,10 +87,15 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             scheduler=args.scheduler,
             progress=not args.no_progress,
+            dashboard=args.dashboard,
+            on_start=_print_dashboard if args.dashboard else None,
         )
     except CampaignError as exc:
         raise CliError(str(exc)) from None
-    summary, files = write_report(result.rows, campaign.axes, folder)
+    if result.interrupted:  # no table or plot (matplotlib's import alone is a second): one line
+        summary, files = summarise(result.rows), []
+    else:
+        summary, files = write_report(result.rows, campaign.axes, folder)
     doc = {
         "campaign": campaign.name,
         "file": str(campaign.file),
@@ -88,22 +108,28 @@ def run(args: argparse.Namespace) -> int:
         "scheduler": args.scheduler or "local",
         "summary": summary,
     }
-    (folder / "summary.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
+    if folder.is_dir():  # (a Ctrl-C while the cluster started: nothing was written)
+        (folder / "summary.json").write_text(json.dumps(doc, indent=2, default=str) + "\n")
     if args.junit is not None:
         from bench.run.junit import write_campaign
 
         write_campaign(args.junit, campaign, result)
+    if result.interrupted:
+        kept = (
+            f"{len(result.rows)} of {len(campaign.points)} rows kept in {folder / 'rows.jsonl'}"
+            if folder.is_dir()
+            else "before the cluster was up, nothing written"
+        )
+        print(
+            f"bench campaign: interrupted (SIGINT): {kept}; run the same command to go on",
+            file=sys.stderr,
+        )
+        return 130
     print(worst_text(summary))
     print(
         f"{result.ran} run, {result.cached} cached, {result.wall_s:.1f} s; wrote "
         f"{', '.join(map(str, files))}"
     )
-    if result.interrupted:
-        print(
-            f"interrupted: {len(result.rows)} of {len(campaign.points)} rows kept; run the same "
-            "command to go on"
-        )
-        return 130
     return (
         0
         if summary["fail"] == 0

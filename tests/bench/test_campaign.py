@@ -150,7 +150,10 @@ def _workers_of(pid: int) -> list[psutil.Process]:
         return []
 
 
-def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path) -> None:
+@pytest.mark.parametrize("target", ["process", "process group"])
+def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path, target) -> None:
+    """SIGINT to the campaign's process, and to its whole process group as a terminal's Ctrl-C
+    sends it (the workers too): one line on stderr, exit 130, every finished row in rows.jsonl."""
     c = _write(
         tmp_path,
         extra='"liquid.damping" = ["boundary_layer", "empirical"]\n"sensors.seed" = [1, 2, 3, 4]',
@@ -163,20 +166,30 @@ def test_ctrl_c_keeps_the_finished_rows_and_leaves_nothing_running(tmp_path) -> 
         text=True,
         cwd=Path(__file__).resolve().parents[2],
         env=os.environ | {"PYTHONUNBUFFERED": "1"},
+        start_new_session=True,
     )
     rows = out / "small" / "rows.jsonl"
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not (
-        rows.is_file() and rows.read_text().count("\n") >= 2
-    ):
-        time.sleep(0.2)
+    while time.monotonic() < deadline and not (rows.is_file() and rows.read_text().count("\n")):
+        time.sleep(0.05)
+    before = len(read_rows(out / "small"))
     kids = _workers_of(proc.pid)
-    assert kids, "no worker processes were started"
-    proc.send_signal(signal.SIGINT)
-    stdout, _ = proc.communicate(timeout=60)
-    assert proc.returncode == 130, stdout
+    assert before >= 1 and kids, "no row written / no worker processes started"
+    if target == "process":
+        proc.send_signal(signal.SIGINT)
+    else:
+        os.killpg(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
     kept = read_rows(out / "small")
-    assert 2 <= len(kept) < 32 and "rows kept" in stdout
+    assert proc.returncode == 130, stderr
+    assert stdout == "" and "Traceback" not in stderr
+    assert stderr.splitlines() == [
+        f"bench campaign: interrupted (SIGINT): {len(kept)} of 32 rows kept in {rows}; run the "
+        "same command to go on"
+    ]
+    assert before <= len(kept) < 32 and len(rows.read_text().splitlines()) == len(kept)
+    assert all(r["status"] in ("pass", "fail") for r in kept)
+    assert all((Path(r["run"]) / "summary.json").is_file() for r in kept)
     gone = psutil.wait_procs(kids, timeout=20)[1]
     assert not gone, f"left running: {[p.pid for p in gone]}"
     assert main(["report", str(out / "small")]) == 0

@@ -11,20 +11,12 @@ from bench.cli import SUBCOMMANDS, build_parser, main
 
 
 def test_help_lists_every_subcommand() -> None:
+    names = ("run", "plan", "singular", "drives", "replay", "review", "campaign", "report")
+    names += ("replicate", "view", "scenario", "runs", "physics", "clean")
+    assert tuple(SUBCOMMANDS) == names
     text = build_parser().format_help()
-    for name in (
-        "run",
-        "plan",
-        "singular",
-        "drives",
-        "replay",
-        "review",
-        "report",
-        "replicate",
-        "view",
-    ):
-        assert name in text
-    assert len(SUBCOMMANDS) == 13
+    for name in names:
+        assert f"\n    {name}" in text, name
 
 
 def test_console_script_entry_point_runs() -> None:
