@@ -17,6 +17,7 @@ instants: its sliding one-cycle window held the same mean over the same steps.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -57,6 +58,18 @@ class LiquidRecord:
         None  # (K,) m: lowest freeboard along the wall (bench/plant/spill_margin.py)
     )
     spill_azimuth: np.ndarray | None = None  # (K,) rad: where on the wall it is
+
+    #: the fields with one row per sample (`bench.plant.record_clock`)
+    PER_SAMPLE: ClassVar[tuple[str, ...]] = (
+        "levels",
+        "true_levels",
+        "slope",
+        "plane_slope",
+        "accel_world",
+        "g_eff",
+        "spill_margin",
+        "spill_azimuth",
+    )
 
 
 def surface_snapshots(snaps: list[tuple[float, np.ndarray]]) -> dict[str, np.ndarray]:

@@ -13,6 +13,7 @@ from bench.estimates.slosh_estimates import estimate
 from bench.plant.container_motion import CycleMotion
 from bench.plant.level_sensors import LevelSensorSpec
 from bench.plant.liquid_rig import LiquidRig
+from bench.plant.record_clock import on_plan_clock
 from bench.rigs.tank.plan import TankPlan
 from bench.rigs.tank.run import TankRun
 from bench.run.loop import CycleLog
@@ -91,26 +92,7 @@ class TankPlant:
         planned = np.column_stack(
             [np.interp(log.t, plan.trajectory.t, plan.trajectory.position[:, k]) for k in range(3)]
         )
-        rec = self.rig.record()
-        rec = dataclasses.replace(rec, t=rec.t - offset, surface_t=rec.surface_t - offset)
-        keep = rec.t >= 0.0
-        rec = dataclasses.replace(
-            rec,
-            **{
-                f: getattr(rec, f)[keep]
-                for f in (
-                    "t",
-                    "levels",
-                    "true_levels",
-                    "slope",
-                    "plane_slope",
-                    "accel_world",
-                    "g_eff",
-                    "spill_margin",
-                    "spill_azimuth",
-                )
-            },
-        )
+        rec = on_plan_clock(self.rig.record(), offset)
         return TankRun(
             scenario=sc,
             plan=plan,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -64,6 +65,17 @@ class LadleLiquidRecord:
     spill_margin: np.ndarray | None = None  # (K,) m: lowest freeboard along the wall to the rim
     spill_azimuth: np.ndarray | None = (
         None  # (K,) rad: where on the wall (0: +x of the ladle, the pouring lip)
+    )
+
+    #: the fields with one row per sample (`bench.plant.record_clock`)
+    PER_SAMPLE: ClassVar[tuple[str, ...]] = (
+        "plane_slope",
+        "centre_slope",
+        "tilt",
+        "accel_world",
+        "g_eff",
+        "spill_margin",
+        "spill_azimuth",
     )
 
 

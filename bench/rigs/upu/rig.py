@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bench.plant.record_clock import on_plan_clock
 from bench.rigs.upu.ladle_liquid import LadleLiquid
 from bench.rigs.upu.ladle_slosh import ladle_slosh
 from bench.rigs.upu.plan import UpuPlan, plan_upu
@@ -64,26 +65,7 @@ class UpuPlant:
         m = len(log.t)
         offset = float(log.t[0] - plan.control_t[1]) if m else 0.0
         log = dataclasses.replace(log, t=log.t - offset)
-        rec = self.liquid.record()
-        if offset:
-            rec = dataclasses.replace(rec, t=rec.t - offset, surface_t=rec.surface_t - offset)
-            keep = rec.t >= 0.0
-            rec = dataclasses.replace(
-                rec,
-                **{
-                    f: getattr(rec, f)[keep]
-                    for f in (
-                        "t",
-                        "plane_slope",
-                        "centre_slope",
-                        "tilt",
-                        "accel_world",
-                        "g_eff",
-                        "spill_margin",
-                        "spill_azimuth",
-                    )
-                },
-            )
+        rec = on_plan_clock(self.liquid.record(), offset)
         return UpuRun(
             scenario=sc,
             plan=plan,
