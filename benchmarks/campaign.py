@@ -79,15 +79,19 @@ def _rss() -> float:
     return psutil.Process().memory_info().rss / 1e6
 
 
-def campaign(workers: int, folder: Path) -> dict:
+def campaign(workers: int, folder: Path, keep: str | None = None) -> dict:
     """The example on a fresh local cluster of `workers` (its start-up counted), the workers' RSS
-    at the end."""
+    at the end; `keep` instead of the example's own."""
+    import dataclasses
+
     from distributed import Client
 
     from bench.campaign import engine
     from bench.campaign.spec import load_campaign
 
     c = load_campaign(EXAMPLE)
+    if keep is not None:
+        c = dataclasses.replace(c, keep=keep)
     t0 = time.perf_counter()
     cluster = engine.local_cluster(workers)
     t_cluster = time.perf_counter() - t0
@@ -106,6 +110,7 @@ def campaign(workers: int, folder: Path) -> dict:
     per_point = [r["wall_s"] / r["loop_s"] for r in res.rows if r.get("loop_s")]
     return {
         "workers": workers,
+        "keep": c.keep,
         "runs": len(res.rows),
         "ran": res.ran,
         "wall_s": wall,
@@ -192,6 +197,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out["campaign_2_workers"] = campaign(2, Path(tmp) / "w2")
         out["campaign_1_worker"] = campaign(1, Path(tmp) / "w1")
+        # the default keep: a passing point writes its summary alone
+        out["campaign_2_workers_keep_failed"] = campaign(2, Path(tmp) / "w2f", keep="failed")
         out["scaling"] = out["campaign_1_worker"]["wall_s"] / out["campaign_2_workers"]["wall_s"]
         if args.soak:
             out["soak"] = memory_soak(args.soak, Path(tmp))
@@ -203,10 +210,11 @@ def main() -> None:
         f"loop {rc['no_plots']['loop_s']:.2f} s; ratio {rc['no_plots']['ratio']:.2f} (--no-plots), "
         f"{rc['with_plots']['ratio']:.2f} (plots)   [goal <= 2]"
     )
-    for k in ("campaign_2_workers", "campaign_1_worker"):
+    for k in ("campaign_2_workers", "campaign_1_worker", "campaign_2_workers_keep_failed"):
         c = out[k]
         print(
-            f"{c['runs']} runs on {c['workers']} worker(s): {c['wall_s']:.1f} s, sum of loops "
+            f"{c['runs']} runs on {c['workers']} worker(s), keep = {c['keep']}: "
+            f"{c['wall_s']:.1f} s, sum of loops "
             f"{c['sum_loop_s']:.1f} s, overhead {c['overhead']:.2f}   [goal <= 1.5 on 2 workers]; "
             f"cluster start {c['cluster_start_s']:.1f} s + worker imports "
             f"{c['worker_imports_s']:.1f} s alone give {c['overhead_floor']:.2f}, after them "

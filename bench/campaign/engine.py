@@ -382,6 +382,7 @@ def run_campaign(
                     list(t.point.argv),
                     str(root.resolve()),
                     campaign.plots,
+                    campaign.keep,
                     pure=False,
                     key=f"run-{t.key}",
                 ): t

@@ -24,7 +24,7 @@ def _parser() -> argparse.ArgumentParser:
     return build_parser(["run"])
 
 
-def run_point(argv: list[str], out_root: str, plots: bool) -> dict:
+def run_point(argv: list[str], out_root: str, plots: bool, keep: str = "all") -> dict:
     """`bench run ARGV --out OUT_ROOT --quiet` as a row: status (pass | fail | error), exit code,
     every gate's measured value, limit and verdict, run folder, wall and loop time, the seeds the
     scenario used."""
@@ -36,7 +36,16 @@ def run_point(argv: list[str], out_root: str, plots: bool) -> dict:
     err = io.StringIO()
     try:
         args = _parser().parse_args(
-            ["run", *argv, "--out", out_root, "--quiet", *([] if plots else ["--no-plots"])]
+            [
+                "run",
+                *argv,
+                "--out",
+                out_root,
+                "--quiet",
+                *([] if plots else ["--no-plots"]),
+                # keep = failed: a passing point writes no recording (the Keeper would prune it)
+                *(["--keep-files", "failed"] if keep == "failed" else []),
+            ]
         )
         with contextlib.redirect_stderr(err):  # the run's one-line reasons: into the row
             code, s, run_dir = execute(args, Say(args))

@@ -64,6 +64,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="no PNG plots (the .rrd, CSV and summary.json are written; saves matplotlib's ~1.5 s)",
     )
     p.add_argument(
+        "--keep-files",
+        choices=("always", "failed"),
+        default="always",
+        help="failed: a run that passes writes summary.json (and its bus files) alone, no "
+        "recording, URDF, CSV or plots (what a campaign's points use); default always",
+    )
+    p.add_argument(
         "--out",
         type=output_folder(),
         default="runs",
@@ -106,6 +113,8 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
     t0 = time.perf_counter()
     _refuse_foreign_bus_options(args)
     if args.spawn:
+        if args.keep_files != "always":
+            raise CliError("--spawn needs the recording: not with --keep-files failed")
         _check_display()
     out_root = args.out  # a folder, checked when parsed (bench.cli.paths)
     # the driver's own options are parsed and checked by its registry entry, before any planning
@@ -119,6 +128,11 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
         )
     except (DriverOptionError, ValueError) as exc:
         raise CliError(str(exc)) from None
+    if opts.remote and args.keep_files != "always":
+        raise CliError(
+            "--keep-files failed: a master-only run (--drives remote) writes its recording as it "
+            "summarises it; not with --drives remote"
+        )
     sc = scenarios.load(args.scenario, scenario_args.overrides(args))
     rid = run_id({"scenario": sc.sha256, "options": opts.as_dict()})
     received: list[int] = []
@@ -139,7 +153,12 @@ def execute(args: argparse.Namespace, say: Say) -> tuple[int, dict | None, Path 
             with hold_signals(received):  # the outputs are written whole, whatever arrives now
                 say.stage(f"{sc.name}: writing the recording, plots and summary")
                 s = write_outputs(
-                    result, stage, rid, time.perf_counter() - t0, plots=not args.no_plots
+                    result,
+                    stage,
+                    rid,
+                    time.perf_counter() - t0,
+                    plots=not args.no_plots,
+                    keep_files=args.keep_files,
                 )
     except _NothingToKeep as stop:
         return stop.code, None, None

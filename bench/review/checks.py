@@ -188,6 +188,8 @@ def review_run(
     run_dir = Path(run_dir)
     try:
         summary = json.loads((run_dir / "summary.json").read_text())
+        if summary.get("files"):  # a run that kept summary.json alone (bench run --keep-files)
+            raise ReviewError(f"{run_dir}: no recording to view: {summary['files']}")
         rrd = run_dir / summary["recording"]
         if not rrd.is_file():
             raise FileNotFoundError(f"no recording {summary['recording']}")

@@ -69,11 +69,14 @@ class Rig(Protocol):
 
 
 class RunOutputs(Protocol):
-    def write(
-        self, record: Any, stage: Path, stamp: str, wall_time: float, plots: bool = True
-    ) -> dict:
-        """Write the recording, CSV and (with `plots`) plots of `record` into `stage`; return the
-        summary (not yet written)."""
+    def summary(self, record: Any, wall_time: float) -> dict:
+        """The rig's summary keys of `record` (the verdict reads them before any file is
+        written)."""
+        ...
+
+    def write_files(self, record: Any, stage: Path, stamp: str, plots: bool = True) -> None:
+        """The recording `STAMP.rrd`, the URDF it shows, the CSV and (with `plots`) the plots of
+        `record` into `stage`."""
         ...
 
 

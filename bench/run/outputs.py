@@ -69,20 +69,34 @@ def _spill(result: RunResult) -> dict | None:
     )
 
 
+#: which runs write their recording, URDF, CSV and plots: every run, or only a run that failed a
+#: gate or was interrupted (the others keep summary.json and their bus files: a campaign's points)
+KEEP_FILES = ("always", "failed")
+
+
 def write_outputs(
-    result: RunResult, stage: Path, stamp: str, wall_time: float, plots: bool = True
+    result: RunResult,
+    stage: Path,
+    stamp: str,
+    wall_time: float,
+    plots: bool = True,
+    keep_files: str = "always",
 ) -> dict:
-    """Everything of `result` into `stage` (its bus files are there already); summary.json last."""
+    """Everything of `result` into `stage` (its bus files are there already); summary.json last.
+    With `keep_files="failed"` a local run that passed writes summary.json alone (its summary
+    says so); a master-only run's recording is written as it is summarised, so always."""
+    if keep_files not in KEEP_FILES:
+        raise ValueError(f"keep_files = {keep_files!r}: must be one of {', '.join(KEEP_FILES)}")
     sc, opts, diag = result.scenario, result.options, result.diagnostics
+    outputs = None
     if result.record is None:
         from bench.record.master_outputs import write_master_outputs
 
         doc = write_master_outputs(result, stage, stamp)
         log = result.log
     else:
-        doc = (
-            rig_module(sc.meta.robot).outputs().write(result.record, stage, stamp, wall_time, plots)
-        )
+        outputs = rig_module(sc.meta.robot).outputs()
+        doc = outputs.summary(result.record, wall_time)
         doc["recording"] = f"{stamp}.rrd"
         log = result.record.log
     sim_time = float(log.t[-1]) if len(log.t) else 0.0
@@ -134,5 +148,11 @@ def write_outputs(
     doc["spill"] = _spill(result)
     rows = verdict(result, doc)
     doc["verdict"] = {"passed": all(r.passed for r in rows), "gates": [r.as_dict() for r in rows]}
+    if outputs is not None:
+        if keep_files == "always" or not doc["verdict"]["passed"] or log.interrupted is not None:
+            outputs.write_files(result.record, stage, stamp, plots)
+        else:
+            doc["recording"] = None
+            doc["files"] = "summary.json only: the run passed (keep_files = failed)"
     (stage / "summary.json").write_text(json.dumps(doc, indent=2) + "\n")
     return doc

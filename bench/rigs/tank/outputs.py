@@ -110,11 +110,12 @@ class TankOutputs:
     def __init__(self, camera: Camera) -> None:
         self.camera = camera  # the robot's view of its tank in the recording's 3D scene
 
-    def write(
-        self, run: TankRun, stage: Path, stamp: str, wall_time: float, plots: bool = True
-    ) -> dict:
+    def summary(self, run: TankRun, wall_time: float) -> dict:
+        return summary(run, wall_time)
+
+    def write_files(self, run: TankRun, stage: Path, stamp: str, plots: bool = True) -> None:
         """Recording, CSV and (with `plots`: matplotlib is imported only then) plots of `run`
-        into `stage`; returns the tank rig's summary keys."""
+        into `stage`."""
         (stage / f"{run.scenario.name}.urdf").write_text(run.urdf_text)
         record_tank_run(
             run, stage / f"{stamp}.rrd", stage / f"{run.scenario.name}.urdf", self.camera
@@ -126,4 +127,3 @@ class TankOutputs:
             plot_container_tracking(run, stage / "container_tracking.png")
             plot_slosh(run, stage / "slosh_phi.png")
             plot_acceleration(run, stage / "acceleration.png")
-        return summary(run, wall_time)

@@ -160,11 +160,11 @@ def summary(run: UpuRun, wall_time: float) -> RigFigures:
 
 
 class UpuOutputs:
-    def write(
-        self, run: UpuRun, stage: Path, stamp: str, wall_time: float, plots: bool = True
-    ) -> dict:
-        """Recording, CSV and (with `plots`) plots of `run` into `stage`; returns the pouring
-        run's summary keys."""
+    def summary(self, run: UpuRun, wall_time: float) -> dict:
+        return summary(run, wall_time)
+
+    def write_files(self, run: UpuRun, stage: Path, stamp: str, plots: bool = True) -> None:
+        """Recording, CSV and (with `plots`) plots of `run` into `stage`."""
         shutil.copyfile(URDF_PATH, stage / URDF_PATH.name)
         record_upu_run(run, stage / f"{stamp}.rrd")
         write_actuator_csv(stage / "actuator_trajectory.csv", run)
@@ -175,7 +175,6 @@ class UpuOutputs:
             plot_slosh(run, stage / "slosh_phi.png")
             plot_tilt(run, stage / "tilt.png")
             plot_acceleration(run, stage / "acceleration.png")
-        return summary(run, wall_time)
 
 
 OUTPUTS = UpuOutputs()
