@@ -45,3 +45,9 @@ def test_the_default_keeps_everything_and_the_summary_is_the_same(tmp_path: Path
 def test_spawn_needs_the_recording(tmp_path: Path, capsys) -> None:
     assert main(["run", "linear_stage", "--spawn", "--keep-files", "failed"]) == 2
     assert "--spawn needs the recording" in capsys.readouterr().err
+
+
+def test_a_master_only_run_refuses_it(capsys) -> None:
+    argv = ["run", "linear_stage", "--driver", "can", "--channel", "virtual", "--drives", "remote"]
+    assert main([*argv, "--keep-files", "failed"]) == 2
+    assert "not with --drives remote" in capsys.readouterr().err
