@@ -199,28 +199,30 @@ def evaluate_plan(
     # nothing
     az, pts = vessel.wall_points()
     idx = np.arange(0, traj.t.size, every)
-    ts, ms, zs = [], [], []
-    prev = 0
+    eta = np.empty((idx.size, len(pts)))  # the wall's elevation per sample; margins at the end
     # every sample's inputs at once (container_inputs, vectorised: row v @ rot = rot.T @ v)
     acc_g = acc + np.array([0.0, 0.0, G0])
-    f_all, w_all, a_all = (np.einsum("ni,nij->nj", v, rot) for v in (acc_g, omega, alpha))
-    for k in idx:
-        if k > prev:
-            # one held step per sampling interval, on the interval's mean inputs (the exact ZOH of
-            # the means: the bench's rig holds a cycle's mean the same way); `every` samples of 1 ms
-            # are far below a slosh period
-            plant.step(
-                float(traj.t[k] - traj.t[prev]),
-                f_all[prev:k].mean(axis=0),
-                w_all[prev:k].mean(axis=0),
-                a_all[prev:k].mean(axis=0),
-            )
-            prev = k
-        m, i = vessel_margin(vessel, plant, pts)
-        ts.append(float(traj.t[k]))
-        ms.append(m)
-        zs.append(float(az[i]))
-    return SpillMargin(np.array(ts), np.array(ms), np.array(zs), float(limit))
+    inputs = np.hstack([np.einsum("ni,nij->nj", v, rot) for v in (acc_g, omega, alpha)])
+    # one held step per sampling interval [idx[j-1], idx[j]), on the interval's mean inputs (the
+    # exact ZOH of the means: the bench's rig holds a cycle's mean the same way); `every` samples
+    # of 1 ms are far below a slosh period
+    means = (
+        np.add.reduceat(inputs[: idx[-1]], idx[:-1], axis=0) / np.diff(idx)[:, None]
+        if idx.size > 1
+        else np.empty((0, 9))
+    )
+    steps = np.diff(np.asarray(traj.t, dtype=float)[idx])
+    eta[0] = plant.elevation(pts)
+    for row in range(1, idx.size):
+        m = means[row - 1]
+        plant.step(float(steps[row - 1]), m[0:3], m[3:6], m[6:9])
+        eta[row] = plant.elevation(pts)
+    margin = vessel.margin(eta)
+    lowest = np.argmin(margin, axis=1)
+    rows = np.arange(idx.size)
+    return SpillMargin(
+        np.asarray(traj.t, dtype=float)[idx], margin[rows, lowest], az[lowest], float(limit)
+    )
 
 
 def check_rig_plan(model: tuple, traj: Trajectory) -> SpillMargin:
