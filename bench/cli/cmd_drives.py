@@ -231,9 +231,11 @@ def _survey(args: argparse.Namespace) -> int:
             f"--nodes {args.nodes}: scenario {args.scenario!r} has {len(axes)} axes, give "
             f"{len(axes)} node IDs"
         )
+    from drivers.can.files.eds import EdsError
+
     try:
         survey = survey_channel(args.channel, nodes, axes, eds=args.eds)
-    except (ChannelError, ValueError) as exc:
+    except (ChannelError, EdsError, ValueError) as exc:
         raise CliError(str(exc)) from None
     print(survey.table())
     for m in survey.mismatches:

@@ -8,7 +8,6 @@ represent the axis's limits in counts, or reads back anything other than what wa
 from __future__ import annotations
 
 import math
-import time
 
 import canopen
 from canopen.pdo import PdoMap
@@ -16,6 +15,7 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
+from drivers.can.master.sdo_retry import read_paced
 from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 
 INT32 = (-(2**31), 2**31 - 1)
@@ -27,14 +27,10 @@ def _who(node: canopen.RemoteNode, axis: AxisLimits | None) -> str:
 
 
 def wait_for_node(node: canopen.RemoteNode, timeout: float, who: str) -> int:
-    """Poll the device type (0x1000) until the node answers SDO; returns it."""
-    deadline = time.monotonic() + timeout
-    while True:
-        try:
-            return node.sdo[0x1000].raw
-        except (SdoCommunicationError, SdoAbortedError) as exc:
-            if time.monotonic() > deadline:
-                raise DriverError(f"{who}: no SDO answer within {timeout} s ({exc})") from exc
+    """The device type (0x1000) once the node gives it, asked at the paced rate
+    (`drivers.can.master.sdo_retry`); `NodeAborts` or `NodeSilent` (DriverErrors) after
+    `timeout` s."""
+    return read_paced(node, 0x1000, None, timeout, who)
 
 
 def _in_range(who: str, field: str, value: float, bounds: tuple[int, int]) -> int:

@@ -41,6 +41,7 @@ from drivers.can.master.bus_sync import BusTimedSync
 from drivers.can.master.cpu_pin import CpuPin
 from drivers.can.master.faults import BusMonitor, fault_lines
 from drivers.can.master.pacing import SyncPacer
+from drivers.can.master.sdo_retry import NodeAborts
 from drivers.can.master.survey import Survey, check_kinds, require_accepted, survey_nodes
 from drivers.can.pdo.codec import PdoCodec, cache_tpdo_values, read_mapped
 from drivers.can.pdo.layout import (
@@ -260,7 +261,10 @@ class CanDriver(Driver):
             node.nmt.state = "PRE-OPERATIONAL"
         if self._survey_accept is not None:  # read only; refuse before the first SDO write
             for node in self._nodes:
-                wait_for_node(node, boot_timeout, f"node {node.id}")
+                try:
+                    wait_for_node(node, boot_timeout, f"node {node.id}")
+                except NodeAborts:  # up, and refusing 0x1000: the survey names the abort
+                    pass
             self.survey = survey_nodes(self._nodes, self.axes)
             require_accepted(self.survey, self._survey_accept)
         axes = tuple(

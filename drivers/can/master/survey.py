@@ -25,10 +25,16 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
+from drivers.can.master.sdo_retry import abort_text
+
+#: abort codes that say the object is not in the drive's dictionary (CiA 301)
+NOT_IN_DICTIONARY = (0x06020000, 0x06090011)
 
 #: mismatch kinds, each with what it means
 KINDS: dict[str, str] = {
-    "no_answer": "the node does not answer SDO",
+    "no_answer": "the node does not answer SDO (silence)",
+    "abort": "the node answers a read with an SDO abort other than 'does not exist' (its CiA 301 "
+    "code and meaning given)",
     "not_402": "device type 0x1000: the low word is not 402 (not a CiA 402 drive)",
     "no_csp": "0x6502 lacks bit 7: no cyclic synchronous position mode",
     "missing_object": "an object the bench reads or writes is not in the drive's dictionary",
@@ -137,16 +143,29 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
     r = out.read
     try:
         r["device_type"] = _read(node, 0x1000, None)
-    except (SdoCommunicationError, SdoAbortedError) as exc:
+    except SdoCommunicationError as exc:
         out.add("no_answer", f"0x1000 device type: {exc}")
+        return out
+    except SdoAbortedError as exc:
+        out.add("abort", f"0x1000 device type: {abort_text(exc)}")
         return out
 
     def get(name: str, index: int, sub: int | None, required: bool = True):
+        what = f"0x{index:04X}:{sub or 0} ({name})"
         try:
             r[name] = _read(node, index, sub)
-        except (SdoAbortedError, SdoCommunicationError, KeyError) as exc:
+        except KeyError:  # not in the expected dictionary: no request can be formed
             if required:
-                out.add("missing_object", f"0x{index:04X}:{sub or 0} ({name}): {exc}")
+                out.add("missing_object", f"{what}: not in the expected dictionary")
+            r[name] = None
+        except SdoAbortedError as exc:
+            if required:
+                kind = "missing_object" if exc.code in NOT_IN_DICTIONARY else "abort"
+                out.add(kind, f"{what}: {abort_text(exc)}")
+            r[name] = None
+        except SdoCommunicationError as exc:
+            if required:
+                out.add("no_answer", f"{what}: {exc}")
             r[name] = None
         return r[name]
 
@@ -234,9 +253,10 @@ def require_accepted(survey: Survey, accepted: Sequence[str]) -> None:
         for m in bad:
             by_kind.setdefault(m.kind, []).append(m)
         listed = "; ".join(
-            f"{kind} on node{'s' * (len(ms) > 1)} {','.join(str(m.node) for m in ms)} (node "
+            f"{kind} on node{'s' * (len(ids) > 1)} {','.join(map(str, ids))} (node "
             f"{ms[0].node}, {ms[0].axis}: {ms[0].text})"
             for kind, ms in by_kind.items()
+            for ids in [sorted({m.node for m in ms})]
         )
         kinds = ",".join(sorted(by_kind))
         raise SurveyError(
