@@ -127,6 +127,11 @@ def mutate_text(data: bytes, ops: list[tuple]) -> bytes:
     return data
 
 
+def _named(msg: str, p: Path) -> None:
+    """A refusal names the file, in one line (several faults: their count, then each kind)."""
+    assert msg.startswith(f"{p}: ") and "\n" not in msg, msg
+
+
 def check_eds_text(folder: Path, ops: list[tuple]) -> None:
     """The property: a mutated EDS is refused with EdsError or builds a simulated drive and a
     master node."""
@@ -136,8 +141,7 @@ def check_eds_text(folder: Path, ops: list[tuple]) -> None:
         try:
             od = load_eds(p, 5, simulated=simulated)
         except EdsError as exc:
-            msg = str(exc)
-            assert msg.startswith(f"{p}: ") and "\n" not in msg, msg
+            _named(str(exc), p)
             continue
         node = BaseNode402(5, od)
         assert {1, 2} <= set(node.tpdo.map) and 1 in node.rpdo.map
@@ -162,7 +166,7 @@ def check_eds_bus(folder: Path, ops: list[tuple]) -> None:
             heartbeat_ms=20,
         )
     except EdsError as exc:
-        assert str(exc).startswith(f"{p}: ") and "\n" not in str(exc), str(exc)
+        _named(str(exc), p)
         return
     try:
         q = driver.enable().position

@@ -19,6 +19,8 @@ import functools
 import io
 import logging
 import pickle
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -55,7 +57,54 @@ BITS_TYPE = {
 
 class EdsError(DriverError):
     """An EDS the bench cannot use: the message names the file, the object (index:subindex) and
-    what is wrong."""
+    what is wrong; a file with several faults lists every one, grouped by kind."""
+
+
+class _Problems:
+    """Every fault of one file, collected so that a user learns all of them from one attempt."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.found: list[str] = []
+
+    @contextmanager
+    def each(self) -> Iterator[None]:
+        """One check: its `EdsError` collected, the other checks go on."""
+        try:
+            yield
+        except EdsError as exc:
+            text = str(exc).removeprefix(f"{self.path}: ")
+            if text not in self.found:
+                self.found.append(text)
+
+    def raise_any(self) -> None:
+        """One `EdsError`, one line (as every error the CLI prints): the single fault as it reads
+        alone, or the count and every fault grouped by kind (missing objects, data types,
+        access, PDO mapping, defaults), the groups apart by ' | '."""
+        if not self.found:
+            return
+        if len(self.found) == 1:
+            raise EdsError(f"{self.path}: {self.found[0]}")
+        kinds: dict[str, list[str]] = {}
+        for text in self.found:
+            kinds.setdefault(_kind(text), []).append(text)
+        parts = [f"{kind}: " + "; ".join(texts) for kind, texts in kinds.items()]
+        raise EdsError(f"{self.path}: {len(self.found)} faults | " + " | ".join(parts))
+
+
+def _kind(text: str) -> str:
+    """The kind of a fault, from the words every check writes."""
+    for words, kind in (
+        ("is missing", "missing"),
+        ("data type", "data type"),
+        ("is not readable", "access"),
+        ("is not writable", "access"),
+        ("PDOMapping=0", "PDO mapping"),
+        ("DefaultValue", "default"),
+    ):
+        if words in text:
+            return kind
+    return "other"
 
 
 @dataclass(frozen=True)
@@ -205,7 +254,9 @@ def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what
     return var.default
 
 
-def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> None:
+def _check_pdos(
+    od: canopen.ObjectDictionary, path: Path, simulated: bool, problems: _Problems
+) -> None:
     """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's
     PdoMap uses."""
     used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {
@@ -213,85 +264,106 @@ def _check_pdos(od: canopen.ObjectDictionary, path: Path, simulated: bool) -> No
     }
     for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
         for n in range(512):
-            entries = used.get((direction, n + 1))
-            name = f"{'R' if direction == 'rx' else 'T'}PDO{n + 1}"
-            if com + n not in od:
-                if entries is not None:
-                    raise EdsError(
-                        f"{path}: object 0x{com + n:04X} ({name} communication parameter) is "
-                        "missing"
-                    )
-                continue
-            if mapping + n not in od:
-                raise EdsError(
-                    f"{path}: object 0x{mapping + n:04X} ({name} mapping parameter) is missing "
-                    f"(0x{com + n:04X} is there)"
-                )
-            if n >= 4 and entries is None:
-                continue  # no pre-defined COB-ID: the master leaves these alone
-            for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
-                var = od_variable(od, path, com + n, sub, f"{name} {what}")
-                _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
-            var = od_variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
-            _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, "rw")
-            for sub in range(1, (entries or 0) + 1):
-                what = f"{name} mapped object {sub}"
-                var = od_variable(od, path, mapping + n, sub, what)
-                _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
-            if simulated:
-                for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
-                    checked_default(
-                        od_variable(od, path, com + n, sub, what), path, com + n, sub, what
-                    )
+            with problems.each():
+                _check_pdo(od, path, simulated, direction, com, mapping, n, used)
 
 
-def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
+def _check_pdo(
+    od: canopen.ObjectDictionary,
+    path: Path,
+    simulated: bool,
+    direction: str,
+    com: int,
+    mapping: int,
+    n: int,
+    used: dict,
+) -> None:
+    """One PDO's communication and mapping parameters."""
+    entries = used.get((direction, n + 1))
+    name = f"{'R' if direction == 'rx' else 'T'}PDO{n + 1}"
+    if com + n not in od:
+        if entries is not None:
+            raise EdsError(
+                f"{path}: object 0x{com + n:04X} ({name} communication parameter) is missing"
+            )
+        return
+    if mapping + n not in od:
+        raise EdsError(
+            f"{path}: object 0x{mapping + n:04X} ({name} mapping parameter) is missing "
+            f"(0x{com + n:04X} is there)"
+        )
+    if n >= 4 and entries is None:
+        return  # no pre-defined COB-ID: the master leaves these alone
+    for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
+        var = od_variable(od, path, com + n, sub, f"{name} {what}")
+        _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
+    var = od_variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
+    _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, "rw")
+    for sub in range(1, (entries or 0) + 1):
+        what = f"{name} mapped object {sub}"
+        var = od_variable(od, path, mapping + n, sub, what)
+        _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
+    if simulated:
+        for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
+            checked_default(od_variable(od, path, com + n, sub, what), path, com + n, sub, what)
+
+
+def _check_simulated(od: canopen.ObjectDictionary, path: Path, problems: _Problems) -> None:
     """What a simulated drive reads from its own defaults before (or without) the master writing
-    them."""
+    them; every fault collected."""
 
     def default(index: int, sub: int, what: str) -> int:
         return checked_default(od_variable(od, path, index, sub, what), path, index, sub, what)
 
     for need in NEEDS:
         if not need.pdo:
-            default(need.index, need.subindex, need.what)
+            with problems.each():
+                default(need.index, need.subindex, need.what)
     for need in SIMULATED_NEEDS:
-        var = od_variable(od, path, need.index, need.subindex, need.what)
-        _check_var(var, path, need.index, need.subindex, need.what, {need.data_type}, need.access)
-    reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
-    if reaction not in c.FAULT_REACTIONS:
-        raise EdsError(
-            f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the "
-            "simulated "
-            "drive has " + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items())
-        )
+        with problems.each():
+            var = od_variable(od, path, need.index, need.subindex, need.what)
+            _check_var(
+                var, path, need.index, need.subindex, need.what, {need.data_type}, need.access
+            )
+    with problems.each():
+        reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
+        if reaction not in c.FAULT_REACTIONS:
+            raise EdsError(
+                f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the "
+                "simulated drive has "
+                + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items())
+            )
     for index, what in (
         (c.PROFILE_DECELERATION, "profile deceleration"),
         (c.QUICK_STOP_DECELERATION, "quick stop deceleration"),
         (c.MAX_DECELERATION, "max deceleration"),
     ):
-        if default(index, 0, what) < 1:
+        with problems.each():
+            if default(index, 0, what) < 1:
+                raise EdsError(
+                    f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 "
+                    "counts/s^2"
+                )
+    with problems.each():
+        device = default(0x1000, 0, "device type")
+        if device & 0xFFFF != 402:
             raise EdsError(
-                f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 "
-                "counts/s^2"
+                f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word "
+                "must be 402"
             )
-    device = default(0x1000, 0, "device type")
-    if device & 0xFFFF != 402:
-        raise EdsError(
-            f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word must "
-            "be 402"
-        )
-    if not default(c.SUPPORTED_DRIVE_MODES, 0, "supported drive modes") & c.SUPPORTED_CSP_BIT:
-        raise EdsError(
-            f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
-            "synchronous position)"
-        )
-    unit = default(c.SI_UNIT_POSITION, 0, "SI unit position")
-    if unit not in c.SI_UNIT_CODES.values():
-        raise EdsError(
-            f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
-            + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items())
-        )
+    with problems.each():
+        if not default(c.SUPPORTED_DRIVE_MODES, 0, "supported drive modes") & c.SUPPORTED_CSP_BIT:
+            raise EdsError(
+                f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
+                "synchronous position)"
+            )
+    with problems.each():
+        unit = default(c.SI_UNIT_POSITION, 0, "SI unit position")
+        if unit not in c.SI_UNIT_CODES.values():
+            raise EdsError(
+                f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
+                + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items())
+            )
     for index, sub, what in (
         (c.ENCODER_RESOLUTION, 1, "encoder increments"),
         (c.ENCODER_RESOLUTION, 2, "motor revolutions"),
@@ -300,31 +372,42 @@ def _check_simulated(od: canopen.ObjectDictionary, path: Path) -> None:
         (c.FEED_CONSTANT, 1, "feed"),
         (c.FEED_CONSTANT, 2, "feed shaft revolutions"),
     ):
-        if default(index, sub, what) < 1:
-            raise EdsError(
-                f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1"
-            )
+        with problems.each():
+            if default(index, sub, what) < 1:
+                raise EdsError(
+                    f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1"
+                )
 
 
 def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool = False) -> None:
     """Raise `EdsError` unless `od` has every object the bench uses, with a usable data type and
     access."""
     path = Path(path)
+    problems = _Problems(path)
     for need in NEEDS:
-        obj = od.get(need.index)
-        if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
-            kind = "a record" if isinstance(obj, ODRecord) else "an array"
-            raise EdsError(
-                f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a "
-                "variable"
+        with problems.each():
+            obj = od.get(need.index)
+            if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
+                kind = "a record" if isinstance(obj, ODRecord) else "an array"
+                raise EdsError(
+                    f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs "
+                    "a variable"
+                )
+            var = od_variable(od, path, need.index, need.subindex, need.what)
+            _check_var(
+                var,
+                path,
+                need.index,
+                need.subindex,
+                need.what,
+                {need.data_type},
+                need.access,
+                need.pdo,
             )
-        var = od_variable(od, path, need.index, need.subindex, need.what)
-        _check_var(
-            var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo
-        )
-    _check_pdos(od, path, simulated)
+    _check_pdos(od, path, simulated, problems)
     if simulated:
-        _check_simulated(od, path)
+        _check_simulated(od, path, problems)
+    problems.raise_any()
 
 
 def load_eds(

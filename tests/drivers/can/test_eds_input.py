@@ -371,3 +371,29 @@ def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_re
         )
     )
     assert load_eds(p, 3)[0x6065].default == 1000
+
+
+def test_every_fault_of_a_file_is_named_in_one_attempt(tmp_path: Path, capsys) -> None:
+    """Five faults of three kinds (missing objects, access, a default out of range): one refusal
+    lists them all, grouped by kind, so a user learns every reason from one attempt."""
+    text = without_section(SHIPPED, "1006")
+    text = without_section(text, "6066")
+    text = without_section(text, "607F")
+    text = with_key(text, "605E", "AccessType", "ro")
+    text = with_key(text, "60A8", "DefaultValue", "0x00FA0000")
+    p = write(tmp_path, text)
+    with pytest.raises(EdsError) as exc:
+        check_eds(p, simulated=True)
+    head, *groups = str(exc.value).split(" | ")
+    assert head == f"{p}: 5 faults" and "\n" not in str(exc.value)
+    body = dict(group.split(": ", 1) for group in groups)
+    assert set(body) == {"missing", "access", "default"}
+    for index in ("0x1006", "0x6066", "0x607F"):
+        assert f"object {index} (" in body["missing"]
+    assert "0x605E (fault reaction option code)" in body["access"]
+    assert "0x60A8 (SI unit position) DefaultValue 0x00FA0000" in body["default"]
+    argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(p)]
+    assert main([*argv, "--out", str(tmp_path / "runs")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("\n") == 1 and "5 faults | missing: " in err
+    assert not (tmp_path / "runs").exists()
