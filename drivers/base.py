@@ -107,6 +107,7 @@ class Diagnostics:
     bus_log: Path | None = None  # CAN: candump log of the whole bus (layout and DBC beside it)
     survey: dict | None = None  # CAN with --hardware: the drive survey before enable
     pacing: dict | None = None  # CAN real time: the SYNC timer and the CPU the run was pinned to
+    notes: tuple[str, ...] = ()  # what the driver skipped or assumed of the drives, with why
 
 
 class Driver(ABC):
@@ -239,6 +240,13 @@ class Driver(ABC):
         if self._last is not None:
             self._last_v = (q - self._last) / self.cycle_time
         self._last = q
+
+    def stream_from(self, start: np.ndarray) -> None:
+        """Judge the next setpoint's step from `start`, the stream's planned start, instead of
+        where the axes were read at enable: the start check found them within its tolerance of
+        it, and a drive counting in coarse increments reads a position up to half an increment
+        off (taken as a step, the plan's first cycle would look like an acceleration spike)."""
+        self._remember_actual(start)
 
     def _remember_actual(self, position: np.ndarray) -> None:
         """After enable or a stop, the next setpoint is judged against where the axes actually

@@ -68,7 +68,10 @@ def _hold_start(
     tol = start.tolerances(driver.axes)
     try:
         check_start(driver.axes, start_pose, enabled.position, tol, "at enable")
-        held = enabled.position.copy()
+        # held at the stream's start (within `tol` of where the axes stand), which the stream's
+        # first step is judged from
+        held = np.asarray(start_pose, dtype=float).copy()
+        driver.stream_from(held)
         t0 = time.perf_counter()
         for k in range(start.hold_cycles(driver.cycle_time)):
             if realtime:

@@ -16,4 +16,6 @@ def run_report(diag: Diagnostics) -> dict:
         "bus_log": diag.bus_log.name,
         "dry_run": dry_run_report(diag.bus_log),
         "fault": fault_report(diag),
+        # what the drives' file lacked: the master's skips and their consequences
+        "drive_file_notes": list(diag.notes),
     }

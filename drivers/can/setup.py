@@ -64,17 +64,30 @@ def check_eds_scaling(eds: str | Path, axes: Sequence[AxisLimits], node_ids: Seq
     every axis's limits must then fit the data types the bring-up writes them in. `EdsError`
     naming the file, before any bus opens (not a `DriverError` half-way through a bring-up)."""
     from drivers.can import cia402
+    from drivers.can.files.drive_file import twin_values
     from drivers.can.master.bringup import axis_parameters
 
     for node_id, axis in zip(node_ids, axes, strict=True):
-        od = load_eds(eds, node_id, simulated=True)
+        values, _ = twin_values(load_eds(eds, node_id, simulated=True))
         try:
             cpu = cia402.counts_per_unit(
-                axis.unit, *(int(od[i][k].default) for i, k in cia402.POSITION_SCALING)
+                axis.unit, *(values[key] for key in cia402.POSITION_SCALING)
             )
             axis_parameters(f"node {node_id} (axis {axis.name})", axis, cpu)
         except (DriverError, ValueError, TypeError) as exc:
             raise EdsError(f"{eds}: position scaling: {exc}") from None
+
+
+def twin_notes(drives) -> tuple[str, ...]:
+    """The simulated drives' assumptions, each once with the nodes it holds for."""
+    nodes: dict[str, list[int]] = {}
+    for d in drives:
+        for a in d.assumptions:
+            nodes.setdefault(a.text, []).append(d.id)
+    return tuple(
+        f"simulated drive{'s' * (len(ids) > 1)} {','.join(map(str, ids))}: {text}"
+        for text, ids in nodes.items()
+    )
 
 
 def open_local_pair(
@@ -131,7 +144,15 @@ def open_local_pair(
         injector = rack_bus = FaultInjector(rack_bus, inject, on_arm=arm)
     sensor_id = SENSOR_NODE_ID if level_source is not None else None
     try:
-        rack = run_drive_rack(rack_bus, ids, plant, level_source, sensor_id or SENSOR_NODE_ID, eds)
+        rack = run_drive_rack(
+            rack_bus,
+            ids,
+            plant,
+            level_source,
+            sensor_id or SENSOR_NODE_ID,
+            eds,
+            [a.unit for a in axes],
+        )
     except BaseException:
         rack_bus.shutdown()
         if bus_log is not None:
@@ -160,6 +181,7 @@ def open_local_pair(
             bus_log.stop()
         raise
     driver.rack = rack
+    driver.twin_notes = twin_notes(rack.drives)
     if configure:
         driver.configure()  # on failure it closes itself, the rack and the log with it
     return driver

@@ -23,6 +23,7 @@ from canopen.sdo import SdoAbortedError
 
 from drivers.base import DriveState
 from drivers.can import cia402 as c
+from drivers.can.files.drive_file import Assumption, twin_values
 from drivers.can.files.eds import SHIPPED_EDS, load_eds
 from drivers.can.pdo.codec import PdoCodec, codec_or_none, read_mapped, write_mapped
 from drivers.can.pdo.timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
@@ -58,11 +59,28 @@ class DriveNode:
         *,
         period_check: Callable[[float], bool] | None = None,
         eds: str | Path | None = None,
+        unit: str | None = None,
     ) -> None:
+        """`unit`: the axis's ("rad" or "m"), for a file without a usable 0x60A8 (the twin
+        converts counts to the plant's SI units with it)."""
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
-
-        self.node = canopen.LocalNode(node_id, load_eds(eds or EDS_PATH, node_id, simulated=True))
+        od = load_eds(eds or EDS_PATH, node_id, simulated=True)
+        self.node = canopen.LocalNode(node_id, od)
+        # the file's defaults, else the reference drive's values: each assumption named
+        self._values, assumed = twin_values(od)
+        if unit is not None and any(a.index == c.SI_UNIT_POSITION for a in assumed):
+            self._values[(c.SI_UNIT_POSITION, 0)] = c.SI_UNIT_CODES[unit]
+            assumed = tuple(
+                Assumption(
+                    a.index, a.subindex, a.name, c.SI_UNIT_CODES[unit], a.why, f"the {unit} axis's"
+                )
+                if a.index == c.SI_UNIT_POSITION
+                else a
+                for a in assumed
+            )
+        self.assumptions: tuple[Assumption, ...] = assumed
+        self._assumed = {(a.index, a.subindex) for a in assumed}
         self.id = node_id
         self._period_check = period_check
         self.faults: list[str] = []
@@ -133,11 +151,14 @@ class DriveNode:
 
     # --- object dictionary ------------------------------------------------------------------------
     def _param(self, index: int, subindex: int = 0) -> int:
-        """A stored parameter (written over SDO, else the EDS default), without the live-value
-        callbacks."""
-        obj = self.node._find_object(index, subindex)
+        """A stored parameter (written over SDO, else the file's default or the twin's
+        assumption), without the live-value callbacks."""
         stored = self.node.data_store.get(index, {}).get(subindex)
-        return obj.decode_raw(stored) if stored is not None else obj.default
+        if stored is not None:
+            return self.node._find_object(index, subindex).decode_raw(stored)
+        if (index, subindex) in self._values:
+            return self._values[(index, subindex)]
+        return self.node._find_object(index, subindex).default
 
     def _refresh(self) -> None:
         """Re-read the drive parameters after any of them was written (cheap enough: only when
@@ -201,7 +222,14 @@ class DriveNode:
         return None
 
     def _on_read(self, index: int, subindex: int, od: object) -> int | None:
-        return self._live(index, subindex)
+        live = self._live(index, subindex)
+        if (
+            live is None
+            and (index, subindex) in self._assumed
+            and self.node.data_store.get(index, {}).get(subindex) is None
+        ):  # a value the file lacks (no default): the twin answers its assumption
+            return self._values[(index, subindex)]
+        return live
 
     def _on_write(
         self, index: int, subindex: int, od: canopen.objectdictionary.ODVariable, data: bytes

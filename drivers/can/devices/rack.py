@@ -36,6 +36,7 @@ class DriveRack:
         level_source: LevelSource | None = None,
         sensor_id: int = SENSOR_NODE_ID,
         eds: str | Path | None = None,
+        units: Sequence[str] | None = None,
     ) -> None:
         ids = list(node_ids)
         q, _ = plant.joint_state()
@@ -47,9 +48,11 @@ class DriveRack:
             raise ValueError(f"node IDs {ids} (sensor {sensor_id}): must be distinct")
         self.network = network
         self.plant = plant
-        self.drives = [
-            DriveNode(i, period_check=self._period_fits, eds=eds) for i in ids
-        ]  # eds: a vendor's
+        units = [None] * len(ids) if units is None else list(units)
+        self.drives = [  # eds: a vendor's; units: the axes', for a file without 0x60A8
+            DriveNode(i, period_check=self._period_fits, eds=eds, unit=u)
+            for i, u in zip(ids, units, strict=True)
+        ]
         self.sensor = SensorNode(level_source, sensor_id) if level_source is not None else None
         self.sync_count = 0
         self.errors: list[
@@ -126,6 +129,7 @@ def run_drive_rack(
     level_source: LevelSource | None = None,
     sensor_id: int = SENSOR_NODE_ID,
     eds: str | Path | None = None,
+    units: Sequence[str] | None = None,
 ) -> DriveRack:
     """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at
     once, the drives answer from the bus's receive thread until `close()`. The plant is any
@@ -137,7 +141,7 @@ def run_drive_rack(
     network.NOTIFIER_CYCLE = 0.05  # receive timeout: bounds how long close() waits for the thread
     network.connect()
     try:
-        return DriveRack(network, nodes, plant, level_source, sensor_id, eds)
+        return DriveRack(network, nodes, plant, level_source, sensor_id, eds, units)
     except BaseException:
         network.notifier.stop(1.0)  # the bus stays open: it belongs to the caller
         network.notifier = None

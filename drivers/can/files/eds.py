@@ -2,15 +2,19 @@
 
 Both ends build their object dictionary here: the master's `BaseNode402`s (`CanDriver(eds=...)`) and
 the simulated drives' `LocalNode`s (`DriveRack(eds=...)`), from the shipped `cia402_csp_drive.eds`
-or a vendor's file (`bench drives --eds`, `bench run --driver can --eds`). Every object the bring-up
-writes or reads, every object the PDO layout maps and the PDO communication and mapping parameters
-must exist with a usable data type and access; anything else the file gets wrong (not an INI file, a
-bad number, a sub-index without its object), whatever canopen or configparser raise on it, is one
-`EdsError` naming the file, the object and the fault.
+or a vendor's file (`bench drives --eds`, `bench run --driver can --eds`). What a streamable CiA 402
+drive cannot do without must exist with a usable data type and access (`Need.required`: device
+type, heartbeat, the mode objects, every object the PDO layout maps, the PDO communication and
+mapping parameters); anything else the file gets wrong (not an INI file, a bad number, a sub-index
+without its object), whatever canopen or configparser raise on it, is an `EdsError` naming the
+file, the object and the fault, every fault of the file in one. The other objects the bench uses
+(cycle period, limits, windows, ramps, scaling) are optional: the master skips what a drive lacks
+and the simulated twin assumes the reference drive's value, each named
+(`drivers.can.files.drive_file`).
 
-For a simulated drive (`simulated=True`) the defaults matter too: they are the drive's parameters
-until the master writes them (its encoder resolution, its device type, its fault reaction 0x605E and
-the ramps 0x6084, 0x6085, 0x60C6 it may stop on), so they must be present and in range.
+For a simulated drive (`simulated=True`) the defaults of the device type, the heartbeat and the
+supported modes must be present (they say what the twin is); the PDO defaults too (its mapping
+until the master writes one).
 """
 
 from __future__ import annotations
@@ -115,16 +119,17 @@ class Need:
     access: str  # "r", "w" or "rw": what the bench does with it
     what: str
     pdo: bool = False  # mapped into a PDO by the layout
+    required: bool = False  # a streamable drive cannot do without it (else: skipped, assumed)
 
 
 def _needs() -> tuple[Need, ...]:
     needs = [
-        Need(0x1000, 0, U32, "r", "device type"),
+        Need(0x1000, 0, U32, "r", "device type", required=True),
         Need(0x1006, 0, U32, "rw", "communication cycle period"),
         Need(0x1016, 1, U32, "rw", "consumer heartbeat time"),
-        Need(0x1017, 0, U16, "rw", "producer heartbeat time"),
+        Need(0x1017, 0, U16, "rw", "producer heartbeat time", required=True),
         Need(c.QUICK_STOP_OPTION, 0, I16, "rw", "quick stop option code"),
-        Need(c.MODES_OF_OPERATION, 0, I8, "rw", "modes of operation"),
+        Need(c.MODES_OF_OPERATION, 0, I8, "rw", "modes of operation", required=True),
         Need(c.FOLLOWING_ERROR_WINDOW, 0, U32, "rw", "following error window"),
         Need(c.FOLLOWING_ERROR_TIMEOUT, 0, U16, "rw", "following error time out"),
         Need(c.SOFTWARE_POSITION_LIMIT, 1, I32, "rw", "min position limit"),
@@ -140,25 +145,26 @@ def _needs() -> tuple[Need, ...]:
         Need(c.SI_UNIT_POSITION, 0, U32, "rw", "SI unit position"),
         Need(c.INTERPOLATION_PERIOD, 1, U8, "rw", "interpolation time period value"),
         Need(c.INTERPOLATION_PERIOD, 2, I8, "rw", "interpolation time index"),
-        Need(c.SUPPORTED_DRIVE_MODES, 0, U32, "r", "supported drive modes"),
+        Need(c.SUPPORTED_DRIVE_MODES, 0, U32, "r", "supported drive modes", required=True),
     ]
     for specs, access in ((DRIVE_RPDOS, "w"), (DRIVE_TPDOS, "r")):
         for spec in specs:
             needs += [
-                Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], access, e.name, pdo=True)
+                Need(
+                    e.index,
+                    e.subindex,
+                    BITS_TYPE[(e.bits, e.signed)],
+                    access,
+                    e.name,
+                    pdo=True,
+                    required=True,
+                )
                 for e in spec.entries
             ]
     return tuple(needs)
 
 
 NEEDS = _needs()
-#: what only a simulated drive reads from its own dictionary: its fault reaction and the ramps it
-#: may use
-SIMULATED_NEEDS = (
-    Need(c.FAULT_REACTION_OPTION, 0, I16, "rw", "fault reaction option code"),
-    Need(c.PROFILE_DECELERATION, 0, U32, "rw", "profile deceleration"),
-    Need(c.MAX_DECELERATION, 0, U32, "rw", "max deceleration"),
-)
 _eds_log = logging.getLogger("canopen")
 
 
@@ -309,41 +315,15 @@ def _check_pdo(
 
 
 def _check_simulated(od: canopen.ObjectDictionary, path: Path, problems: _Problems) -> None:
-    """What a simulated drive reads from its own defaults before (or without) the master writing
-    them; every fault collected."""
+    """What says what a simulated drive is: its device type, heartbeat and supported modes, from
+    their defaults; every fault collected. Its other parameters come from the file or are assumed
+    (`drivers.can.files.drive_file.twin_values`)."""
 
     def default(index: int, sub: int, what: str) -> int:
         return checked_default(od_variable(od, path, index, sub, what), path, index, sub, what)
 
-    for need in NEEDS:
-        if not need.pdo:
-            with problems.each():
-                default(need.index, need.subindex, need.what)
-    for need in SIMULATED_NEEDS:
-        with problems.each():
-            var = od_variable(od, path, need.index, need.subindex, need.what)
-            _check_var(
-                var, path, need.index, need.subindex, need.what, {need.data_type}, need.access
-            )
     with problems.each():
-        reaction = default(c.FAULT_REACTION_OPTION, 0, "fault reaction option code")
-        if reaction not in c.FAULT_REACTIONS:
-            raise EdsError(
-                f"{path}: object 0x605E (fault reaction option code) DefaultValue {reaction}: the "
-                "simulated drive has "
-                + ", ".join(f"{k} ({v[0]})" for k, v in c.FAULT_REACTIONS.items())
-            )
-    for index, what in (
-        (c.PROFILE_DECELERATION, "profile deceleration"),
-        (c.QUICK_STOP_DECELERATION, "quick stop deceleration"),
-        (c.MAX_DECELERATION, "max deceleration"),
-    ):
-        with problems.each():
-            if default(index, 0, what) < 1:
-                raise EdsError(
-                    f"{path}: object 0x{index:04X} ({what}) DefaultValue 0: a ramp must be >= 1 "
-                    "counts/s^2"
-                )
+        default(0x1017, 0, "producer heartbeat time")
     with problems.each():
         device = default(0x1000, 0, "device type")
         if device & 0xFFFF != 402:
@@ -357,26 +337,6 @@ def _check_simulated(od: canopen.ObjectDictionary, path: Path, problems: _Proble
                 f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
                 "synchronous position)"
             )
-    with problems.each():
-        unit = default(c.SI_UNIT_POSITION, 0, "SI unit position")
-        if unit not in c.SI_UNIT_CODES.values():
-            raise EdsError(
-                f"{path}: object 0x60A8 (SI unit position) DefaultValue 0x{unit:08X}: must be "
-                + " or ".join(f"0x{v:08X} ({k})" for k, v in c.SI_UNIT_CODES.items())
-            )
-    for index, sub, what in (
-        (c.ENCODER_RESOLUTION, 1, "encoder increments"),
-        (c.ENCODER_RESOLUTION, 2, "motor revolutions"),
-        (c.GEAR_RATIO, 1, "gear ratio motor revolutions"),
-        (c.GEAR_RATIO, 2, "gear ratio shaft revolutions"),
-        (c.FEED_CONSTANT, 1, "feed"),
-        (c.FEED_CONSTANT, 2, "feed shaft revolutions"),
-    ):
-        with problems.each():
-            if default(index, sub, what) < 1:
-                raise EdsError(
-                    f"{path}: object {_where(index, sub)} ({what}) DefaultValue 0: must be >= 1"
-                )
 
 
 def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool = False) -> None:
@@ -385,6 +345,8 @@ def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool 
     path = Path(path)
     problems = _Problems(path)
     for need in NEEDS:
+        if not need.required:
+            continue  # optional: skipped by the master, assumed by the twin (drive_file)
         with problems.each():
             obj = od.get(need.index)
             if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):

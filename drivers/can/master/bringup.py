@@ -15,6 +15,7 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
+from drivers.can.files.drive_file import master_skip, reference_value, usable, where
 from drivers.can.master.sdo_retry import read_paced
 from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 
@@ -102,6 +103,16 @@ def configure_pdos(
     for maps, specs in ((node.rpdo.map, rx), (node.tpdo.map, tx)):
         for number, pdo_map in maps.items():
             spec = next((s for s in specs if s.number == number), None)
+            if spec is None and pdo_map.predefined_cob_id is None:
+                # beyond the pre-defined connection set (PDO 5 on): no COB-ID of the master's
+                # own; it keeps the drive's, disabled
+                try:
+                    pdo_map.read()
+                except (SdoAbortedError, SdoCommunicationError) as exc:
+                    raise DriverError(f"{who}: reading {pdo_map.name} failed: {exc}") from exc
+                pdo_map.enabled = False
+                wanted[(id(maps), number)] = _pdo_snapshot(pdo_map)
+                continue
             pdo_map.clear()
             pdo_map.cob_id = pdo_map.predefined_cob_id
             pdo_map.trans_type = 1
@@ -148,8 +159,11 @@ def configure_drive(
         raise DriverError(
             f"{who}: 0x6502 supported drive modes lack cyclic synchronous position (bit 7)"
         )
-    _write_verified(node, who, {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]})
-    cpu = c.counts_per_unit(axis.unit, *(node.sdo[i][s].raw for i, s in c.POSITION_SCALING))
+    od, notes = node.object_dictionary, []
+    _write_verified(
+        node, who, _present(od, {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]}, notes)
+    )
+    cpu = c.counts_per_unit(axis.unit, *_scaling(node, notes))
     value, index = c.interpolation_period_code(cycle_time)
     params = {
         (c.MODES_OF_OPERATION, None): c.MODE_CSP,
@@ -161,14 +175,45 @@ def configure_drive(
         (0x1017, None): heartbeat_ms,
         (0x1016, 1): (master_id << 16) | consumer_ms,
     }
-    _write_verified(node, who, params)
+    _write_verified(node, who, _present(od, params, notes))
     mode = node.sdo[c.MODES_DISPLAY].raw
     if mode != c.MODE_CSP:
         raise DriverError(
             f"{who}: 0x6061 modes of operation display = {mode}, expected {c.MODE_CSP} (CSP)"
         )
     configure_pdos(node, who, DRIVE_RPDOS, DRIVE_TPDOS)
-    return AxisBus(node.id, axis, cpu)
+    return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes)
+
+
+def _present(
+    od: canopen.ObjectDictionary, values: dict[tuple[int, int | None], int], notes: list[str]
+) -> dict[tuple[int, int | None], int]:
+    """The values whose objects the drive has writable; each skip noted with its consequence."""
+    kept = {}
+    for (index, sub), value in values.items():
+        skip = master_skip(od, index, sub or 0)
+        if skip is None:
+            kept[(index, sub)] = value
+        elif skip not in notes:
+            notes.append(skip)
+    return kept
+
+
+def _scaling(node: canopen.RemoteNode, notes: list[str]) -> list[int]:
+    """0x608F/0x6091/0x6092 as the drive says them over SDO; the reference drive's value for
+    each the drive does not have (noted)."""
+    out = []
+    for index, sub in c.POSITION_SCALING:
+        why = usable(node.object_dictionary, index, sub, "r")
+        if why is None:
+            out.append(node.sdo[index][sub].raw)
+        else:
+            ref = reference_value(index, sub)
+            out.append(ref)
+            notes.append(
+                f"{where(index, sub)} {why}: the position scaling uses the reference drive's {ref}"
+            )
+    return out
 
 
 def configure_sensor(node: canopen.RemoteNode, heartbeat_ms: int, boot_timeout: float) -> None:

@@ -118,6 +118,8 @@ class CanDriver(Driver):
         # the accepted kinds
         self._survey_accept = None if survey is None else check_kinds(survey)
         self.survey: Survey | None = None
+        self.drive_notes: tuple[str, ...] = ()  # set at bring-up (configure_drive)
+        self.twin_notes: tuple[str, ...] = ()  # a local pair's simulated drives' assumptions
         self._closed = False
         self._configured = False
         self._stopping = False
@@ -267,12 +269,15 @@ class CanDriver(Driver):
                     pass
             self.survey = survey_nodes(self._nodes, self.axes)
             require_accepted(self.survey, self._survey_accept)
-        axes = tuple(
+        configured_axes = [
             configure_drive(
                 node, ax, self.cycle_time, master_id, heartbeat_ms, consumer_ms, boot_timeout
             )
             for node, ax in zip(self._nodes, self.axes, strict=True)
-        )
+        ]
+        axes = tuple(a for a, _ in configured_axes)
+        # what each drive lacked that the master would have written or read, and what it means
+        self.drive_notes = tuple(n for _, notes in configured_axes for n in notes)
         if self._sensor is not None:
             configure_sensor(self._sensor, heartbeat_ms, boot_timeout)
         configured = time.monotonic()
@@ -522,6 +527,7 @@ class CanDriver(Driver):
             bus_log=None if self.bus_log is None else self.bus_log.path,
             pacing=self._pacing(),
             survey=None if self.survey is None else self.survey.as_dict(),
+            notes=self.drive_notes + self.twin_notes,
         )
 
     def _pacing(self) -> dict | None:

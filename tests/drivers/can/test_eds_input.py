@@ -28,6 +28,13 @@ def without_section(text: str, section: str) -> str:
     return re.sub(rf"^\[(?:{section})\]\n(?:[^\[\n][^\n]*\n|\n)*", "", text, flags=re.M)
 
 
+def without_key(text: str, section: str, key: str) -> str:
+    pattern = rf"(^\[{section}\]\n(?:[^\[\n][^\n]*\n|\n)*?){key}=[^\n]*\n"
+    out, n = re.subn(pattern, r"\g<1>", text, count=1, flags=re.M)
+    assert n == 1, (section, key)
+    return out
+
+
 def with_key(text: str, section: str, key: str, value: str) -> str:
     pattern = rf"(^\[{section}\]\n(?:[^\[\n][^\n]*\n|\n)*?){key}=[^\n]*\n"
     out, n = re.subn(pattern, rf"\g<1>{key}={value}\n", text, count=1, flags=re.M)
@@ -92,10 +99,10 @@ def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
         ("6040", "AccessType", "ro", "object 0x6040 (Controlword): access 'ro' is not writable"),
         ("606C", "PDOMapping", "0", "object 0x606C (VelocityActual): PDOMapping=0"),
         (
-            "60C2sub2",
-            "DataType",
-            "0x0005",
-            "object 0x60C2:2 (interpolation time index): data type UNSIGNED8",
+            "6060",
+            "AccessType",
+            "ro",
+            "object 0x6060 (modes of operation): access 'ro' is not writable",
         ),
         (
             "1A00sub0",
@@ -104,10 +111,10 @@ def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
             "object 0x1A00 (TPDO1 number of mapped objects): access 'ro'",
         ),
         (
-            "1016sub1",
+            "1017",
             "DataType",
-            "0x0006",
-            "object 0x1016:1 (consumer heartbeat time): data type UNSIGNED16",
+            "0x0007",
+            "object 0x1017 (producer heartbeat time): data type UNSIGNED32",
         ),
     ],
 )
@@ -132,12 +139,8 @@ def test_a_wrong_type_or_access_names_the_object(
             "object 0x1017 (producer heartbeat time) is a record, the bench needs a variable",
         ),
         (
-            without_section(SHIPPED, "60C2sub2"),
-            "object 0x60C2:2 (interpolation time index) is missing (0x60C2 has sub-indices [0, 1])",
-        ),
-        (
-            with_key(without_section(SHIPPED, "607Dsub2"), "607Dsub0", "DefaultValue", "1"),
-            "object 0x607D:2 (max position limit) is missing (array",
+            without_section(SHIPPED, "6502"),
+            "object 0x6502 (supported drive modes) is missing",
         ),
         (without_section(SHIPPED, "1A01"), "not a usable EDS (KeyError: '0x1A01 was not found"),
         ("[1000\nParameterName=x\n", "not a usable EDS (MissingSectionHeaderError"),
@@ -154,12 +157,10 @@ def test_a_malformed_file_is_one_named_error(tmp_path: Path, text: str, message:
         check_eds(p)
 
 
-def test_a_simulated_drive_also_needs_usable_defaults(tmp_path: Path) -> None:
-    p = write(tmp_path, with_key(SHIPPED, "60A8", "DefaultValue", "0x00FA0000"))
-    check_eds(p)  # a master only reads and writes it
-    with pytest.raises(
-        EdsError, match=re.escape("object 0x60A8 (SI unit position) DefaultValue 0x00FA0000")
-    ):
+def test_a_simulated_drive_also_needs_the_defaults_that_say_what_it_is(tmp_path: Path) -> None:
+    p = write(tmp_path, without_key(SHIPPED, "6502", "DefaultValue"))
+    check_eds(p)  # a master only reads it
+    with pytest.raises(EdsError, match=re.escape("object 0x6502 (supported drive modes): no")):
         check_eds(p, simulated=True)
     p = write(tmp_path, with_key(SHIPPED, "1000", "DefaultValue", "0x00020191"), "v2.eds")
     with pytest.raises(EdsError, match="0x1000 .* low word must be 402"):
@@ -374,13 +375,13 @@ def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_re
 
 
 def test_every_fault_of_a_file_is_named_in_one_attempt(tmp_path: Path, capsys) -> None:
-    """Five faults of three kinds (missing objects, access, a default out of range): one refusal
-    lists them all, grouped by kind, so a user learns every reason from one attempt."""
-    text = without_section(SHIPPED, "1006")
-    text = without_section(text, "6066")
-    text = without_section(text, "607F")
-    text = with_key(text, "605E", "AccessType", "ro")
-    text = with_key(text, "60A8", "DefaultValue", "0x00FA0000")
+    """Five faults of three kinds (missing objects, access, a default): one refusal lists them
+    all, grouped by kind, so a user learns every reason from one attempt."""
+    text = without_section(SHIPPED, "607A")
+    text = without_section(text, "6064")
+    text = without_section(text, "6061")
+    text = with_key(text, "6040", "AccessType", "ro")
+    text = with_key(text, "1000", "DefaultValue", "0x00020191")
     p = write(tmp_path, text)
     with pytest.raises(EdsError) as exc:
         check_eds(p, simulated=True)
@@ -388,12 +389,12 @@ def test_every_fault_of_a_file_is_named_in_one_attempt(tmp_path: Path, capsys) -
     assert head == f"{p}: 5 faults" and "\n" not in str(exc.value)
     body = dict(group.split(": ", 1) for group in groups)
     assert set(body) == {"missing", "access", "default"}
-    for index in ("0x1006", "0x6066", "0x607F"):
+    for index in ("0x607A", "0x6064", "0x6061"):
         assert f"object {index} (" in body["missing"]
-    assert "0x605E (fault reaction option code)" in body["access"]
-    assert "0x60A8 (SI unit position) DefaultValue 0x00FA0000" in body["default"]
+    assert "0x6040 (Controlword)" in body["access"]
+    assert "0x1000 (device type) DefaultValue 0x00020191" in body["default"]
     argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(p)]
     assert main([*argv, "--out", str(tmp_path / "runs")]) == 2
     err = capsys.readouterr().err
-    assert "Traceback" not in err and err.count("\n") == 1 and "5 faults | missing: " in err
+    assert "Traceback" not in err and err.count("\n") == 1 and "5 faults | " in err
     assert not (tmp_path / "runs").exists()

@@ -1,0 +1,127 @@
+"""A drive whose file lacks what the reference drive has: neither end refuses it. The master skips
+what the drive does not have, each skip with its consequence; the simulated twin takes the
+reference drive's value where the file gives none, each named. Files shaped like public drive
+files (no cycle period, no consumer heartbeat, no quick-stop or fault-reaction code, no gear or
+feed, a vendor position unit, an encoder without a default)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench.cli import main
+from drivers.can.files.drive_file import twin_values
+from drivers.can.files.eds import load_eds
+from drivers.can.setup import local_can_pair
+from drivers.sim.servo_plant import ServoPlant
+from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.drivers.can.test_eds_input import SHIPPED, with_key, without_key, without_section
+
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
+
+LACKING = ("1006", "1016(?:sub.)?", "605A", "605E", "6091(?:sub.)?", "6092(?:sub.)?")
+
+
+def sparse_eds(tmp_path: Path, increments: int | None = None) -> Path:
+    """The shipped EDS without the objects in LACKING, 0x60A8 at a vendor unit (0x00B50000), and
+    0x608F:1 without a default (or `increments` per revolution)."""
+    text = SHIPPED
+    for section in LACKING:
+        text = without_section(text, section)
+    text = with_key(text, "60A8", "DefaultValue", "0x00B50000")
+    text = (
+        without_key(text, "608Fsub1", "DefaultValue")
+        if increments is None
+        else with_key(text, "608Fsub1", "DefaultValue", f"0x{increments:08X}")
+    )
+    p = tmp_path / "sparse.eds"
+    p.write_text(text)
+    return p
+
+
+def test_the_twin_names_each_value_it_assumes(tmp_path: Path) -> None:
+    values, assumed = twin_values(load_eds(sparse_eds(tmp_path), 1, simulated=True))
+    named = {(a.index, a.subindex): a for a in assumed}
+    assert set(named) == {
+        (0x60A8, 0),
+        (0x608F, 1),
+        (0x6091, 1),
+        (0x6091, 2),
+        (0x6092, 1),
+        (0x6092, 2),
+        (0x605A, 0),
+        (0x605E, 0),
+    }
+    assert named[(0x608F, 1)].why == "has no DefaultValue" and values[(0x608F, 1)] == 2**20
+    assert named[(0x6091, 1)].why == "not in the file"
+    assert named[(0x60A8, 0)].why == "DefaultValue 0x00B50000 is neither rad nor m"
+    assert values[(0x6065, 0)] == 0xFFFFFFFF  # the file's own default where it has one
+
+
+def test_a_sparse_drive_runs_end_to_end_and_the_skips_are_named(tmp_path: Path) -> None:
+    driver, rack = local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        eds=sparse_eds(tmp_path),
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+    )
+    try:
+        # both ends scale with the reference drive's 2^20 increments per revolution (rad axis)
+        assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**20 / (2 * math.pi))
+        assert rack.drives[0].counts_per_unit == driver.layout.axes[0].counts_per_unit
+        q = driver.enable().position
+        for k in range(1, 21):
+            driver.write(q + 1e-4 * k)
+            fb = driver.sync()
+        assert fb.enabled and not fb.faults
+        np.testing.assert_allclose(fb.position, q + 2e-3, atol=2e-3)
+        notes = driver.diagnostics().notes
+    finally:
+        driver.close()
+    assert rack.errors == []
+    master = [n for n in notes if n.startswith("node 1 (axis rot): ")]
+    assert {n.split(": ")[1].split(" ")[0] for n in master} == {
+        "0x1006",
+        "0x1016:1",
+        "0x605A",
+        "0x6091:1",
+        "0x6091:2",
+        "0x6092:1",
+        "0x6092:2",
+    }
+    assert any(
+        "0x1016:1 not in the file: the drive does not watch the master's heartbeat" in n
+        for n in master
+    )
+    twin = [n for n in notes if n.startswith("simulated drive 1: ")]
+    assert any(
+        "0x60A8 (SI unit position)" in n and "the twin uses 0x00100000, the rad axis's" in n
+        for n in twin
+    )
+    # the linear axis's twin took the m code: the two ends agree on the unit of each axis
+    assert rack.drives[1].unit == "m"
+
+
+def test_a_coarse_encoder_starts_the_stream_without_a_spike(tmp_path: Path, capsys) -> None:
+    """2000 increments per revolution: the axes read up to half an increment (1.6 mrad) from the
+    plan's start at enable; that offset is no step of the stream (the start check bounds it), so
+    the run streams and is judged by its gates (the arm's frame then tracks within 2-3 mm)."""
+    eds = sparse_eds(tmp_path, increments=2000)
+    out = tmp_path / "runs"
+    argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(eds)]
+    code = main([*argv, "--no-plots", "--quiet", "--out", str(out)])
+    s = json.loads(next(out.glob("water_tank/*/summary.json")).read_text())
+    assert code == 1 and not s["faults"], capsys.readouterr().err  # streamed whole, a gate failed
+    failed = [g["gate"] for g in s["verdict"]["gates"] if not g["passed"]]
+    assert failed == ["tracking_error"]
+    assert 1e-3 < s["peak_container_error_m"] < 5e-3  # a 3.1 mrad increment at ~0.8 m reach
+    notes = s["drive_file_notes"]
+    assert not [n for n in notes if "0x608F:1" in n]  # the file's own 2000 increments
+    assert [n for n in notes if "0x6091:1 not in the file" in n]
