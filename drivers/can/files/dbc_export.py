@@ -15,7 +15,6 @@ from pathlib import Path
 from drivers.can.devices.sensor import DECIMAL_DIGITS
 from drivers.can.pdo.layout import (
     DRIVE_RPDOS,
-    DRIVE_TPDOS,
     NMT_ID,
     SENSOR_TPDOS,
     SYNC_ID,
@@ -126,7 +125,7 @@ def dbc_text(layout: BusLayout) -> str:
         nid, drive, unit = a.node_id, f"Drive{a.node_id}", a.axis.unit
         for spec in DRIVE_RPDOS:
             out += _pdo_message(spec, nid, "Master", drive, (a.counts_per_unit, unit)) + [""]
-        for spec in DRIVE_TPDOS:
+        for spec in layout.tpdos:
             out += _pdo_message(spec, nid, drive, "Master", (a.counts_per_unit, unit)) + [""]
         out += [
             f"BO_ {0x80 + nid} EMCY_node{nid}: 8 {drive}",

@@ -25,12 +25,12 @@ from drivers.base import AxisLimits
 from drivers.can.devices.sensor import DECIMAL_DIGITS
 from drivers.can.files.input_file import parse_quietly, read_text
 from drivers.can.pdo.layout import (
+    DRIVE_TPDOS,
     MASTER_ID,
     RPDO_CONTROL,
     SYNC_ID,
     TPDO_LEVELS,
-    TPDO_MOTION,
-    TPDO_STATUS,
+    TPDO_REQUIRED,
     AxisBus,
     BusLayout,
     PdoSpec,
@@ -204,9 +204,30 @@ def _axis(db, path: Path, node_id: int) -> AxisBus:
         )
     except ValueError as exc:
         raise DbcLayoutError(f"{label}: {exc}") from None
-    for spec in (RPDO_CONTROL, TPDO_STATUS, TPDO_MOTION):
-        _check_pdo(db, path, spec, node_id, (cpu, axis.unit))
+    _check_pdo(db, path, RPDO_CONTROL, node_id, (cpu, axis.unit))
+    _tpdos(db, path, node_id, (cpu, axis.unit))
     return AxisBus(node_id, axis, cpu)
+
+
+def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoSpec, ...]:
+    """The node's drive TPDOs as the DBC maps them: the bench's entries whose signals it has
+    (status and position always), each checked where the layout decodes it."""
+    out = []
+    for spec in DRIVE_TPDOS:
+        try:
+            msg = db.get_message_by_frame_id(spec.cob_id(node_id))
+        except KeyError:
+            msg = None
+        names = set() if msg is None else {s.name for s in msg.signals}
+        entries = tuple(
+            e for e in spec.entries if e.index in TPDO_REQUIRED or f"{e.name}_{node_id}" in names
+        )
+        if not entries:
+            continue
+        mapped = PdoSpec(spec.direction, spec.number, entries)
+        _check_pdo(db, path, mapped, node_id, scale)
+        out.append(mapped)
+    return tuple(out)
 
 
 def _drive_nodes(db) -> list[int]:
@@ -269,6 +290,22 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
             f"{path}: master heartbeat 0x{0x700 + master:03X}: node {master} must be in 1..127 "
             "and not a drive or the sensor"
         )
+    first = axes[0]
+    tpdos = {a.node_id: _tpdos(db, path, a.node_id, (a.counts_per_unit, a.axis.unit)) for a in axes}
+    for a in axes[1:]:
+        if [(s.number, [e.index for e in s.entries]) for s in tpdos[a.node_id]] != [
+            (s.number, [e.index for e in s.entries]) for s in tpdos[first.node_id]
+        ]:
+            raise DbcLayoutError(
+                f"{path}: nodes {first.node_id} and {a.node_id} map their TxPDOs differently; the "
+                "layout maps every drive alike"
+            )
     return BusLayout(
-        cycle, axes, sensor, master, physics_dt, {"paced": True, "unpaced": False}.get(m["pace"])
+        cycle,
+        axes,
+        sensor,
+        master,
+        physics_dt,
+        {"paced": True, "unpaced": False}.get(m["pace"]),
+        tpdos[first.node_id],
     )

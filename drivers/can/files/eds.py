@@ -35,7 +35,14 @@ from canopen.objectdictionary.eds import import_eds
 from drivers.base import DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.input_file import parse_quietly, read_text
-from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS
+from drivers.can.pdo.layout import (
+    DRIVE_RPDOS,
+    DRIVE_TPDOS,
+    TPDO_REQUIRED,
+    Entry,
+    PdoSpec,
+    drive_tpdos,
+)
 
 SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
 
@@ -130,6 +137,8 @@ def _needs() -> tuple[Need, ...]:
         Need(0x1017, 0, U16, "rw", "producer heartbeat time", required=True),
         Need(c.QUICK_STOP_OPTION, 0, I16, "rw", "quick stop option code"),
         Need(c.MODES_OF_OPERATION, 0, I8, "rw", "modes of operation", required=True),
+        # read over SDO at bring-up to confirm the mode, mapped into a TPDO where it can be
+        Need(c.MODES_DISPLAY, 0, I8, "r", "modes of operation display", required=True),
         Need(c.FOLLOWING_ERROR_WINDOW, 0, U32, "rw", "following error window"),
         Need(c.FOLLOWING_ERROR_TIMEOUT, 0, U16, "rw", "following error time out"),
         Need(c.SOFTWARE_POSITION_LIMIT, 1, I32, "rw", "min position limit"),
@@ -157,7 +166,8 @@ def _needs() -> tuple[Need, ...]:
                     access,
                     e.name,
                     pdo=True,
-                    required=True,
+                    # a TPDO entry beyond status and position is mapped where the drive can
+                    required=access == "w" or e.index in TPDO_REQUIRED,
                 )
                 for e in spec.entries
             ]
@@ -260,13 +270,29 @@ def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what
     return var.default
 
 
+def file_tpdos(od: canopen.ObjectDictionary) -> tuple[PdoSpec, ...]:
+    """The drive TPDOs a drive of this file can send: the bench's, less the entries it cannot
+    map (absent, not readable, PDOMapping=0, another data type)."""
+
+    def mappable(e: Entry) -> bool:
+        var = od.get(e.index)
+        return (
+            isinstance(var, ODVariable)
+            and var.readable
+            and var.pdo_mappable
+            and var.data_type == BITS_TYPE[(e.bits, e.signed)]
+        )
+
+    return drive_tpdos(mappable)
+
+
 def _check_pdos(
     od: canopen.ObjectDictionary, path: Path, simulated: bool, problems: _Problems
 ) -> None:
     """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's
-    PdoMap uses."""
+    PdoMap uses, for the PDOs the bench maps on a drive of this file."""
     used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {
-        ("tx", s.number): len(s.entries) for s in DRIVE_TPDOS
+        ("tx", s.number): len(s.entries) for s in file_tpdos(od)
     }
     for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
         for n in range(512):

@@ -16,6 +16,7 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.drive_file import master_skip, reference_value, usable, where
+from drivers.can.files.eds import file_tpdos
 from drivers.can.master.sdo_retry import read_paced
 from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 
@@ -181,8 +182,20 @@ def configure_drive(
         raise DriverError(
             f"{who}: 0x6061 modes of operation display = {mode}, expected {c.MODE_CSP} (CSP)"
         )
-    configure_pdos(node, who, DRIVE_RPDOS, DRIVE_TPDOS)
+    tpdos = file_tpdos(od)
+    mapped = {e.index for spec in tpdos for e in spec.entries}
+    for e in (e for spec in DRIVE_TPDOS for e in spec.entries if e.index not in mapped):
+        notes.append(f"{where(e.index, e.subindex)} ({e.name}) {TPDO_LEFT_OUT[e.index]}")
+    configure_pdos(node, who, DRIVE_RPDOS, tpdos)
     return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes)
+
+
+#: what the master does without each TPDO entry a drive cannot map
+TPDO_LEFT_OUT = {
+    c.MODES_DISPLAY: "cannot be mapped: the mode is read once over SDO at bring-up",
+    c.VELOCITY_ACTUAL: "cannot be mapped: the velocity is the difference of 0x6064 over a cycle",
+    c.FOLLOWING_ERROR_ACTUAL: "cannot be mapped: the following error is demand minus 0x6064",
+}
 
 
 def _present(

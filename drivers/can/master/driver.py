@@ -35,7 +35,7 @@ from drivers.can.bus.channel import is_python_virtual, open_bus
 from drivers.can.devices.sensor import decode_level, sensor_object_dictionary
 from drivers.can.files.bus_log import BusLog
 from drivers.can.files.dbc_export import export_dbc
-from drivers.can.files.eds import load_eds
+from drivers.can.files.eds import file_tpdos, load_eds
 from drivers.can.master.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.master.bus_sync import BusTimedSync
 from drivers.can.master.cpu_pin import CpuPin
@@ -321,7 +321,9 @@ class CanDriver(Driver):
             master_id,
             physics_dt,
             paced=self.realtime,
+            tpdos=file_tpdos(self._nodes[0].object_dictionary),  # every drive has one file
         )
+        self._prev_position: np.ndarray | None = None
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
         if self.bus_log is not None:
             self.layout.save(layout_path(self.bus_log.path))
@@ -454,9 +456,16 @@ class CanDriver(Driver):
         self._states = states
         cpu = self.counts_per_unit
         position = np.array([v[c.POSITION_ACTUAL] for v in raw], dtype=float) / cpu
-        velocity = np.array([v[c.VELOCITY_ACTUAL] for v in raw], dtype=float) / cpu
+        if c.VELOCITY_ACTUAL in raw[0]:
+            velocity = np.array([v[c.VELOCITY_ACTUAL] for v in raw], dtype=float) / cpu
+        else:  # a drive that cannot map 0x606C: the position's change over the cycle
+            prev = position if self._prev_position is None else self._prev_position
+            velocity = (position - prev) / self.cycle_time
+        self._prev_position = position
         self.drive_following_error = (
             np.array([v[c.FOLLOWING_ERROR_ACTUAL] for v in raw], dtype=float) / cpu
+            if c.FOLLOWING_ERROR_ACTUAL in raw[0]
+            else np.full(len(raw), np.nan)
         )
         if self._sensor is not None:
             m = self._sensor.tpdo[1]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import struct
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -105,6 +106,21 @@ SENSOR_TPDOS = (
 )
 RPDO_CONTROL = DRIVE_RPDOS[0]
 TPDO_STATUS, TPDO_MOTION = DRIVE_TPDOS
+#: what every drive's TPDOs must carry; the rest of DRIVE_TPDOS only where the drive can map it
+TPDO_REQUIRED = (0x6041, 0x6064)
+
+
+def drive_tpdos(mappable: Callable[[Entry], bool]) -> tuple[PdoSpec, ...]:
+    """The bench's drive TPDOs with the entries a drive cannot map left out (its file lacks
+    0x6061, 0x606C or 0x60F4, or marks it not mappable); a TPDO left empty is not used."""
+    out = []
+    for spec in DRIVE_TPDOS:
+        entries = tuple(e for e in spec.entries if e.index in TPDO_REQUIRED or mappable(e))
+        if entries:
+            out.append(PdoSpec(spec.direction, spec.number, entries))
+    return tuple(out)
+
+
 TPDO_LEVELS = SENSOR_TPDOS[0]
 
 
@@ -139,6 +155,7 @@ class BusLayout:
     paced: bool | None = (
         None  # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
     )
+    tpdos: tuple[PdoSpec, ...] = DRIVE_TPDOS  # the drives' TPDOs as mapped (`drive_tpdos`)
 
     @property
     def clock(self) -> str:
@@ -171,6 +188,14 @@ class BusLayout:
             paced = d.get("paced")
             if paced is not None and not isinstance(paced, bool):
                 raise TypeError(f"paced = {paced!r}: true, false or absent")
+            tpdos = (
+                DRIVE_TPDOS
+                if "tpdos" not in d
+                else tuple(
+                    PdoSpec(t["direction"], t["number"], tuple(Entry(**e) for e in t["entries"]))
+                    for t in d["tpdos"]
+                )
+            )
             return cls(
                 d["cycle_time"],
                 axes,
@@ -178,6 +203,7 @@ class BusLayout:
                 d.get("master_id", MASTER_ID),
                 d.get("physics_dt"),
                 paced,
+                tpdos,
             )
         except (json.JSONDecodeError, KeyError, TypeError, AttributeError, IndexError) as exc:
             raise ValueError(f"bus layout: malformed ({type(exc).__name__}: {exc})") from None

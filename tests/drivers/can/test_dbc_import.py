@@ -129,7 +129,7 @@ TEXT = dbc_text(LAYOUTS[0])
         ),
         (
             TEXT.replace("BO_ 641 TxPDO2_node1: 8 Drive1", "BO_ 1665 TxPDO2_node1: 8 Drive1"),
-            "no message 0x281 (TxPDO2 of node 1)",
+            "nodes 1 and 2 map their TxPDOs differently",
         ),
         (
             TEXT.replace("BO_ 386 TxPDO1_node2: 7 Drive2", "BO_ 386 TxPDO1_node2: 8 Drive2"),

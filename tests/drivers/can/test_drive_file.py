@@ -125,3 +125,36 @@ def test_a_coarse_encoder_starts_the_stream_without_a_spike(tmp_path: Path, caps
     notes = s["drive_file_notes"]
     assert not [n for n in notes if "0x608F:1" in n]  # the file's own 2000 increments
     assert [n for n in notes if "0x6091:1 not in the file" in n]
+
+
+def test_a_drive_that_cannot_map_velocity_or_following_error_runs_on_its_own_tpdos(
+    tmp_path: Path, capsys
+) -> None:
+    """A file without 0x606C and 0x60F4 (its TPDO2 default still names 0x60F4, as a public
+    test-slave file does): the master maps status and position only, derives the velocity from
+    0x6064, and the bus log, DBC, layout and replay follow that mapping."""
+    import cantools
+
+    from drivers.can.files.bus_log import read_log
+    from drivers.can.pdo.layout import BusLayout
+
+    text = without_section(without_section(SHIPPED, "60F4"), "606C")
+    eds = tmp_path / "no_velocity.eds"
+    eds.write_text(text)
+    out = tmp_path / "runs"
+    argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(eds)]
+    assert main([*argv, "--no-plots", "--quiet", "--out", str(out)]) == 0, capsys.readouterr().err
+    run = next(out.glob("water_tank/*/"))
+    s = json.loads((run / "summary.json").read_text())
+    left_out = [n for n in s["drive_file_notes"] if "cannot be mapped" in n]
+    assert len(left_out) == 12  # two objects on each of six drives
+    layout = BusLayout.load(run / "bus.layout.json")
+    assert [[e.index for e in t.entries] for t in layout.tpdos] == [[0x6041, 0x6064, 0x6061]]
+    db = cantools.database.load_file(run / "bus.dbc")
+    assert not [s.name for m in db.messages for s in m.signals if "Velocity" in s.name]
+    frames = [f for f in read_log(run / "bus.log") if f.arbitration_id == 0x181]
+    assert frames and all(len(f.data) == 7 for f in frames)  # 16 + 32 + 8 bits, nothing more
+    mid = db.decode_message(0x181, bytes(frames[len(frames) // 2].data))
+    assert mid["Statusword_1"] & 0x6F == 0x27  # operation enabled while streaming
+    assert not [f for f in read_log(run / "bus.log") if f.arbitration_id == 0x281]
+    assert main(["replay", str(run)]) == 0

@@ -97,7 +97,7 @@ def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
             "object 0x6064 (PositionActual): data type UNSIGNED32, the bench needs INTEGER32",
         ),
         ("6040", "AccessType", "ro", "object 0x6040 (Controlword): access 'ro' is not writable"),
-        ("606C", "PDOMapping", "0", "object 0x606C (VelocityActual): PDOMapping=0"),
+        ("6064", "PDOMapping", "0", "object 0x6064 (PositionActual): PDOMapping=0"),
         (
             "6060",
             "AccessType",
