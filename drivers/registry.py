@@ -187,6 +187,8 @@ class DriveRequest:
     survey: tuple[str, ...] | None = (
         None  # survey the drives before bring-up, accepting these kinds (None: no)
     )
+    position_mode: str | None = None  # "csp" | "ip" | "auto" (None: the backend's default)
+    scale: tuple | None = None  # ((axis or None, counts per unit), ...): drivers.can.options
 
 
 def open_driver(name: str, request: DriveRequest) -> Driver:

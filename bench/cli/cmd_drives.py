@@ -9,6 +9,7 @@ levels.
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import threading
 import time
@@ -99,6 +100,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "default the shipped one); exit 1 on a mismatch",
     )
     p.add_argument(
+        "--position-mode",
+        choices=("auto", "csp", "ip"),
+        default="auto",
+        help="--survey: the position mode the drives must offer (auto: csp or ip, as 0x6502 says)",
+    )
+    p.add_argument(
         "--json",
         type=output_file("survey JSON"),
         default=None,
@@ -183,6 +190,8 @@ def run(args: argparse.Namespace) -> int:
         + f" ready on {args.channel}",
         flush=True,
     )
+    for text in sorted({a.text for d in rack.drives for a in d.assumptions}):
+        print(f"bench drives: the simulated drives assume {text}", flush=True)
     started = time.monotonic()
     was_running = False
     try:
@@ -233,13 +242,52 @@ def _survey(args: argparse.Namespace) -> int:
         )
     from drivers.can.files.eds import EdsError
 
+    channel, rack = args.channel, None
     try:
-        survey = survey_channel(args.channel, nodes, axes, eds=args.eds)
+        if channel == "virtual":
+            # python-can's virtual bus lives in one process: the only drives on it are the ones
+            # this process starts, the simulated twins of the file ('virtual:NAME' is surveyed as
+            # it is: drives this process started on it, if any)
+            from drivers.can.bus.channel import open_bus
+            from drivers.can.devices.rack import run_drive_rack
+
+            channel = f"virtual:survey-{os.getpid()}"
+            bus = open_bus(channel)
+            try:
+                rack = run_drive_rack(
+                    bus,
+                    nodes,
+                    PLANT_FACTORY(len(nodes), args.physics_dt),
+                    None,
+                    0x20,
+                    args.eds,
+                    [a.unit for a in axes],
+                )
+            except BaseException:
+                bus.shutdown()
+                raise
+            print(
+                f"bench drives --survey: 'virtual' is this process's own bus; surveying the "
+                f"simulated drives of {args.eds or 'the shipped EDS'} on it",
+                flush=True,
+            )
+        survey = survey_channel(channel, nodes, axes, eds=args.eds, mode=args.position_mode)
     except (ChannelError, EdsError, ValueError) as exc:
         raise CliError(str(exc)) from None
+    finally:
+        if rack is not None:
+            rack.close()
+            bus.shutdown()
     print(survey.table())
     for m in survey.mismatches:
         print(f"node {m.node} ({m.axis}) {m.kind}: {m.text}")
+    notes = sorted({note for n in survey.nodes for note in n.notes})
+    if notes:  # the same on every node of one file: once
+        print(f"not read (the file lacks them; the master does without): {'; '.join(notes)}")
+    if rack is not None:
+        assumed = sorted({a.text for d in rack.drives for a in d.assumptions})
+        if assumed:
+            print(f"the simulated drives assume: {'; '.join(assumed)}")
     if args.json:
         Path(args.json).write_text(json.dumps(survey.as_dict(), indent=2) + "\n")
     kinds = sorted({m.kind for m in survey.mismatches})

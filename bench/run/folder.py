@@ -115,6 +115,16 @@ class RunEntry:
         return "PASS" if v.get("passed") else "FAIL"
 
 
+def _age(run: Path) -> tuple[str, float]:
+    """A run's place in time: its id's UTC second, then (runs of one second, whose ids end in
+    different hashes) when its summary was written."""
+    try:
+        written = (run / "summary.json").stat().st_mtime
+    except OSError:
+        written = 0.0
+    return run.name.split("-")[0], written
+
+
 def list_runs(root: str | Path) -> list[RunEntry]:
     """Every complete run under `root`, oldest first per scenario."""
     out = []
@@ -122,9 +132,12 @@ def list_runs(root: str | Path) -> list[RunEntry]:
         p for p in Path(root).glob("*") if p.is_dir() and not p.is_symlink()
     ):
         for run in sorted(
-            p
-            for p in scenario_dir.iterdir()
-            if p.is_dir() and not p.is_symlink() and not p.name.startswith(".")
+            (
+                p
+                for p in scenario_dir.iterdir()
+                if p.is_dir() and not p.is_symlink() and not p.name.startswith(".")
+            ),
+            key=_age,
         ):
             try:
                 summary = json.loads((run / "summary.json").read_text())

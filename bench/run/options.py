@@ -36,6 +36,8 @@ class RunOptions:
         str, ...
     ] = ()  # caps on each axis's travel from the start (drivers.start_check)
     accept_survey: tuple[str, ...] = ()  # with hardware: drive-survey mismatch kinds accepted
+    position_mode: str | None = None  # csp | ip | auto (the drives' 0x6502)
+    scale: tuple | None = None  # --scale: (axis or None, counts per unit) pairs
     start_check: StartCheck = field(
         init=False, repr=False, compare=False
     )  # the loop's, with this run's hold
@@ -86,6 +88,8 @@ class RunOptions:
             "hold_s": self.hold_s,
             "max_travel": list(self.max_travel),
             "accept_survey": list(self.accept_survey),
+            "position_mode": self.position_mode,
+            "scale": None if self.scale is None else [list(s) for s in self.scale],
         }
 
 

@@ -108,6 +108,8 @@ def run_scenario(
             eds=options.eds,
             log_dir=work_dir,
             survey=options.survey,
+            position_mode=options.position_mode,
+            scale=options.scale,
         )
         driver = open_driver(options.driver, request)
         if on_start is not None:  # the plan passed its checks and the drives are up: it runs now

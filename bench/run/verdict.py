@@ -164,6 +164,12 @@ def verdict(result: RunResult, summary: Summary) -> list[GateRow]:
                     "in this process)"
                 ),
             )
+        frozen = summary.get("liquid_model_invalid")  # the plant stopped the liquid there
+        note = (
+            f"{frozen}: the freeboard after that is not known"
+            if frozen
+            else ("" if got is not None else "not measured in this run")
+        )
         rows.append(
             GateRow(
                 "spill_margin",
@@ -171,8 +177,8 @@ def verdict(result: RunResult, summary: Summary) -> list[GateRow]:
                 acc.spill_margin,
                 got,
                 "m",
-                got is not None and got >= acc.spill_margin,
-                "" if got is not None else "not measured in this run",
+                got is not None and got >= acc.spill_margin and not frozen,
+                note,
             )
         )
     if acc.motion_time is not None:

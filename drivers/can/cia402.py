@@ -8,6 +8,7 @@ section "device control".
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from drivers.base import DriveState
 
@@ -32,6 +33,8 @@ ENCODER_RESOLUTION = 0x608F  # sub 1 encoder increments, sub 2 motor revolutions
 GEAR_RATIO = 0x6091  # sub 1 motor revolutions, sub 2 shaft revolutions
 FEED_CONSTANT = 0x6092  # sub 1 feed (um), sub 2 shaft revolutions: linear axes only
 SI_UNIT_POSITION = 0x60A8  # CiA 303-2 coding: rad 0x00100000, m 0x00010000
+INTERPOLATION_SUBMODE = 0x60C0  # INTEGER16: 0 linear interpolation, < 0 manufacturer specific
+INTERPOLATION_DATA = 0x60C1  # sub 1: the next point x1 of interpolated position mode (INTEGER32)
 INTERPOLATION_PERIOD = 0x60C2  # sub 1 value, sub 2 index: period = value * 10**index s
 MAX_DECELERATION = (
     0x60C6  # counts/s^2: fault reaction 3 (the drive's own limit, see FAULT_REACTIONS)
@@ -52,7 +55,78 @@ POSITION_SCALING = (
 )
 
 MODE_CSP = 8
+MODE_IP = 7
 SUPPORTED_CSP_BIT = 1 << 7  # 0x6502 bit 7: cyclic synchronous position
+SUPPORTED_IP_BIT = 1 << 6  # 0x6502 bit 6: interpolated position
+
+
+@dataclass(frozen=True)
+class PositionMode:
+    """A position mode the bench streams in: its 0x6060 code, its 0x6502 bit, the object its
+    cyclic setpoint goes to, and the controlword bits that make the drive follow it."""
+
+    name: str  # "csp" | "ip": what --position-mode takes
+    code: int  # 0x6060 / 0x6061
+    supported_bit: int  # 0x6502
+    setpoint: tuple[int, int]  # (index, sub) of the setpoint each cycle
+    follow_bits: int  # controlword bits set with enable operation to follow the setpoints
+    label: str
+
+    @property
+    def setpoint_key(self) -> int:
+        """The setpoint's key in a decoded PDO (`drivers.can.pdo.layout.Entry.key`)."""
+        index, sub = self.setpoint
+        return index if sub == 0 else index * 256 + sub
+
+
+#: bit 4 of the controlword in interpolated position mode: "enable ip mode" (the drive takes
+#: the interpolation data while it is set, and holds its position while it is clear)
+CW_ENABLE_IP = 1 << 4
+POSITION_MODES: dict[str, PositionMode] = {
+    "csp": PositionMode(
+        "csp", MODE_CSP, SUPPORTED_CSP_BIT, (TARGET_POSITION, 0), 0, "cyclic synchronous position"
+    ),
+    "ip": PositionMode(
+        "ip",
+        MODE_IP,
+        SUPPORTED_IP_BIT,
+        (INTERPOLATION_DATA, 1),
+        CW_ENABLE_IP,
+        "interpolated position",
+    ),
+}
+MODE_BY_CODE = {m.code: m for m in POSITION_MODES.values()}
+MODE_CHOICES = ("auto", *POSITION_MODES)
+
+
+def streamable_modes(supported: int) -> tuple[PositionMode, ...]:
+    """The position modes of a 0x6502 value the bench can stream in, in its order of preference
+    (CSP first: the drive follows each point with no interpolation of its own to assume)."""
+    return tuple(m for m in POSITION_MODES.values() if supported & m.supported_bit)
+
+
+def choose_mode(supported: int, requested: str = "auto") -> PositionMode:
+    """The mode to stream in: `requested` ("csp", "ip") if 0x6502 offers it, else with "auto" the
+    first the drive offers; ValueError naming what the drive offers otherwise."""
+    offered = streamable_modes(supported)
+    if requested == "auto":
+        if offered:
+            return offered[0]
+        raise ValueError(
+            f"0x6502 supported drive modes = 0x{supported:08X}: neither cyclic synchronous "
+            "position (bit 7) nor interpolated position (bit 6), the modes the bench streams in"
+        )
+    if requested not in POSITION_MODES:
+        raise ValueError(f"position mode {requested!r}: must be one of {', '.join(MODE_CHOICES)}")
+    mode = POSITION_MODES[requested]
+    if mode not in offered:
+        bit = mode.supported_bit.bit_length() - 1
+        raise ValueError(
+            f"0x6502 supported drive modes = 0x{supported:08X} lacks {mode.label} (bit {bit}), "
+            f"asked by --position-mode {requested}"
+        )
+    return mode
+
 
 SI_UNIT_CODES = {"rad": 0x00100000, "m": 0x00010000}
 
@@ -89,14 +163,22 @@ CW_SWITCH_ON = 0x0007  # also "disable operation" from OPERATION_ENABLED
 CW_DISABLE_OPERATION = 0x0007
 CW_ENABLE_OPERATION = 0x000F
 CW_FAULT_RESET = 0x0080  # rising edge of bit 7
+#: the command bits 0-3 and 7 of the controlword (bits 4-6 are the mode's, 8 is halt)
+CW_COMMAND_MASK = 0x008F
+
+
+def commands_enable(cw: int) -> bool:
+    """The controlword commands enable operation, whatever the mode's bits 4-6 say."""
+    return cw & CW_COMMAND_MASK == CW_ENABLE_OPERATION
+
 
 # --- statusword -----------------------------------------------------------------------------------
 SW_FAULT_BIT = 1 << 3
 SW_REMOTE = 1 << 9
 SW_TARGET_REACHED = 1 << 10
 SW_INTERNAL_LIMIT = 1 << 11
-SW_FOLLOWS_COMMAND = 1 << 12  # CSP: the drive follows the target
-SW_FOLLOWING_ERROR = 1 << 13  # CSP: following error
+SW_FOLLOWS_COMMAND = 1 << 12  # CSP: the drive follows the target; IP: ip mode active
+SW_FOLLOWING_ERROR = 1 << 13  # CSP: following error (IP: reserved)
 
 #: (mask, value) of the state bits 0-3, 5, 6 of the statusword
 _SW_PATTERNS: tuple[tuple[DriveState, int, int], ...] = (
@@ -146,14 +228,16 @@ def encode_statusword(
     target_reached: bool = False,
     following_error: bool = False,
     internal_limit: bool = False,
+    follows: bool = True,
 ) -> int:
-    """What a drive in `state` reports (remote bit always set: it obeys the bus)."""
+    """What a drive in `state` reports (remote bit always set: it obeys the bus). `follows`:
+    bit 12 while operation is enabled (in IP mode only with the controlword's enable-ip bit)."""
     sw = _SW_OF_STATE[state] | SW_REMOTE
     if target_reached:
         sw |= SW_TARGET_REACHED
     if internal_limit:
         sw |= SW_INTERNAL_LIMIT
-    if state is DriveState.OPERATION_ENABLED:
+    if state is DriveState.OPERATION_ENABLED and follows:
         sw |= SW_FOLLOWS_COMMAND
     if following_error:
         sw |= SW_FOLLOWING_ERROR

@@ -5,6 +5,8 @@ parser, python-can and canopen are imported only by a run."""
 
 from __future__ import annotations
 
+import math
+
 from drivers.registry import BusOption, DriverOptionError
 
 OPTIONS: tuple[BusOption, ...] = (
@@ -54,6 +56,24 @@ OPTIONS: tuple[BusOption, ...] = (
         parse="pathlib:Path",
     ),
     BusOption(
+        "position_mode",
+        "--position-mode",
+        "--driver can: the position mode the drives stream in: csp (cyclic synchronous position), "
+        "ip (interpolated position, linear), or auto: the first of those each drive's 0x6502 "
+        "offers (default auto)",
+        choices=("auto", "csp", "ip"),
+        shown="auto",
+    ),
+    BusOption(
+        "scale",
+        "--scale",
+        "--driver can: counts per unit (rad or m) of the drives' positions, in place of the "
+        "scaling 0x608F/0x6091/0x6092 the drive or its file gives: COUNTS for every axis, or "
+        "AXIS=COUNTS[,AXIS=COUNTS...]; the simulated drives count with it too",
+        metavar="[AXIS=]COUNTS[,...]",
+        parse="drivers.can.options:scale_spec",
+    ),
+    BusOption(
         "accept_survey",
         "--accept-survey",
         "--hardware: drive-survey mismatches to accept (e.g. software_limits), or 'all'; the "
@@ -62,6 +82,41 @@ OPTIONS: tuple[BusOption, ...] = (
         parse="drivers.can.options:survey_kinds",
     ),
 )
+
+
+def scale_spec(text: str) -> tuple[tuple[str | None, float], ...]:
+    """`--scale` as (axis or None for every axis, counts per unit) pairs; the axes are checked
+    against the robot's when the drives are set up (`axis_scales`)."""
+    out: list[tuple[str | None, float]] = []
+    for part in (p.strip() for p in text.split(",")):
+        axis, sep, value = part.rpartition("=")
+        try:
+            cpu = float(value)
+        except ValueError:
+            cpu = math.nan
+        if not part or not math.isfinite(cpu) or cpu <= 0 or (sep and not axis.strip()):
+            raise ValueError(
+                f"--scale {text!r}: must be COUNTS or AXIS=COUNTS[,AXIS=COUNTS...], counts per "
+                "unit > 0"
+            )
+        out.append((axis.strip() or None, cpu))
+    return tuple(out)
+
+
+def axis_scales(spec, axes) -> list[float | None]:
+    """Per axis, the counts per unit `--scale` gives it (None: the drive's own scaling)."""
+    names = [a.name for a in axes]
+    scales: list[float | None] = [None] * len(axes)
+    for axis, cpu in spec or ():
+        if axis is None:
+            scales = [cpu] * len(axes)
+        elif axis in names:
+            scales[names.index(axis)] = cpu
+        else:
+            raise DriverOptionError(
+                f"--scale {axis}={cpu:g}: unknown axis {axis!r}; axes are {', '.join(names)}"
+            )
+    return scales
 
 
 def survey_kinds(text: str) -> tuple[str, ...]:
@@ -83,12 +138,22 @@ def prepare(values: dict) -> dict:
             "sits in front of the drives)"
         )
     if out.get("eds") is not None:
-        from drivers.can.files.eds import EdsError, check_eds
+        from drivers.can.files.eds import EdsError, check_eds, file_modes, load_eds
 
         try:
             check_eds(out["eds"], simulated=not remote)
         except EdsError as exc:  # its message starts with the file: say which option gave it
             raise DriverOptionError(f"--eds {exc}") from None
+        asked = out.get("position_mode")
+        # simulated drives offer what their file says (real ones: their 0x6502, at bring-up)
+        offered = (
+            [] if remote else [m.name for m in file_modes(load_eds(out["eds"], 1, simulated=True))]
+        )
+        if not remote and asked not in (None, "auto") and asked not in offered:
+            raise DriverOptionError(
+                f"--position-mode {asked}: the drives of --eds {out['eds']} stream in "
+                f"{', '.join(offered)} only"
+            )
     channel = out.get("channel")
     if out.get("hardware") and channel is not None and not out.get("realtime"):
         from drivers.can.bus.channel import is_virtual_channel

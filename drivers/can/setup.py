@@ -22,6 +22,7 @@ from drivers.can.devices.sensor import SENSOR_NODE_ID
 from drivers.can.files.bus_log import BusLog
 from drivers.can.files.eds import EdsError, check_eds, load_eds
 from drivers.can.master.driver import CanDriver
+from drivers.can.options import axis_scales
 from drivers.plant import JointPlant, LevelSource
 
 _pairs = itertools.count(1)
@@ -59,23 +60,31 @@ class _RackOnBus:
         self.bus.shutdown()
 
 
-def check_eds_scaling(eds: str | Path, axes: Sequence[AxisLimits], node_ids: Sequence[int]) -> None:
-    """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults);
-    every axis's limits must then fit the data types the bring-up writes them in. `EdsError`
-    naming the file, before any bus opens (not a `DriverError` half-way through a bring-up)."""
+def check_eds_scaling(
+    eds: str | Path | None,
+    axes: Sequence[AxisLimits],
+    node_ids: Sequence[int],
+    scales: Sequence[float | None] | None = None,
+) -> None:
+    """The drives built from `eds` keep its position scaling (0x608F/0x6091/0x6092 defaults), or
+    count with the user's `scales` (--scale) where given; every axis's limits must then fit the
+    data types the bring-up writes them in. `EdsError` naming the file, before any bus opens (not
+    a `DriverError` half-way through a bring-up)."""
+    scales = [None] * len(axes) if scales is None else list(scales)
     from drivers.can import cia402
     from drivers.can.files.drive_file import twin_values
     from drivers.can.master.bringup import axis_parameters
 
-    for node_id, axis in zip(node_ids, axes, strict=True):
+    for node_id, axis, scale in zip(node_ids, axes, scales, strict=True):
         values, _ = twin_values(load_eds(eds, node_id, simulated=True))
         try:
-            cpu = cia402.counts_per_unit(
+            cpu = scale or cia402.counts_per_unit(
                 axis.unit, *(values[key] for key in cia402.POSITION_SCALING)
             )
             axis_parameters(f"node {node_id} (axis {axis.name})", axis, cpu)
         except (DriverError, ValueError, TypeError) as exc:
-            raise EdsError(f"{eds}: position scaling: {exc}") from None
+            source = f"--scale {scale:g}" if scale else f"{eds or 'the shipped EDS'}"
+            raise EdsError(f"{source}: position scaling: {exc}") from None
 
 
 def twin_notes(drives) -> tuple[str, ...]:
@@ -114,9 +123,11 @@ def open_local_pair(
     `CanDriver` (realtime, heartbeat_ms, guard, ...).
     """
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
+    scales = driver_kwargs.get("scales")
     if eds is not None:
         check_eds(eds, simulated=True)
-        check_eds_scaling(eds, axes, ids)
+    if eds is not None or scales is not None:
+        check_eds_scaling(eds, axes, ids, scales)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
     realtime = bool(
         driver_kwargs.get("realtime")
@@ -152,6 +163,7 @@ def open_local_pair(
             sensor_id or SENSOR_NODE_ID,
             eds,
             [a.unit for a in axes],
+            scales,
         )
     except BaseException:
         rack_bus.shutdown()
@@ -261,6 +273,8 @@ def can_from_request(req) -> CanDriver:
             guard=req.guard,
             configure=False,
             survey=req.survey,
+            position_mode=req.position_mode or "auto",
+            scales=axis_scales(req.scale, req.axes),
         )
     if drives != "local":
         raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
@@ -287,6 +301,8 @@ def can_from_request(req) -> CanDriver:
         guard=req.guard,
         configure=False,
         survey=req.survey,
+        position_mode=req.position_mode or "auto",
+        scales=axis_scales(req.scale, req.axes),
     )
 
 

@@ -1,5 +1,10 @@
-"""A simulated CiA 402 servo drive in cyclic synchronous position mode: a canopen `LocalNode` from
-the shipped EDS.
+"""A simulated CiA 402 servo drive in cyclic synchronous position (CSP) or interpolated position
+(IP) mode: a canopen `LocalNode` from the shipped EDS or a user's.
+
+The two modes move the axis alike: each SYNC the demand runs linearly from the last point to the
+new one over the interpolation period (CSP: the target 0x607A; IP with sub-mode 0, linear
+interpolation: the data record 0x60C1:1, taken only while the controlword's enable-ip bit 4 is
+set, the statusword's bit 12 saying so; with bit 4 clear the axis holds). They differ on the bus.
 
 The drive keeps its own 402 state machine, checks the target against its software position limits
 (0x607D) and its max profile velocity (0x607F), monitors the following error window (0x6065), ramps
@@ -24,7 +29,7 @@ from canopen.sdo import SdoAbortedError
 from drivers.base import DriveState
 from drivers.can import cia402 as c
 from drivers.can.files.drive_file import Assumption, twin_values
-from drivers.can.files.eds import SHIPPED_EDS, load_eds
+from drivers.can.files.eds import SHIPPED_EDS, file_modes, load_eds
 from drivers.can.pdo.codec import PdoCodec, codec_or_none, read_mapped, write_mapped
 from drivers.can.pdo.timing import RPDO_TYPES, TPDO_TYPES, TpdoClock, transmit_due
 
@@ -60,13 +65,18 @@ class DriveNode:
         period_check: Callable[[float], bool] | None = None,
         eds: str | Path | None = None,
         unit: str | None = None,
+        scale: float | None = None,
     ) -> None:
         """`unit`: the axis's ("rad" or "m"), for a file without a usable 0x60A8 (the twin
-        converts counts to the plant's SI units with it)."""
+        converts counts to the plant's SI units with it). `scale`: counts per unit the user gave
+        (--scale), in place of the scaling 0x608F/0x6091/0x6092 of the file."""
+        self._scale = scale
         if not 1 <= node_id <= 127:
             raise ValueError(f"node_id = {node_id}: must be in 1..127")
         od = load_eds(eds or EDS_PATH, node_id, simulated=True)
         self.node = canopen.LocalNode(node_id, od)
+        # the modes the file's drive streams in: 0x6060 takes these (and 0, no mode)
+        self.modes = {m.code for m in file_modes(od)}
         # the file's defaults, else the reference drive's values: each assumption named
         self._values, assumed = twin_values(od)
         if unit is not None and any(a.index == c.SI_UNIT_POSITION for a in assumed):
@@ -100,6 +110,7 @@ class DriveNode:
         self._cw = self._prev_cw = self._rx_cw = 0
         self._target = self._rx_target = 0
         self._mode = 0
+        self._ip_enabled = False  # IP mode: the controlword's bit 4 this cycle
         self._demand = 0.0  # counts: position demand at the end of the last cycle
         self._v = 0.0  # counts/s: demand velocity of the last cycle
         self._hold_si: float | None = None
@@ -165,8 +176,10 @@ class DriveNode:
         dirty)."""
         code = self._param(c.SI_UNIT_POSITION)
         self.unit = next(u for u, v in c.SI_UNIT_CODES.items() if v == code)
-        self.counts_per_unit = c.counts_per_unit(
-            self.unit, *(self._param(i, s) for i, s in c.POSITION_SCALING)
+        self.counts_per_unit = (
+            self._scale
+            if self._scale is not None
+            else c.counts_per_unit(self.unit, *(self._param(i, s) for i, s in c.POSITION_SCALING))
         )
         self._window = self._param(c.FOLLOWING_ERROR_WINDOW)
         self._fe_timeout = self._param(c.FOLLOWING_ERROR_TIMEOUT) * 1e-3
@@ -187,11 +200,14 @@ class DriveNode:
         )
 
     def statusword(self) -> int:
+        ip = self._mode == c.MODE_IP
         return c.encode_statusword(
             self.state,
-            following_error=self.state is DriveState.OPERATION_ENABLED
+            following_error=not ip  # bit 13 is reserved in IP mode
+            and self.state is DriveState.OPERATION_ENABLED
             and self._window != 0xFFFFFFFF
             and abs(self._fe) > self._window,
+            follows=not ip or self._ip_enabled,
         )
 
     def _live(self, index: int, subindex: int = 0) -> int | None:
@@ -213,7 +229,9 @@ class DriveNode:
             return round(self._demand)
         if index == c.CONTROLWORD:
             return self._cw
-        if index == c.TARGET_POSITION:
+        if index == c.TARGET_POSITION and self._mode != c.MODE_IP:
+            return self._target
+        if index == c.INTERPOLATION_DATA and subindex == 1 and self._mode == c.MODE_IP:
             return self._target
         if index == 0x603F:
             return self._error_code
@@ -236,9 +254,11 @@ class DriveNode:
     ) -> None:
         value = od.decode_raw(data)
         if index == c.MODES_OF_OPERATION:
-            if value not in (0, c.MODE_CSP):
+            if value != 0 and value not in self.modes:
                 raise SdoAbortedError(ABORT_VALUE_RANGE)
             self._mode = value
+        elif index == c.INTERPOLATION_SUBMODE and value != 0:
+            raise SdoAbortedError(ABORT_VALUE_RANGE)  # the twin interpolates linearly only
         elif index == c.SI_UNIT_POSITION and value not in c.SI_UNIT_CODES.values():
             raise SdoAbortedError(ABORT_VALUE_RANGE)
         elif index == c.FAULT_REACTION_OPTION and value not in c.FAULT_REACTIONS:
@@ -281,9 +301,9 @@ class DriveNode:
         for index, value in read_mapped(pdo_map, codec_or_none(self._codecs, pdo_map)):
             if index == c.CONTROLWORD:
                 self._rx_cw = value
-            elif index == c.TARGET_POSITION:
-                self._rx_target = value
-            elif index == c.MODES_OF_OPERATION and value in (0, c.MODE_CSP):
+            elif index == c.POSITION_MODES["csp" if self._mode != c.MODE_IP else "ip"].setpoint[0]:
+                self._rx_target = value  # the setpoint of the mode the drive is in
+            elif index == c.MODES_OF_OPERATION and (value == 0 or value in self.modes):
                 self._mode = value
 
     # --- the cycle --------------------------------------------------------------------------------
@@ -377,8 +397,10 @@ class DriveNode:
             self._prev_cw = self._cw
             return self._react(cycle_time)
         new = c.next_state(prev, self._cw, self._prev_cw, quick_stop_stays=self._qs_stays)
-        if new is DriveState.OPERATION_ENABLED and prev is not new and self._mode != c.MODE_CSP:
-            new = prev  # enabling needs cyclic synchronous position (0x6060 = 8)
+        if new is DriveState.OPERATION_ENABLED and prev is not new and self._mode not in self.modes:
+            new = prev  # enabling needs a position mode the drive streams in (0x6060 = 8 or 7)
+        # IP mode follows the data record only while bit 4 is set; else the demand holds
+        self._ip_enabled = self._mode == c.MODE_IP and bool(self._cw & c.CW_ENABLE_IP)
         if prev is DriveState.FAULT and new is not DriveState.FAULT:
             self.faults.clear()
             self._error_code = 0
@@ -394,6 +416,8 @@ class DriveNode:
                     actual_si * cpu,
                     0.0,
                 )  # enter where the axis is: nothing jumps
+            if self._mode == c.MODE_IP and not self._ip_enabled:
+                self._target = round(self._demand)  # interpolation off: the axis holds
             target, (lo, hi) = self._target, self._limits
             if not lo <= target <= hi:
                 self._fault(

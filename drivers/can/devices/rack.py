@@ -37,6 +37,7 @@ class DriveRack:
         sensor_id: int = SENSOR_NODE_ID,
         eds: str | Path | None = None,
         units: Sequence[str] | None = None,
+        scales: Sequence[float | None] | None = None,
     ) -> None:
         ids = list(node_ids)
         q, _ = plant.joint_state()
@@ -49,9 +50,11 @@ class DriveRack:
         self.network = network
         self.plant = plant
         units = [None] * len(ids) if units is None else list(units)
-        self.drives = [  # eds: a vendor's; units: the axes', for a file without 0x60A8
-            DriveNode(i, period_check=self._period_fits, eds=eds, unit=u)
-            for i, u in zip(ids, units, strict=True)
+        scales = [None] * len(ids) if scales is None else list(scales)
+        self.drives = [  # eds: a vendor's; units: the axes', for a file without 0x60A8; scales:
+            # the user's counts per unit (--scale), in place of the file's
+            DriveNode(i, period_check=self._period_fits, eds=eds, unit=u, scale=k)
+            for i, u, k in zip(ids, units, scales, strict=True)
         ]
         self.sensor = SensorNode(level_source, sensor_id) if level_source is not None else None
         self.sync_count = 0
@@ -130,6 +133,7 @@ def run_drive_rack(
     sensor_id: int = SENSOR_NODE_ID,
     eds: str | Path | None = None,
     units: Sequence[str] | None = None,
+    scales: Sequence[float | None] | None = None,
 ) -> DriveRack:
     """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at
     once, the drives answer from the bus's receive thread until `close()`. The plant is any
@@ -141,7 +145,7 @@ def run_drive_rack(
     network.NOTIFIER_CYCLE = 0.05  # receive timeout: bounds how long close() waits for the thread
     network.connect()
     try:
-        return DriveRack(network, nodes, plant, level_source, sensor_id, eds, units)
+        return DriveRack(network, nodes, plant, level_source, sensor_id, eds, units, scales)
     except BaseException:
         network.notifier.stop(1.0)  # the bus stays open: it belongs to the caller
         network.notifier = None

@@ -27,6 +27,7 @@ from drivers.can.pdo.layout import (
 NMT_STATES = {0: "boot-up", 4: "stopped", 5: "operational", 127: "pre-operational"}
 _SCALED = {
     0x607A: "",
+    0x60C1: "",
     0x6064: "",
     0x60F4: "",
     0x606C: "/s",
@@ -123,7 +124,7 @@ def dbc_text(layout: BusLayout) -> str:
     values = []
     for a in layout.axes:
         nid, drive, unit = a.node_id, f"Drive{a.node_id}", a.axis.unit
-        for spec in DRIVE_RPDOS:
+        for spec in layout.rpdos:
             out += _pdo_message(spec, nid, "Master", drive, (a.counts_per_unit, unit)) + [""]
         for spec in layout.tpdos:
             out += _pdo_message(spec, nid, drive, "Master", (a.counts_per_unit, unit)) + [""]

@@ -3,11 +3,13 @@ hand), via cantools.
 
 `bench replay LOG --dbc FILE` decodes a log with it instead of the `.layout.json`. The DBC must
 describe what the replay decodes, as the bench's master maps it (`drivers.can.pdo.layout`): per
-drive node N, RxPDO1 0x200+N with Controlword_N (0|16 unsigned) and TargetPosition_N (16|32 signed),
-TxPDO1 0x180+N with Statusword_N and PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N with
-VelocityActual_N (and FollowingErrorActual_N), all little-endian. Each position signal has factor 1
-/ counts per unit and the axis's unit (rad or m; the velocity unit/s), offset 0; the RPDO's comment
-names the axis, its counts per unit and its limits, and every factor must agree with those counts.
+drive node N, RxPDO1 0x200+N with Controlword_N (0|16 unsigned) and TargetPosition_N (cyclic
+synchronous position) or InterpolationData_N (interpolated position) (16|32 signed), TxPDO1 0x180+N
+with Statusword_N and PositionActual_N (and ModesDisplay_N), TxPDO2 0x280+N where the drives map
+it, with VelocityActual_N and FollowingErrorActual_N, all little-endian. Each position signal has
+factor 1 / counts per unit and the axis's unit (rad or m; the velocity unit/s), offset 0; the
+RPDO's comment names the axis, its counts per unit and its limits, and every factor must agree with
+those counts.
 The SYNC's comment gives the cycle (and the physics step, and whether SYNC was paced); the level
 sensor (TxPDO1 with Level1_S, Level2_S) and the master's heartbeat are optional. Anything else - not
 a DBC, a missing message or signal, a moved signal, inconsistent scaling - is one `DbcLayoutError`
@@ -28,12 +30,14 @@ from drivers.can.pdo.layout import (
     DRIVE_TPDOS,
     MASTER_ID,
     RPDO_CONTROL,
+    SETPOINTS,
     SYNC_ID,
     TPDO_LEVELS,
     TPDO_REQUIRED,
     AxisBus,
     BusLayout,
     PdoSpec,
+    drive_rpdos,
 )
 from drivers.can.tools.replay import ReplayError
 
@@ -49,7 +53,7 @@ CYCLE_COMMENT = re.compile(
     rf"cycle (?P<cycle>{NUM}) s(?:; physics step (?P<dt>{NUM}) s)?"
     r"(?:; (?P<pace>paced|unpaced))?"
 )
-_SCALED = {0x607A: "", 0x6064: "", 0x606C: "/s", 0x60F4: ""}
+_SCALED = {0x607A: "", 0x60C1: "", 0x6064: "", 0x606C: "/s", 0x60F4: ""}
 _OPTIONAL = {
     0x6061,
     0x60F4,
@@ -178,7 +182,14 @@ def _number(label: str, field: str, text: str) -> float:
     return v
 
 
-def _axis(db, path: Path, node_id: int) -> AxisBus:
+def _mode(msg, node_id: int) -> str:
+    """The position mode an RxPDO1 streams in: interpolated position where it carries the
+    interpolation data record, else cyclic synchronous position."""
+    names = {s.name for s in msg.signals}
+    return "ip" if f"{SETPOINTS['ip'].name}_{node_id}" in names else "csp"
+
+
+def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str]:
     msg = _message(db, path, RPDO_CONTROL.cob_id(node_id), f"RxPDO1 of node {node_id}")
     label = f"{path}: {_msg_label(msg.frame_id, msg.name)}"
     comment = msg.comment if isinstance(msg.comment, str) else None
@@ -204,9 +215,10 @@ def _axis(db, path: Path, node_id: int) -> AxisBus:
         )
     except ValueError as exc:
         raise DbcLayoutError(f"{label}: {exc}") from None
-    _check_pdo(db, path, RPDO_CONTROL, node_id, (cpu, axis.unit))
+    mode = _mode(msg, node_id)
+    _check_pdo(db, path, drive_rpdos(mode)[0], node_id, (cpu, axis.unit))
     _tpdos(db, path, node_id, (cpu, axis.unit))
-    return AxisBus(node_id, axis, cpu)
+    return AxisBus(node_id, axis, cpu), mode
 
 
 def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoSpec, ...]:
@@ -281,7 +293,14 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
         )
     if len(set(drives)) != len(drives):
         raise DbcLayoutError(f"{path}: drive nodes {drives}: each node once")
-    axes = tuple(_axis(db, path, n) for n in drives)
+    axes_modes = [_axis(db, path, n) for n in drives]
+    axes = tuple(a for a, _ in axes_modes)
+    modes = {mode for _, mode in axes_modes}
+    if len(modes) > 1:
+        raise DbcLayoutError(
+            f"{path}: the drives' RxPDO1 stream in {' and '.join(sorted(modes))}: the layout "
+            "streams every drive in one position mode"
+        )
     sensor = _sensor(db, path, drives)
     masters = [m.frame_id - 0x700 for m in db.messages if m.name == "Heartbeat_master"]
     master = masters[0] if masters else MASTER_ID
@@ -308,4 +327,5 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
         physics_dt,
         {"paced": True, "unpaced": False}.get(m["pace"]),
         tpdos[first.node_id],
+        modes.pop(),
     )

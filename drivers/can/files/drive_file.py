@@ -13,57 +13,25 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 import canopen
-from canopen.objectdictionary import ODArray, ODRecord, ODVariable, datatypes
 
 from drivers.can import cia402 as c
+from drivers.can.files.od_access import Assumption, assumed_modes, usable, variable, where
 
-INTEGER_TYPES = {
-    datatypes.UNSIGNED8,
-    datatypes.UNSIGNED16,
-    datatypes.UNSIGNED32,
-    datatypes.INTEGER8,
-    datatypes.INTEGER16,
-    datatypes.INTEGER32,
-}
-
-
-def variable(od: canopen.ObjectDictionary, index: int, sub: int) -> ODVariable | None:
-    """The file's variable at index:sub, or None when the file has none there."""
-    obj = od.get(index)
-    if obj is None:
-        return None
-    if isinstance(obj, (ODRecord, ODArray)):
-        try:
-            var = obj[sub]
-        except (KeyError, ValueError):
-            return None
-    else:
-        var = obj if sub == 0 else None
-    return var if isinstance(var, ODVariable) else None
-
-
-def usable(od: canopen.ObjectDictionary, index: int, sub: int, access: str) -> str | None:
-    """None when the file has an integer variable at index:sub with `access` ("r", "w", "rw");
-    else why not, in a few words."""
-    var = variable(od, index, sub)
-    if var is None:
-        return "not in the file"
-    if var.data_type not in INTEGER_TYPES:
-        return f"data type 0x{var.data_type:04X} is not an integer"
-    if "r" in access and not var.readable:
-        return f"access {var.access_type!r} is not readable"
-    if "w" in access and not var.writable:
-        return f"access {var.access_type!r} is not writable"
-    return None
-
-
-def where(index: int, sub: int) -> str:
-    return f"0x{index:04X}" + (f":{sub}" if sub else "")
-
+__all__ = [
+    "Assumption",
+    "SKIP_CONSEQUENCE",
+    "TWIN_PARAMS",
+    "file_name",
+    "master_skip",
+    "reference_value",
+    "twin_values",
+    "usable",
+    "variable",
+    "where",
+]
 
 # --- the master: what it writes if the drive has it, and what it means when it does not ----------
 #: (index, sub) -> what the drive does without the master writing it
@@ -85,6 +53,8 @@ SKIP_CONSEQUENCE: dict[tuple[int, int], str] = {
     (c.QUICK_STOP_DECELERATION, 0): "the quick stop ramp is the drive's own",
     (c.SI_UNIT_POSITION, 0): "the position unit is not set: the drive counts in its own "
     "increments, scaled to SI by 0x608F/0x6091/0x6092",
+    (c.INTERPOLATION_SUBMODE, 0): "the drive interpolates as its own sub-mode says; the bench "
+    "assumes linear interpolation (sub-mode 0)",
     (c.INTERPOLATION_PERIOD, 1): "the interpolation period is not told to the drive",
     (c.INTERPOLATION_PERIOD, 2): "the interpolation period is not told to the drive",
 }
@@ -101,24 +71,6 @@ def master_skip(od: canopen.ObjectDictionary, index: int, sub: int) -> str | Non
 
 
 # --- the simulated twin: every parameter it runs on, from the file or assumed --------------------
-@dataclass(frozen=True)
-class Assumption:
-    index: int
-    subindex: int
-    name: str
-    value: int  # what the twin uses
-    why: str  # what the file says (or does not)
-    source: str = "the reference drive's value"
-
-    @property
-    def text(self) -> str:
-        shown = f"0x{self.value:08X}" if self.index == c.SI_UNIT_POSITION else str(self.value)
-        return (
-            f"{where(self.index, self.subindex)} ({self.name}) {self.why}: the twin uses "
-            f"{shown}, {self.source}"
-        )
-
-
 def _at_least_one(v: int) -> str | None:
     return None if v >= 1 else "must be >= 1"
 
@@ -193,6 +145,10 @@ def twin_values(
                 continue
         values[(index, sub)] = ref[(index, sub)]
         assumed.append(Assumption(index, sub, name, ref[(index, sub)], why))
+    modes = assumed_modes(od)
+    if modes is not None:
+        values[(c.SUPPORTED_DRIVE_MODES, 0)] = modes.value
+        assumed.append(modes)
     return values, tuple(assumed)
 
 

@@ -35,12 +35,14 @@ from canopen.objectdictionary.eds import import_eds
 from drivers.base import DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.input_file import parse_quietly, read_text
+from drivers.can.files.od_access import assumed_modes
 from drivers.can.pdo.layout import (
-    DRIVE_RPDOS,
     DRIVE_TPDOS,
+    SETPOINTS,
     TPDO_REQUIRED,
     Entry,
     PdoSpec,
+    drive_rpdos,
     drive_tpdos,
 )
 
@@ -106,6 +108,7 @@ class _Problems:
 def _kind(text: str) -> str:
     """The kind of a fault, from the words every check writes."""
     for words, kind in (
+        ("no position mode", "position mode"),
         ("is missing", "missing"),
         ("data type", "data type"),
         ("is not readable", "access"),
@@ -152,11 +155,12 @@ def _needs() -> tuple[Need, ...]:
         Need(c.FEED_CONSTANT, 1, U32, "r", "feed"),
         Need(c.FEED_CONSTANT, 2, U32, "r", "feed shaft revolutions"),
         Need(c.SI_UNIT_POSITION, 0, U32, "rw", "SI unit position"),
+        Need(c.INTERPOLATION_SUBMODE, 0, I16, "rw", "interpolation sub mode select"),
         Need(c.INTERPOLATION_PERIOD, 1, U8, "rw", "interpolation time period value"),
         Need(c.INTERPOLATION_PERIOD, 2, I8, "rw", "interpolation time index"),
         Need(c.SUPPORTED_DRIVE_MODES, 0, U32, "r", "supported drive modes", required=True),
     ]
-    for specs, access in ((DRIVE_RPDOS, "w"), (DRIVE_TPDOS, "r")):
+    for specs, access in ((drive_rpdos("csp") + drive_rpdos("ip"), "w"), (DRIVE_TPDOS, "r")):
         for spec in specs:
             needs += [
                 Need(
@@ -166,12 +170,13 @@ def _needs() -> tuple[Need, ...]:
                     access,
                     e.name,
                     pdo=True,
-                    # a TPDO entry beyond status and position is mapped where the drive can
-                    required=access == "w" or e.index in TPDO_REQUIRED,
+                    # a TPDO entry beyond status and position is mapped where the drive can;
+                    # a setpoint is needed in one position mode (`_check_modes`)
+                    required=e.index in (c.CONTROLWORD, *TPDO_REQUIRED),
                 )
                 for e in spec.entries
             ]
-    return tuple(needs)
+    return tuple(dict.fromkeys(needs))
 
 
 NEEDS = _needs()
@@ -291,7 +296,7 @@ def _check_pdos(
 ) -> None:
     """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's
     PdoMap uses, for the PDOs the bench maps on a drive of this file."""
-    used = {("rx", s.number): len(s.entries) for s in DRIVE_RPDOS} | {
+    used = {("rx", s.number): len(s.entries) for s in drive_rpdos()} | {
         ("tx", s.number): len(s.entries) for s in file_tpdos(od)
     }
     for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
@@ -340,6 +345,61 @@ def _check_pdo(
             checked_default(od_variable(od, path, com + n, sub, what), path, com + n, sub, what)
 
 
+def _setpoint_fault(od: canopen.ObjectDictionary, path: Path, mode: str) -> str | None:
+    """Why a drive of this file cannot take `mode`'s setpoint in an RxPDO (None: it can)."""
+    e = SETPOINTS[mode]
+    need = Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], "w", e.name, pdo=True)
+    try:
+        _check_need(od, path, need)
+    except EdsError as exc:
+        return str(exc).removeprefix(f"{path}: ")
+    return None
+
+
+def file_modes(od: canopen.ObjectDictionary) -> tuple[c.PositionMode, ...]:
+    """The position modes a drive of this file can be streamed in, as far as the file says: its
+    setpoint object can be mapped, and 0x6502's default (where it has one) offers the mode. The
+    master asks the drive's 0x6502 itself at bring-up."""
+    supported = variable_default(od, c.SUPPORTED_DRIVE_MODES)
+    if supported is None:  # no default: the twin's assumption, if it can make one
+        assumed = assumed_modes(od)
+        supported = None if assumed is None else assumed.value
+    return tuple(
+        m
+        for m in c.POSITION_MODES.values()
+        if _setpoint_fault(od, Path("-"), m.name) is None
+        and (supported is None or supported & m.supported_bit)
+    )
+
+
+def variable_default(od: canopen.ObjectDictionary, index: int) -> int | None:
+    var = od.get(index)
+    default = var.default if isinstance(var, ODVariable) else None
+    return default if isinstance(default, int) and not isinstance(default, bool) else None
+
+
+def _check_modes(
+    od: canopen.ObjectDictionary, path: Path, simulated: bool, problems: _Problems
+) -> None:
+    """A streamable drive takes the setpoint of one position mode it offers (CSP: 0x607A, IP:
+    0x60C1:1); where none, every mode's reason in one fault."""
+    supported = variable_default(od, c.SUPPORTED_DRIVE_MODES) if simulated else None
+    if simulated and supported is None:  # the twin's assumption (od_access.assumed_modes)
+        assumed = assumed_modes(od)
+        supported = None if assumed is None else assumed.value
+    reasons = []
+    for mode in c.POSITION_MODES.values():
+        fault = _setpoint_fault(od, path, mode.name)
+        if fault is None and supported is not None and not supported & mode.supported_bit:
+            bit = mode.supported_bit.bit_length() - 1
+            fault = f"0x6502 DefaultValue 0x{supported:08X} lacks bit {bit}"
+        if fault is None:
+            return
+        reasons.append(f"{mode.name} ({mode.label}): {fault}")
+    with problems.each():
+        raise EdsError(f"{path}: no position mode to stream in: " + "; ".join(reasons))
+
+
 def _check_simulated(od: canopen.ObjectDictionary, path: Path, problems: _Problems) -> None:
     """What says what a simulated drive is: its device type, heartbeat and supported modes, from
     their defaults; every fault collected. Its other parameters come from the file or are assumed
@@ -357,12 +417,19 @@ def _check_simulated(od: canopen.ObjectDictionary, path: Path, problems: _Proble
                 f"{path}: object 0x1000 (device type) DefaultValue 0x{device:08X}: the low word "
                 "must be 402"
             )
-    with problems.each():
-        if not default(c.SUPPORTED_DRIVE_MODES, 0, "supported drive modes") & c.SUPPORTED_CSP_BIT:
-            raise EdsError(
-                f"{path}: object 0x6502 (supported drive modes) DefaultValue lacks bit 7 (cyclic "
-                "synchronous position)"
-            )
+
+
+def _check_need(od: canopen.ObjectDictionary, path: Path, need: Need) -> None:
+    obj = od.get(need.index)
+    if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
+        kind = "a record" if isinstance(obj, ODRecord) else "an array"
+        raise EdsError(
+            f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs a variable"
+        )
+    var = od_variable(od, path, need.index, need.subindex, need.what)
+    _check_var(
+        var, path, need.index, need.subindex, need.what, {need.data_type}, need.access, need.pdo
+    )
 
 
 def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool = False) -> None:
@@ -374,24 +441,8 @@ def check_od(od: canopen.ObjectDictionary, path: str | Path, *, simulated: bool 
         if not need.required:
             continue  # optional: skipped by the master, assumed by the twin (drive_file)
         with problems.each():
-            obj = od.get(need.index)
-            if need.subindex == 0 and isinstance(obj, (ODRecord, ODArray)):
-                kind = "a record" if isinstance(obj, ODRecord) else "an array"
-                raise EdsError(
-                    f"{path}: object 0x{need.index:04X} ({need.what}) is {kind}, the bench needs "
-                    "a variable"
-                )
-            var = od_variable(od, path, need.index, need.subindex, need.what)
-            _check_var(
-                var,
-                path,
-                need.index,
-                need.subindex,
-                need.what,
-                {need.data_type},
-                need.access,
-                need.pdo,
-            )
+            _check_need(od, path, need)
+    _check_modes(od, path, simulated, problems)
     _check_pdos(od, path, simulated, problems)
     if simulated:
         _check_simulated(od, path, problems)

@@ -42,7 +42,7 @@ class Cycle:
     def enabled(self) -> bool:
         """Every drive commanded 0x0F and reporting operation enabled (a statusword matching no
         CiA 402 state raises `drivers.can.cia402.StatuswordError`)."""
-        return bool(np.all(self.controlword == c.CW_ENABLE_OPERATION)) and all(
+        return all(c.commands_enable(int(cw)) for cw in self.controlword) and all(
             sw >= 0 and c.decode_statusword(int(sw)) is DriveState.OPERATION_ENABLED
             for sw in self.statusword
         )
@@ -64,6 +64,7 @@ def decode_cycles(
     cw, target = np.zeros(n, dtype=int), np.full(n, np.nan)
     seen_rx: set[int] = set()
     cycles: list[Cycle] = []
+    setpoint = c.POSITION_MODES[layout.mode].setpoint_key
     for msg in frames:
         if msg.is_error_frame or msg.is_remote_frame:
             continue
@@ -93,8 +94,8 @@ def decode_cycles(
                 continue
             if c.CONTROLWORD in v:
                 cw[k] = v[c.CONTROLWORD]
-            if c.TARGET_POSITION in v:
-                target[k] = v[c.TARGET_POSITION]
+            if setpoint in v:
+                target[k] = v[setpoint]
             seen_rx.add(frame.node_id)
         elif cycles:
             _take_tx(cycles[-1], frame.node_id, v, k_of, cpu)

@@ -7,6 +7,7 @@ represent the axis's limits in counts, or reads back anything other than what wa
 
 from __future__ import annotations
 
+import logging
 import math
 
 import canopen
@@ -15,10 +16,10 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
-from drivers.can.files.drive_file import master_skip, reference_value, usable, where
+from drivers.can.files.drive_file import master_skip, reference_value, usable, variable, where
 from drivers.can.files.eds import file_tpdos
 from drivers.can.master.sdo_retry import read_paced
-from drivers.can.pdo.layout import DRIVE_RPDOS, DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
+from drivers.can.pdo.layout import DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec, drive_rpdos
 
 INT32 = (-(2**31), 2**31 - 1)
 UINT32 = (0, 2**32 - 1)
@@ -46,7 +47,14 @@ def _in_range(who: str, field: str, value: float, bounds: tuple[int, int]) -> in
 def axis_parameters(who: str, axis: AxisLimits, cpu: float) -> dict[tuple[int, int | None], int]:
     """The axis's limits in drive counts (0x607D, 0x6065, 0x607F, 0x6085), each checked against
     its data type: `DriverError` names the first that does not fit (a scaling too fine for the
-    axis's travel)."""
+    axis's travel, or one so coarse that a count exceeds the axis's following-error window)."""
+    count = 1.0 / cpu
+    if count > axis.following_error_window:
+        raise DriverError(
+            f"{who}: one count is {count:.4g} {axis.unit}, coarser than the axis's following-"
+            f"error window {axis.following_error_window:.4g} {axis.unit}: the drive could not "
+            "hold the axis within it (0x608F/0x6091/0x6092 give the scaling)"
+        )
     return {
         (c.SOFTWARE_POSITION_LIMIT, 1): _in_range(
             who, "0x607D:1 min position limit", axis.lower * cpu, INT32
@@ -68,6 +76,40 @@ def axis_parameters(who: str, axis: AxisLimits, cpu: float) -> dict[tuple[int, i
             who, "0x6085 quick stop deceleration", axis.max_acceleration * cpu, UINT32
         ),
     }
+
+
+class _OutsideFileLimits(logging.Filter):
+    """canopen warns on stderr when a value is beyond a file's LowLimit/HighLimit; the master
+    notes it instead (`_limit_notes`), once, where the run's notes go."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not str(record.msg).startswith("Value %d is ")
+
+
+_od_log = logging.getLogger("canopen.objectdictionary")
+_od_log.addFilter(_OutsideFileLimits())
+
+
+def _limit_notes(
+    od: canopen.ObjectDictionary, values: dict[tuple[int, int | None], int]
+) -> list[str]:
+    """The values the master writes beyond the range the drive's file declares for them (a
+    drive that enforces the range aborts the write; bring-up then names it)."""
+    notes = []
+    for (index, sub), value in values.items():
+        var = variable(od, index, sub or 0)
+        lo, hi = (None, None) if var is None else (var.min, var.max)
+        if (lo is not None and value < lo) or (hi is not None and value > hi):
+            notes.append(
+                f"{where(index, sub or 0)} = {value} is outside the file's range [{lo}, {hi}]: "
+                "written anyway"
+                + (
+                    " (CiA 301 puts the master's node ID in bits 16-23)"
+                    if (index, sub) == (0x1016, 1)
+                    else ""
+                )
+            )
+    return notes
 
 
 def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, int], int]) -> None:
@@ -147,27 +189,44 @@ def configure_drive(
     heartbeat_ms: int,
     consumer_ms: int,
     boot_timeout: float,
-) -> AxisBus:
-    """CiA 402 CSP configuration of one drive; returns the axis with the drive's counts per SI
-    unit."""
+    mode: str = "auto",
+    scale: float | None = None,
+) -> tuple[AxisBus, tuple[str, ...], c.PositionMode]:
+    """CiA 402 configuration of one drive in a position mode (`mode`: "csp", "ip", or "auto":
+    the first of those its 0x6502 offers); returns the axis with the drive's counts per SI unit,
+    the notes of what it skipped, and the mode. `scale`: the user's counts per unit (--scale),
+    in place of the drive's 0x608F/0x6091/0x6092."""
     who = _who(node, axis)
     device_type = wait_for_node(node, boot_timeout, who)
     if device_type & 0xFFFF != 402:
         raise DriverError(
             f"{who}: device type 0x{device_type:08X} is not a CiA 402 drive (low word must be 402)"
         )
-    if not node.sdo[c.SUPPORTED_DRIVE_MODES].raw & c.SUPPORTED_CSP_BIT:
-        raise DriverError(
-            f"{who}: 0x6502 supported drive modes lack cyclic synchronous position (bit 7)"
-        )
+    try:
+        chosen = c.choose_mode(node.sdo[c.SUPPORTED_DRIVE_MODES].raw, mode)
+    except ValueError as exc:
+        raise DriverError(f"{who}: {exc}") from None
     od, notes = node.object_dictionary, []
     _write_verified(
         node, who, _present(od, {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]}, notes)
     )
-    cpu = c.counts_per_unit(axis.unit, *_scaling(node, notes))
+    if scale is None:
+        cpu = c.counts_per_unit(axis.unit, *_scaling(node, notes))
+    else:
+        drive_says = _drive_scale(node, axis.unit)
+        cpu = scale
+        notes.append(
+            f"counts per {axis.unit} {scale:.9g} from --scale"
+            + (
+                ""
+                if drive_says is None
+                else f" (the drive's 0x608F/0x6091/0x6092 give {drive_says:.9g})"
+            )
+        )
     value, index = c.interpolation_period_code(cycle_time)
     params = {
-        (c.MODES_OF_OPERATION, None): c.MODE_CSP,
+        (c.MODES_OF_OPERATION, None): chosen.code,
+        **({(c.INTERPOLATION_SUBMODE, None): 0} if chosen.code == c.MODE_IP else {}),
         (c.INTERPOLATION_PERIOD, 1): value,
         (c.INTERPOLATION_PERIOD, 2): index,
         **axis_parameters(who, axis, cpu),
@@ -176,18 +235,21 @@ def configure_drive(
         (0x1017, None): heartbeat_ms,
         (0x1016, 1): (master_id << 16) | consumer_ms,
     }
-    _write_verified(node, who, _present(od, params, notes))
-    mode = node.sdo[c.MODES_DISPLAY].raw
-    if mode != c.MODE_CSP:
+    present = _present(od, params, notes)
+    notes += _limit_notes(od, present)
+    _write_verified(node, who, present)
+    shown = node.sdo[c.MODES_DISPLAY].raw
+    if shown != chosen.code:
         raise DriverError(
-            f"{who}: 0x6061 modes of operation display = {mode}, expected {c.MODE_CSP} (CSP)"
+            f"{who}: 0x6061 modes of operation display = {shown}, expected {chosen.code} "
+            f"({chosen.label})"
         )
     tpdos = file_tpdos(od)
     mapped = {e.index for spec in tpdos for e in spec.entries}
     for e in (e for spec in DRIVE_TPDOS for e in spec.entries if e.index not in mapped):
         notes.append(f"{where(e.index, e.subindex)} ({e.name}) {TPDO_LEFT_OUT[e.index]}")
-    configure_pdos(node, who, DRIVE_RPDOS, tpdos)
-    return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes)
+    configure_pdos(node, who, drive_rpdos(chosen.name), tpdos)
+    return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes), chosen
 
 
 #: what the master does without each TPDO entry a drive cannot map
@@ -227,6 +289,17 @@ def _scaling(node: canopen.RemoteNode, notes: list[str]) -> list[int]:
                 f"{where(index, sub)} {why}: the position scaling uses the reference drive's {ref}"
             )
     return out
+
+
+def _drive_scale(node: canopen.RemoteNode, unit: str) -> float | None:
+    """The counts per unit the drive's own scaling objects give, where it has them all."""
+    od = node.object_dictionary
+    if any(usable(od, i, s, "r") is not None for i, s in c.POSITION_SCALING):
+        return None
+    try:
+        return c.counts_per_unit(unit, *(node.sdo[i][s].raw for i, s in c.POSITION_SCALING))
+    except ValueError:
+        return None
 
 
 def configure_sensor(node: canopen.RemoteNode, heartbeat_ms: int, boot_timeout: float) -> None:

@@ -1,12 +1,13 @@
 """`CanDriver`: the `Driver` seam over a CANopen bus of CiA 402 drives in cyclic synchronous
-position mode.
+position (CSP) or interpolated position (IP) mode.
 
 Construction validates and builds the object dictionaries, nothing more. Bring-up (`configure()`):
 NMT pre-operational, SDO configuration of every drive and the level sensor with read-back
 (`drivers.can.master.bringup`), a heartbeat from every node, NMT start, first SYNC. `enable()` walks
 the 402 state machine (Shutdown 0x06, Switch on 0x07, Enable operation 0x0F) one SYNC per step with
-the statusword checked, after setting each target 0x607A to the drive's own 0x6064. Each cycle
-`write()` sends one RPDO per axis (controlword + target in counts) and `sync()` sends SYNC and
+the statusword checked, after setting each setpoint (CSP: target 0x607A; IP: data record 0x60C1:1,
+with the enable-ip bit 4 beside enable operation) to the drive's own 0x6064. Each cycle `write()`
+sends one RPDO per axis (controlword + setpoint in counts) and `sync()` sends SYNC and
 waits, bounded, for every node's TPDOs of that cycle. A fault anywhere sends quick stop (0x02) to
 every other drive at once. SI inside; counts only in the PDOs. Real time (`realtime=True`): SYNC on
 the kernel's timer on SocketCAN, `sync()` then waits for it instead of sending it
@@ -94,6 +95,8 @@ class CanDriver(Driver):
         survey: Sequence[str] | None = None,
         cpu: int | str | None = "auto",
         sync_timer: str = "auto",
+        position_mode: str = "auto",
+        scales: Sequence[float | None] | None = None,
     ) -> None:
         super().__init__(axes, cycle_time, guard)
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
@@ -118,6 +121,13 @@ class CanDriver(Driver):
         # the accepted kinds
         self._survey_accept = None if survey is None else check_kinds(survey)
         self.survey: Survey | None = None
+        if position_mode not in c.MODE_CHOICES:
+            raise ValueError(
+                f"position_mode = {position_mode!r}: must be one of {', '.join(c.MODE_CHOICES)}"
+            )
+        self.position_mode = position_mode  # asked: "auto", "csp" or "ip"
+        self.scales = [None] * self.n_axes if scales is None else list(scales)  # --scale
+        self.mode: c.PositionMode | None = None  # streamed in: set at bring-up
         self.drive_notes: tuple[str, ...] = ()  # set at bring-up (configure_drive)
         self.twin_notes: tuple[str, ...] = ()  # a local pair's simulated drives' assumptions
         self._closed = False
@@ -267,14 +277,25 @@ class CanDriver(Driver):
                     wait_for_node(node, boot_timeout, f"node {node.id}")
                 except NodeAborts:  # up, and refusing 0x1000: the survey names the abort
                     pass
-            self.survey = survey_nodes(self._nodes, self.axes)
+            self.survey = survey_nodes(self._nodes, self.axes, self.position_mode)
             require_accepted(self.survey, self._survey_accept)
-        configured_axes = [
-            configure_drive(
-                node, ax, self.cycle_time, master_id, heartbeat_ms, consumer_ms, boot_timeout
+        configured_axes = []
+        mode = self.position_mode  # "auto": the first drive's choice, then every drive in it
+        for node, ax, scale in zip(self._nodes, self.axes, self.scales, strict=True):
+            axis_bus, notes, chosen = configure_drive(
+                node,
+                ax,
+                self.cycle_time,
+                master_id,
+                heartbeat_ms,
+                consumer_ms,
+                boot_timeout,
+                mode,
+                scale,
             )
-            for node, ax in zip(self._nodes, self.axes, strict=True)
-        ]
+            configured_axes.append((axis_bus, notes))
+            mode = chosen.name
+        self.mode = c.POSITION_MODES[mode]
         axes = tuple(a for a, _ in configured_axes)
         # what each drive lacked that the master would have written or read, and what it means
         self.drive_notes = tuple(n for _, notes in configured_axes for n in notes)
@@ -322,6 +343,7 @@ class CanDriver(Driver):
             physics_dt,
             paced=self.realtime,
             tpdos=file_tpdos(self._nodes[0].object_dictionary),  # every drive has one file
+            mode=self.mode.name,
         )
         self._prev_position: np.ndarray | None = None
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
@@ -359,18 +381,19 @@ class CanDriver(Driver):
     def _send_rpdos(self) -> None:
         if self.bus_sync is not None and self._running:
             self.bus_sync.rpdos_sent()
+        setpoint, follow = self.mode.setpoint[0], self.mode.follow_bits
         for (pdo_map, codec), cw, target in zip(
             self._rpdo_out, self._cw, self._targets, strict=True
         ):
+            if c.commands_enable(cw):
+                cw |= follow  # IP: enable ip mode with enable operation
             if codec is None:
                 pdo_map[c.CONTROLWORD].raw = cw
-                pdo_map[c.TARGET_POSITION].raw = int(target)
+                pdo_map[setpoint].raw = int(target)
             else:
                 codec.pack_into(
                     pdo_map,
-                    codec.values_by_index(
-                        pdo_map, {c.CONTROLWORD: cw, c.TARGET_POSITION: int(target)}
-                    ),
+                    codec.values_by_index(pdo_map, {c.CONTROLWORD: cw, setpoint: int(target)}),
                 )
             pdo_map.transmit()
         self._rpdo_sent = True
@@ -622,11 +645,30 @@ class CanDriver(Driver):
             [n.tpdo_values[c.POSITION_ACTUAL] for n in self._nodes], dtype=np.int64
         )
         self._step_all(c.CW_ENABLE_OPERATION, DriveState.OPERATION_ENABLED, every)
+        if self.mode.follow_bits:
+            self._wait_ip_active()
         self._stopping = False
         self._running = True
         self._remember_actual(self._targets / self.counts_per_unit)
         self._prev_setpoints = self._last
         return self._fb
+
+    def _wait_ip_active(self, cycles: int = 3) -> None:
+        """IP mode: the drives say with statusword bit 12 that they take the interpolation data
+        (the enable-ip bit went out with enable operation); a few SYNCs, holding, else named."""
+        for _ in range(cycles):
+            idle = [
+                n.id for n in self._nodes if not n.tpdo_values[c.STATUSWORD] & c.SW_FOLLOWS_COMMAND
+            ]
+            if not idle:
+                return
+            self._send_rpdos()
+            self.sync()
+        raise DriverError(
+            f"nodes {idle}: statusword bit 12 (ip mode active) still clear {cycles} SYNCs after "
+            "enable operation with the enable-ip bit 4: the drives would not follow the "
+            "interpolation data"
+        )
 
     def quick_stop(self) -> None:
         """Quick stop (0x02) to every drive in one burst of RPDOs; they act on it at the next

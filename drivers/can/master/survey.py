@@ -25,6 +25,7 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
+from drivers.can.files.drive_file import twin_values, usable
 from drivers.can.master.sdo_retry import abort_text
 
 #: abort codes that say the object is not in the drive's dictionary (CiA 301)
@@ -36,7 +37,8 @@ KINDS: dict[str, str] = {
     "abort": "the node answers a read with an SDO abort other than 'does not exist' (its CiA 301 "
     "code and meaning given)",
     "not_402": "device type 0x1000: the low word is not 402 (not a CiA 402 drive)",
-    "no_csp": "0x6502 lacks bit 7: no cyclic synchronous position mode",
+    "position_mode": "0x6502 offers neither cyclic synchronous position (bit 7) nor interpolated "
+    "position (bit 6), or not the mode --position-mode names",
     "missing_object": "an object the bench reads or writes is not in the drive's dictionary",
     "encoder_scale": "counts per unit from 0x608F/0x6091/0x6092 differ from the expected "
     "dictionary's",
@@ -68,6 +70,7 @@ class NodeSurvey:
     axis: str
     read: dict = field(default_factory=dict)  # what the node answered, by object name
     mismatches: list[Mismatch] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # what the file lacks, so was not read
 
     def add(self, kind: str, text: str) -> None:
         self.mismatches.append(Mismatch(self.node, self.axis, kind, text))
@@ -92,6 +95,7 @@ class Survey:
                     "axis": n.axis,
                     "read": n.read,
                     "mismatches": [asdict(m) for m in n.mismatches],
+                    "notes": n.notes,
                 }
                 for n in self.nodes
             ],
@@ -100,9 +104,9 @@ class Survey:
 
     def table(self) -> str:
         lines = [
-            "| node | axis | identity (vendor/product/rev) | counts per unit | limits (drive) | "
-            "mismatches |",
-            "|---|---|---|---|---|---|",
+            "| node | axis | identity (vendor/product/rev) | mode | counts per unit | "
+            "limits (drive) | mismatches |",
+            "|---|---|---|---|---|---|---|",
         ]
         for n in self.nodes:
             r = n.read
@@ -121,7 +125,8 @@ class Survey:
                 else "-"
             )
             kinds = ", ".join(m.kind for m in n.mismatches) or "none"
-            lines.append(f"| {n.node} | {n.axis} | {ident} | {cpu} | {lim} | {kinds} |")
+            mode = r.get("position_mode") or "-"
+            lines.append(f"| {n.node} | {n.axis} | {ident} | {mode} | {cpu} | {lim} | {kinds} |")
         return "\n".join(lines)
 
 
@@ -132,13 +137,17 @@ def _read(node: canopen.RemoteNode, index: int, sub: int | None):
 
 def expected_counts_per_unit(od_node: canopen.RemoteNode, unit: str) -> float:
     """Counts per unit from the expected dictionary's defaults (what the bench was told the
-    drives are)."""
-    values = [od_node.object_dictionary[i][s].default for i, s in c.POSITION_SCALING]
-    return c.counts_per_unit(unit, *values)
+    drives are); the reference drive's value for each the file does not give, as the master and
+    the twin take it."""
+    values, _ = twin_values(od_node.object_dictionary)
+    return c.counts_per_unit(unit, *(values[(i, s)] for i, s in c.POSITION_SCALING))
 
 
-def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float) -> NodeSurvey:
-    """One drive, read only. `node` carries the expected dictionary (for the objects' types)."""
+def survey_node(
+    node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float, mode: str = "auto"
+) -> NodeSurvey:
+    """One drive, read only. `node` carries the expected dictionary (for the objects' types); an
+    object that dictionary lacks is not read (the master skips it too), noted."""
     out = NodeSurvey(node.id, axis.name)
     r = out.read
     try:
@@ -150,21 +159,31 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
         out.add("abort", f"0x1000 device type: {abort_text(exc)}")
         return out
 
-    def get(name: str, index: int, sub: int | None, required: bool = True):
+    skipped: set[tuple[int, int]] = set()
+
+    def get(name: str, index: int, sub: int | None, required: bool | None = True):
+        """`required` None: optional (read where the file has it; a drive that aborts or is
+        silent on it is still a mismatch)."""
         what = f"0x{index:04X}:{sub or 0} ({name})"
+        if required is None and usable(node.object_dictionary, index, sub or 0, "r") is not None:
+            # optional, and the file lacks it: the master does without it (bringup)
+            out.notes.append(f"{what}: {usable(node.object_dictionary, index, sub or 0, 'r')}")
+            skipped.add((index, sub or 0))
+            r[name] = None
+            return None
         try:
             r[name] = _read(node, index, sub)
         except KeyError:  # not in the expected dictionary: no request can be formed
-            if required:
+            if required is not False:
                 out.add("missing_object", f"{what}: not in the expected dictionary")
             r[name] = None
         except SdoAbortedError as exc:
-            if required:
+            if required is not False:
                 kind = "missing_object" if exc.code in NOT_IN_DICTIONARY else "abort"
                 out.add(kind, f"{what}: {abort_text(exc)}")
             r[name] = None
         except SdoCommunicationError as exc:
-            if required:
+            if required is not False:
                 out.add("no_answer", f"{what}: {exc}")
             r[name] = None
         return r[name]
@@ -174,9 +193,17 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
     if r["device_type"] & 0xFFFF != 402:
         out.add("not_402", f"0x1000 = 0x{r['device_type']:08X}")
     modes = get("supported_modes", c.SUPPORTED_DRIVE_MODES, None)
-    if modes is not None and not modes & c.SUPPORTED_CSP_BIT:
-        out.add("no_csp", f"0x6502 = 0x{modes:08X}")
-    scale = [get(f"0x{i:04X}:{s}", i, s) for i, s in c.POSITION_SCALING]
+    if modes is not None:
+        try:
+            r["position_mode"] = c.choose_mode(modes, mode).name
+        except ValueError as exc:
+            out.add("position_mode", str(exc))
+    scale = [get(f"0x{i:04X}:{s}", i, s, None) for i, s in c.POSITION_SCALING]
+    reference, _ = twin_values(node.object_dictionary)
+    scale = [  # what the file lacks: the reference drive's, as the master scales it
+        reference[key] if key in skipped else v
+        for key, v in zip(c.POSITION_SCALING, scale, strict=True)
+    ]
     cpu = None
     if None not in scale:
         try:
@@ -196,11 +223,11 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
                 f"[{axis.lower:.4g}, {axis.upper:.4g}] {axis.unit} x {cpu:.6g} counts/"
                 f"{axis.unit} exceeds 32 bits",
             )
-    lo = get("limit_min", c.SOFTWARE_POSITION_LIMIT, 1)
-    hi = get("limit_max", c.SOFTWARE_POSITION_LIMIT, 2)
-    vmax = get("max_profile_velocity", c.MAX_PROFILE_VELOCITY, None)
-    window = get("following_window", c.FOLLOWING_ERROR_WINDOW, None)
-    qs = get("quick_stop_option", c.QUICK_STOP_OPTION, None)
+    lo = get("limit_min", c.SOFTWARE_POSITION_LIMIT, 1, None)
+    hi = get("limit_max", c.SOFTWARE_POSITION_LIMIT, 2, None)
+    vmax = get("max_profile_velocity", c.MAX_PROFILE_VELOCITY, None, None)
+    window = get("following_window", c.FOLLOWING_ERROR_WINDOW, None, None)
+    qs = get("quick_stop_option", c.QUICK_STOP_OPTION, None, None)
     if cpu is not None:
         one = 1.0 / cpu
         if lo is not None and hi is not None:
@@ -234,12 +261,14 @@ def survey_node(node: canopen.RemoteNode, axis: AxisLimits, expected_cpu: float)
     return out
 
 
-def survey_nodes(nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits]) -> Survey:
+def survey_nodes(
+    nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits], mode: str = "auto"
+) -> Survey:
     """Every drive in turn (the nodes already on a connected network, in PRE-OPERATIONAL or
     before)."""
     return Survey(
         tuple(
-            survey_node(n, a, expected_counts_per_unit(n, a.unit))
+            survey_node(n, a, expected_counts_per_unit(n, a.unit), mode)
             for n, a in zip(nodes, axes, strict=True)
         )
     )
@@ -281,6 +310,7 @@ def survey_channel(
     *,
     eds=None,
     sdo_timeout: float = 1.0,
+    mode: str = "auto",
 ) -> Survey:
     """Survey the drives answering on `channel` (nothing is sent but SDO uploads: no NMT, no
     writes)."""
@@ -298,6 +328,6 @@ def survey_channel(
             node.sdo.RESPONSE_TIMEOUT = sdo_timeout
             net.add_node(node)
             nodes.append(node)
-        return survey_nodes(nodes, axes)
+        return survey_nodes(nodes, axes, mode)
     finally:
         net.disconnect()

@@ -75,13 +75,19 @@ class PdoSpec:
         return self.struct.pack(*values)
 
 
-DRIVE_RPDOS = (
-    PdoSpec(
-        "rx",
-        1,
-        (Entry(0x6040, 0, 16, False, "Controlword"), Entry(0x607A, 0, 32, True, "TargetPosition")),
-    ),
-)
+#: the setpoint entry of each position mode (`drivers.can.cia402.POSITION_MODES`)
+SETPOINTS = {
+    "csp": Entry(0x607A, 0, 32, True, "TargetPosition"),
+    "ip": Entry(0x60C1, 1, 32, True, "InterpolationData"),
+}
+
+
+def drive_rpdos(mode: str = "csp") -> tuple[PdoSpec, ...]:
+    """The drives' RxPDOs in a position mode: the controlword and the mode's setpoint."""
+    return (PdoSpec("rx", 1, (Entry(0x6040, 0, 16, False, "Controlword"), SETPOINTS[mode])),)
+
+
+DRIVE_RPDOS = drive_rpdos("csp")
 DRIVE_TPDOS = (
     PdoSpec(
         "tx",
@@ -156,6 +162,16 @@ class BusLayout:
         None  # SYNC on the wall clock (True), as fast as possible (False), unknown (None)
     )
     tpdos: tuple[PdoSpec, ...] = DRIVE_TPDOS  # the drives' TPDOs as mapped (`drive_tpdos`)
+    mode: str = "csp"  # the position mode streamed in (drivers.can.cia402.POSITION_MODES)
+
+    def __post_init__(self) -> None:
+        if self.mode not in SETPOINTS:
+            raise ValueError(f"mode = {self.mode!r}: must be one of {', '.join(SETPOINTS)}")
+
+    @property
+    def rpdos(self) -> tuple[PdoSpec, ...]:
+        """The drives' RxPDOs in this layout's mode."""
+        return drive_rpdos(self.mode)
 
     @property
     def clock(self) -> str:
@@ -204,8 +220,16 @@ class BusLayout:
                 d.get("physics_dt"),
                 paced,
                 tpdos,
+                d.get("mode", "csp"),
             )
-        except (json.JSONDecodeError, KeyError, TypeError, AttributeError, IndexError) as exc:
+        except (
+            json.JSONDecodeError,
+            KeyError,
+            TypeError,
+            AttributeError,
+            IndexError,
+            ValueError,
+        ) as exc:
             raise ValueError(f"bus layout: malformed ({type(exc).__name__}: {exc})") from None
 
     def save(self, path: str | Path) -> None:

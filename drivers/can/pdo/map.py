@@ -17,7 +17,7 @@ from pathlib import Path
 from canopen.objectdictionary import datatypes
 
 from drivers.can.files.eds import BITS_TYPE, EdsError, checked_default, import_od, od_variable
-from drivers.can.pdo.layout import DRIVE_RPDOS, SENSOR_TPDOS, BusLayout, Entry, PdoSpec
+from drivers.can.pdo.layout import SENSOR_TPDOS, BusLayout, Entry, PdoSpec
 
 COB_VALID_BIT = 1 << 31  # CiA 301 0x1400/0x1800 sub 1 bit 31: 1 = PDO does not exist (not valid)
 #: CiA 301 data type -> (bits, signed) of a PDO entry: the integers `drivers.can.files.eds` knows,
@@ -48,7 +48,7 @@ class PdoMap:
         frames = {
             spec.cob_id(a.node_id): PdoFrame(a.node_id, spec)
             for a in layout.axes
-            for spec in DRIVE_RPDOS + layout.tpdos
+            for spec in layout.rpdos + layout.tpdos
         }
         if layout.sensor_id is not None:
             frames |= {

@@ -86,8 +86,20 @@ def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
         "transitions": [],
     }
     T = layout.cycle_time
-    moving = [cy for cy in cycles if np.all(cy.controlword == c.CW_ENABLE_OPERATION)]
+    moving = [cy for cy in cycles if all(c.commands_enable(int(w)) for w in cy.controlword)]
     targets = np.array([cy.target for cy in moving]) if moving else np.zeros((0, len(layout.axes)))
+    mode = c.POSITION_MODES[layout.mode]
+    index, sub = mode.setpoint
+    report["position_mode"] = {
+        "mode": mode.name,
+        "label": mode.label,
+        "setpoint": f"0x{index:04X}" + (f":{sub}" if sub else ""),
+        # IP: cycles commanding enable operation without the enable-ip bit (the axis holds)
+        "cycles_without_follow_bits": sum(
+            any(int(w) & mode.follow_bits != mode.follow_bits for w in cy.controlword)
+            for cy in moving
+        ),
+    }
     for k, a in enumerate(layout.axes):
         v = np.diff(targets[:, k]) / T if len(targets) > 1 else np.zeros(0)
         acc = np.diff(v) / T if len(v) > 1 else np.zeros(0)

@@ -22,6 +22,7 @@ class _CanContract(DriverContract):
     position_tolerance = 1e-5
     tracking_tolerance = 2e-3
     channel: str | None = None
+    position_mode = "auto"  # the shipped drive offers CSP and IP: auto streams in CSP
 
     def make_driver(self, following_error_window: float = 0.5) -> CanDriver:
         plant = ServoPlant(2, 1e-3, initial=START.copy())
@@ -33,6 +34,7 @@ class _CanContract(DriverContract):
             CYCLE,
             channel=channel,
             heartbeat_ms=heartbeat_ms(channel),
+            position_mode=self.position_mode,
         )
         return driver
 
@@ -41,12 +43,37 @@ class TestCanDriverVirtual(_CanContract):
     """Both ends in this process over `virtual`."""
 
 
+class TestCanDriverInterpolatedPositionVirtual(_CanContract):
+    """The same contract in interpolated position mode (0x6060 = 7, setpoints in 0x60C1:1, the
+    enable-ip bit 4 beside enable operation)."""
+
+    position_mode = "ip"
+
+    def test_it_streams_in_interpolated_position(self) -> None:
+        d = self.make_driver()
+        try:
+            d.enable()
+            assert d.mode.name == "ip" and d.layout.mode == "ip"
+            assert all(n.sdo[0x6061].raw == 7 for n in d._nodes)
+            assert all(n.tpdo_values[0x6041] & 0x1000 for n in d._nodes)  # ip mode active
+        finally:
+            d.close()
+
+
 @pytest.mark.vcan
 class TestCanDriverVcan(_CanContract):
     """The same contract over SocketCAN vcan0 (run in the qemu guest; one pair at a time on the
     channel)."""
 
     channel = "vcan0"
+
+
+@pytest.mark.vcan
+class TestCanDriverInterpolatedPositionVcan(_CanContract):
+    """Interpolated position over SocketCAN vcan0 (the qemu guest)."""
+
+    channel = "vcan0"
+    position_mode = "ip"
 
 
 class TestCanDriverOnTheStageVirtual(_CanContract):

@@ -112,15 +112,23 @@ def test_a_sparse_drive_runs_end_to_end_and_the_skips_are_named(tmp_path: Path) 
 def test_a_coarse_encoder_starts_the_stream_without_a_spike(tmp_path: Path, capsys) -> None:
     """2000 increments per revolution: the axes read up to half an increment (1.6 mrad) from the
     plan's start at enable; that offset is no step of the stream (the start check bounds it), so
-    the run streams and is judged by its gates (the arm's frame then tracks within 2-3 mm)."""
+    the run streams and is judged by its gates (the arm's frame then tracks within 2-3 mm, and the
+    steps of whole counts freeze the liquid model)."""
     eds = sparse_eds(tmp_path, increments=2000)
     out = tmp_path / "runs"
     argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(eds)]
     code = main([*argv, "--no-plots", "--quiet", "--out", str(out)])
     s = json.loads(next(out.glob("water_tank/*/summary.json")).read_text())
     assert code == 1 and not s["faults"], capsys.readouterr().err  # streamed whole, a gate failed
-    failed = [g["gate"] for g in s["verdict"]["gates"] if not g["passed"]]
-    assert failed == ["tracking_error"]
+    gates = {g["gate"]: g for g in s["verdict"]["gates"]}
+    assert [g for g, row in gates.items() if not row["passed"]] == [
+        "tracking_error",
+        "spill_margin",
+    ]
+    # a count of 3.1 mrad per cycle shakes the container beyond what the liquid model holds: the
+    # plant froze, and the spill gate says its margin is not known rather than passing
+    assert s["liquid_model_invalid"].startswith("liquid model invalid from t = ")
+    assert gates["spill_margin"]["note"].endswith("the freeboard after that is not known")
     assert 1e-3 < s["peak_container_error_m"] < 5e-3  # a 3.1 mrad increment at ~0.8 m reach
     notes = s["drive_file_notes"]
     assert not [n for n in notes if "0x608F:1" in n]  # the file's own 2000 increments
@@ -158,3 +166,60 @@ def test_a_drive_that_cannot_map_velocity_or_following_error_runs_on_its_own_tpd
     assert mid["Statusword_1"] & 0x6F == 0x27  # operation enabled while streaming
     assert not [f for f in read_log(run / "bus.log") if f.arbitration_id == 0x281]
     assert main(["replay", str(run)]) == 0
+
+
+def test_a_scale_too_coarse_is_refused_and_a_user_scale_runs_it(tmp_path: Path, capsys) -> None:
+    """One increment per revolution (a DCF's placeholder 0x608F:1 = 1): a count of 6.28 rad is
+    coarser than any following-error window, refused before any bus; `--scale` gives both ends
+    the counts per unit instead, and the run says so."""
+    eds = sparse_eds(tmp_path, increments=1)
+    out = tmp_path / "runs"
+    argv = ["run", "water_tank", "--driver", "can", "--channel", fresh_channel(), "--eds", str(eds)]
+    assert main([*argv, "--no-plots", "--quiet", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "one count is 6.283 rad, coarser than the axis's following-error window 0.02 rad" in err
+    assert err.count("\n") == 1 and not any(out.rglob("*"))  # nothing written
+    assert main([*argv, "--scale", "166886", "--no-plots", "--quiet", "--out", str(out)]) == 0
+    s = json.loads(next(out.glob("water_tank/*/summary.json")).read_text())
+    scaled = [n for n in s["drive_file_notes"] if "from --scale" in n]
+    assert len(scaled) == 6 and scaled[0].endswith("counts per rad 166886 from --scale")
+    assert s["options"]["scale"] == [[None, 166886.0]]
+    for bad, words in (
+        ("0", "counts per unit > 0"),
+        ("elbow=x", "must be COUNTS or AXIS=COUNTS"),
+        ("nope=1000", "unknown axis 'nope'"),
+    ):
+        assert main([*argv, "--scale", bad, "--no-plots", "--out", str(tmp_path / "x")]) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1, err
+
+
+def test_the_twin_counts_with_the_users_scale() -> None:
+    driver, rack = local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+        scales=[None, 5e6],
+    )
+    try:
+        assert rack.drives[1].counts_per_unit == 5e6 == driver.layout.axes[1].counts_per_unit
+        assert rack.drives[0].counts_per_unit == driver.layout.axes[0].counts_per_unit != 5e6
+        q = driver.enable().position
+        for k in range(1, 31):  # 0.1 mm over 10 cycles, then held: the plant settles on it
+            driver.write(q + np.array([0.0, 1e-5 * min(k, 10)]))
+            fb = driver.sync()
+        assert fb.position[1] == pytest.approx(q[1] + 1e-4, abs=1e-6)
+    finally:
+        driver.close()
+
+
+def test_bench_drives_prints_what_its_twins_assume(tmp_path: Path, capsys) -> None:
+    argv = ["drives", "--channel", fresh_channel(), "--nodes", "1-2", "--duration", "0.2"]
+    assert main([*argv, "--eds", str(sparse_eds(tmp_path))]) == 0
+    out = capsys.readouterr().out
+    assumed = [ln for ln in out.splitlines() if "the simulated drives assume" in ln]
+    assert len(assumed) == 8  # one line per assumption of the file, not per drive
+    assert any("0x6091:1 (gear ratio motor revolutions) not in the file" in ln for ln in assumed)

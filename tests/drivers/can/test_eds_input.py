@@ -13,6 +13,7 @@ import pytest
 
 from bench.cli import main
 from drivers.base import Feedback
+from drivers.can.files.drive_file import twin_values
 from drivers.can.files.eds import NEEDS, SHIPPED_EDS, EdsError, check_eds, load_eds
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
@@ -80,11 +81,27 @@ def test_the_shipped_eds_has_everything_the_bench_needs() -> None:
     } <= {n.index for n in NEEDS}
 
 
-def test_an_eds_without_0x607a_fails_naming_it(tmp_path: Path) -> None:
-    p = write(tmp_path, without_section(SHIPPED, "607A"))
+def test_an_eds_without_either_setpoint_fails_naming_both_modes(tmp_path: Path) -> None:
+    p = write(tmp_path, without_section(without_section(SHIPPED, "607A"), "60C1(?:sub.)?"))
     with pytest.raises(EdsError) as exc:
         check_eds(p)
-    assert str(exc.value) == f"{p}: object 0x607A (TargetPosition) is missing"
+    assert str(exc.value) == (
+        f"{p}: no position mode to stream in: csp (cyclic synchronous position): object 0x607A "
+        "(TargetPosition) is missing; ip (interpolated position): object 0x60C1:1 "
+        "(InterpolationData) is missing"
+    )
+
+
+def test_an_eds_without_0x607a_streams_in_interpolated_position(tmp_path: Path) -> None:
+    from drivers.can.files.eds import file_modes
+
+    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    check_eds(p, simulated=True)
+    assert [m.name for m in file_modes(load_eds(p, 1, simulated=True))] == ["ip"]
+    text = with_key(SHIPPED, "6502", "DefaultValue", "0x00000080")  # CSP alone
+    q = write(tmp_path, without_section(text, "607A"), "csp_only.eds")
+    with pytest.raises(EdsError, match=r"ip \(interpolated position\): 0x6502 DefaultValue "):
+        check_eds(q, simulated=True)
 
 
 @pytest.mark.parametrize(
@@ -160,7 +177,16 @@ def test_a_malformed_file_is_one_named_error(tmp_path: Path, text: str, message:
 def test_a_simulated_drive_also_needs_the_defaults_that_say_what_it_is(tmp_path: Path) -> None:
     p = write(tmp_path, without_key(SHIPPED, "6502", "DefaultValue"))
     check_eds(p)  # a master only reads it
-    with pytest.raises(EdsError, match=re.escape("object 0x6502 (supported drive modes): no")):
+    # the twin assumes the mode of the file's own IP data record, and says so
+    values, assumed = twin_values(load_eds(p, 1, simulated=True))
+    assert values[(0x6502, 0)] == 0x40
+    assert [a.text for a in assumed if a.index == 0x6502] == [
+        "0x6502 (supported drive modes) has no DefaultValue: the twin uses 0x00000040, "
+        "interpolated position alone, the mode of the file's 0x60C1:1"
+    ]
+    no_setpoint = without_section(without_section(SHIPPED, "607A"), "60C1(?:sub.)?")
+    p = write(tmp_path, without_key(no_setpoint, "6502", "DefaultValue"), "none.eds")
+    with pytest.raises(EdsError, match="no position mode to stream in"):
         check_eds(p, simulated=True)
     p = write(tmp_path, with_key(SHIPPED, "1000", "DefaultValue", "0x00020191"), "v2.eds")
     with pytest.raises(EdsError, match="0x1000 .* low word must be 402"):
@@ -218,7 +244,7 @@ def test_a_vendor_eds_drives_the_bus_end_to_end(tmp_path: Path) -> None:
 
 
 def test_a_bad_eds_is_refused_before_any_bus_is_opened(tmp_path: Path) -> None:
-    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    p = write(tmp_path, without_section(SHIPPED, "60C1(?:sub.)?|607A"))
     with pytest.raises(EdsError, match="0x607A"):
         local_can_pair(
             2,
@@ -260,10 +286,15 @@ def _one_line(capsys) -> str:
 
 
 def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path, capsys) -> None:
-    p = write(tmp_path, without_section(SHIPPED, "607A"))
+    p = write(tmp_path, without_section(SHIPPED, "60C1(?:sub.)?|607A"))
     out = tmp_path / "runs"
     assert main(["drives", "--channel", fresh_channel(), "--eds", str(p), "--out", str(out)]) == 2
-    assert _one_line(capsys) == f"bench drives: {p}: object 0x607A (TargetPosition) is missing"
+    missing = (
+        "no position mode to stream in: csp (cyclic synchronous position): object 0x607A "
+        "(TargetPosition) is missing; ip (interpolated position): object 0x60C1:1 "
+        "(InterpolationData) is missing"
+    )
+    assert _one_line(capsys) == f"bench drives: {p}: {missing}"
     for drives in ("local", "remote"):
         assert (
             main(
@@ -282,7 +313,6 @@ def test_cli_bad_eds_is_one_line_exit_2_and_writes_no_run_folder(tmp_path: Path,
             )
             == 2
         )
-        missing = "object 0x607A (TargetPosition) is missing"
         assert _one_line(capsys) == f"bench run: --eds {p}: {missing}"
     assert main(["run", "water_tank", "--eds", str(SHIPPED_EDS), "--out", str(out)]) == 2
     assert _one_line(capsys).startswith(f"bench run: --eds {SHIPPED_EDS}: needs --driver can")
@@ -375,9 +405,9 @@ def test_each_load_of_an_eds_is_a_dictionary_of_its_own_and_an_edited_file_is_re
 
 
 def test_every_fault_of_a_file_is_named_in_one_attempt(tmp_path: Path, capsys) -> None:
-    """Five faults of three kinds (missing objects, access, a default): one refusal lists them
-    all, grouped by kind, so a user learns every reason from one attempt."""
-    text = without_section(SHIPPED, "607A")
+    """Five faults of four kinds (no position mode, missing objects, access, a default): one
+    refusal lists them all, grouped by kind, so a user learns every reason from one attempt."""
+    text = without_section(SHIPPED, "60C1(?:sub.)?|607A")
     text = without_section(text, "6064")
     text = without_section(text, "6061")
     text = with_key(text, "6040", "AccessType", "ro")
@@ -388,8 +418,10 @@ def test_every_fault_of_a_file_is_named_in_one_attempt(tmp_path: Path, capsys) -
     head, *groups = str(exc.value).split(" | ")
     assert head == f"{p}: 5 faults" and "\n" not in str(exc.value)
     body = dict(group.split(": ", 1) for group in groups)
-    assert set(body) == {"missing", "access", "default"}
-    for index in ("0x607A", "0x6064", "0x6061"):
+    assert set(body) == {"position mode", "missing", "access", "default"}
+    assert "object 0x607A (TargetPosition) is missing" in body["position mode"]
+    assert "object 0x60C1:1 (InterpolationData) is missing" in body["position mode"]
+    for index in ("0x6064", "0x6061"):
         assert f"object {index} (" in body["missing"]
     assert "0x6040 (Controlword)" in body["access"]
     assert "0x1000 (device type) DefaultValue 0x00020191" in body["default"]

@@ -138,7 +138,7 @@ def test_bench_drives_survey_prints_the_table_writes_json_and_exits_1_on_a_misma
         bus.shutdown()
     text = capsys.readouterr().out
     assert code == 1
-    assert re.search(rf"\| 1 \| {AXES[0].name} \| 0x0/0x402/0x10000 \| 83443", text), text
+    assert re.search(rf"\| 1 \| {AXES[0].name} \| 0x0/0x402/0x10000 \| csp \| 83443", text), text
     assert "encoder_scale" in text and "quick_stop" in text
     doc = json.loads(out.read_text())
     assert len(doc["nodes"]) == 6 and "encoder_scale" in doc["kinds"]
