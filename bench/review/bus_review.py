@@ -143,12 +143,17 @@ def _eds_layout(
     eds: Path, nodes: list[int], axes: tuple[AxisLimits, ...], frames: LogFrames
 ) -> LayoutChoice:
     """PDOs and position scaling from the EDS defaults; the cycle from the log's SYNC stamps."""
+    from drivers.can.files.drive_file import twin_values
     from drivers.can.files.eds import EdsError, import_od
 
     try:
         od = import_od(eds, nodes[0])
-        scaling = [od[i][s].default for i, s in c.POSITION_SCALING]
+        values, assumptions = twin_values(od)  # the reference drive's where the file is silent
+        scaling = [values[key] for key in c.POSITION_SCALING]
         cpu = [c.counts_per_unit(a.unit, *scaling) for a in axes]
+        scaling_assumed = [
+            a.text for a in assumptions if (a.index, a.subindex) in c.POSITION_SCALING
+        ]
         sensor = None  # the bench's level-sensor node, when its TPDO is on the bus
         if any(m.arbitration_id == TPDO_LEVELS.cob_id(SENSOR_NODE_ID) for m in frames.frames):
             sensor = PdoMap.from_layout(BusLayout(0.0, (), SENSOR_NODE_ID))
@@ -161,15 +166,20 @@ def _eds_layout(
             f"{frames.path}: {len(syncs)} SYNC frames: the cycle cannot be read from the log"
         )
     cycle = float(np.median(np.diff(syncs)))
+    ip = c.POSITION_MODES["ip"].setpoint_key
+    streams_ip = any(ip in {e.key for e in f.spec.entries} for f in pdos.frames.values())
     layout = BusLayout(
         cycle,
         tuple(AxisBus(n, a, k) for n, a, k in zip(nodes, axes, cpu, strict=True)),
         SENSOR_NODE_ID if sensor else None,
+        mode="ip" if streams_ip else "csp",
     )
     assumed = [
         f"PDO mapping: {pdos.source}",
         "position scaling: the EDS defaults of 0x608F/0x6091/0x6092 "
         f"({', '.join(map(str, scaling))})",
+        *scaling_assumed,
+        f"position mode: {layout.mode} (the setpoint the RPDO defaults map)",
         f"cycle: the median SYNC period of the log, {cycle * 1e3:.4g} ms",
         "axes (names, units, limits): the scenario's robot, drive k = axis k",
     ]

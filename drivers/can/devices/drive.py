@@ -495,10 +495,22 @@ class DriveNode:
                 )
         self.transmit_tpdos()
 
+    def _tpdo_value(self, index: int, subindex: int) -> int:
+        """What a TPDO carries of an object: its live value, else (an object a fixed mapping
+        adds, which the twin does not simulate) its stored value or default, else 0."""
+        live = self._live(index, subindex)
+        if live is not None:
+            return live
+        try:
+            value = self._param(index, subindex)
+        except KeyError:
+            return 0
+        return value if isinstance(value, int) else 0
+
     def transmit_tpdos(self) -> None:
         """This SYNC's TPDOs, by their transmission type (0, 1-240, 254/255) on the drive's
         clock."""
         maps = [m for m in self.node.tpdo.map.values() if m.enabled]
         for pdo_map in maps:
-            write_mapped(pdo_map, codec_or_none(self._codecs, pdo_map), self._live)
+            write_mapped(pdo_map, codec_or_none(self._codecs, pdo_map), self._tpdo_value)
         transmit_due(self._tpdo_clock, maps, self.clock, self._sync_count)

@@ -38,6 +38,7 @@ from drivers.can.pdo.layout import (
     BusLayout,
     PdoSpec,
     drive_rpdos,
+    entry_named,
 )
 from drivers.can.tools.replay import ReplayError
 
@@ -189,7 +190,25 @@ def _mode(msg, node_id: int) -> str:
     return "ip" if f"{SETPOINTS['ip'].name}_{node_id}" in names else "csp"
 
 
-def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str]:
+def _spec_of(db, path: Path, msg, direction: str, number: int, node_id: int) -> PdoSpec:
+    """The PDO a message describes, its signals in bit order as entries (the bench's names, or
+    Obj<index>s<sub> for an object a drive's fixed mapping adds)."""
+    entries = []
+    for sig in sorted(msg.signals, key=lambda s: s.start):
+        base, sep, node = sig.name.rpartition("_")
+        entry = (
+            entry_named(base, sig.length, sig.is_signed) if sep and node == str(node_id) else None
+        )
+        if entry is None:
+            raise DbcLayoutError(
+                f"{path}: {_msg_label(msg.frame_id, msg.name)}: signal {sig.name} names no object "
+                f"(the bench's names, or Obj<index>s<sub>, then _{node_id})"
+            )
+        entries.append(entry)
+    return PdoSpec(direction, number, tuple(entries))
+
+
+def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str, PdoSpec]:
     msg = _message(db, path, RPDO_CONTROL.cob_id(node_id), f"RxPDO1 of node {node_id}")
     label = f"{path}: {_msg_label(msg.frame_id, msg.name)}"
     comment = msg.comment if isinstance(msg.comment, str) else None
@@ -216,9 +235,15 @@ def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str]:
     except ValueError as exc:
         raise DbcLayoutError(f"{label}: {exc}") from None
     mode = _mode(msg, node_id)
-    _check_pdo(db, path, drive_rpdos(mode)[0], node_id, (cpu, axis.unit))
+    rx = _spec_of(db, path, msg, "rx", 1, node_id)
+    if not {RPDO_CONTROL.entries[0], SETPOINTS[mode]} <= set(rx.entries):
+        raise DbcLayoutError(
+            f"{label}: needs Controlword_{node_id} and TargetPosition_{node_id} or "
+            f"InterpolationData_{node_id}"
+        )
+    _check_pdo(db, path, rx, node_id, (cpu, axis.unit))
     _tpdos(db, path, node_id, (cpu, axis.unit))
-    return AxisBus(node_id, axis, cpu), mode
+    return AxisBus(node_id, axis, cpu), mode, rx
 
 
 def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoSpec, ...]:
@@ -229,16 +254,17 @@ def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoS
         try:
             msg = db.get_message_by_frame_id(spec.cob_id(node_id))
         except KeyError:
-            msg = None
-        names = set() if msg is None else {s.name for s in msg.signals}
-        entries = tuple(
-            e for e in spec.entries if e.index in TPDO_REQUIRED or f"{e.name}_{node_id}" in names
-        )
-        if not entries:
             continue
-        mapped = PdoSpec(spec.direction, spec.number, entries)
+        mapped = _spec_of(db, path, msg, "tx", spec.number, node_id)
         _check_pdo(db, path, mapped, node_id, scale)
         out.append(mapped)
+    read = {e.index for s in out for e in s.entries}
+    lacking = [f"0x{i:04X}" for i in TPDO_REQUIRED if i not in read]
+    if lacking:
+        raise DbcLayoutError(
+            f"{path}: the TxPDOs of node {node_id} lack {', '.join(lacking)} "
+            f"(Statusword_{node_id}, PositionActual_{node_id})"
+        )
     return tuple(out)
 
 
@@ -294,8 +320,13 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     if len(set(drives)) != len(drives):
         raise DbcLayoutError(f"{path}: drive nodes {drives}: each node once")
     axes_modes = [_axis(db, path, n) for n in drives]
-    axes = tuple(a for a, _ in axes_modes)
-    modes = {mode for _, mode in axes_modes}
+    axes = tuple(a for a, _, _ in axes_modes)
+    modes = {mode for _, mode, _ in axes_modes}
+    rx_maps = {tuple(e.key for e in rx.entries) for _, _, rx in axes_modes}
+    if len(rx_maps) > 1:
+        raise DbcLayoutError(
+            f"{path}: the drives' RxPDO1 map different objects; the layout maps every drive alike"
+        )
     if len(modes) > 1:
         raise DbcLayoutError(
             f"{path}: the drives' RxPDO1 stream in {' and '.join(sorted(modes))}: the layout "
@@ -327,5 +358,6 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
         physics_dt,
         {"paced": True, "unpaced": False}.get(m["pace"]),
         tpdos[first.node_id],
-        modes.pop(),
+        (mode := modes.pop()),
+        None if axes_modes[0][2] == drive_rpdos(mode)[0] else (axes_modes[0][2],),
     )

@@ -35,7 +35,7 @@ from canopen.objectdictionary.eds import import_eds
 from drivers.base import DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.input_file import parse_quietly, read_text
-from drivers.can.files.od_access import assumed_modes
+from drivers.can.files.od_access import assumed_modes, variable
 from drivers.can.pdo.layout import (
     DRIVE_TPDOS,
     SETPOINTS,
@@ -44,6 +44,7 @@ from drivers.can.pdo.layout import (
     PdoSpec,
     drive_rpdos,
     drive_tpdos,
+    entry_of,
 )
 
 SHIPPED_EDS = Path(__file__).with_name("cia402_csp_drive.eds")
@@ -275,9 +276,44 @@ def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what
     return var.default
 
 
+_SIGNED = {datatypes.INTEGER8, datatypes.INTEGER16, datatypes.INTEGER32}
+
+
+def fixed_mapping(od: canopen.ObjectDictionary, direction: str, number: int) -> PdoSpec | None:
+    """A PDO whose mapping the drive does not let the master change (its mapping parameter's
+    sub 0 not writable), as the file's defaults map it; None where the master maps it itself or
+    the file has no such PDO. The bench then uses it as it is."""
+    record = od.get((0x1600 if direction == "rx" else 0x1A00) + number - 1)
+    if not isinstance(record, (ODRecord, ODArray)) or 0 not in record.subindices:
+        return None
+    count = record.subindices[0]
+    if count.writable or not isinstance(count.default, int):
+        return None
+    entries = []
+    for sub in range(1, count.default + 1):
+        var = record.subindices.get(sub)
+        value = var.default if var is not None else None
+        if not isinstance(value, int) or value == 0:
+            return None  # not a mapping the bench can read: _check_pdo names it
+        index, subindex, bits = value >> 16, (value >> 8) & 0xFF, value & 0xFF
+        target = variable(od, index, subindex)
+        signed = target is not None and target.data_type in _SIGNED
+        entries.append(entry_of(index, subindex, bits, signed))
+    return PdoSpec(direction, number, tuple(entries))
+
+
+def file_rpdos(od: canopen.ObjectDictionary, mode: str = "csp") -> tuple[PdoSpec, ...]:
+    """The drive RPDOs of a drive of this file in `mode`: its fixed RPDO1 as it is, else the
+    bench's controlword and the mode's setpoint."""
+    fixed = fixed_mapping(od, "rx", 1)
+    return (fixed,) if fixed is not None else drive_rpdos(mode)
+
+
 def file_tpdos(od: canopen.ObjectDictionary) -> tuple[PdoSpec, ...]:
-    """The drive TPDOs a drive of this file can send: the bench's, less the entries it cannot
-    map (absent, not readable, PDOMapping=0, another data type)."""
+    """The drive TPDOs a drive of this file can send: a fixed one as the file maps it, else the
+    bench's, less the entries it cannot map (absent, not readable, PDOMapping=0, another data
+    type)."""
+    fixed = {n: fixed_mapping(od, "tx", n) for n in (1, 2)}
 
     def mappable(e: Entry) -> bool:
         var = od.get(e.index)
@@ -288,7 +324,13 @@ def file_tpdos(od: canopen.ObjectDictionary) -> tuple[PdoSpec, ...]:
             and var.data_type == BITS_TYPE[(e.bits, e.signed)]
         )
 
-    return drive_tpdos(mappable)
+    own = drive_tpdos(mappable)
+    numbers = sorted({s.number for s in own} | {n for n, f in fixed.items() if f is not None})
+    return tuple(
+        fixed[n] if fixed.get(n) is not None else next(s for s in own if s.number == n)
+        for n in numbers
+        if fixed.get(n) is not None or any(s.number == n for s in own)
+    )
 
 
 def _check_pdos(
@@ -296,13 +338,47 @@ def _check_pdos(
 ) -> None:
     """The communication (0x1400/0x1800 + n) and mapping (0x1600/0x1A00 + n) parameters canopen's
     PdoMap uses, for the PDOs the bench maps on a drive of this file."""
-    used = {("rx", s.number): len(s.entries) for s in drive_rpdos()} | {
+    used = {("rx", s.number): len(s.entries) for s in file_rpdos(od)} | {
         ("tx", s.number): len(s.entries) for s in file_tpdos(od)
     }
+    with problems.each():
+        _check_fixed(od, path)
     for direction, com, mapping in (("rx", 0x1400, 0x1600), ("tx", 0x1800, 0x1A00)):
         for n in range(512):
             with problems.each():
                 _check_pdo(od, path, simulated, direction, com, mapping, n, used)
+
+
+def _check_fixed(od: canopen.ObjectDictionary, path: Path) -> None:
+    """Fixed mappings must carry what the bench streams: RPDO1 the controlword and a setpoint,
+    the TPDOs the statusword and the position actual."""
+    rx = fixed_mapping(od, "rx", 1)
+    if rx is not None:
+        keys = {(e.index, e.subindex) for e in rx.entries}
+        setpoints = [m for m in c.POSITION_MODES.values() if m.setpoint in keys]
+        if (c.CONTROLWORD, 0) not in keys or not setpoints:
+            raise EdsError(
+                f"{path}: object 0x1600 (RPDO1 mapping parameter) is fixed and maps "
+                f"{_mapped(rx)}: the bench needs 0x6040 and 0x607A or 0x60C1:1 in it"
+            )
+    fixed_tx = [f for f in (fixed_mapping(od, "tx", n) for n in (1, 2)) if f is not None]
+    if fixed_tx:
+        keys = {(e.index, e.subindex) for spec in file_tpdos(od) for e in spec.entries}
+        lacking = [f"0x{i:04X}" for i in TPDO_REQUIRED if (i, 0) not in keys]
+        if lacking:
+            raise EdsError(
+                f"{path}: the fixed TPDO mapping ({'; '.join(_mapped(f) for f in fixed_tx)}) "
+                f"lacks {', '.join(lacking)}, which the bench reads every cycle"
+            )
+
+
+def _mapped(spec: PdoSpec) -> str:
+    return (
+        " ".join(
+            f"0x{e.index:04X}" + (f":{e.subindex}" if e.subindex else "") for e in spec.entries
+        )
+        or "nothing"
+    )
 
 
 def _check_pdo(
@@ -334,12 +410,14 @@ def _check_pdo(
     for sub, types, what in ((1, {U32}, "COB-ID"), (2, {U8}, "transmission type")):
         var = od_variable(od, path, com + n, sub, f"{name} {what}")
         _check_var(var, path, com + n, sub, f"{name} {what}", types, "rw")
+    # a fixed mapping is read as it is (fixed_mapping), the master writes only its own
+    access = "r" if fixed_mapping(od, direction, n + 1) is not None else "rw"
     var = od_variable(od, path, mapping + n, 0, f"{name} number of mapped objects")
-    _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, "rw")
+    _check_var(var, path, mapping + n, 0, f"{name} number of mapped objects", {U8}, access)
     for sub in range(1, (entries or 0) + 1):
         what = f"{name} mapped object {sub}"
         var = od_variable(od, path, mapping + n, sub, what)
-        _check_var(var, path, mapping + n, sub, what, {U32}, "rw")
+        _check_var(var, path, mapping + n, sub, what, {U32}, access)
     if simulated:
         for sub, what in ((1, f"{name} COB-ID"), (2, f"{name} transmission type")):
             checked_default(od_variable(od, path, com + n, sub, what), path, com + n, sub, what)
@@ -348,7 +426,12 @@ def _check_pdo(
 def _setpoint_fault(od: canopen.ObjectDictionary, path: Path, mode: str) -> str | None:
     """Why a drive of this file cannot take `mode`'s setpoint in an RxPDO (None: it can)."""
     e = SETPOINTS[mode]
-    need = Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], "w", e.name, pdo=True)
+    fixed = fixed_mapping(od, "rx", 1)
+    if fixed is not None and (e.index, e.subindex) not in {
+        (f.index, f.subindex) for f in fixed.entries
+    }:
+        return f"the fixed RPDO1 mapping ({_mapped(fixed)}) lacks {_where(e.index, e.subindex)}"
+    need = Need(e.index, e.subindex, BITS_TYPE[(e.bits, e.signed)], "w", e.name, pdo=fixed is None)
     try:
         _check_need(od, path, need)
     except EdsError as exc:

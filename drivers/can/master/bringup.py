@@ -17,9 +17,9 @@ from canopen.sdo import SdoAbortedError, SdoCommunicationError
 from drivers.base import AxisLimits, DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.drive_file import master_skip, reference_value, usable, variable, where
-from drivers.can.files.eds import file_tpdos
+from drivers.can.files.eds import file_rpdos, file_tpdos, fixed_mapping
 from drivers.can.master.sdo_retry import read_paced
-from drivers.can.pdo.layout import DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec, drive_rpdos
+from drivers.can.pdo.layout import DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 
 INT32 = (-(2**31), 2**31 - 1)
 UINT32 = (0, 2**32 - 1)
@@ -141,11 +141,18 @@ def configure_pdos(
     node: canopen.RemoteNode, who: str, rx: tuple[PdoSpec, ...], tx: tuple[PdoSpec, ...]
 ) -> None:
     """Map the layout's PDOs (transmission type 1: on every SYNC), disable every other PDO, read
-    it all back."""
-    wanted = {}
-    for maps, specs in ((node.rpdo.map, rx), (node.tpdo.map, tx)):
+    it all back. A PDO whose mapping the drive fixes keeps it: only its COB-ID and transmission
+    type are written."""
+    wanted, fixed = {}, set()
+    od = node.object_dictionary
+    for maps, specs, direction in ((node.rpdo.map, rx, "rx"), (node.tpdo.map, tx, "tx")):
         for number, pdo_map in maps.items():
             spec = next((s for s in specs if s.number == number), None)
+            if number <= 4 and fixed_mapping(od, direction, number) is not None:
+                _fixed_com(pdo_map, who, spec is not None)
+                fixed.add(id(pdo_map))
+                wanted[(id(maps), number)] = _pdo_snapshot(pdo_map)
+                continue
             if spec is None and pdo_map.predefined_cob_id is None:
                 # beyond the pre-defined connection set (PDO 5 on): no COB-ID of the master's
                 # own; it keeps the drive's, disabled
@@ -165,8 +172,10 @@ def configure_pdos(
                     pdo_map.add_variable(e.index, e.subindex, e.bits)
             wanted[(id(maps), number)] = _pdo_snapshot(pdo_map)
     try:
-        node.rpdo.save()
-        node.tpdo.save()
+        for maps in (node.rpdo.map, node.tpdo.map):
+            for pdo_map in maps.values():
+                if id(pdo_map) not in fixed:
+                    pdo_map.save()
         node.rpdo.read()
         node.tpdo.read()
     except (SdoAbortedError, SdoCommunicationError) as exc:
@@ -179,6 +188,26 @@ def configure_pdos(
                     f"{who}: {pdo_map.com_record.od.name} reads back {got}, "
                     f"written {wanted[(id(maps), number)]}"
                 )
+
+
+def _fixed_com(pdo_map: PdoMap, who: str, used: bool) -> None:
+    """A PDO with a fixed mapping: read it as the drive has it, then write only its
+    communication parameters (the pre-defined COB-ID, enabled if used; transmission type 1)."""
+    try:
+        pdo_map.read()
+        cob = pdo_map.predefined_cob_id
+        pdo_map.com_record[1].raw = cob | COB_NOT_VALID
+        if used:
+            pdo_map.com_record[2].raw = 1
+            pdo_map.com_record[1].raw = cob
+        pdo_map.read()
+    except (SdoAbortedError, SdoCommunicationError) as exc:
+        raise DriverError(
+            f"{who}: configuring {pdo_map.name} (fixed mapping) failed: {exc}"
+        ) from exc
+
+
+COB_NOT_VALID = 1 << 31  # CiA 301 0x1400/0x1800 sub 1 bit 31: the PDO does not exist
 
 
 def configure_drive(
@@ -248,7 +277,7 @@ def configure_drive(
     mapped = {e.index for spec in tpdos for e in spec.entries}
     for e in (e for spec in DRIVE_TPDOS for e in spec.entries if e.index not in mapped):
         notes.append(f"{where(e.index, e.subindex)} ({e.name}) {TPDO_LEFT_OUT[e.index]}")
-    configure_pdos(node, who, drive_rpdos(chosen.name), tpdos)
+    configure_pdos(node, who, file_rpdos(od, chosen.name), tpdos)
     return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes), chosen
 
 

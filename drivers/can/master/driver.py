@@ -36,7 +36,7 @@ from drivers.can.bus.channel import is_python_virtual, open_bus
 from drivers.can.devices.sensor import decode_level, sensor_object_dictionary
 from drivers.can.files.bus_log import BusLog
 from drivers.can.files.dbc_export import export_dbc
-from drivers.can.files.eds import file_tpdos, load_eds
+from drivers.can.files.eds import file_rpdos, file_tpdos, fixed_mapping, load_eds
 from drivers.can.master.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.master.bus_sync import BusTimedSync
 from drivers.can.master.cpu_pin import CpuPin
@@ -334,6 +334,12 @@ class CanDriver(Driver):
         self._rpdo_out = [
             (m, PdoCodec.of(m)) for m in (n.rpdo[RPDO_CONTROL.number] for n in self._nodes)
         ]
+        for pdo_map, _ in self._rpdo_out:  # a fixed mapping's other objects: set once
+            for var in pdo_map.map:
+                if var.index in (c.CONTROLWORD, self.mode.setpoint[0]):
+                    continue
+                default = var.od.default if isinstance(var.od.default, int) else 0
+                var.raw = self.mode.code if var.index == c.MODES_OF_OPERATION else default
         self._sensor_codec = PdoCodec.of(self._sensor.tpdo[1]) if self._sensor is not None else None
         self.layout = BusLayout(
             self.cycle_time,
@@ -344,6 +350,11 @@ class CanDriver(Driver):
             paced=self.realtime,
             tpdos=file_tpdos(self._nodes[0].object_dictionary),  # every drive has one file
             mode=self.mode.name,
+            rpdo_map=(
+                None
+                if fixed_mapping(self._nodes[0].object_dictionary, "rx", 1) is None
+                else file_rpdos(self._nodes[0].object_dictionary, self.mode.name)
+            ),
         )
         self._prev_position: np.ndarray | None = None
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])

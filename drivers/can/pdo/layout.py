@@ -7,6 +7,7 @@ and the tests, so the frame bytes are described once. All PDO payloads are littl
 from __future__ import annotations
 
 import json
+import re
 import struct
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -129,6 +130,33 @@ def drive_tpdos(mappable: Callable[[Entry], bool]) -> tuple[PdoSpec, ...]:
 
 TPDO_LEVELS = SENSOR_TPDOS[0]
 
+#: the entries the bench knows by name (a DBC signal is NAME_node); a drive's fixed mapping may
+#: carry others, named Obj<index>s<sub> (`entry_of`)
+KNOWN_ENTRIES: dict[tuple[int, int], Entry] = {
+    (e.index, e.subindex): e
+    for spec in DRIVE_TPDOS + drive_rpdos("csp") + drive_rpdos("ip")
+    for e in spec.entries
+} | {(0x6060, 0): Entry(0x6060, 0, 8, True, "ModesOfOperation")}
+_FOREIGN = re.compile(r"^Obj([0-9A-F]{4})s(\d+)$")
+
+
+def entry_of(index: int, subindex: int, bits: int, signed: bool) -> Entry:
+    """The entry of a mapping value: the bench's own where it knows the object, else one named
+    after its index and sub-index."""
+    known = KNOWN_ENTRIES.get((index, subindex))
+    if known is not None and known.bits == bits:
+        return known
+    return Entry(index, subindex, bits, signed, f"Obj{index:04X}s{subindex}")
+
+
+def entry_named(name: str, bits: int, signed: bool) -> Entry | None:
+    """The entry a DBC signal name (without its _node suffix) stands for, None if unknown."""
+    for e in KNOWN_ENTRIES.values():
+        if e.name == name:
+            return e
+    m = _FOREIGN.match(name)
+    return None if m is None else Entry(int(m[1], 16), int(m[2]), bits, signed, name)
+
 
 @dataclass(frozen=True)
 class AxisBus:
@@ -163,6 +191,7 @@ class BusLayout:
     )
     tpdos: tuple[PdoSpec, ...] = DRIVE_TPDOS  # the drives' TPDOs as mapped (`drive_tpdos`)
     mode: str = "csp"  # the position mode streamed in (drivers.can.cia402.POSITION_MODES)
+    rpdo_map: tuple[PdoSpec, ...] | None = None  # a drive's fixed RPDO mapping, used as it is
 
     def __post_init__(self) -> None:
         if self.mode not in SETPOINTS:
@@ -170,8 +199,8 @@ class BusLayout:
 
     @property
     def rpdos(self) -> tuple[PdoSpec, ...]:
-        """The drives' RxPDOs in this layout's mode."""
-        return drive_rpdos(self.mode)
+        """The drives' RxPDOs: their fixed mapping, else the bench's in this layout's mode."""
+        return self.rpdo_map if self.rpdo_map is not None else drive_rpdos(self.mode)
 
     @property
     def clock(self) -> str:
@@ -204,14 +233,15 @@ class BusLayout:
             paced = d.get("paced")
             if paced is not None and not isinstance(paced, bool):
                 raise TypeError(f"paced = {paced!r}: true, false or absent")
-            tpdos = (
-                DRIVE_TPDOS
-                if "tpdos" not in d
-                else tuple(
+
+            def specs(key: str) -> tuple[PdoSpec, ...]:
+                return tuple(
                     PdoSpec(t["direction"], t["number"], tuple(Entry(**e) for e in t["entries"]))
-                    for t in d["tpdos"]
+                    for t in d[key]
                 )
-            )
+
+            tpdos = DRIVE_TPDOS if "tpdos" not in d else specs("tpdos")
+            rpdo_map = None if d.get("rpdo_map") is None else specs("rpdo_map")
             return cls(
                 d["cycle_time"],
                 axes,
@@ -221,6 +251,7 @@ class BusLayout:
                 paced,
                 tpdos,
                 d.get("mode", "csp"),
+                rpdo_map,
             )
         except (
             json.JSONDecodeError,

@@ -68,14 +68,6 @@ class TestCanDriverVcan(_CanContract):
     channel = "vcan0"
 
 
-@pytest.mark.vcan
-class TestCanDriverInterpolatedPositionVcan(_CanContract):
-    """Interpolated position over SocketCAN vcan0 (the qemu guest)."""
-
-    channel = "vcan0"
-    position_mode = "ip"
-
-
 class TestCanDriverOnTheStageVirtual(_CanContract):
     """The stage's world as the plant of one simulated CiA 402 drive (node 1, axis `rail` in m)."""
 

@@ -100,8 +100,8 @@ TEXT = dbc_text(LAYOUTS[0])
     [
         (
             TEXT.replace(" SG_ TargetPosition_1 ", " SG_ Target_1 "),
-            "message 0x201 (RxPDO1_node1): no signal TargetPosition_1 (0x607A); it has "
-            "['Controlword_1', 'Target_1']",
+            "message 0x201 (RxPDO1_node1): signal Target_1 names no object (the bench's "
+            "names, or Obj<index>s<sub>, then _1)",
         ),
         (
             TEXT.replace(
@@ -183,8 +183,8 @@ def test_cli_bad_dbc_is_one_line_and_exit_2(recorded: Path, tmp_path: Path, caps
     assert main(["replay", str(recorded), "--dbc", str(p), "--json", str(tmp_path / "r.json")]) == 2
     err = capsys.readouterr().err
     assert err.splitlines() == [
-        f"bench replay: {p}: message 0x201 (RxPDO1_node1): no signal TargetPosition_1 "
-        "(0x607A); it has ['Controlword_1', 'Target_1']"
+        f"bench replay: {p}: message 0x201 (RxPDO1_node1): signal Target_1 names no object "
+        "(the bench's names, or Obj<index>s<sub>, then _1)"
     ]
     assert not (tmp_path / "r.json").exists()
     assert main(["replay", str(recorded), "--dbc", str(tmp_path / "none.dbc")]) == 2

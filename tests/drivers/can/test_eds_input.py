@@ -122,10 +122,10 @@ def test_an_eds_without_0x607a_streams_in_interpolated_position(tmp_path: Path) 
             "object 0x6060 (modes of operation): access 'ro' is not writable",
         ),
         (
-            "1A00sub0",
+            "1800sub2",
             "AccessType",
             "ro",
-            "object 0x1A00 (TPDO1 number of mapped objects): access 'ro'",
+            "object 0x1800:2 (TPDO1 transmission type): access 'ro' is not writable",
         ),
         (
             "1017",

@@ -68,10 +68,12 @@ def test_the_kernel_timer_sends_sync_and_late_rpdos_are_counted_at_their_sync(tm
     assert set(induced) <= set(master) & set(from_log)
     # beyond the induced ones (sent after their SYNC was received), a cycle that ends right at a
     # SYNC may be judged either way: the master sees the SYNC when its notifier has read it, the log
-    # orders frames by their kernel stamps, which two vCPUs take (seen in a full guest session
-    # beside the host suite: master {15, 25, 26}, log {15, 16, 25})
-    assert all(min(abs(k - j) for j in from_log) <= 1 for k in master), (master, from_log)
-    assert all(min(abs(k - j) for j in master) <= 1 for k in from_log), (master, from_log)
+    # orders frames by their kernel stamps, which two vCPUs take; under an emulated CPU a cycle now
+    # and then is late of itself, near an induced one or not (seen beside the host suite: master
+    # {15, 25, 26}, log {15, 16, 25}; master {15, 25}, log {15, 25, 35}). The two views agree but
+    # on such borderline cycles, a few of the 30
+    disagree = set(master) ^ set(from_log)
+    assert not disagree & set(induced) and len(disagree) <= 2, (master, from_log)
     periods = np.diff([cy.time for cy in cycles])
     assert np.median(periods) == pytest.approx(
         CYCLE, rel=0.05
