@@ -150,9 +150,17 @@ def run(args: argparse.Namespace) -> int:
             check_eds(args.eds, simulated=True)
         except EdsError as exc:
             raise CliError(str(exc)) from None
+    from drivers.can.bus.bridge import Bridge, is_bridge
+
+    bridge, channel = None, args.channel
     try:
-        bus = open_bus(args.channel)
+        if is_bridge(args.channel):  # serve this process's bus to masters in other processes
+            bridge = Bridge(args.channel)
+            channel = bridge.url
+        bus = open_bus(bridge.local_channel if bridge is not None else args.channel)
     except ChannelError as exc:
+        if bridge is not None:
+            bridge.close()
         raise CliError(str(exc)) from exc
     stop = threading.Event()
     if threading.current_thread() is threading.main_thread():  # a test may run this in a thread
@@ -169,12 +177,16 @@ def run(args: argparse.Namespace) -> int:
             )
         except (scenarios.ScenarioError, ValueError) as exc:
             bus.shutdown()
+            if bridge is not None:
+                bridge.close()
             raise CliError(str(exc)) from None
         if args.nodes is None:
             nodes = list(range(1, n_axes + 1))
         if len(nodes) != n_axes:
             host.close()
             bus.shutdown()
+            if bridge is not None:
+                bridge.close()
             raise CliError(
                 f"--nodes {args.nodes}: scenario {args.scenario!r} has {n_axes} axes, give "
                 f"{n_axes} node IDs"
@@ -187,9 +199,21 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"bench drives: nodes {nodes}"
         + (f" and sensor {args.sensor_id}" if levels else "")
-        + f" ready on {args.channel}",
+        + f" ready on {channel}",
         flush=True,
     )
+    if bridge is not None and not bridge.address.loopback:
+        print(
+            f"bench drives: WARNING: the bridge listens on {bridge.address.host}: anyone who "
+            "reaches it can command the simulated drives and read the whole bus",
+            flush=True,
+        )
+    if args.channel == "virtual":
+        print(
+            "bench drives: 'virtual' is this process's own bus, no other process reaches it; "
+            "serve it with --channel ws://127.0.0.1:PORT",
+            flush=True,
+        )
     for text in sorted({a.text for d in rack.drives for a in d.assumptions}):
         print(f"bench drives: the simulated drives assume {text}", flush=True)
     started = time.monotonic()
@@ -204,6 +228,8 @@ def run(args: argparse.Namespace) -> int:
     finally:
         rack.close()
         bus.shutdown()
+        if bridge is not None:
+            bridge.close()
         if host is not None:
             stamp = time.strftime(
                 "%Y%m%dT%H%M%SZ", time.gmtime()

@@ -33,10 +33,15 @@ class ChannelRefused(DriverError):
 
 
 def check_channel(channel: str, node_ids: Sequence[int], hardware: bool) -> None:
-    """Only vcan* and virtual channels unless `hardware`; then a warning names the channel and
-    the nodes."""
+    """Only vcan* and virtual channels unless `hardware`, and bridges whose far end is a virtual
+    bus (asked at once: a bridge nobody serves is named within a second); then a warning names the
+    channel and the nodes."""
     if is_virtual_channel(channel):
         return
+    from drivers.can.bus.bridge import far_end, is_bridge
+
+    if is_bridge(channel) and far_end(channel).startswith("Virtual bus"):
+        return  # simulated drives in another process (bench drives --channel ws://...)
     if not hardware:
         raise ChannelRefused(
             f"--channel {channel}: not a vcan* or virtual channel; it may reach real drives. "
@@ -255,6 +260,13 @@ def can_from_request(req) -> CanDriver:
     drives = req.drives or "local"
     log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
     if drives == "remote":
+        if channel == "virtual":
+            raise DriverError(
+                "--channel virtual with --drives remote: python-can's virtual bus lives inside one "
+                "process, so no drive in another process is on it; serve them with `bench drives "
+                "--channel ws://127.0.0.1:PORT --scenario NAME` and give --channel "
+                "ws://127.0.0.1:PORT here, or use --drives local"
+            )
         if req.inject is not None:
             raise DriverError(
                 f"--inject {req.inject.label}: needs --drives local (the injector sits in front of "

@@ -1,5 +1,5 @@
-"""Opening a CAN channel by name: 'vcan0' / 'can0' (SocketCAN) or 'virtual' / 'virtual:NAME'
-(in-process)."""
+"""Opening a CAN channel by name: 'vcan0' / 'can0' (SocketCAN), 'virtual' / 'virtual:NAME'
+(in-process), or ws://HOST:PORT (a bridge to another process's bus: drivers/can/bus/bridge.py)."""
 
 from __future__ import annotations
 
@@ -34,6 +34,11 @@ def bus_kwargs(channel: str) -> dict[str, Any]:
         raise ChannelError("channel = '': must be 'vcanN', 'canN', 'virtual' or 'virtual:NAME'")
     if is_python_virtual(channel):
         return {"interface": "virtual", "channel": channel.partition(":")[2] or "pourbench"}
+    from drivers.can.bus.bridge import is_bridge, parse_bridge
+
+    if is_bridge(channel):
+        parse_bridge(channel)  # BridgeError naming what is wrong
+        return {"interface": "remote", "channel": channel}
     return {"interface": "socketcan", "channel": channel}
 
 
@@ -59,7 +64,7 @@ def open_bus(
             )
         else:
             bus = can.Bus(**kwargs, **({"can_filters": _NOTHING} if send_only else {}))
-    except (OSError, can.CanError, ValueError) as exc:
+    except (OSError, can.CanError, ValueError, ConnectionError) as exc:
         raise ChannelError(
             f"channel {channel!r}: cannot open {kwargs['interface']} bus: {exc}"
         ) from exc

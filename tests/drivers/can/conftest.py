@@ -71,6 +71,23 @@ def drives_command_in_thread(
     return t, result
 
 
+def servo_pair(**kw):
+    """The two-axis local pair on ideal servos (fast heartbeats, its own channel): (driver,
+    rack); `kw` go to `local_can_pair` (eds, position_mode, scales, ...)."""
+    from drivers.can.setup import local_can_pair
+    from drivers.sim.servo_plant import ServoPlant
+
+    return local_can_pair(
+        2,
+        ServoPlant(2, 1e-3, initial=START.copy()),
+        AXES,
+        CYCLE,
+        channel=fresh_channel(),
+        heartbeat_ms=20,
+        **kw,
+    )
+
+
 def fresh_channel() -> str:
     """A virtual channel no other test hears."""
     return f"virtual:test-{os.getpid()}-{next(_names)}"

@@ -16,9 +16,7 @@ import pytest
 from bench.cli import main
 from drivers.can.files.drive_file import twin_values
 from drivers.can.files.eds import load_eds
-from drivers.can.setup import local_can_pair
-from drivers.sim.servo_plant import ServoPlant
-from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.drivers.can.conftest import fresh_channel, servo_pair
 from tests.drivers.can.test_eds_input import SHIPPED, with_key, without_key, without_section
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
@@ -63,15 +61,7 @@ def test_the_twin_names_each_value_it_assumes(tmp_path: Path) -> None:
 
 
 def test_a_sparse_drive_runs_end_to_end_and_the_skips_are_named(tmp_path: Path) -> None:
-    driver, rack = local_can_pair(
-        2,
-        ServoPlant(2, 1e-3, initial=START.copy()),
-        AXES,
-        CYCLE,
-        eds=sparse_eds(tmp_path),
-        channel=fresh_channel(),
-        heartbeat_ms=20,
-    )
+    driver, rack = servo_pair(eds=sparse_eds(tmp_path))
     try:
         # both ends scale with the reference drive's 2^20 increments per revolution (rad axis)
         assert driver.layout.axes[0].counts_per_unit == pytest.approx(2**20 / (2 * math.pi))
@@ -195,15 +185,7 @@ def test_a_scale_too_coarse_is_refused_and_a_user_scale_runs_it(tmp_path: Path, 
 
 
 def test_the_twin_counts_with_the_users_scale() -> None:
-    driver, rack = local_can_pair(
-        2,
-        ServoPlant(2, 1e-3, initial=START.copy()),
-        AXES,
-        CYCLE,
-        channel=fresh_channel(),
-        heartbeat_ms=20,
-        scales=[None, 5e6],
-    )
+    driver, rack = servo_pair(scales=[None, 5e6])
     try:
         assert rack.drives[1].counts_per_unit == 5e6 == driver.layout.axes[1].counts_per_unit
         assert rack.drives[0].counts_per_unit == driver.layout.axes[0].counts_per_unit != 5e6

@@ -16,19 +16,16 @@ from drivers.can.devices.sensor import SensorError, encode_level
 from drivers.can.master.driver import CanDriver
 from drivers.can.setup import local_can_pair
 from drivers.sim.servo_plant import ServoPlant
-from tests.drivers.can.conftest import AXES, CYCLE, START, axes_with_window, fresh_channel
+from tests.drivers.can.conftest import (
+    AXES,
+    CYCLE,
+    START,
+    axes_with_window,
+    fresh_channel,
+    servo_pair,
+)
 
-
-def _pair(**kw):
-    return local_can_pair(
-        2,
-        ServoPlant(2, 1e-3, initial=START.copy()),
-        AXES,
-        CYCLE,
-        channel=fresh_channel(),
-        heartbeat_ms=20,
-        **kw,
-    )
+_pair = servo_pair
 
 
 def test_drive_faults_on_target_beyond_its_software_limit_and_resets() -> None:

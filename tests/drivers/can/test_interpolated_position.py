@@ -17,9 +17,7 @@ from drivers.base import DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.bus_log import read_log
 from drivers.can.pdo.layout import BusLayout
-from drivers.can.setup import local_can_pair
-from drivers.sim.servo_plant import ServoPlant
-from tests.drivers.can.conftest import AXES, CYCLE, START, fresh_channel
+from tests.drivers.can.conftest import servo_pair
 from tests.drivers.can.test_eds_input import SHIPPED, with_key
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
@@ -36,16 +34,7 @@ def ip_only_eds(tmp_path: Path) -> Path:
     return p
 
 
-def pair(tmp_path: Path | None = None, **kwargs):
-    return local_can_pair(
-        2,
-        ServoPlant(2, 1e-3, initial=START.copy()),
-        AXES,
-        CYCLE,
-        channel=fresh_channel(),
-        heartbeat_ms=20,
-        **kwargs,
-    )
+pair = servo_pair
 
 
 def test_without_the_enable_ip_bit_the_drive_holds_and_clears_bit_12() -> None:

@@ -1,0 +1,171 @@
+"""The bus across processes on a host without CAN in its kernel: `bench drives --channel
+ws://127.0.0.1:0` serves the simulated robot over python-can-remote's WebSocket bridge, and a master
+in another process (`bench run --drives remote`, or plain canopen) drives it. The bridge listens
+on loopback only and leaves no listener behind; `virtual` across processes is named at once."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import can
+import pytest
+
+from bench.cli import main
+from drivers.can.bus.bridge import Bridge, BridgeError, far_end, parse_bridge
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.eds import SHIPPED_EDS
+from drivers.can.tools.replay import replay_log
+
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
+
+
+def listeners(port: int) -> list[str]:
+    """The local addresses of TCP sockets listening on `port` (hex, from /proc/net/tcp*)."""
+    out = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            local, state = line.split()[1], line.split()[3]
+            if state == "0A" and int(local.rsplit(":", 1)[1], 16) == port:
+                out.append(local.rsplit(":", 1)[0])
+    return out
+
+
+def serve(tmp_path: Path, *extra: str) -> tuple[subprocess.Popen, str]:
+    """`bench drives --channel ws://127.0.0.1:0` in its own process; its bridge's URL."""
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "bench",
+            "drives",
+            "--channel",
+            "ws://127.0.0.1:0",
+            *extra,
+            "--exit-on-stop",
+            "--duration",
+            "120",
+            "--out",
+            str(tmp_path / "plant"),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        m = re.search(r"ready on (ws://127\.0\.0\.1:\d+/)", line)
+        if m:
+            return proc, m[1]
+        if proc.poll() is not None:
+            break
+    proc.kill()
+    _, err = proc.communicate(timeout=10)
+    raise AssertionError(f"bench drives did not serve: {err}")
+
+
+@pytest.mark.parametrize("scenario", ["water_tank", "pouring"])
+def test_a_run_in_another_process_drives_the_served_robot(
+    scenario: str, tmp_path: Path, capsys
+) -> None:
+    proc, url = serve(tmp_path, "--scenario", scenario)
+    port = int(url.rsplit(":", 1)[1].strip("/"))
+    try:
+        assert listeners(port) == ["0100007F"]  # 127.0.0.1, nothing else
+        out = tmp_path / "runs"
+        argv = ["run", scenario, "--driver", "can", "--drives", "remote", "--channel", url]
+        assert main([*argv, "--no-plots", "--quiet", "--out", str(out)]) == 0, (
+            capsys.readouterr().err
+        )
+        assert proc.wait(60) == 0
+    finally:
+        stop(proc)
+    assert listeners(port) == []  # no listener left after exit
+    run = next(out.glob(f"{scenario}/*/"))
+    s = json.loads((run / "summary.json").read_text())
+    assert s["drives"] == "remote" and not s["faults"]
+    frames = list(read_log(run / "bus.log"))
+    assert sum(f.arbitration_id == 0x80 for f in frames) > 1000  # every SYNC crossed the bridge
+    assert s["dry_run"]["incomplete_cycles"] == 0  # every cycle's PDOs crossed, both ways
+    assert replay_log(run / "bus.log").cycles > 1000
+
+
+def stop(proc: subprocess.Popen) -> None:
+    """End `bench drives` (if still running) and close its pipes."""
+    proc.kill()
+    proc.communicate(timeout=10)
+
+
+def test_a_foreign_canopen_master_reads_the_served_drives(tmp_path: Path) -> None:
+    """Plain canopen, no bench code, on the bridge: the drives answer SDO as on a real bus."""
+    proc, url = serve(tmp_path, "--nodes", "1-2")
+    try:
+        code = (
+            "import can, canopen\n"
+            f"bus = can.Bus({url!r}, interface='remote')\n"
+            "net = canopen.Network(bus); net.connect()\n"
+            f"node = canopen.RemoteNode(2, {str(SHIPPED_EDS)!r}); net.add_node(node)\n"
+            "print(hex(node.sdo[0x1000].raw), hex(node.sdo[0x6502].raw))\n"
+            "net.send_message(0, [0x02, 0])\n"  # NMT stop: bench drives exits
+            "net.disconnect()\n"
+        )
+        done = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=False
+        )
+        assert done.stdout.split() == ["0x20192", "0xc0"], done.stderr
+    finally:
+        stop(proc)
+
+
+def test_bridge_addresses_are_checked_and_a_silent_one_is_named_at_once() -> None:
+    with pytest.raises(BridgeError, match="a port in 1..65535"):
+        parse_bridge("ws://127.0.0.1")
+    with pytest.raises(BridgeError, match="no path or query"):
+        parse_bridge("ws://127.0.0.1:5/x")
+    bridge = Bridge("ws://127.0.0.1:0")
+    port = bridge.address.port
+    try:
+        assert bridge.address.loopback and listeners(port) == ["0100007F"]
+        assert far_end(bridge.url).startswith("Virtual bus channel bridge-")
+    finally:
+        bridge.close()
+    assert listeners(port) == []
+    t = time.monotonic()
+    with pytest.raises(BridgeError, match="no bridge answers there"):
+        far_end(f"ws://127.0.0.1:{port}/")
+    assert time.monotonic() - t < 1.0
+
+
+def test_virtual_across_processes_is_refused_at_once_with_the_way(tmp_path, capsys) -> None:
+    argv = ["run", "water_tank", "--driver", "can", "--drives", "remote", "--channel", "virtual"]
+    t = time.monotonic()
+    assert main([*argv, "--out", str(tmp_path / "runs")]) == 2
+    assert time.monotonic() - t < 1.0
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "ws://127.0.0.1:PORT" in err and "one process" in err
+    url = "ws://127.0.0.1:1/"
+    t = time.monotonic()
+    assert main([*argv[:-1], url, "--out", str(tmp_path / "runs")]) == 2
+    assert time.monotonic() - t < 1.0 and "no bridge answers there" in capsys.readouterr().err
+
+
+def test_the_bridge_carries_frames_both_ways() -> None:
+    bridge = Bridge("ws://127.0.0.1:0")
+    local = can.Bus(bridge.local_channel.partition(":")[2], interface="virtual")
+    remote = can.Bus(bridge.url, interface="remote")
+    try:
+        remote.send(can.Message(arbitration_id=0x123, data=b"\x01\x02", is_extended_id=False))
+        got = local.recv(2.0)
+        assert got is not None and got.arbitration_id == 0x123 and bytes(got.data) == b"\x01\x02"
+        local.send(can.Message(arbitration_id=0x456, data=b"\x03", is_extended_id=False))
+        back = remote.recv(2.0)
+        assert back is not None and back.arbitration_id == 0x456 and bytes(back.data) == b"\x03"
+    finally:
+        remote.shutdown()
+        local.shutdown()
+        bridge.close()
