@@ -229,6 +229,11 @@ def run(args: argparse.Namespace) -> int:
         rack.close()
         bus.shutdown()
         if bridge is not None:
+            # the master that stopped the drives leaves first (up to 2 s): closing under it
+            # would cut its connection mid-frame
+            leave_by = time.monotonic() + 2.0
+            while bridge.clients and time.monotonic() < leave_by:
+                time.sleep(0.02)
             bridge.close()
         if host is not None:
             stamp = time.strftime(

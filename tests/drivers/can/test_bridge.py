@@ -79,9 +79,9 @@ def test_a_run_in_another_process_drives_the_served_robot(
         assert listeners(port) == ["0100007F"]  # 127.0.0.1, nothing else
         out = tmp_path / "runs"
         argv = ["run", scenario, "--driver", "can", "--drives", "remote", "--channel", url]
-        assert main([*argv, "--no-plots", "--quiet", "--out", str(out)]) == 0, (
-            capsys.readouterr().err
-        )
+        code = main([*argv, "--no-plots", "--quiet", "--out", str(out)])
+        err = capsys.readouterr().err
+        assert code == 0 and "Traceback" not in err, err
         assert proc.wait(60) == 0
     finally:
         stop(proc)
@@ -120,6 +120,26 @@ def test_a_foreign_canopen_master_reads_the_served_drives(tmp_path: Path) -> Non
         assert done.stdout.split() == ["0x20192", "0xc0"], done.stderr
     finally:
         stop(proc)
+
+
+def test_the_foreign_master_example_streams_and_faults_the_served_drives(tmp_path: Path) -> None:
+    """docs/examples/foreign_master.py as the docs run it: six drives enabled, axis 1 follows a
+    CSP ramp within 1 %, a target beyond its software limit faults it (EMCY 0x8612), NMT stop
+    ends `bench drives`, whose plant recording is written."""
+    proc, url = serve(tmp_path, "--scenario", "water_tank")
+    try:
+        example = Path(__file__).parents[3] / "docs" / "examples" / "foreign_master.py"
+        done = subprocess.run(
+            [sys.executable, str(example), url], capture_output=True, text=True, timeout=120
+        )
+        assert done.returncode == 0 and "Traceback" not in done.stderr, done.stdout + done.stderr
+        lines = done.stdout.splitlines()
+        assert lines[0] == "operation enabled on [1, 2, 3, 4, 5, 6]"
+        assert lines[2] == "beyond the limit: state FAULT, EMCY ['0x8612']"
+        assert proc.wait(60) == 0
+    finally:
+        stop(proc)
+    assert list((tmp_path / "plant" / "water_tank").glob("plant-*/*-plant.rrd"))
 
 
 def test_bridge_addresses_are_checked_and_a_silent_one_is_named_at_once() -> None:
