@@ -244,7 +244,11 @@ def run(args: argparse.Namespace) -> int:
             )
             host.close()
             if truth is not None:
-                print(f"bench drives: plant ground truth in {truth}", flush=True)
+                print(
+                    f"bench drives: plant ground truth in {truth} (numbers: "
+                    f"{truth.with_name('plant-summary.json')})",
+                    flush=True,
+                )
     print(
         f"bench drives: {rack.sync_count} SYNCs handled"
         + (f"; errors: {rack.errors}" if rack.errors else ""),

@@ -112,6 +112,7 @@ class TankPlant:
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
         """The plant's own view (true surface tilt, sensor levels) on the plant's clock; None if
         nothing ran."""
+        from bench.plant.truth_summary import write_truth_summary
         from bench.record.recorder import plant_recorder
 
         try:
@@ -133,6 +134,7 @@ class TankPlant:
                 name=f"dp{k + 1} at the sensor [mm]",
             )
         out.close()
+        write_truth_summary(path, rec)
         return path
 
     def close(self) -> None:

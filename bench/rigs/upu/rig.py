@@ -85,6 +85,7 @@ class UpuPlant:
     def write_truth(self, run_dir: Path, recording_id: str | None) -> Path | None:
         """The plant's own view (the ladle's surface tilt against the world horizontal) on the
         plant's clock."""
+        from bench.plant.truth_summary import write_truth_summary
         from bench.record.recorder import plant_recorder
 
         try:
@@ -102,6 +103,7 @@ class UpuPlant:
             "plots/tilt/ladle_actual", rec.t, rec.tilt, name="ladle tilt (simulated) [rad]"
         )
         out.close()
+        write_truth_summary(path, rec, rec.tilt)
         return path
 
     def close(self) -> None:

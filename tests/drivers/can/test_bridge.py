@@ -140,6 +140,12 @@ def test_the_foreign_master_example_streams_and_faults_the_served_drives(tmp_pat
     finally:
         stop(proc)
     assert list((tmp_path / "plant" / "water_tank").glob("plant-*/*-plant.rrd"))
+    (summary,) = (tmp_path / "plant" / "water_tank").glob("plant-*/plant-summary.json")
+    truth = json.loads(summary.read_text())
+    # the ramp moved the container (the shoulder turned 0.11 rad at 0.45 rad/s), the liquid
+    # followed: its surface tilted, and it held in the model's range
+    assert truth["peak_container_acceleration_m_s2"] > 0.1 and truth["peak_phi_true_rad"] > 1e-4
+    assert truth["liquid_model_invalid"] is None and truth["min_spill_margin_m"] > 0
 
 
 def test_bridge_addresses_are_checked_and_a_silent_one_is_named_at_once() -> None:
