@@ -18,6 +18,7 @@ from pathlib import Path
 
 from bench.cli import CliError, scenario_args
 from bench.cli.paths import input_file, output_file, output_folder
+from drivers.can.cia402 import MODE_CHOICES
 
 
 def _servo_plant(n_axes: int, physics_dt: float):
@@ -101,7 +102,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--position-mode",
-        choices=("auto", "csp", "ip"),
+        choices=MODE_CHOICES,
         default="auto",
         help="--survey: the position mode the drives must offer (auto: csp or ip, as 0x6502 says)",
     )
@@ -162,6 +163,13 @@ def run(args: argparse.Namespace) -> int:
         if bridge is not None:
             bridge.close()
         raise CliError(str(exc)) from exc
+
+    def release(linger: float = 0.0) -> None:
+        """The bus, and the bridge serving it (its clients given `linger` s to leave)."""
+        bus.shutdown()
+        if bridge is not None:
+            bridge.close(linger)
+
     stop = threading.Event()
     if threading.current_thread() is threading.main_thread():  # a test may run this in a thread
         for sig in (signal.SIGINT, signal.SIGTERM):
@@ -176,17 +184,13 @@ def run(args: argparse.Namespace) -> int:
                 scenarios.load(args.scenario, scenario_args.overrides(args))
             )
         except (scenarios.ScenarioError, ValueError) as exc:
-            bus.shutdown()
-            if bridge is not None:
-                bridge.close()
+            release()
             raise CliError(str(exc)) from None
         if args.nodes is None:
             nodes = list(range(1, n_axes + 1))
         if len(nodes) != n_axes:
             host.close()
-            bus.shutdown()
-            if bridge is not None:
-                bridge.close()
+            release()
             raise CliError(
                 f"--nodes {args.nodes}: scenario {args.scenario!r} has {n_axes} axes, give "
                 f"{n_axes} node IDs"
@@ -227,14 +231,7 @@ def run(args: argparse.Namespace) -> int:
                 break
     finally:
         rack.close()
-        bus.shutdown()
-        if bridge is not None:
-            # the master that stopped the drives leaves first (up to 2 s): closing under it
-            # would cut its connection mid-frame
-            leave_by = time.monotonic() + 2.0
-            while bridge.clients and time.monotonic() < leave_by:
-                time.sleep(0.02)
-            bridge.close()
+        release(linger=2.0)  # the master that stopped the drives leaves first
         if host is not None:
             stamp = time.strftime(
                 "%Y%m%dT%H%M%SZ", time.gmtime()

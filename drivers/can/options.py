@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+from drivers.can.cia402 import MODE_CHOICES
 from drivers.registry import BusOption, DriverOptionError
 
 OPTIONS: tuple[BusOption, ...] = (
@@ -61,7 +62,7 @@ OPTIONS: tuple[BusOption, ...] = (
         "--driver can: the position mode the drives stream in: csp (cyclic synchronous position), "
         "ip (interpolated position, linear), or auto: the first of those each drive's 0x6502 "
         "offers (default auto)",
-        choices=("auto", "csp", "ip"),
+        choices=MODE_CHOICES,
         shown="auto",
     ),
     BusOption(

@@ -15,6 +15,7 @@ import ipaddress
 import logging
 import os
 import threading
+import time
 from dataclasses import dataclass
 from urllib.parse import urlsplit
 
@@ -97,8 +98,13 @@ class Bridge:
     def clients(self) -> int:
         return len(self._server.clients)
 
-    def close(self) -> None:
-        """Stop serving and close the listening socket (no listener is left)."""
+    def close(self, linger: float = 0.0) -> None:
+        """Stop serving and close the listening socket (no listener is left). `linger` s: the
+        clients still connected are given that long to leave first (closing under a client cuts
+        its connection mid-frame, and its own close then fails)."""
+        leave_by = time.monotonic() + linger
+        while self.clients and time.monotonic() < leave_by:
+            time.sleep(0.02)
         self._server.shutdown()
         self._server.server_close()
         self._thread.join(2.0)

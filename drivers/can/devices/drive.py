@@ -301,7 +301,7 @@ class DriveNode:
         for index, value in read_mapped(pdo_map, codec_or_none(self._codecs, pdo_map)):
             if index == c.CONTROLWORD:
                 self._rx_cw = value
-            elif index == c.POSITION_MODES["csp" if self._mode != c.MODE_IP else "ip"].setpoint[0]:
+            elif index == (c.INTERPOLATION_DATA if self._mode == c.MODE_IP else c.TARGET_POSITION):
                 self._rx_target = value  # the setpoint of the mode the drive is in
             elif index == c.MODES_OF_OPERATION and (value == 0 or value in self.modes):
                 self._mode = value

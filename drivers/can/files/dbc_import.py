@@ -322,15 +322,15 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     axes_modes = [_axis(db, path, n) for n in drives]
     axes = tuple(a for a, _, _ in axes_modes)
     modes = {mode for _, mode, _ in axes_modes}
+    if len(modes) > 1:  # before the mappings: two modes map two setpoints
+        raise DbcLayoutError(
+            f"{path}: the drives' RxPDO1 stream in {' and '.join(sorted(modes))}: the layout "
+            "streams every drive in one position mode"
+        )
     rx_maps = {tuple(e.key for e in rx.entries) for _, _, rx in axes_modes}
     if len(rx_maps) > 1:
         raise DbcLayoutError(
             f"{path}: the drives' RxPDO1 map different objects; the layout maps every drive alike"
-        )
-    if len(modes) > 1:
-        raise DbcLayoutError(
-            f"{path}: the drives' RxPDO1 stream in {' and '.join(sorted(modes))}: the layout "
-            "streams every drive in one position mode"
         )
     sensor = _sensor(db, path, drives)
     masters = [m.frame_id - 0x700 for m in db.messages if m.name == "Heartbeat_master"]

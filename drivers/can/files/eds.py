@@ -36,6 +36,7 @@ from drivers.base import DriverError
 from drivers.can import cia402 as c
 from drivers.can.files.input_file import parse_quietly, read_text
 from drivers.can.files.od_access import assumed_modes, variable
+from drivers.can.files.od_access import where as _where
 from drivers.can.pdo.layout import (
     DRIVE_TPDOS,
     SETPOINTS,
@@ -184,10 +185,6 @@ NEEDS = _needs()
 _eds_log = logging.getLogger("canopen")
 
 
-def _where(index: int, subindex: int) -> str:
-    return f"0x{index:04X}" + (f":{subindex}" if subindex else "")
-
-
 def import_od(path: Path, node_id: int | None) -> canopen.ObjectDictionary:
     """canopen's EDS import with every failure of the file named: the root where malformed input
     is caught (canopen logs what it skips; the check below names what matters, in one line).
@@ -324,13 +321,9 @@ def file_tpdos(od: canopen.ObjectDictionary) -> tuple[PdoSpec, ...]:
             and var.data_type == BITS_TYPE[(e.bits, e.signed)]
         )
 
-    own = drive_tpdos(mappable)
-    numbers = sorted({s.number for s in own} | {n for n, f in fixed.items() if f is not None})
-    return tuple(
-        fixed[n] if fixed.get(n) is not None else next(s for s in own if s.number == n)
-        for n in numbers
-        if fixed.get(n) is not None or any(s.number == n for s in own)
-    )
+    by_number = {s.number: s for s in drive_tpdos(mappable)}
+    by_number |= {n: f for n, f in fixed.items() if f is not None}
+    return tuple(by_number[n] for n in sorted(by_number))
 
 
 def _check_pdos(
@@ -373,12 +366,7 @@ def _check_fixed(od: canopen.ObjectDictionary, path: Path) -> None:
 
 
 def _mapped(spec: PdoSpec) -> str:
-    return (
-        " ".join(
-            f"0x{e.index:04X}" + (f":{e.subindex}" if e.subindex else "") for e in spec.entries
-        )
-        or "nothing"
-    )
+    return " ".join(_where(e.index, e.subindex) for e in spec.entries) or "nothing"
 
 
 def _check_pdo(
@@ -443,10 +431,7 @@ def file_modes(od: canopen.ObjectDictionary) -> tuple[c.PositionMode, ...]:
     """The position modes a drive of this file can be streamed in, as far as the file says: its
     setpoint object can be mapped, and 0x6502's default (where it has one) offers the mode. The
     master asks the drive's 0x6502 itself at bring-up."""
-    supported = variable_default(od, c.SUPPORTED_DRIVE_MODES)
-    if supported is None:  # no default: the twin's assumption, if it can make one
-        assumed = assumed_modes(od)
-        supported = None if assumed is None else assumed.value
+    supported = _offered(od)
     return tuple(
         m
         for m in c.POSITION_MODES.values()
@@ -455,10 +440,15 @@ def file_modes(od: canopen.ObjectDictionary) -> tuple[c.PositionMode, ...]:
     )
 
 
-def variable_default(od: canopen.ObjectDictionary, index: int) -> int | None:
-    var = od.get(index)
+def _offered(od: canopen.ObjectDictionary) -> int | None:
+    """0x6502 as the file gives it: its default, else the twin's assumption (the mode of the
+    file's own setpoint object), else None."""
+    var = od.get(c.SUPPORTED_DRIVE_MODES)
     default = var.default if isinstance(var, ODVariable) else None
-    return default if isinstance(default, int) and not isinstance(default, bool) else None
+    if isinstance(default, int) and not isinstance(default, bool):
+        return default
+    assumed = assumed_modes(od)
+    return None if assumed is None else assumed.value
 
 
 def _check_modes(
@@ -466,10 +456,7 @@ def _check_modes(
 ) -> None:
     """A streamable drive takes the setpoint of one position mode it offers (CSP: 0x607A, IP:
     0x60C1:1); where none, every mode's reason in one fault."""
-    supported = variable_default(od, c.SUPPORTED_DRIVE_MODES) if simulated else None
-    if simulated and supported is None:  # the twin's assumption (od_access.assumed_modes)
-        assumed = assumed_modes(od)
-        supported = None if assumed is None else assumed.value
+    supported = _offered(od) if simulated else None
     reasons = []
     for mode in c.POSITION_MODES.values():
         fault = _setpoint_fault(od, path, mode.name)

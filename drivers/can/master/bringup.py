@@ -20,6 +20,7 @@ from drivers.can.files.drive_file import master_skip, reference_value, usable, v
 from drivers.can.files.eds import file_rpdos, file_tpdos, fixed_mapping
 from drivers.can.master.sdo_retry import read_paced
 from drivers.can.pdo.layout import DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
+from drivers.can.pdo.map import COB_VALID_BIT
 
 INT32 = (-(2**31), 2**31 - 1)
 UINT32 = (0, 2**32 - 1)
@@ -196,7 +197,7 @@ def _fixed_com(pdo_map: PdoMap, who: str, used: bool) -> None:
     try:
         pdo_map.read()
         cob = pdo_map.predefined_cob_id
-        pdo_map.com_record[1].raw = cob | COB_NOT_VALID
+        pdo_map.com_record[1].raw = cob | COB_VALID_BIT
         if used:
             pdo_map.com_record[2].raw = 1
             pdo_map.com_record[1].raw = cob
@@ -205,9 +206,6 @@ def _fixed_com(pdo_map: PdoMap, who: str, used: bool) -> None:
         raise DriverError(
             f"{who}: configuring {pdo_map.name} (fixed mapping) failed: {exc}"
         ) from exc
-
-
-COB_NOT_VALID = 1 << 31  # CiA 301 0x1400/0x1800 sub 1 bit 31: the PDO does not exist
 
 
 def configure_drive(
@@ -322,11 +320,12 @@ def _scaling(node: canopen.RemoteNode, notes: list[str]) -> list[int]:
 
 def _drive_scale(node: canopen.RemoteNode, unit: str) -> float | None:
     """The counts per unit the drive's own scaling objects give, where it has them all."""
-    od = node.object_dictionary
-    if any(usable(od, i, s, "r") is not None for i, s in c.POSITION_SCALING):
+    lacking: list[str] = []
+    values = _scaling(node, lacking)
+    if lacking:
         return None
     try:
-        return c.counts_per_unit(unit, *(node.sdo[i][s].raw for i, s in c.POSITION_SCALING))
+        return c.counts_per_unit(unit, *values)
     except ValueError:
         return None
 

@@ -36,7 +36,7 @@ from drivers.can.bus.channel import is_python_virtual, open_bus
 from drivers.can.devices.sensor import decode_level, sensor_object_dictionary
 from drivers.can.files.bus_log import BusLog
 from drivers.can.files.dbc_export import export_dbc
-from drivers.can.files.eds import file_rpdos, file_tpdos, fixed_mapping, load_eds
+from drivers.can.files.eds import file_tpdos, fixed_mapping, load_eds
 from drivers.can.master.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.master.bus_sync import BusTimedSync
 from drivers.can.master.cpu_pin import CpuPin
@@ -341,6 +341,7 @@ class CanDriver(Driver):
                 default = var.od.default if isinstance(var.od.default, int) else 0
                 var.raw = self.mode.code if var.index == c.MODES_OF_OPERATION else default
         self._sensor_codec = PdoCodec.of(self._sensor.tpdo[1]) if self._sensor is not None else None
+        fixed_rx = fixed_mapping(self._nodes[0].object_dictionary, "rx", 1)
         self.layout = BusLayout(
             self.cycle_time,
             axes,
@@ -350,11 +351,7 @@ class CanDriver(Driver):
             paced=self.realtime,
             tpdos=file_tpdos(self._nodes[0].object_dictionary),  # every drive has one file
             mode=self.mode.name,
-            rpdo_map=(
-                None
-                if fixed_mapping(self._nodes[0].object_dictionary, "rx", 1) is None
-                else file_rpdos(self._nodes[0].object_dictionary, self.mode.name)
-            ),
+            rpdo_map=None if fixed_rx is None else (fixed_rx,),
         )
         self._prev_position: np.ndarray | None = None
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
@@ -664,19 +661,21 @@ class CanDriver(Driver):
         self._prev_setpoints = self._last
         return self._fb
 
-    def _wait_ip_active(self, cycles: int = 3) -> None:
+    def _wait_ip_active(self, syncs: int = 2) -> None:
         """IP mode: the drives say with statusword bit 12 that they take the interpolation data
-        (the enable-ip bit went out with enable operation); a few SYNCs, holding, else named."""
-        for _ in range(cycles):
+        (the enable-ip bit went out with enable operation); judged at enable and after each of
+        the next `syncs` SYNCs, holding, else named."""
+        for k in range(syncs + 1):
             idle = [
                 n.id for n in self._nodes if not n.tpdo_values[c.STATUSWORD] & c.SW_FOLLOWS_COMMAND
             ]
             if not idle:
                 return
-            self._send_rpdos()
-            self.sync()
+            if k < syncs:
+                self._send_rpdos()
+                self.sync()
         raise DriverError(
-            f"nodes {idle}: statusword bit 12 (ip mode active) still clear {cycles} SYNCs after "
+            f"nodes {idle}: statusword bit 12 (ip mode active) still clear {syncs} SYNCs after "
             "enable operation with the enable-ip bit 4: the drives would not follow the "
             "interpolation data"
         )

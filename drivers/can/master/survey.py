@@ -165,9 +165,9 @@ def survey_node(
         """`required` None: optional (read where the file has it; a drive that aborts or is
         silent on it is still a mismatch)."""
         what = f"0x{index:04X}:{sub or 0} ({name})"
-        if required is None and usable(node.object_dictionary, index, sub or 0, "r") is not None:
-            # optional, and the file lacks it: the master does without it (bringup)
-            out.notes.append(f"{what}: {usable(node.object_dictionary, index, sub or 0, 'r')}")
+        lacks = usable(node.object_dictionary, index, sub or 0, "r") if required is None else None
+        if lacks is not None:  # optional, and the file lacks it: the master does without it
+            out.notes.append(f"{what}: {lacks}")
             skipped.add((index, sub or 0))
             r[name] = None
             return None

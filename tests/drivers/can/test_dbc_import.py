@@ -196,3 +196,11 @@ def test_cli_bad_dbc_is_one_line_and_exit_2(recorded: Path, tmp_path: Path, caps
     layout = recorded.with_name("bus.layout.json")
     assert main(["replay", str(recorded), "--dbc", str(p), "--layout", str(layout)]) == 2
     assert "not allowed with" in capsys.readouterr().err
+
+
+def test_an_ip_layout_round_trips_and_mixed_modes_are_named(tmp_path: Path) -> None:
+    ip = dataclasses.replace(LAYOUTS[0], mode="ip")
+    assert layout_from_dbc(dbc(tmp_path, dbc_text(ip))) == ip
+    mixed = dbc_text(ip).replace("InterpolationData_2", "TargetPosition_2")
+    with pytest.raises(DbcLayoutError, match=r"RxPDO1 stream in csp and ip: the layout streams"):
+        layout_from_dbc(dbc(tmp_path, mixed, "mixed.dbc"))
