@@ -189,6 +189,7 @@ class DriveRequest:
     )
     position_mode: str | None = None  # "csp" | "ip" | "auto" (None: the backend's default)
     scale: tuple | None = None  # ((axis or None, counts per unit), ...): drivers.can.options
+    bus: object | None = None  # a ros2_canopen bus.yml, read: drivers.can.files.bus_yml.BusFile
 
 
 def open_driver(name: str, request: DriveRequest) -> Driver:

@@ -38,6 +38,7 @@ class RunOptions:
     accept_survey: tuple[str, ...] = ()  # with hardware: drive-survey mismatch kinds accepted
     position_mode: str | None = None  # csp | ip | auto (the drives' 0x6502)
     scale: tuple | None = None  # --scale: (axis or None, counts per unit) pairs
+    bus: object | None = None  # --bus: a bus.yml path, read by the backend (BusFile)
     start_check: StartCheck = field(
         init=False, repr=False, compare=False
     )  # the loop's, with this run's hold
@@ -90,6 +91,7 @@ class RunOptions:
             "accept_survey": list(self.accept_survey),
             "position_mode": self.position_mode,
             "scale": None if self.scale is None else [list(s) for s in self.scale],
+            "bus": None if self.bus is None else str(getattr(self.bus, "path", self.bus)),
         }
 
 

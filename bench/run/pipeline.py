@@ -110,6 +110,7 @@ def run_scenario(
             survey=options.survey,
             position_mode=options.position_mode,
             scale=options.scale,
+            bus=options.bus,
         )
         driver = open_driver(options.driver, request)
         if on_start is not None:  # the plan passed its checks and the drives are up: it runs now

@@ -57,6 +57,15 @@ OPTIONS: tuple[BusOption, ...] = (
         parse="pathlib:Path",
     ),
     BusOption(
+        "bus",
+        "--bus",
+        "--driver can: a ros2_canopen bus.yml: the master's node ID and SYNC period, per device "
+        "its node ID, EDS/DCF, SDO list, RPDO/TPDO mappings and position mode; devices map to "
+        "the robot's axes by name, else in file order (docs/bus_yml.md)",
+        metavar="FILE",
+        parse="pathlib:Path",
+    ),
+    BusOption(
         "position_mode",
         "--position-mode",
         "--driver can: the position mode the drives stream in: csp (cyclic synchronous position), "
@@ -125,6 +134,30 @@ def survey_kinds(text: str) -> tuple[str, ...]:
     return tuple(k.strip() for k in text.split(",") if k.strip())
 
 
+def _bus_file(values: dict, remote: bool):
+    """`--bus` read and checked whole (its devices' files too), and the options it replaces
+    refused by name."""
+    from drivers.can.files.bus_yml import BusFile, BusFileError, load_bus_file
+    from drivers.can.files.eds import EdsError, check_eds
+
+    if isinstance(values["bus"], BusFile):
+        return values["bus"]
+    for flag, field in (("--eds", "eds"), ("--scale", "scale")):
+        if values.get(field) is not None:
+            raise DriverOptionError(
+                f"{flag}: --bus {values['bus']} gives the drives' "
+                + ("files (dcf)" if field == "eds" else "scaling (scale_pos_to_dev)")
+                + "; give one of them"
+            )
+    try:
+        bus = load_bus_file(values["bus"])
+        for f in sorted({str(d.dcf) for d in bus.devices}):
+            check_eds(f, simulated=not remote)
+    except (BusFileError, EdsError) as exc:
+        raise DriverOptionError(f"--bus {exc}") from None
+    return bus
+
+
 def prepare(values: dict) -> dict:
     """What the options mean together, checked before anything is planned or started: real drives
     interpolate on their own clock, so `--hardware` on a real channel paces SYNC to the wall
@@ -155,6 +188,8 @@ def prepare(values: dict) -> dict:
                 f"--position-mode {asked}: the drives of --eds {out['eds']} stream in "
                 f"{', '.join(offered)} only"
             )
+    if out.get("bus") is not None:
+        out["bus"] = _bus_file(out, remote)
     channel = out.get("channel")
     if out.get("hardware") and channel is not None and not out.get("realtime"):
         from drivers.can.bus.channel import is_virtual_channel

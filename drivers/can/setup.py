@@ -20,7 +20,7 @@ from drivers.can.bus.channel import is_virtual_channel, open_bus
 from drivers.can.devices.rack import DriveRack, run_drive_rack
 from drivers.can.devices.sensor import SENSOR_NODE_ID
 from drivers.can.files.bus_log import BusLog
-from drivers.can.files.eds import EdsError, check_eds, load_eds
+from drivers.can.files.eds import EdsError, check_eds, load_eds, per_node
 from drivers.can.master.driver import CanDriver
 from drivers.can.options import axis_scales
 from drivers.plant import JointPlant, LevelSource
@@ -80,15 +80,16 @@ def check_eds_scaling(
     from drivers.can.files.drive_file import twin_values
     from drivers.can.master.bringup import axis_parameters
 
-    for node_id, axis, scale in zip(node_ids, axes, scales, strict=True):
-        values, _ = twin_values(load_eds(eds, node_id, simulated=True))
+    files = per_node(eds, len(node_ids))
+    for node_id, axis, scale, f in zip(node_ids, axes, scales, files, strict=True):
+        values, _ = twin_values(load_eds(f, node_id, simulated=True))
         try:
             cpu = scale or cia402.counts_per_unit(
                 axis.unit, *(values[key] for key in cia402.POSITION_SCALING)
             )
             axis_parameters(f"node {node_id} (axis {axis.name})", axis, cpu)
         except (DriverError, ValueError, TypeError) as exc:
-            source = f"--scale {scale:g}" if scale else f"{eds or 'the shipped EDS'}"
+            source = f"counts per unit {scale:g}" if scale else f"{f or 'the shipped EDS'}"
             raise EdsError(f"{source}: position scaling: {exc}") from None
 
 
@@ -129,8 +130,8 @@ def open_local_pair(
     """
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     scales = driver_kwargs.get("scales")
-    if eds is not None:
-        check_eds(eds, simulated=True)
+    for f in {str(f) for f in per_node(eds, len(ids)) if f is not None}:
+        check_eds(f, simulated=True)
     if eds is not None or scales is not None:
         check_eds_scaling(eds, axes, ids, scales)
     channel = channel or f"virtual:pourbench-{os.getpid()}-{next(_pairs)}"
@@ -253,12 +254,34 @@ def open_master(
     return driver
 
 
+def _bus_plan(req, remote: bool):
+    """The request's bus.yml resolved against its robot and cycle (None without one)."""
+    if req.bus is None:
+        return None
+    from drivers.can.files.bus_plan import plan_bus
+    from drivers.can.files.bus_yml import BusFileError
+
+    try:
+        return plan_bus(
+            req.bus,
+            req.axes,
+            req.cycle_time,
+            asked_mode=req.position_mode or "auto",
+            sensor_id=SENSOR_NODE_ID if (req.sensor_node or req.levels is not None) else None,
+            simulated=not remote,
+        )
+    except BusFileError as exc:
+        raise DriverError(f"--bus {exc}") from None
+
+
 def can_from_request(req) -> CanDriver:
     """The CAN entry of `drivers.registry`: a `DriveRequest` -> the local pair or the master
     alone (not yet configured)."""
     channel = req.channel or "virtual"
     drives = req.drives or "local"
     log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
+    plan = _bus_plan(req, drives == "remote")
+    scales = axis_scales(req.scale, req.axes) if plan is None else plan.scales
     if drives == "remote":
         if channel == "virtual":
             raise DriverError(
@@ -286,7 +309,9 @@ def can_from_request(req) -> CanDriver:
             configure=False,
             survey=req.survey,
             position_mode=req.position_mode or "auto",
-            scales=axis_scales(req.scale, req.axes),
+            scales=scales,
+            bus_plan=plan,
+            node_ids=None if plan is None else plan.node_ids,
         )
     if drives != "local":
         raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
@@ -294,7 +319,8 @@ def can_from_request(req) -> CanDriver:
         raise DriverError(
             "--drives local: needs the run's plant (this process hosts the simulated drives)"
         )
-    check_channel(channel, list(range(1, len(req.axes) + 1)), req.hardware)
+    ids = list(range(1, len(req.axes) + 1)) if plan is None else plan.node_ids
+    check_channel(channel, ids, req.hardware)
     if not is_virtual_channel(channel):
         raise DriverError(
             f"--channel {channel} with --drives local: the simulated drives would answer on a bus "
@@ -307,14 +333,16 @@ def can_from_request(req) -> CanDriver:
         req.levels,
         channel=None if channel == "virtual" else channel,
         log_path=log_path,
-        eds=req.eds,
+        eds=req.eds if plan is None else plan.dcfs,
         inject=req.inject,
         realtime=req.realtime,
         guard=req.guard,
         configure=False,
         survey=req.survey,
         position_mode=req.position_mode or "auto",
-        scales=axis_scales(req.scale, req.axes),
+        scales=scales,
+        bus_plan=plan,
+        node_ids=None if plan is None else plan.node_ids,
     )
 
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from drivers.can.devices.drive import DriveNode
 from drivers.can.devices.sensor import SENSOR_NODE_ID, SensorNode
-from drivers.can.files.eds import check_eds
+from drivers.can.files.eds import check_eds, per_node
 from drivers.plant import JointPlant, LevelSource
 
 log = logging.getLogger(__name__)
@@ -35,11 +35,12 @@ class DriveRack:
         plant: JointPlant,
         level_source: LevelSource | None = None,
         sensor_id: int = SENSOR_NODE_ID,
-        eds: str | Path | None = None,
+        eds: str | Path | Sequence[str | Path] | None = None,
         units: Sequence[str] | None = None,
         scales: Sequence[float | None] | None = None,
     ) -> None:
         ids = list(node_ids)
+        files = per_node(eds, len(ids))
         q, _ = plant.joint_state()
         if len(ids) != len(q):
             raise ValueError(
@@ -53,8 +54,8 @@ class DriveRack:
         scales = [None] * len(ids) if scales is None else list(scales)
         self.drives = [  # eds: a vendor's; units: the axes', for a file without 0x60A8; scales:
             # the user's counts per unit (--scale), in place of the file's
-            DriveNode(i, period_check=self._period_fits, eds=eds, unit=u, scale=k)
-            for i, u, k in zip(ids, units, scales, strict=True)
+            DriveNode(i, period_check=self._period_fits, eds=f, unit=u, scale=k)
+            for i, f, u, k in zip(ids, files, units, scales, strict=True)
         ]
         self.sensor = SensorNode(level_source, sensor_id) if level_source is not None else None
         self.sync_count = 0
@@ -131,16 +132,17 @@ def run_drive_rack(
     plant: JointPlant,
     level_source: LevelSource | None = None,
     sensor_id: int = SENSOR_NODE_ID,
-    eds: str | Path | None = None,
+    eds: str | Path | Sequence[str | Path] | None = None,
     units: Sequence[str] | None = None,
     scales: Sequence[float | None] | None = None,
 ) -> DriveRack:
     """Start simulated drives (and the level sensor if a source is given) on `bus`; returns at
     once, the drives answer from the bus's receive thread until `close()`. The plant is any
     `JointPlant` (ServoPlant, PyBullet). `eds`: the drives' EDS (default the shipped one); an
-    unusable file raises `EdsError` before anything starts."""
-    if eds is not None:
-        check_eds(eds, simulated=True)
+    unusable file raises `EdsError` before anything starts; one file per node (a bus.yml's) where
+    a sequence is given."""
+    for f in {str(f) for f in per_node(eds, len(nodes)) if f is not None}:
+        check_eds(f, simulated=True)
     network = canopen.Network(bus)
     network.NOTIFIER_CYCLE = 0.05  # receive timeout: bounds how long close() waits for the thread
     network.connect()

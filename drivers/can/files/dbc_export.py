@@ -14,7 +14,6 @@ from pathlib import Path
 
 from drivers.can.devices.sensor import DECIMAL_DIGITS
 from drivers.can.pdo.layout import (
-    DRIVE_RPDOS,
     NMT_ID,
     SENSOR_TPDOS,
     SYNC_ID,
@@ -60,6 +59,7 @@ def _signal(
 
 def _pdo_message(
     spec: PdoSpec,
+    cob: int,
     node_id: int,
     sender: str,
     receiver: str,
@@ -67,7 +67,7 @@ def _pdo_message(
     level_factor: float | None = None,
 ) -> list[str]:
     name = f"{'Rx' if spec.direction == 'rx' else 'Tx'}PDO{spec.number}_node{node_id}"
-    lines = [f"BO_ {spec.cob_id(node_id)} {name}: {spec.struct.size} {sender}"]
+    lines = [f"BO_ {cob} {name}: {spec.struct.size} {sender}"]
     start = 0
     for e in spec.entries:
         factor, unit = _entry_scale(e, scale, level_factor)
@@ -125,9 +125,11 @@ def dbc_text(layout: BusLayout) -> str:
     for a in layout.axes:
         nid, drive, unit = a.node_id, f"Drive{a.node_id}", a.axis.unit
         for spec in layout.rpdos:
-            out += _pdo_message(spec, nid, "Master", drive, (a.counts_per_unit, unit)) + [""]
+            cob = layout.cob_id(spec, nid)
+            out += _pdo_message(spec, cob, nid, "Master", drive, (a.counts_per_unit, unit)) + [""]
         for spec in layout.tpdos:
-            out += _pdo_message(spec, nid, drive, "Master", (a.counts_per_unit, unit)) + [""]
+            cob = layout.cob_id(spec, nid)
+            out += _pdo_message(spec, cob, nid, drive, "Master", (a.counts_per_unit, unit)) + [""]
         out += [
             f"BO_ {0x80 + nid} EMCY_node{nid}: 8 {drive}",
             _signal(f"EmcyErrorCode_{nid}", 0, 16, False, 1.0, "", "Master"),
@@ -140,7 +142,7 @@ def dbc_text(layout: BusLayout) -> str:
             _signal(f"NmtState_{nid}", 0, 7, False, 1.0, "", "Master"),
             "",
         ]
-        comments.append(f'CM_ BO_ {_rpdo_cob(nid)} "{axis_comment(a)}";')
+        comments.append(f'CM_ BO_ {_axis_cob(layout, nid)} "{axis_comment(a)}";')
         values.append(
             f"VAL_ {0x700 + nid} NmtState_{nid} "
             + " ".join(f'{k} "{v}"' for k, v in NMT_STATES.items())
@@ -150,7 +152,7 @@ def dbc_text(layout: BusLayout) -> str:
         sid = layout.sensor_id
         for spec in SENSOR_TPDOS:
             out += _pdo_message(
-                spec, sid, f"Sensor{sid}", "Master", None, 10.0**-DECIMAL_DIGITS
+                spec, spec.cob_id(sid), sid, f"Sensor{sid}", "Master", None, 10.0**-DECIMAL_DIGITS
             ) + [""]
         out += [
             f"BO_ {0x700 + sid} Heartbeat_node{sid}: 1 Sensor{sid}",
@@ -178,8 +180,10 @@ def axis_comment(a: AxisBus) -> str:
     )
 
 
-def _rpdo_cob(node_id: int) -> int:
-    return DRIVE_RPDOS[0].cob_id(node_id)
+def _axis_cob(layout: BusLayout, node_id: int) -> int:
+    """The message that carries an axis's comment: the RPDO with the controlword."""
+    spec = next(s for s in layout.rpdos if any(e.index == 0x6040 for e in s.entries))
+    return layout.cob_id(spec, node_id)
 
 
 def export_dbc(layout: BusLayout, path: str | Path) -> Path:

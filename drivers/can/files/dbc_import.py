@@ -27,9 +27,7 @@ from drivers.base import AxisLimits
 from drivers.can.devices.sensor import DECIMAL_DIGITS
 from drivers.can.files.input_file import parse_quietly, read_text
 from drivers.can.pdo.layout import (
-    DRIVE_TPDOS,
     MASTER_ID,
-    RPDO_CONTROL,
     SETPOINTS,
     SYNC_ID,
     TPDO_LEVELS,
@@ -120,17 +118,16 @@ def _message(db, path: Path, frame_id: int, what: str):
 
 
 def _check_pdo(
-    db,
+    msg,
     path: Path,
     spec: PdoSpec,
     node_id: int,
     scale: tuple[float, str] | None,
     level_factor: float | None = None,
 ) -> None:
-    """The message of `spec` for `node_id` maps its entries exactly where the layout decodes
-    them."""
+    """`msg`, the message of `spec` for `node_id`, maps its entries exactly where the layout
+    decodes them."""
     what = f"{'Rx' if spec.direction == 'rx' else 'Tx'}PDO{spec.number} of node {node_id}"
-    msg = _message(db, path, spec.cob_id(node_id), what)
     label = f"{path}: {_msg_label(msg.frame_id, msg.name)}"
     if msg.length != spec.struct.size:
         raise DbcLayoutError(
@@ -208,8 +205,38 @@ def _spec_of(db, path: Path, msg, direction: str, number: int, node_id: int) -> 
     return PdoSpec(direction, number, tuple(entries))
 
 
-def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str, PdoSpec]:
-    msg = _message(db, path, RPDO_CONTROL.cob_id(node_id), f"RxPDO1 of node {node_id}")
+_PDO_NAME = re.compile(r"^(Rx|Tx)PDO(\d+)_node(\d+)$")
+
+
+def _pdo_messages(db, direction: str, node_id: int) -> dict[int, object]:
+    """PDO number -> message of one node: the messages named RxPDO<n>_node<N> / TxPDO<n>_node<N>
+    (as the export writes them, on any COB-ID), else those on the pre-defined COB-IDs of PDOs
+    1-4."""
+    named = {}
+    for m in db.messages:
+        k = _PDO_NAME.match(m.name)
+        if k and k[1].lower() == direction and int(k[3]) == node_id:
+            named[int(k[2])] = m
+    if named:
+        return dict(sorted(named.items()))
+    out = {}
+    for n in range(1, 5):
+        try:
+            out[n] = db.get_message_by_frame_id(PdoSpec(direction, n, ()).cob_id(node_id))
+        except KeyError:
+            pass
+    return out
+
+
+def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str, tuple[PdoSpec, ...], list]:
+    rx_msgs = _pdo_messages(db, "rx", node_id)
+    control = next(
+        (m for m in rx_msgs.values() if any(s.name == f"Controlword_{node_id}" for s in m.signals)),
+        None,
+    )
+    if control is None:
+        raise DbcLayoutError(f"{path}: no RxPDO of node {node_id} carries Controlword_{node_id}")
+    msg = control
     label = f"{path}: {_msg_label(msg.frame_id, msg.name)}"
     comment = msg.comment if isinstance(msg.comment, str) else None
     m = AXIS_COMMENT.match(comment or "")
@@ -234,30 +261,36 @@ def _axis(db, path: Path, node_id: int) -> tuple[AxisBus, str, PdoSpec]:
         )
     except ValueError as exc:
         raise DbcLayoutError(f"{label}: {exc}") from None
-    mode = _mode(msg, node_id)
-    rx = _spec_of(db, path, msg, "rx", 1, node_id)
-    if not {RPDO_CONTROL.entries[0], SETPOINTS[mode]} <= set(rx.entries):
+    rx = tuple(_spec_of(db, path, mm, "rx", n, node_id) for n, mm in rx_msgs.items())
+    mapped = {e for spec in rx for e in spec.entries}
+    modes = [k for k in ("csp", "ip") if SETPOINTS[k] in mapped]
+    if not modes:
         raise DbcLayoutError(
-            f"{label}: needs Controlword_{node_id} and TargetPosition_{node_id} or "
+            f"{label}: the RxPDOs of node {node_id} need TargetPosition_{node_id} or "
             f"InterpolationData_{node_id}"
         )
-    _check_pdo(db, path, rx, node_id, (cpu, axis.unit))
-    _tpdos(db, path, node_id, (cpu, axis.unit))
-    return AxisBus(node_id, axis, cpu), mode, rx
+    for spec, mm in zip(rx, rx_msgs.values(), strict=True):
+        _check_pdo(mm, path, spec, node_id, (cpu, axis.unit))
+    tx, tx_msgs = _tpdos(db, path, node_id, (cpu, axis.unit))
+    cobs = [
+        (spec.direction, spec.number, node_id, mm.frame_id)
+        for spec, mm in zip(rx + tx, list(rx_msgs.values()) + tx_msgs, strict=True)
+        if mm.frame_id != spec.cob_id(node_id)
+    ]
+    return AxisBus(node_id, axis, cpu), modes[0], rx, cobs
 
 
-def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoSpec, ...]:
-    """The node's drive TPDOs as the DBC maps them: the bench's entries whose signals it has
-    (status and position always), each checked where the layout decodes it."""
-    out = []
-    for spec in DRIVE_TPDOS:
-        try:
-            msg = db.get_message_by_frame_id(spec.cob_id(node_id))
-        except KeyError:
-            continue
-        mapped = _spec_of(db, path, msg, "tx", spec.number, node_id)
-        _check_pdo(db, path, mapped, node_id, scale)
+def _tpdos(
+    db, path: Path, node_id: int, scale: tuple[float, str]
+) -> tuple[tuple[PdoSpec, ...], list]:
+    """The node's drive TPDOs as the DBC maps them (status and position always), each checked
+    where the layout decodes it; and their messages."""
+    out, msgs = [], []
+    for number, msg in _pdo_messages(db, "tx", node_id).items():
+        mapped = _spec_of(db, path, msg, "tx", number, node_id)
+        _check_pdo(msg, path, mapped, node_id, scale)
         out.append(mapped)
+        msgs.append(msg)
     read = {e.index for s in out for e in s.entries}
     lacking = [f"0x{i:04X}" for i in TPDO_REQUIRED if i not in read]
     if lacking:
@@ -265,16 +298,24 @@ def _tpdos(db, path: Path, node_id: int, scale: tuple[float, str]) -> tuple[PdoS
             f"{path}: the TxPDOs of node {node_id} lack {', '.join(lacking)} "
             f"(Statusword_{node_id}, PositionActual_{node_id})"
         )
-    return tuple(out)
+    return tuple(out), msgs
 
 
 def _drive_nodes(db) -> list[int]:
-    """The drives, in the DBC's order: every RxPDO1 (0x201..0x27F) with a controlword signal."""
-    return [
-        m.frame_id - 0x200
-        for m in db.messages
-        if 0x201 <= m.frame_id <= 0x27F and any(s.name.startswith("Controlword") for s in m.signals)
-    ]
+    """The drives, in the DBC's order: every node with an RxPDO that carries a controlword
+    (named RxPDO<n>_node<N>, or RxPDO1 on 0x201..0x27F)."""
+    nodes = []
+    for m in db.messages:
+        k = _PDO_NAME.match(m.name)
+        if k and k[1] == "Rx":
+            node = int(k[3])
+        elif 0x201 <= m.frame_id <= 0x27F:
+            node = m.frame_id - 0x200
+        else:
+            continue
+        if any(s.name.startswith("Controlword") for s in m.signals):
+            nodes.append(node)
+    return nodes
 
 
 def _sensor(db, path: Path, drives: list[int]) -> int | None:
@@ -289,7 +330,8 @@ def _sensor(db, path: Path, drives: list[int]) -> int | None:
             f"{path}: level sensor TPDOs of nodes {ids}: the layout has at most one sensor"
         )
     if ids:
-        _check_pdo(db, path, TPDO_LEVELS, ids[0], None, 10.0**-DECIMAL_DIGITS)
+        msg = _message(db, path, TPDO_LEVELS.cob_id(ids[0]), f"TxPDO1 of node {ids[0]}")
+        _check_pdo(msg, path, TPDO_LEVELS, ids[0], None, 10.0**-DECIMAL_DIGITS)
     return ids[0] if ids else None
 
 
@@ -320,17 +362,19 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
     if len(set(drives)) != len(drives):
         raise DbcLayoutError(f"{path}: drive nodes {drives}: each node once")
     axes_modes = [_axis(db, path, n) for n in drives]
-    axes = tuple(a for a, _, _ in axes_modes)
-    modes = {mode for _, mode, _ in axes_modes}
+    axes = tuple(a for a, _, _, _ in axes_modes)
+    modes = {mode for _, mode, _, _ in axes_modes}
     if len(modes) > 1:  # before the mappings: two modes map two setpoints
         raise DbcLayoutError(
-            f"{path}: the drives' RxPDO1 stream in {' and '.join(sorted(modes))}: the layout "
+            f"{path}: the drives' RxPDOs stream in {' and '.join(sorted(modes))}: the layout "
             "streams every drive in one position mode"
         )
-    rx_maps = {tuple(e.key for e in rx.entries) for _, _, rx in axes_modes}
+    rx_maps = {
+        tuple((s.number, tuple(e.key for e in s.entries)) for s in rx) for *_, rx, _ in axes_modes
+    }
     if len(rx_maps) > 1:
         raise DbcLayoutError(
-            f"{path}: the drives' RxPDO1 map different objects; the layout maps every drive alike"
+            f"{path}: the drives' RxPDOs map different objects; the layout maps every drive alike"
         )
     sensor = _sensor(db, path, drives)
     masters = [m.frame_id - 0x700 for m in db.messages if m.name == "Heartbeat_master"]
@@ -341,7 +385,9 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
             "and not a drive or the sensor"
         )
     first = axes[0]
-    tpdos = {a.node_id: _tpdos(db, path, a.node_id, (a.counts_per_unit, a.axis.unit)) for a in axes}
+    tpdos = {
+        a.node_id: _tpdos(db, path, a.node_id, (a.counts_per_unit, a.axis.unit))[0] for a in axes
+    }
     for a in axes[1:]:
         if [(s.number, [e.index for e in s.entries]) for s in tpdos[a.node_id]] != [
             (s.number, [e.index for e in s.entries]) for s in tpdos[first.node_id]
@@ -350,6 +396,8 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
                 f"{path}: nodes {first.node_id} and {a.node_id} map their TxPDOs differently; the "
                 "layout maps every drive alike"
             )
+    mode = modes.pop()
+    rx0 = axes_modes[0][2]
     return BusLayout(
         cycle,
         axes,
@@ -358,6 +406,7 @@ def layout_from_dbc(path: str | Path) -> BusLayout:
         physics_dt,
         {"paced": True, "unpaced": False}.get(m["pace"]),
         tpdos[first.node_id],
-        (mode := modes.pop()),
-        None if axes_modes[0][2] == drive_rpdos(mode)[0] else (axes_modes[0][2],),
+        mode,
+        None if rx0 == drive_rpdos(mode) else rx0,
+        tuple(cob for *_, cobs in axes_modes for cob in cobs),
     )

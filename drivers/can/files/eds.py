@@ -545,3 +545,12 @@ def check_eds(path: str | Path, *, simulated: bool = False) -> None:
     """Check a file once, before anything is started (the CLI: one line and exit 2 on
     `EdsError`)."""
     load_eds(path, 1, simulated=simulated)
+
+
+def per_node(eds, n: int) -> list:
+    """One file (or None: the shipped EDS) per node: a sequence as it is, one file for all."""
+    if isinstance(eds, (list, tuple)):
+        if len(eds) != n:
+            raise ValueError(f"{len(eds)} drive files for {n} nodes: one per node")
+        return list(eds)
+    return [eds] * n

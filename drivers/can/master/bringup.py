@@ -11,6 +11,7 @@ import logging
 import math
 
 import canopen
+from canopen.objectdictionary import ODVariable
 from canopen.pdo import PdoMap
 from canopen.sdo import SdoAbortedError, SdoCommunicationError
 
@@ -139,22 +140,28 @@ def _pdo_snapshot(pdo_map: PdoMap) -> tuple:
 
 
 def configure_pdos(
-    node: canopen.RemoteNode, who: str, rx: tuple[PdoSpec, ...], tx: tuple[PdoSpec, ...]
+    node: canopen.RemoteNode,
+    who: str,
+    rx: tuple[PdoSpec, ...],
+    tx: tuple[PdoSpec, ...],
+    com: dict[tuple[str, int], tuple[int, int]] | None = None,
 ) -> None:
-    """Map the layout's PDOs (transmission type 1: on every SYNC), disable every other PDO, read
-    it all back. A PDO whose mapping the drive fixes keeps it: only its COB-ID and transmission
-    type are written."""
+    """Map the layout's PDOs, disable every other PDO, read it all back. `com`: (direction,
+    number) -> (COB-ID, transmission type) of each mapped PDO (a bus.yml's); without it the
+    pre-defined COB-ID and type 1 (on every SYNC). A PDO whose mapping the drive fixes keeps it:
+    only its COB-ID and transmission type are written."""
     wanted, fixed = {}, set()
     od = node.object_dictionary
     for maps, specs, direction in ((node.rpdo.map, rx, "rx"), (node.tpdo.map, tx, "tx")):
         for number, pdo_map in maps.items():
             spec = next((s for s in specs if s.number == number), None)
+            cob, trans = (com or {}).get((direction, number), (pdo_map.predefined_cob_id, 1))
             if number <= 4 and fixed_mapping(od, direction, number) is not None:
-                _fixed_com(pdo_map, who, spec is not None)
+                _fixed_com(pdo_map, who, spec is not None, cob, trans)
                 fixed.add(id(pdo_map))
                 wanted[(id(maps), number)] = _pdo_snapshot(pdo_map)
                 continue
-            if spec is None and pdo_map.predefined_cob_id is None:
+            if spec is None and cob is None:
                 # beyond the pre-defined connection set (PDO 5 on): no COB-ID of the master's
                 # own; it keeps the drive's, disabled
                 try:
@@ -165,8 +172,8 @@ def configure_pdos(
                 wanted[(id(maps), number)] = _pdo_snapshot(pdo_map)
                 continue
             pdo_map.clear()
-            pdo_map.cob_id = pdo_map.predefined_cob_id
-            pdo_map.trans_type = 1
+            pdo_map.cob_id = cob
+            pdo_map.trans_type = trans
             pdo_map.enabled = spec is not None
             if spec is not None:
                 for e in spec.entries:
@@ -191,15 +198,14 @@ def configure_pdos(
                 )
 
 
-def _fixed_com(pdo_map: PdoMap, who: str, used: bool) -> None:
+def _fixed_com(pdo_map: PdoMap, who: str, used: bool, cob: int, trans: int) -> None:
     """A PDO with a fixed mapping: read it as the drive has it, then write only its
-    communication parameters (the pre-defined COB-ID, enabled if used; transmission type 1)."""
+    communication parameters (its COB-ID, enabled if used; its transmission type)."""
     try:
         pdo_map.read()
-        cob = pdo_map.predefined_cob_id
         pdo_map.com_record[1].raw = cob | COB_VALID_BIT
         if used:
-            pdo_map.com_record[2].raw = 1
+            pdo_map.com_record[2].raw = trans
             pdo_map.com_record[1].raw = cob
         pdo_map.read()
     except (SdoAbortedError, SdoCommunicationError) as exc:
@@ -218,11 +224,14 @@ def configure_drive(
     boot_timeout: float,
     mode: str = "auto",
     scale: float | None = None,
+    bus: tuple | None = None,
 ) -> tuple[AxisBus, tuple[str, ...], c.PositionMode]:
     """CiA 402 configuration of one drive in a position mode (`mode`: "csp", "ip", or "auto":
     the first of those its 0x6502 offers); returns the axis with the drive's counts per SI unit,
-    the notes of what it skipped, and the mode. `scale`: the user's counts per unit (--scale),
-    in place of the drive's 0x608F/0x6091/0x6092."""
+    the notes of what it skipped, and the mode. `scale`: the user's counts per unit (--scale, a
+    bus.yml's scale_pos_to_dev), in place of the drive's 0x608F/0x6091/0x6092. `bus`: (RPDOs,
+    TPDOs, `DrivePlan`) of a bus.yml: its mappings, COB-IDs and transmission types, then its SDO
+    list, in place of the bench's PDOs."""
     who = _who(node, axis)
     device_type = wait_for_node(node, boot_timeout, who)
     if device_type & 0xFFFF != 402:
@@ -243,7 +252,8 @@ def configure_drive(
         drive_says = _drive_scale(node, axis.unit)
         cpu = scale
         notes.append(
-            f"counts per {axis.unit} {scale:.9g} from --scale"
+            f"counts per {axis.unit} {scale:.9g} from "
+            + ("the bus file" if bus is not None else "--scale")
             + (
                 ""
                 if drive_says is None
@@ -264,6 +274,10 @@ def configure_drive(
     }
     present = _present(od, params, notes)
     notes += _limit_notes(od, present)
+    if bus is not None:
+        _check_sdo_list(
+            who, bus[2], {(c.SI_UNIT_POSITION, None): c.SI_UNIT_CODES[axis.unit]} | present
+        )
     _write_verified(node, who, present)
     shown = node.sdo[c.MODES_DISPLAY].raw
     if shown != chosen.code:
@@ -271,12 +285,52 @@ def configure_drive(
             f"{who}: 0x6061 modes of operation display = {shown}, expected {chosen.code} "
             f"({chosen.label})"
         )
-    tpdos = file_tpdos(od)
+    rpdos, tpdos = (file_rpdos(od, chosen.name), file_tpdos(od)) if bus is None else bus[:2]
     mapped = {e.index for spec in tpdos for e in spec.entries}
     for e in (e for spec in DRIVE_TPDOS for e in spec.entries if e.index not in mapped):
-        notes.append(f"{where(e.index, e.subindex)} ({e.name}) {TPDO_LEFT_OUT[e.index]}")
-    configure_pdos(node, who, file_rpdos(od, chosen.name), tpdos)
+        left_out = TPDO_LEFT_OUT[e.index].replace(
+            "cannot be mapped", "not mapped" if bus else "cannot be mapped"
+        )
+        notes.append(f"{where(e.index, e.subindex)} ({e.name}) {left_out}")
+    configure_pdos(node, who, rpdos, tpdos, None if bus is None else bus[2].com)
+    if bus is not None and bus[2].sdo:
+        plain = {i for i in (w.index for w in bus[2].sdo) if isinstance(od[i], ODVariable)}
+        _write_verified(
+            node,
+            who,
+            {(w.index, None if w.index in plain else w.subindex): w.value for w in bus[2].sdo},
+        )
     return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes), chosen
+
+
+#: what each object the master writes itself stands for: an SDO list must not contradict it
+_BENCH_WRITES = {
+    c.MODES_OF_OPERATION: "the position mode",
+    c.INTERPOLATION_SUBMODE: "linear interpolation",
+    c.INTERPOLATION_PERIOD: "the control cycle",
+    0x1006: "the control cycle",
+    0x1017: "the heartbeat the master watches",
+    0x1016: "the master's heartbeat the drive watches",
+    c.SOFTWARE_POSITION_LIMIT: "the axis's limits",
+    c.FOLLOWING_ERROR_WINDOW: "the axis's following-error window",
+    c.FOLLOWING_ERROR_TIMEOUT: "the following-error check on every cycle",
+    c.MAX_PROFILE_VELOCITY: "the axis's velocity limit",
+    c.QUICK_STOP_DECELERATION: "the axis's acceleration limit",
+    c.QUICK_STOP_OPTION: "the quick-stop reaction the master relies on",
+    c.SI_UNIT_POSITION: "the axis's unit",
+}
+
+
+def _check_sdo_list(who: str, drive, bench: dict[tuple[int, int | None], int]) -> None:
+    """A bus.yml SDO write that would undo a value the bench derived from the scenario: named
+    before the drive's limits, cycle and PDOs are written."""
+    for w in drive.sdo:
+        mine = bench.get((w.index, w.subindex or None), bench.get((w.index, w.subindex)))
+        if mine is not None and mine != w.value:
+            raise DriverError(
+                f"{who}: the bus file's sdo {where(w.index, w.subindex)} = {w.value} contradicts "
+                f"{_BENCH_WRITES.get(w.index, 'the bench')}: the bench writes {mine}"
+            )
 
 
 #: what the master does without each TPDO entry a drive cannot map

@@ -36,7 +36,7 @@ from drivers.can.bus.channel import is_python_virtual, open_bus
 from drivers.can.devices.sensor import decode_level, sensor_object_dictionary
 from drivers.can.files.bus_log import BusLog
 from drivers.can.files.dbc_export import export_dbc
-from drivers.can.files.eds import file_tpdos, fixed_mapping, load_eds
+from drivers.can.files.eds import file_tpdos, fixed_mapping, load_eds, per_node
 from drivers.can.master.bringup import configure_drive, configure_sensor, wait_for_node
 from drivers.can.master.bus_sync import BusTimedSync
 from drivers.can.master.cpu_pin import CpuPin
@@ -97,8 +97,16 @@ class CanDriver(Driver):
         sync_timer: str = "auto",
         position_mode: str = "auto",
         scales: Sequence[float | None] | None = None,
+        bus_plan=None,
     ) -> None:
+        """`eds`: one file for every drive, or one per axis. `bus_plan`: a bus.yml's
+        (`drivers.can.files.bus_plan.BusPlan`): its nodes, files, master ID, scaling, position
+        mode, PDOs and SDO lists."""
         super().__init__(axes, cycle_time, guard)
+        self.bus_plan = bus_plan
+        if bus_plan is not None:
+            node_ids, master_id, eds = bus_plan.node_ids, bus_plan.master_id, bus_plan.dcfs
+            scales, position_mode = bus_plan.scales, bus_plan.mode
         ids = list(node_ids) if node_ids is not None else list(range(1, self.n_axes + 1))
         if (
             len(ids) != self.n_axes
@@ -110,7 +118,7 @@ class CanDriver(Driver):
             )
         # the drives' object dictionaries (the shipped EDS, or `eds`, a vendor's), checked before
         # the bus opens
-        drive_ods = [load_eds(eds, i) for i in ids]
+        drive_ods = [load_eds(f, i) for f, i in zip(per_node(eds, len(ids)), ids, strict=True)]
         self.channel, self.realtime, self.sync_timeout = channel, realtime, sync_timeout
         self.sync_count = 0
         self.sync_times: list[float] = []  # perf_counter of every SYNC sent (jitter statistics)
@@ -281,7 +289,10 @@ class CanDriver(Driver):
             require_accepted(self.survey, self._survey_accept)
         configured_axes = []
         mode = self.position_mode  # "auto": the first drive's choice, then every drive in it
-        for node, ax, scale in zip(self._nodes, self.axes, self.scales, strict=True):
+        plan = self.bus_plan
+        for k, (node, ax, scale) in enumerate(
+            zip(self._nodes, self.axes, self.scales, strict=True)
+        ):
             axis_bus, notes, chosen = configure_drive(
                 node,
                 ax,
@@ -292,6 +303,7 @@ class CanDriver(Driver):
                 boot_timeout,
                 mode,
                 scale,
+                None if plan is None else (plan.rpdos, plan.tpdos, plan.drives[k]),
             )
             configured_axes.append((axis_bus, notes))
             mode = chosen.name
@@ -331,17 +343,20 @@ class CanDriver(Driver):
         self._states = [DriveState.NOT_READY_TO_SWITCH_ON] * self.n_axes
         self._levels = (math.nan, math.nan)
         self._rpdo_sent = False
+        fixed_rx = fixed_mapping(self._nodes[0].object_dictionary, "rx", 1)
+        rx_numbers = (
+            [RPDO_CONTROL.number] if plan is None else [s.number for s in plan.rpdos]
+        )  # every drive's RPDOs, each with its codec
         self._rpdo_out = [
-            (m, PdoCodec.of(m)) for m in (n.rpdo[RPDO_CONTROL.number] for n in self._nodes)
+            [(m, PdoCodec.of(m)) for m in (n.rpdo[k] for k in rx_numbers)] for n in self._nodes
         ]
-        for pdo_map, _ in self._rpdo_out:  # a fixed mapping's other objects: set once
-            for var in pdo_map.map:
+        for pdo_map, _ in (p for node_maps in self._rpdo_out for p in node_maps):
+            for var in pdo_map.map:  # what the master does not stream: set once
                 if var.index in (c.CONTROLWORD, self.mode.setpoint[0]):
                     continue
                 default = var.od.default if isinstance(var.od.default, int) else 0
                 var.raw = self.mode.code if var.index == c.MODES_OF_OPERATION else default
         self._sensor_codec = PdoCodec.of(self._sensor.tpdo[1]) if self._sensor is not None else None
-        fixed_rx = fixed_mapping(self._nodes[0].object_dictionary, "rx", 1)
         self.layout = BusLayout(
             self.cycle_time,
             axes,
@@ -349,9 +364,11 @@ class CanDriver(Driver):
             master_id,
             physics_dt,
             paced=self.realtime,
-            tpdos=file_tpdos(self._nodes[0].object_dictionary),  # every drive has one file
+            # every drive maps alike: one file's, or the bus.yml's
+            tpdos=file_tpdos(self._nodes[0].object_dictionary) if plan is None else plan.tpdos,
             mode=self.mode.name,
-            rpdo_map=None if fixed_rx is None else (fixed_rx,),
+            rpdo_map=(None if fixed_rx is None else (fixed_rx,)) if plan is None else plan.rpdos,
+            cob_ids=() if plan is None else plan.cob_ids(),
         )
         self._prev_position: np.ndarray | None = None
         self.counts_per_unit = np.array([a.counts_per_unit for a in axes])
@@ -390,20 +407,18 @@ class CanDriver(Driver):
         if self.bus_sync is not None and self._running:
             self.bus_sync.rpdos_sent()
         setpoint, follow = self.mode.setpoint[0], self.mode.follow_bits
-        for (pdo_map, codec), cw, target in zip(
-            self._rpdo_out, self._cw, self._targets, strict=True
-        ):
+        for node_maps, cw, target in zip(self._rpdo_out, self._cw, self._targets, strict=True):
             if c.commands_enable(cw):
                 cw |= follow  # IP: enable ip mode with enable operation
-            if codec is None:
-                pdo_map[c.CONTROLWORD].raw = cw
-                pdo_map[setpoint].raw = int(target)
-            else:
-                codec.pack_into(
-                    pdo_map,
-                    codec.values_by_index(pdo_map, {c.CONTROLWORD: cw, setpoint: int(target)}),
-                )
-            pdo_map.transmit()
+            values = {c.CONTROLWORD: cw, setpoint: int(target)}
+            for pdo_map, codec in node_maps:
+                if codec is None:
+                    for var in pdo_map.map:
+                        if var.index in values:
+                            var.raw = values[var.index]
+                else:
+                    codec.pack_into(pdo_map, codec.values_by_index(pdo_map, values))
+                pdo_map.transmit()
         self._rpdo_sent = True
 
     def sync(self) -> Feedback:
@@ -567,7 +582,9 @@ class CanDriver(Driver):
             bus_log=None if self.bus_log is None else self.bus_log.path,
             pacing=self._pacing(),
             survey=None if self.survey is None else self.survey.as_dict(),
-            notes=self.drive_notes + self.twin_notes,
+            notes=(() if self.bus_plan is None else self.bus_plan.notes)
+            + self.drive_notes
+            + self.twin_notes,
         )
 
     def _pacing(self) -> dict | None:

@@ -191,11 +191,21 @@ class BusLayout:
     )
     tpdos: tuple[PdoSpec, ...] = DRIVE_TPDOS  # the drives' TPDOs as mapped (`drive_tpdos`)
     mode: str = "csp"  # the position mode streamed in (drivers.can.cia402.POSITION_MODES)
-    rpdo_map: tuple[PdoSpec, ...] | None = None  # a drive's fixed RPDO mapping, used as it is
+    rpdo_map: tuple[PdoSpec, ...] | None = None  # a drive's fixed RPDO mapping, or a bus.yml's
+    #: (direction, number, node, COB-ID) of every PDO not on its pre-defined COB-ID (a bus.yml's)
+    cob_ids: tuple[tuple[str, int, int, int], ...] = ()
 
     def __post_init__(self) -> None:
         if self.mode not in SETPOINTS:
             raise ValueError(f"mode = {self.mode!r}: must be one of {', '.join(SETPOINTS)}")
+        object.__setattr__(self, "cob_ids", tuple(tuple(x) for x in self.cob_ids))
+
+    def cob_id(self, spec: PdoSpec, node_id: int) -> int:
+        """The COB-ID `spec` travels on for `node_id`: the layout's own, else the pre-defined."""
+        for direction, number, node, cob in self.cob_ids:
+            if (direction, number, node) == (spec.direction, spec.number, node_id):
+                return cob
+        return spec.cob_id(node_id)
 
     @property
     def rpdos(self) -> tuple[PdoSpec, ...]:
@@ -252,6 +262,7 @@ class BusLayout:
                 tpdos,
                 d.get("mode", "csp"),
                 rpdo_map,
+                tuple(tuple(x) for x in d.get("cob_ids", ())),
             )
         except (
             json.JSONDecodeError,

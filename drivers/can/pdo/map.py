@@ -46,7 +46,7 @@ class PdoMap:
     @classmethod
     def from_layout(cls, layout: BusLayout) -> PdoMap:
         frames = {
-            spec.cob_id(a.node_id): PdoFrame(a.node_id, spec)
+            layout.cob_id(spec, a.node_id): PdoFrame(a.node_id, spec)
             for a in layout.axes
             for spec in layout.rpdos + layout.tpdos
         }

@@ -128,7 +128,7 @@ TEXT = dbc_text(LAYOUTS[0])
             "at 0|16@1+",
         ),
         (
-            TEXT.replace("BO_ 641 TxPDO2_node1: 8 Drive1", "BO_ 1665 TxPDO2_node1: 8 Drive1"),
+            TEXT.replace("BO_ 641 TxPDO2_node1: 8 Drive1", "BO_ 1665 Extra_node1: 8 Drive1"),
             "nodes 1 and 2 map their TxPDOs differently",
         ),
         (
@@ -202,5 +202,5 @@ def test_an_ip_layout_round_trips_and_mixed_modes_are_named(tmp_path: Path) -> N
     ip = dataclasses.replace(LAYOUTS[0], mode="ip")
     assert layout_from_dbc(dbc(tmp_path, dbc_text(ip))) == ip
     mixed = dbc_text(ip).replace("InterpolationData_2", "TargetPosition_2")
-    with pytest.raises(DbcLayoutError, match=r"RxPDO1 stream in csp and ip: the layout streams"):
+    with pytest.raises(DbcLayoutError, match=r"RxPDOs stream in csp and ip: the layout streams"):
         layout_from_dbc(dbc(tmp_path, mixed, "mixed.dbc"))
