@@ -92,6 +92,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="build the simulated drives from this EDS (a vendor's) instead of "
         "drivers/can/files/cia402_csp_drive.eds",
     )
+    p.add_argument(
+        "--bus",
+        type=input_file("bus.yml"),
+        metavar="FILE",
+        default=None,
+        help="with --scenario: a ros2_canopen bus.yml; the drives get its node IDs, files and "
+        "scaling (hosting), or are surveyed against them (--survey); as `bench run --bus`",
+    )
     scenario_args.add_arguments(p)  # --scenario: the same overrides as the master's `bench run`
     p.add_argument(
         "--survey",
@@ -124,10 +132,36 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _bus_plan(args: argparse.Namespace, sc, axes, sensor_id: int | None):
+    """`--bus` read and resolved against the scenario's robot and cycle (None without it)."""
+    if args.bus is None:
+        return None
+    from drivers.can.files.bus_plan import plan_bus
+    from drivers.can.files.bus_yml import BusFileError, load_bus_file
+    from drivers.can.files.eds import EdsError
+
+    for flag, value in (("--nodes", args.nodes), ("--eds", args.eds)):
+        if value is not None:
+            raise CliError(f"{flag}: --bus {args.bus} gives the drives' node IDs and files")
+    try:
+        return plan_bus(
+            load_bus_file(args.bus),
+            axes,
+            sc.bench.control_period,
+            asked_mode=args.position_mode,
+            sensor_id=sensor_id,
+            simulated=not args.survey,
+        )
+    except (BusFileError, EdsError) as exc:
+        raise CliError(f"--bus {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     from drivers.can.bus.channel import ChannelError, open_bus
     from drivers.can.devices.rack import run_drive_rack
 
+    if args.bus is not None and not args.scenario:
+        raise CliError("--bus: needs --scenario (the robot whose axes the devices drive)")
     if args.survey:
         return _survey(args)
     if args.json:
@@ -174,19 +208,28 @@ def run(args: argparse.Namespace) -> int:
     if threading.current_thread() is threading.main_thread():  # a test may run this in a thread
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())
-    host = None
+    host = plan = None
+    files, units, scales = args.eds, None, None
     if args.scenario:
         import scenarios
         from bench.plant.host import scenario_plant
+        from bench.rigs.base import rig_for
 
         try:
-            host, n_axes = scenario_plant(
-                scenarios.load(args.scenario, scenario_args.overrides(args))
-            )
+            sc = scenarios.load(args.scenario, scenario_args.overrides(args))
+            axes = rig_for(sc).robot.axes
+            plan = _bus_plan(args, sc, axes, args.sensor_id or None)
+            host, n_axes = scenario_plant(sc)
         except (scenarios.ScenarioError, ValueError) as exc:
             release()
             raise CliError(str(exc)) from None
-        if args.nodes is None:
+        except CliError:
+            release()
+            raise
+        units = [a.unit for a in axes]
+        if plan is not None:
+            nodes, files, scales = plan.node_ids, plan.dcfs, plan.scales
+        elif args.nodes is None:
             nodes = list(range(1, n_axes + 1))
         if len(nodes) != n_axes:
             host.close()
@@ -199,7 +242,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         plant = PLANT_FACTORY(len(nodes), args.physics_dt)
         levels = LEVEL_SOURCE_FACTORY() if args.sensor_id else None
-    rack = run_drive_rack(bus, nodes, plant, levels, args.sensor_id or 0x20, args.eds)
+    rack = run_drive_rack(bus, nodes, plant, levels, args.sensor_id or 0x20, files, units, scales)
     print(
         f"bench drives: nodes {nodes}"
         + (f" and sensor {args.sensor_id}" if levels else "")
@@ -220,6 +263,8 @@ def run(args: argparse.Namespace) -> int:
         )
     for text in sorted({a.text for d in rack.drives for a in d.assumptions}):
         print(f"bench drives: the simulated drives assume {text}", flush=True)
+    for note in () if plan is None else plan.notes:
+        print(f"bench drives: {args.bus}: {note}", flush=True)
     started = time.monotonic()
     was_running = False
     try:
@@ -265,8 +310,13 @@ def _survey(args: argparse.Namespace) -> int:
 
     if not args.scenario:
         raise CliError("--survey: needs --scenario (the robot whose axes the drives must match)")
-    axes = rig_for(scenarios.load(args.scenario, scenario_args.overrides(args))).robot.axes
+    sc = scenarios.load(args.scenario, scenario_args.overrides(args))
+    axes = rig_for(sc).robot.axes
+    plan = _bus_plan(args, sc, axes, None)
     nodes = parse_nodes(args.nodes) if args.nodes else list(range(1, len(axes) + 1))
+    files, scales = (args.eds, None) if plan is None else (plan.dcfs, plan.scales)
+    if plan is not None:
+        nodes = plan.node_ids
     if len(nodes) != len(axes):
         raise CliError(
             f"--nodes {args.nodes}: scenario {args.scenario!r} has {len(axes)} axes, give "
@@ -292,18 +342,21 @@ def _survey(args: argparse.Namespace) -> int:
                     PLANT_FACTORY(len(nodes), args.physics_dt),
                     None,
                     0x20,
-                    args.eds,
+                    files,
                     [a.unit for a in axes],
+                    scales,
                 )
             except BaseException:
                 bus.shutdown()
                 raise
             print(
                 f"bench drives --survey: 'virtual' is this process's own bus; surveying the "
-                f"simulated drives of {args.eds or 'the shipped EDS'} on it",
+                f"simulated drives of {args.bus or args.eds or 'the shipped EDS'} on it",
                 flush=True,
             )
-        survey = survey_channel(channel, nodes, axes, eds=args.eds, mode=args.position_mode)
+        survey = survey_channel(
+            channel, nodes, axes, eds=files, mode=args.position_mode, scales=scales
+        )
     except (ChannelError, EdsError, ValueError) as exc:
         raise CliError(str(exc)) from None
     finally:

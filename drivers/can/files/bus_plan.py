@@ -364,11 +364,15 @@ def plan_bus(
 ) -> BusPlan:
     """The bus `bus` describes, for a robot with `axes` at `cycle_time` s; `BusFileError`
     naming file, device and key for what the bench cannot run as written."""
-    notes: list[str] = [f"{bus.path.name}: ignored (ROS-side only): {k}" for k in bus.ignored]
+    notes: list[str] = []
     devices = _order(bus, axes, notes)
-    for d in devices:
-        if d.ignored:
-            notes.append(f"{d.name}: ignored (ROS-side only): {', '.join(d.ignored)}")
+    ignored = list(bus.ignored)
+    if len({d.ignored for d in devices}) == 1:
+        ignored += [f"every device's {k}" for k in devices[0].ignored]
+    else:
+        ignored += [f"{d.name}.{k}" for d in devices for k in d.ignored]
+    if ignored:
+        notes.insert(0, f"{bus.path.name}: ignored (ROS-side only): {', '.join(ignored)}")
     if bus.sync_period_us is None:
         notes.append(
             f"no master.sync_period: SYNC every {cycle_time * 1e3:g} ms (the scenario's "

@@ -52,6 +52,7 @@ from drivers.can.pdo.layout import (
     AxisBus,
     BusLayout,
     dbc_path,
+    drive_rpdos,
     layout_path,
 )
 from robots.seam import SetpointGuard
@@ -277,6 +278,7 @@ class CanDriver(Driver):
         boot_timeout: float,
         physics_dt: float | None,
     ) -> None:
+        plan = self.bus_plan
         for node in self._all_nodes:
             node.nmt.state = "PRE-OPERATIONAL"
         if self._survey_accept is not None:  # read only; refuse before the first SDO write
@@ -285,11 +287,12 @@ class CanDriver(Driver):
                     wait_for_node(node, boot_timeout, f"node {node.id}")
                 except NodeAborts:  # up, and refusing 0x1000: the survey names the abort
                     pass
-            self.survey = survey_nodes(self._nodes, self.axes, self.position_mode)
+            self.survey = survey_nodes(
+                self._nodes, self.axes, self.position_mode, None if plan is None else plan.scales
+            )
             require_accepted(self.survey, self._survey_accept)
         configured_axes = []
         mode = self.position_mode  # "auto": the first drive's choice, then every drive in it
-        plan = self.bus_plan
         for k, (node, ax, scale) in enumerate(
             zip(self._nodes, self.axes, self.scales, strict=True)
         ):
@@ -367,7 +370,9 @@ class CanDriver(Driver):
             # every drive maps alike: one file's, or the bus.yml's
             tpdos=file_tpdos(self._nodes[0].object_dictionary) if plan is None else plan.tpdos,
             mode=self.mode.name,
-            rpdo_map=(None if fixed_rx is None else (fixed_rx,)) if plan is None else plan.rpdos,
+            rpdo_map=(None if fixed_rx is None else (fixed_rx,))
+            if plan is None or plan.rpdos == drive_rpdos(self.mode.name)
+            else plan.rpdos,
             cob_ids=() if plan is None else plan.cob_ids(),
         )
         self._prev_position: np.ndarray | None = None

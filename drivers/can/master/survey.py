@@ -262,14 +262,19 @@ def survey_node(
 
 
 def survey_nodes(
-    nodes: Sequence[canopen.RemoteNode], axes: Sequence[AxisLimits], mode: str = "auto"
+    nodes: Sequence[canopen.RemoteNode],
+    axes: Sequence[AxisLimits],
+    mode: str = "auto",
+    scales: Sequence[float | None] | None = None,
 ) -> Survey:
     """Every drive in turn (the nodes already on a connected network, in PRE-OPERATIONAL or
-    before)."""
+    before). `scales`: the counts per unit the master will use (a bus.yml's scale_pos_to_dev),
+    which the drive's own scaling must then give; else the expected file's."""
+    scales = [None] * len(nodes) if scales is None else list(scales)
     return Survey(
         tuple(
-            survey_node(n, a, expected_counts_per_unit(n, a.unit), mode)
-            for n, a in zip(nodes, axes, strict=True)
+            survey_node(n, a, k or expected_counts_per_unit(n, a.unit), mode)
+            for n, a, k in zip(nodes, axes, scales, strict=True)
         )
     )
 
@@ -311,11 +316,12 @@ def survey_channel(
     eds=None,
     sdo_timeout: float = 1.0,
     mode: str = "auto",
+    scales: Sequence[float | None] | None = None,
 ) -> Survey:
     """Survey the drives answering on `channel` (nothing is sent but SDO uploads: no NMT, no
-    writes)."""
+    writes). `eds`: one expected file, or one per node."""
     from drivers.can.bus.channel import open_bus
-    from drivers.can.files.eds import load_eds
+    from drivers.can.files.eds import load_eds, per_node
 
     if len(node_ids) != len(axes):
         raise ValueError(f"{len(node_ids)} node IDs for {len(axes)} axes: give one node per axis")
@@ -323,11 +329,11 @@ def survey_channel(
     net.connect()
     try:
         nodes = []
-        for nid in node_ids:
-            node = canopen.RemoteNode(nid, load_eds(eds, nid))
+        for nid, f in zip(node_ids, per_node(eds, len(node_ids)), strict=True):
+            node = canopen.RemoteNode(nid, load_eds(f, nid))
             node.sdo.RESPONSE_TIMEOUT = sdo_timeout
             net.add_node(node)
             nodes.append(node)
-        return survey_nodes(nodes, axes, mode)
+        return survey_nodes(nodes, axes, mode, scales)
     finally:
         net.disconnect()

@@ -1,0 +1,328 @@
+"""A ros2_canopen bus.yml drives the bench: the shipped ones (scenarios/bus/<robot>.yml) run each
+robot, the drives end up configured as lely's own dcfgen (the tool ros2_canopen builds its master
+configuration with) says the file configures them, the bus log and DBC follow the file's PDOs and
+COB-IDs, and every key the bench cannot run as written is refused by file, device and key."""
+
+from __future__ import annotations
+
+import shutil
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import scenarios
+from bench.cli import main
+from bench.rigs.base import rig_for
+from drivers.base import DriverError
+from drivers.can import cia402 as c
+from drivers.can.files.bus_log import read_log
+from drivers.can.files.bus_plan import plan_bus
+from drivers.can.files.bus_yml import BusFileError, load_bus_file
+from drivers.can.files.dbc_import import layout_from_dbc
+from drivers.can.files.drive_file import twin_values
+from drivers.can.files.eds import SHIPPED_EDS, load_eds
+from drivers.can.pdo.layout import BusLayout
+from drivers.can.setup import open_local_pair
+from drivers.sim.servo_plant import ServoPlant
+from tests.drivers.can.conftest import fresh_channel
+
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
+
+BUS_DIR = Path(scenarios.__file__).parent / "bus"
+SCENARIOS = sorted(p.stem for p in Path(scenarios.__file__).parent.glob("*.toml"))
+
+
+def axes_of(name: str):
+    sc = scenarios.load(name)
+    return sc, rig_for(sc).robot.axes
+
+
+def shipped(name: str) -> Path:
+    """The bus file of a scenario's robot."""
+    return BUS_DIR / f"{scenarios.load(name).meta.robot}.yml"
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_every_shipped_scenario_has_a_bus_file_that_fits(name: str) -> None:
+    sc, axes = axes_of(name)
+    plan = plan_bus(load_bus_file(shipped(name)), axes, sc.bench.control_period, sensor_id=32)
+    assert plan.node_ids == list(range(1, len(axes) + 1))
+    assert [d.name for d in plan.drives] == [a.name for a in axes]  # mapped by name
+    assert not any("file order" in n for n in plan.notes)
+    values, _ = twin_values(load_eds(SHIPPED_EDS, 1, simulated=True))
+    for d, a in zip(plan.drives, axes, strict=True):  # they count as the shipped drives do
+        want = c.counts_per_unit(a.unit, *(values[k] for k in c.POSITION_SCALING))
+        assert d.counts_per_unit == pytest.approx(want, rel=1e-15)
+    assert plan.mode == "csp"
+
+
+def _run(tmp_path: Path, name: str, *extra: str) -> Path:
+    out = tmp_path / "runs"
+    argv = ["run", name, "--driver", "can", "--channel", fresh_channel(), "--no-plots"]
+    code = main([*argv, "--bus", str(shipped(name)), "--quiet", "--out", str(out), *extra])
+    assert code == 0
+    return next(out.glob(f"{name}/*/"))
+
+
+def test_water_tank_runs_on_the_shipped_bus_file_in_its_pdo_layout(tmp_path: Path) -> None:
+    run = _run(tmp_path, "water_tank")
+    layout = BusLayout.load(run / "bus.layout.json")
+    assert [[e.index for e in s.entries] for s in layout.rpdos] == [[0x6040, 0x6060], [0x607A]]
+    assert [[e.index for e in s.entries] for s in layout.tpdos] == [
+        [0x6041, 0x6061],
+        [0x6064, 0x606C],
+        [0x60F4],
+    ]
+    assert layout_from_dbc(run / "bus.dbc") == layout
+    frames = list(read_log(run / "bus.log"))
+    control = [f for f in frames if f.arbitration_id == 0x201]
+    target = [f for f in frames if f.arbitration_id == 0x301]
+    assert control and target and len(control) == len(target)
+    assert {f.data[2] for f in control} == {c.MODE_CSP}  # 0x6060 rides in every RPDO1
+    # the setpoints travel in RPDO2, in the counts scale_pos_to_dev gives
+    a = layout.node(1)
+    q = np.array([struct.unpack("<i", bytes(f.data))[0] for f in target]) / a.counts_per_unit
+    assert np.all(q >= a.axis.lower) and np.all(q <= a.axis.upper) and np.ptp(q) > 0.05
+
+
+def test_pouring_runs_on_numbered_cob_ids_and_replays_from_its_dbc(tmp_path: Path) -> None:
+    run = _run(tmp_path, "pouring")
+    layout = BusLayout.load(run / "bus.layout.json")
+    assert set(layout.cob_ids) == {("tx", 2, k, 0x3A0 + k) for k in range(1, 5)}
+    ids = {f.arbitration_id for f in read_log(run / "bus.log")}
+    assert {0x3A1, 0x3A2, 0x3A3, 0x3A4} <= ids
+    assert not ids & {0x281, 0x282, 0x283, 0x284}  # TPDO2 is not on its pre-defined COB-ID
+    assert layout_from_dbc(run / "bus.dbc") == layout
+    assert main(["replay", str(run), "--dbc", str(run / "bus.dbc")]) == 0
+
+
+def _concise(path: Path) -> dict[tuple[int, int], bytes]:
+    """A concise DCF (CiA 302-3: count, then index u16, sub u8, size u32, data) folded into the
+    value each object ends with."""
+    data = path.read_bytes()
+    (count,), pos, out = struct.unpack_from("<I", data), 4, {}
+    for _ in range(count):
+        index, sub, size = struct.unpack_from("<HBI", data, pos)
+        out[(index, sub)] = data[pos + 7 : pos + 7 + size]
+        pos += 7 + size
+    assert pos == len(data)
+    return out
+
+
+def _dcfgen(bus: Path, out: Path) -> Path:
+    """lely's dcfgen on `bus` (ros2_canopen's nodes/defaults form expanded first, as its cogen
+    does: here no node repeats a default, so the order of the merge does not matter)."""
+    top = yaml.safe_load(bus.read_text())
+    if "nodes" in top:
+        flat = {"options": top.get("options", {}), "master": top["master"]}
+        for name, cfg in top["nodes"].items():
+            assert not set(cfg) & set(top.get("defaults", {}))
+            flat[name] = {**top.get("defaults", {}), **cfg}
+        bus = out / "bus.yml"
+        bus.write_text(yaml.safe_dump(flat))
+    dcfgen = shutil.which("dcfgen", path=str(Path(sys.executable).parent))
+    assert dcfgen is not None, "dcf-tools (lely's dcfgen) is a dev dependency"
+    subprocess.run([dcfgen, "-S", "-d", str(out), str(bus)], cwd=BUS_DIR, check=True)
+    return out
+
+
+@pytest.mark.parametrize("name", ["water_tank", "pouring"])
+def test_the_drives_end_up_as_lely_dcfgen_configures_them(tmp_path: Path, name: str) -> None:
+    """Every object lely's concise DCF writes (PDO communication and mapping, the SDO list)
+    reads, in each simulated drive after the bench's bring-up, the bytes dcfgen gives it."""
+    sc, axes = axes_of(name)
+    plan = plan_bus(load_bus_file(shipped(name)), axes, sc.bench.control_period)
+    generated = _dcfgen(shipped(name), tmp_path)
+    plant = ServoPlant(len(axes), 1e-3, initial=np.zeros(len(axes)))
+    driver = open_local_pair(
+        plant,
+        axes,
+        sc.bench.control_period,
+        eds=plan.dcfs,
+        scales=plan.scales,
+        bus_plan=plan,
+        node_ids=plan.node_ids,
+    )
+    try:
+        checked = 0
+        for drive, d in zip(driver.rack.drives, plan.drives, strict=True):
+            want = _concise(generated / f"{d.name}.bin")
+            assert {(w.index, w.subindex) for w in d.sdo} <= set(want)  # the SDO list too
+            for (index, sub), value in want.items():
+                assert drive.node.get_data(index, sub, check_readable=False) == value, (
+                    f"{d.name} 0x{index:04X}:{sub}"
+                )
+                checked += 1
+        assert checked >= 15 * len(axes)
+    finally:
+        driver.close()
+
+
+# --- what the bench refuses, by name -------------------------------------------------------------
+
+BASE = {
+    "master": {"node_id": 127, "sync_period": 4000},
+    "rail": {
+        "node_id": 1,
+        "dcf": str(SHIPPED_EDS),
+        "scale_pos_to_dev": 104857600.0,
+        "rpdo": {
+            1: {
+                "enabled": True,
+                "cob_id": "auto",
+                "mapping": [{"index": 0x6040, "sub_index": 0}, {"index": 0x607A}],
+            }
+        },
+        "tpdo": {
+            1: {
+                "enabled": True,
+                "cob_id": "auto",
+                "transmission": 1,
+                "mapping": [{"index": 0x6041}, {"index": 0x6064}],
+            }
+        },
+    },
+}
+
+
+def _plan(tmp_path: Path, top: dict, cycle: float = 0.004):
+    p = tmp_path / "bus.yml"
+    p.write_text(yaml.safe_dump(top, sort_keys=False))
+    return plan_bus(load_bus_file(p), axes_of("linear_stage")[1], cycle, sensor_id=32)
+
+
+def _with(path: tuple, value) -> dict:
+    top = yaml.safe_load(yaml.safe_dump(BASE, sort_keys=False))
+    node = top
+    for key in path[:-1]:
+        node = node[key]
+    if value is None:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return top
+
+
+def test_the_base_file_plans(tmp_path: Path) -> None:
+    plan = _plan(tmp_path, BASE)
+    assert plan.mode == "csp" and plan.node_ids == [1] and plan.master_id == 127
+    # no RPDO transmission given: the file's default (255), as dcfgen keeps it
+    assert plan.drives[0].com == {("rx", 1): (0x201, 255), ("tx", 1): (0x181, 1)}
+
+
+@pytest.mark.parametrize(
+    "path, value, message",
+    [
+        (("rail", "heartbeat_producer"), 100, "device rail.heartbeat_producer: not supported"),
+        (("rail", "node_idd"), 1, "device rail.node_idd: unknown key"),
+        (("master", "sync_window"), 10, "master.sync_window: not supported"),
+        (("master", "sync_period"), 10000, "master.sync_period: 10000 us, while the scenario's"),
+        (("rail", "tpdo", 1, "transmission"), 255, "tpdo.1.transmission: 255: the master reads"),
+        (("rail", "tpdo", 1, "event_timer"), 10, "tpdo.1.event_timer: 10: not supported"),
+        (
+            ("rail", "rpdo", 1, "mapping"),
+            [{"index": 0x6040}, {"index": 0x60FF}],
+            "rpdo.1.mapping[1]: 0x60FF is not in cia402_csp_drive.eds",
+        ),
+        (
+            ("rail", "tpdo", 1, "mapping"),
+            [{"index": 0x6041}],
+            "tpdo: no TPDO maps 0x6064",
+        ),
+        (("rail", "rpdo", 1, "cob_id"), 0x601, "rpdo.1.cob_id: 0x601: a PDO goes in"),
+        (("rail", "tpdo", 1, "cob_id"), 0x1A0, "COB-ID 0x1A0 of rail's tpdo 1 is also the level"),
+        (("rail", "position_mode"), 1, "position_mode: 1: the bench streams 8"),
+        (("rail", "scale_pos_from_dev"), 1e-3, "scale_pos_from_dev: 0.001: must be"),
+        (("rail", "offset_pos_to_dev"), 5.0, "offset_pos_to_dev: 5: not supported"),
+        (("rail", "dcf"), "nowhere.eds", "device rail.dcf: nowhere.eds: no such file"),
+        (("rail", "node_id"), 32, "node 32 used twice"),
+        (
+            ("rail", "sdo"),
+            [{"index": 0x1600, "sub_index": 1, "value": 0}],
+            "sdo[0]: 0x1600:1: a PDO parameter",
+        ),
+        (
+            ("rail", "sdo"),
+            [{"index": 0x605E, "value": 70000}],
+            "sdo[0].value: 70000: 0x605E holds [-32768, 32767]",
+        ),
+        (("extra_axis",), {"node_id": 2, "dcf": str(SHIPPED_EDS)}, "devices: 2 (rail, extra_axis)"),
+    ],
+)
+def test_what_the_bench_cannot_run_as_written_is_named(
+    tmp_path: Path, path: tuple, value, message: str
+) -> None:
+    with pytest.raises(BusFileError) as exc:
+        _plan(tmp_path, _with(path, value))
+    text = str(exc.value)
+    assert text.startswith(f"{tmp_path / 'bus.yml'}: ")
+    assert message in text
+
+
+def test_ros_side_keys_are_listed_not_refused(tmp_path: Path) -> None:
+    top = _with(("rail", "driver"), "ros2_canopen::Cia402Driver")
+    top["master"]["package"] = "canopen_master_driver"
+    plan = _plan(tmp_path, top)
+    assert "ignored (ROS-side only): master.package, every device's driver" in plan.notes[0]
+
+
+def test_a_node_key_wins_over_its_default_and_devices_map_in_file_order(tmp_path: Path) -> None:
+    rail = dict(BASE["rail"])
+    top = {
+        "master": BASE["master"],
+        "defaults": {k: v for k, v in rail.items() if k != "node_id"} | {"scale_pos_to_dev": 1e6},
+        "nodes": {"carriage": {"node_id": 5, "scale_pos_to_dev": 2e6}},
+    }
+    plan = _plan(tmp_path, top)
+    assert plan.scales == [2e6] and plan.node_ids == [5]
+    assert any("file order: carriage -> rail" in n for n in plan.notes)
+
+
+def test_devices_must_map_alike(tmp_path: Path) -> None:
+    top = {
+        "master": BASE["master"],
+        "nodes": {
+            **{n: dict(BASE["rail"], node_id=k) for k, n in enumerate(["a", "b"], 1)},
+        },
+    }
+    top["nodes"]["b"] = dict(top["nodes"]["b"], tpdo={1: dict(BASE["rail"]["tpdo"][1])})
+    top["nodes"]["b"]["tpdo"][1]["mapping"] = [{"index": 0x6064}, {"index": 0x6041}]
+    p = tmp_path / "bus.yml"
+    p.write_text(yaml.safe_dump(top, sort_keys=False))
+    sc, axes = axes_of("water_tank")
+    with pytest.raises(BusFileError, match=r"device b\.tpdo\.1: maps differently from device a"):
+        plan_bus(load_bus_file(p), axes[:2], 0.004)
+
+
+def test_an_sdo_write_that_undoes_the_benchs_value_is_named_at_bring_up(tmp_path: Path) -> None:
+    plan = _plan(tmp_path, _with(("rail", "sdo"), [{"index": 0x6065, "value": 5}]))
+    _, axes = axes_of("linear_stage")
+    with pytest.raises(DriverError, match="sdo 0x6065 = 5 contradicts the axis's following-error"):
+        open_local_pair(
+            ServoPlant(1, 1e-3, initial=np.zeros(1)),
+            axes,
+            0.004,
+            eds=plan.dcfs,
+            scales=plan.scales,
+            bus_plan=plan,
+            node_ids=plan.node_ids,
+        )
+
+
+def test_cli_refusals_are_one_line(tmp_path: Path, capsys) -> None:
+    bus = str(shipped("water_tank"))
+    argv = ["run", "water_tank", "--driver", "can", "--out", str(tmp_path)]
+    assert main([*argv, "--bus", bus, "--eds", str(SHIPPED_EDS)]) == 2
+    assert main([*argv, "--bus", str(tmp_path / "none.yml")]) == 2
+    assert main(["drives", "--bus", bus, "--channel", "virtual"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 3, err
+    assert "--eds: --bus" in err[0] and "give one of them" in err[0]
+    assert "none.yml" in err[1]
+    assert "--bus: needs --scenario" in err[2]
+    assert not list(tmp_path.iterdir())  # nothing written
