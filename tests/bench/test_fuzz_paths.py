@@ -32,12 +32,13 @@ PATHLIKE = {
     "layout",
     "dbc",
     "eds",
+    "bus",
     "levels",
     "campaign",
     "scheduler",
 }
 #: bus options are checked by their driver's registry entry (drivers/can/options.py), not argparse
-BUS_CHECKED = {("run", "eds")}
+BUS_CHECKED = {("run", "eds"), ("run", "bus")}
 
 
 def _subparsers() -> dict[str, argparse.ArgumentParser]:

@@ -13,12 +13,15 @@ import time
 from pathlib import Path
 
 import can
+import numpy as np
 import pytest
 
 from bench.cli import main
 from drivers.can.bus.bridge import Bridge, BridgeError, far_end, parse_bridge
 from drivers.can.files.bus_log import read_log
 from drivers.can.files.eds import SHIPPED_EDS
+from drivers.can.files.log_decode import decode_cycles
+from drivers.can.pdo.layout import BusLayout
 from drivers.can.tools.replay import replay_log
 
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
@@ -69,17 +72,22 @@ def serve(tmp_path: Path, *extra: str) -> tuple[subprocess.Popen, str]:
     raise AssertionError(f"bench drives did not serve: {err}")
 
 
-@pytest.mark.parametrize("scenario", ["water_tank", "pouring"])
+BUS_UPU = str(Path(__file__).parents[3] / "scenarios" / "bus" / "upu.yml")
+
+
+@pytest.mark.parametrize(
+    "scenario, bus", [("water_tank", ()), ("pouring", ("--bus", BUS_UPU))]
+)  # pouring: both ends from its bus.yml, TPDO 2 on numbered COB-IDs across the bridge
 def test_a_run_in_another_process_drives_the_served_robot(
-    scenario: str, tmp_path: Path, capsys
+    scenario: str, bus: tuple, tmp_path: Path, capsys
 ) -> None:
-    proc, url = serve(tmp_path, "--scenario", scenario)
+    proc, url = serve(tmp_path, "--scenario", scenario, *bus)
     port = int(url.rsplit(":", 1)[1].strip("/"))
     try:
         assert listeners(port) == ["0100007F"]  # 127.0.0.1, nothing else
         out = tmp_path / "runs"
         argv = ["run", scenario, "--driver", "can", "--drives", "remote", "--channel", url]
-        code = main([*argv, "--no-plots", "--quiet", "--out", str(out)])
+        code = main([*argv, *bus, "--no-plots", "--quiet", "--out", str(out)])
         err = capsys.readouterr().err
         assert code == 0 and "Traceback" not in err, err
         assert proc.wait(60) == 0
@@ -93,6 +101,23 @@ def test_a_run_in_another_process_drives_the_served_robot(
     assert sum(f.arbitration_id == 0x80 for f in frames) > 1000  # every SYNC crossed the bridge
     assert s["dry_run"]["incomplete_cycles"] == 0  # every cycle's PDOs crossed, both ways
     assert replay_log(run / "bus.log").cycles > 1000
+    assert_stream_crossed_whole(run)
+
+
+def assert_stream_crossed_whole(run: Path) -> None:
+    """Every setpoint the master commanded (joint_trajectory.csv) is in the bus log as it crossed
+    the bridge, in order, within one count of the drives' scaling: nothing lost, reordered or
+    changed on the way."""
+    layout = BusLayout.load(run / "bus.layout.json")
+    cpu = np.array([a.counts_per_unit for a in layout.axes])
+    sent = np.array([cy.target for cy in decode_cycles(read_log(run / "bus.log"), layout)]) * cpu
+    n = len(layout.axes)
+    cmd = np.loadtxt(run / "joint_trajectory.csv", delimiter=",", skiprows=1)[:, 1 : 1 + n] * cpu
+    sent = np.nan_to_num(sent, nan=np.inf)  # cycles before the first RPDO match nothing
+    worst = min(  # the stream's place in the log: where it matches best
+        np.max(np.abs(sent[k : k + len(cmd)] - cmd)) for k in range(len(sent) - len(cmd) + 1)
+    )
+    assert worst <= 1.0
 
 
 def stop(proc: subprocess.Popen) -> None:

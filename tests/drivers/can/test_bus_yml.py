@@ -88,6 +88,8 @@ def test_water_tank_runs_on_the_shipped_bus_file_in_its_pdo_layout(tmp_path: Pat
     a = layout.node(1)
     q = np.array([struct.unpack("<i", bytes(f.data))[0] for f in target]) / a.counts_per_unit
     assert np.all(q >= a.axis.lower) and np.all(q <= a.axis.upper) and np.ptp(q) > 0.05
+    assert main(["replay", str(run)]) == 0  # the log decodes in the file's layout
+    assert main(["review", str(run), "--out", str(tmp_path / "review")]) == 0
 
 
 def test_pouring_runs_on_numbered_cob_ids_and_replays_from_its_dbc(tmp_path: Path) -> None:
@@ -319,10 +321,12 @@ def test_cli_refusals_are_one_line(tmp_path: Path, capsys) -> None:
     argv = ["run", "water_tank", "--driver", "can", "--out", str(tmp_path)]
     assert main([*argv, "--bus", bus, "--eds", str(SHIPPED_EDS)]) == 2
     assert main([*argv, "--bus", str(tmp_path / "none.yml")]) == 2
+    assert main([*argv, "--bus", str(BUS_DIR)]) == 2  # a folder
     assert main(["drives", "--bus", bus, "--channel", "virtual"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 3, err
+    assert len(err) == 4, err
     assert "--eds: --bus" in err[0] and "give one of them" in err[0]
-    assert "none.yml" in err[1]
-    assert "--bus: needs --scenario" in err[2]
+    assert "none.yml" in err[1] and "cannot read" in err[1]
+    assert str(BUS_DIR) in err[2] and "cannot read" in err[2]
+    assert "--bus: needs --scenario" in err[3]
     assert not list(tmp_path.iterdir())  # nothing written
