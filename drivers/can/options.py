@@ -151,10 +151,16 @@ def _bus_file(values: dict, remote: bool):
             )
     try:
         bus = load_bus_file(values["bus"])
-        for f in sorted({str(d.dcf) for d in bus.devices}):
-            check_eds(f, simulated=not remote)
-    except (BusFileError, EdsError) as exc:
+    except BusFileError as exc:
         raise DriverOptionError(f"--bus {exc}") from None
+    checked = set()
+    for d in bus.devices:
+        if d.dcf not in checked:
+            checked.add(d.dcf)
+            try:
+                check_eds(d.dcf, simulated=not remote)
+            except EdsError as exc:
+                raise DriverOptionError(f"--bus {bus.path}: device {d.name}.dcf: {exc}") from None
     return bus
 
 

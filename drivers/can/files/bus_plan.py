@@ -47,6 +47,7 @@ class DrivePlan:
     #: (direction, number) -> (COB-ID, transmission type) of every PDO the master writes; a PDO
     #: absent here is disabled
     com: dict[tuple[str, int], tuple[int, int]]
+    source: Path | None = None  # the bus file, for messages
 
 
 @dataclass(frozen=True)
@@ -474,6 +475,6 @@ def plan_bus(
                 )
             seen[cob] = who
             com[(direction, number)] = (cob, trans)
-        drives.append(DrivePlan(d.name, nid, d.dcf, scale, sdo, com))
+        drives.append(DrivePlan(d.name, nid, d.dcf, scale, sdo, com, bus.path))
     mode = _mode(bus, devices, rpdos, asked_mode)
     return BusPlan(bus.path, master, mode, rpdos, tpdos, tuple(drives), tuple(notes))

@@ -328,8 +328,9 @@ def _check_sdo_list(who: str, drive, bench: dict[tuple[int, int | None], int]) -
         mine = bench.get((w.index, w.subindex or None), bench.get((w.index, w.subindex)))
         if mine is not None and mine != w.value:
             raise DriverError(
-                f"{who}: the bus file's sdo {where(w.index, w.subindex)} = {w.value} contradicts "
-                f"{_BENCH_WRITES.get(w.index, 'the bench')}: the bench writes {mine}"
+                f"{who}: {drive.source}: device {drive.name}.sdo: {where(w.index, w.subindex)} = "
+                f"{w.value} contradicts {_BENCH_WRITES.get(w.index, 'the bench')}: the bench "
+                f"writes {mine}"
             )
 
 

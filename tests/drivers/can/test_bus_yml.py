@@ -304,7 +304,8 @@ def test_devices_must_map_alike(tmp_path: Path) -> None:
 def test_an_sdo_write_that_undoes_the_benchs_value_is_named_at_bring_up(tmp_path: Path) -> None:
     plan = _plan(tmp_path, _with(("rail", "sdo"), [{"index": 0x6065, "value": 5}]))
     _, axes = axes_of("linear_stage")
-    with pytest.raises(DriverError, match="sdo 0x6065 = 5 contradicts the axis's following-error"):
+    want = r"device rail\.sdo: 0x6065 = 5 contradicts the axis's following-error"
+    with pytest.raises(DriverError, match=want):
         open_local_pair(
             ServoPlant(1, 1e-3, initial=np.zeros(1)),
             axes,
