@@ -199,7 +199,6 @@ def evaluate_plan(
     # nothing
     az, pts = vessel.wall_points()
     idx = np.arange(0, traj.t.size, every)
-    eta = np.empty((idx.size, len(pts)))  # the wall's elevation per sample; margins at the end
     # every sample's inputs at once (container_inputs, vectorised: row v @ rot = rot.T @ v)
     acc_g = acc + np.array([0.0, 0.0, G0])
     inputs = np.hstack([np.einsum("ni,nij->nj", v, rot) for v in (acc_g, omega, alpha)])
@@ -212,11 +211,14 @@ def evaluate_plan(
         else np.empty((0, 9))
     )
     steps = np.diff(np.asarray(traj.t, dtype=float)[idx])
-    eta[0] = plant.elevation(pts)
+    yaw, z0 = plant.surface_state()
+    yaws, zs = np.empty(idx.size), np.empty((idx.size, z0.size))
+    yaws[0], zs[0] = yaw, z0
     for row in range(1, idx.size):
         m = means[row - 1]
         plant.step(float(steps[row - 1]), m[0:3], m[3:6], m[6:9])
-        eta[row] = plant.elevation(pts)
+        yaws[row], zs[row] = plant.surface_state()
+    eta = plant.elevations(pts, yaws, zs)  # the wall's elevation per sample, in one product
     margin = vessel.margin(eta)
     lowest = np.argmin(margin, axis=1)
     rows = np.arange(idx.size)

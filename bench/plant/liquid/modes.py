@@ -11,6 +11,7 @@ comes from.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -26,6 +27,15 @@ def need(name: str, value: float, ok: bool, allowed: str) -> None:
 
 
 _RADIAL_CACHE = 16
+
+
+@functools.lru_cache(maxsize=8)
+def _j1_prime_zeros(n: int) -> np.ndarray:
+    """The first n roots of J1'(x) = 0, read-only: the same few counts are asked by every plant
+    and spill model of a process (scipy's search is ~1 ms per call)."""
+    xi = jnp_zeros(1, n)
+    xi.flags.writeable = False
+    return xi
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,7 +62,7 @@ class CylinderModes:
         need("depth", depth, depth > 0, "> 0 m")
         if not (isinstance(n, (int, np.integer)) and 1 <= n <= 20000):
             raise ValueError(f"n_modes = {n!r}: must be an integer in [1, 20000]")
-        xi = jnp_zeros(1, int(n))
+        xi = _j1_prime_zeros(int(n))
         k = xi / radius
         kh = k * depth
         j1xi = j1(xi)

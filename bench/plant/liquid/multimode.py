@@ -292,6 +292,19 @@ class MultiModeSlosh:
             eta = math.cos(self._yaw) * eta + math.sin(self._yaw) * (k2 @ z)
         return eta.reshape(shape)
 
+    def surface_state(self) -> tuple[float, np.ndarray]:
+        """(yaw, z): what `elevation` reads of the present state, kept for `elevations`."""
+        return self._yaw, self._elevation_state().copy()
+
+    def elevations(self, points_xy: ArrayLike, yaw: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """`elevation` at many kept states at once (`surface_state` per row: yaw (N,), z
+        (N, .)): one product instead of one per sample (a plan's spill check)."""
+        _, _, _, shape, (k1, k2) = self._point_set(points_xy)
+        eta = z @ k1.T
+        if np.any(yaw != 0.0):
+            eta = np.cos(yaw)[:, None] * eta + np.sin(yaw)[:, None] * (z @ k2.T)
+        return eta.reshape((len(z), *shape))
+
     def _tail_radial(self, r: np.ndarray) -> np.ndarray:
         return self._tail.radial(r)[:, self._tail_slice]
 

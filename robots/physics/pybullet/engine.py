@@ -1,4 +1,5 @@
-"""PyBullet as the bench's `Engine`: one DIRECT (headless) client per world, fixed-base URDF bodies,
+"""PyBullet as the bench's `Engine`: one DIRECT (headless) client per world (reused across worlds:
+`clients`), fixed-base URDF bodies,
 joint groups driven by PyBullet's motors, link frames and velocities, JOINT_FIXED loop closures.
 
 Bodies load with URDF_USE_INERTIA_FROM_FILE (PyBullet otherwise recomputes the inertias from the
@@ -17,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from robots.physics.engine import LinkReading
+from robots.physics.pybullet import clients
 from robots.physics.pybullet.quiet import pb
 from robots.physics.stepping import GRAVITY
 
@@ -247,7 +249,7 @@ class PyBulletEngine:
         self, physics_dt: float, *, gravity: float = GRAVITY, solver_iterations: int | None = None
     ) -> None:
         self.physics_dt = float(physics_dt)
-        self.client: int | None = pb.connect(pb.DIRECT)
+        self.client: int | None = clients.take()  # a new or an emptied DIRECT client
         pb.setTimeStep(self.physics_dt, physicsClientId=self.client)
         pb.setGravity(0.0, 0.0, -gravity, physicsClientId=self.client)
         if solver_iterations is not None:
@@ -328,5 +330,5 @@ class PyBulletEngine:
 
     def close(self) -> None:
         if self.connected:
-            pb.disconnect(self.client)
+            clients.give_back(self.client)  # emptied, and kept for the next world
         self.client = None
