@@ -5,7 +5,8 @@ A connect costs ~18 ms and a disconnect ~4 ms, a reset ~0.4 ms: a campaign's wor
 per point. `resetSimulation` removes every body and constraint but keeps some engine parameters
 (the fixed time step and the sub-step count, measured), so a reused client gets every parameter a
 fresh one reports (`getPhysicsEngineParameters` right after its connect) back before it is handed
-out: a world on a reused client steps exactly as on a new one (tests/robots/test_pybullet_clients).
+out: a world on a reused client steps exactly as on a new one
+(tests/robots/physics/test_pybullet_clients.py).
 """
 
 from __future__ import annotations
