@@ -19,6 +19,7 @@ import pytest
 from bench.cli import main
 from drivers.can.bus.bridge import Bridge, BridgeError, far_end, parse_bridge
 from drivers.can.files.bus_log import read_log
+from drivers.can.files.dbc_import import layout_from_dbc
 from drivers.can.files.eds import SHIPPED_EDS
 from drivers.can.files.log_decode import decode_cycles
 from drivers.can.pdo.layout import BusLayout
@@ -102,6 +103,13 @@ def test_a_run_in_another_process_drives_the_served_robot(
     assert s["dry_run"]["incomplete_cycles"] == 0  # every cycle's PDOs crossed, both ways
     assert replay_log(run / "bus.log").cycles > 1000
     assert_stream_crossed_whole(run)
+    if bus:  # upu.yml: TPDO 2 on 0x3A0 + node, in the log, the layout and the DBC
+        layout = BusLayout.load(run / "bus.layout.json")
+        assert set(layout.cob_ids) == {("tx", 2, k, 0x3A0 + k) for k in range(1, 5)}
+        ids = {f.arbitration_id for f in frames}
+        assert {0x3A1, 0x3A2, 0x3A3, 0x3A4} <= ids and not ids & {0x281, 0x282, 0x283, 0x284}
+        assert layout_from_dbc(run / "bus.dbc") == layout
+        assert main(["replay", str(run), "--dbc", str(run / "bus.dbc")]) == 0
 
 
 def assert_stream_crossed_whole(run: Path) -> None:

@@ -1,7 +1,8 @@
 """A ros2_canopen bus.yml drives the bench: the shipped ones (scenarios/bus/<robot>.yml) run each
 robot, the drives end up configured as lely's own dcfgen (the tool ros2_canopen builds its master
 configuration with) says the file configures them, the bus log and DBC follow the file's PDOs and
-COB-IDs, and every key the bench cannot run as written is refused by file, device and key."""
+COB-IDs (pouring on its numbered ones across processes: tests/drivers/can/test_bridge.py), and every
+key the bench cannot run as written is refused by file, device and key."""
 
 from __future__ import annotations
 
@@ -90,17 +91,6 @@ def test_water_tank_runs_on_the_shipped_bus_file_in_its_pdo_layout(tmp_path: Pat
     assert np.all(q >= a.axis.lower) and np.all(q <= a.axis.upper) and np.ptp(q) > 0.05
     assert main(["replay", str(run)]) == 0  # the log decodes in the file's layout
     assert main(["review", str(run), "--out", str(tmp_path / "review")]) == 0
-
-
-def test_pouring_runs_on_numbered_cob_ids_and_replays_from_its_dbc(tmp_path: Path) -> None:
-    run = _run(tmp_path, "pouring")
-    layout = BusLayout.load(run / "bus.layout.json")
-    assert set(layout.cob_ids) == {("tx", 2, k, 0x3A0 + k) for k in range(1, 5)}
-    ids = {f.arbitration_id for f in read_log(run / "bus.log")}
-    assert {0x3A1, 0x3A2, 0x3A3, 0x3A4} <= ids
-    assert not ids & {0x281, 0x282, 0x283, 0x284}  # TPDO2 is not on its pre-defined COB-ID
-    assert layout_from_dbc(run / "bus.dbc") == layout
-    assert main(["replay", str(run), "--dbc", str(run / "bus.dbc")]) == 0
 
 
 def _concise(path: Path) -> dict[tuple[int, int], bytes]:
