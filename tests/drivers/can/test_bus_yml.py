@@ -321,3 +321,18 @@ def test_cli_refusals_are_one_line(tmp_path: Path, capsys) -> None:
     assert str(BUS_DIR) in err[2] and "cannot read" in err[2]
     assert "--bus: needs --scenario" in err[3]
     assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_a_numbered_rpdo_cob_id_carries_the_stream(tmp_path: Path) -> None:
+    top = yaml.safe_load(shipped("linear_stage").read_text())
+    top["nodes"]["rail"]["dcf"] = str(SHIPPED_EDS)
+    top["nodes"]["rail"]["rpdo"][1]["cob_id"] = 0x2A1
+    bus = tmp_path / "bus.yml"
+    bus.write_text(yaml.safe_dump(top, sort_keys=False))
+    out = tmp_path / "runs"
+    argv = ["run", "linear_stage", "--driver", "can", "--channel", fresh_channel()]
+    assert main([*argv, "--bus", str(bus), "--no-plots", "--quiet", "--out", str(out)]) == 0
+    run = next(out.glob("linear_stage/*/"))
+    ids = {f.arbitration_id for f in read_log(run / "bus.log")}
+    assert 0x2A1 in ids and 0x201 not in ids  # the drive followed the stream on 0x2A1
+    assert layout_from_dbc(run / "bus.dbc") == BusLayout.load(run / "bus.layout.json")
