@@ -6,6 +6,7 @@ key the bench cannot run as written is refused by file, device and key."""
 
 from __future__ import annotations
 
+import json
 import shutil
 import struct
 import subprocess
@@ -336,3 +337,20 @@ def test_a_numbered_rpdo_cob_id_carries_the_stream(tmp_path: Path) -> None:
     ids = {f.arbitration_id for f in read_log(run / "bus.log")}
     assert 0x2A1 in ids and 0x201 not in ids  # the drive followed the stream on 0x2A1
     assert layout_from_dbc(run / "bus.dbc") == BusLayout.load(run / "bus.layout.json")
+
+
+@pytest.mark.parametrize("scale, named", [(None, False), (2e6, True)])
+def test_the_survey_expects_the_files_scaling(tmp_path: Path, scale, named: bool) -> None:
+    """A drive whose 0x608F/0x6091/0x6092 count otherwise than the bus file's scale_pos_to_dev
+    would be commanded in the wrong units: the survey names it (encoder_scale)."""
+    top = yaml.safe_load(shipped("linear_stage").read_text())
+    top["nodes"]["rail"]["dcf"] = str(SHIPPED_EDS)
+    if scale is not None:
+        top["nodes"]["rail"]["scale_pos_to_dev"] = scale
+    bus, report = tmp_path / "bus.yml", tmp_path / "survey.json"
+    bus.write_text(yaml.safe_dump(top, sort_keys=False))
+    argv = ["drives", "--survey", "--scenario", "linear_stage", "--channel", "virtual"]
+    assert main([*argv, "--bus", str(bus), "--json", str(report)]) == 1  # factory limits: open
+    nodes = json.loads(report.read_text())["nodes"]
+    kinds = {m["kind"] for n in nodes for m in n["mismatches"]}
+    assert ("encoder_scale" in kinds) is named
