@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import scenarios
 from bench.cli import main
@@ -27,7 +29,7 @@ from drivers.can.files.bus_plan import plan_bus
 from drivers.can.files.bus_yml import BusFileError, load_bus_file
 from drivers.can.files.dbc_import import layout_from_dbc
 from drivers.can.files.drive_file import twin_values
-from drivers.can.files.eds import SHIPPED_EDS, load_eds
+from drivers.can.files.eds import SHIPPED_EDS, EdsError, load_eds
 from drivers.can.pdo.layout import BusLayout
 from drivers.can.setup import open_local_pair
 from drivers.sim.servo_plant import ServoPlant
@@ -354,3 +356,62 @@ def test_the_survey_expects_the_files_scaling(tmp_path: Path, scale, named: bool
     nodes = json.loads(report.read_text())["nodes"]
     kinds = {m["kind"] for n in nodes for m in n["mismatches"]}
     assert ("encoder_scale" in kinds) is named
+
+
+# --- fuzzed: only a named error or a plan, never another exception -------------------------------
+
+_ODD = st.one_of(
+    st.sampled_from(
+        [None, True, "auto", "0x1A0", "", "x", -1, 0, 1, 7, 8, 255, 0x80000181, 2**40, 0.5, -3]
+    ),
+    st.integers(-(2**33), 2**33),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.lists(st.integers(0, 0xFFFF), max_size=3),
+    st.dictionaries(
+        st.sampled_from(["index", "sub_index", "value", "x"]), st.integers(), max_size=3
+    ),
+)
+
+
+def _paths(node, prefix=()):
+    """Every (path) into the nested file, leaves and branches."""
+    yield prefix
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _paths(v, (*prefix, k))
+    elif isinstance(node, list):
+        for k, v in enumerate(node):
+            yield from _paths(v, (*prefix, k))
+
+
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(data=st.data())
+def test_a_mutated_bus_file_is_a_named_refusal_or_a_plan(tmp_path: Path, data) -> None:
+    top = yaml.safe_load(shipped("water_tank").read_text())
+    top["defaults"]["dcf"] = str(SHIPPED_EDS)
+    for _ in range(data.draw(st.integers(1, 3))):
+        paths = [p for p in _paths(top) if p]
+        path = data.draw(st.sampled_from(paths))
+        parent = top
+        for key in path[:-1]:
+            parent = parent[key]
+        action = data.draw(st.sampled_from(["replace", "delete", "add"]))
+        if action == "delete":
+            del parent[path[-1]]
+        elif action == "add" and isinstance(parent, dict):
+            parent[data.draw(st.sampled_from(["bogus", "heartbeat_producer", 3, "mapping"]))] = (
+                data.draw(_ODD)
+            )
+        else:
+            parent[path[-1]] = data.draw(_ODD)
+    p = tmp_path / "bus.yml"
+    p.write_text(yaml.safe_dump(top, sort_keys=False))
+    sc, axes = axes_of("water_tank")
+    try:
+        plan = plan_bus(load_bus_file(p), axes, sc.bench.control_period, sensor_id=32)
+    except (BusFileError, EdsError) as exc:
+        assert str(exc).startswith(str(p)) or "eds" in str(exc).lower()
+        return
+    assert len(plan.drives) == len(axes) and plan.mode in ("csp", "ip", "auto")
