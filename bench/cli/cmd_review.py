@@ -17,7 +17,25 @@ from bench.cli.paths import input_file, output_folder
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "log", help="bus log, or a CAN run's folder (its bus.log), runs/<scenario> or latest"
+        "log",
+        nargs="?",
+        help="bus log, or a CAN run's folder (its bus.log), runs/<scenario> or latest",
+    )
+    p.add_argument(
+        "--live",
+        metavar="CHANNEL",
+        default=None,
+        help="instead of LOG: listen on CHANNEL (the bridge `bench drives` serves, "
+        "ws://127.0.0.1:PORT, or a SocketCAN channel; nothing is sent) until the master stops "
+        "the drives, --duration or Ctrl-C, then review what crossed (the log stays in "
+        "OUT/bus-live/)",
+    )
+    p.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="--live: stop listening after S s (default: at the master's NMT stop)",
     )
     p.add_argument(
         "--scenario",
@@ -98,8 +116,17 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("--nodes: only with --eds (a layout file or DBC names the nodes itself)")
     if scenario_args.given(args) and not args.scenario:
         raise CliError("--set / --speed-scale: only with --scenario")
-    log = bus_log_path(args.log)
+    if (args.log is None) == (args.live is None):
+        raise CliError("give a LOG to review, or --live CHANNEL to listen on, one of them")
+    if args.duration is not None and not (args.live and args.duration > 0):
+        raise CliError(f"--duration {args.duration:g}: only with --live, and > 0 s")
+    if args.live and not (args.layout or args.dbc or args.eds):
+        raise CliError(
+            "--live: needs --dbc, --layout or --eds with --nodes (a live bus has no layout file "
+            "beside it)"
+        )
     sc = scenarios.load(args.scenario, scenario_args.overrides(args)) if args.scenario else None
+    log = _listen(args, sc) if args.live else bus_log_path(args.log)
     try:
         levels = (
             None
@@ -122,6 +149,47 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     _print(doc, run_dir)
     return 1 if doc["warnings"] else 0
+
+
+def _listen(args: argparse.Namespace, sc) -> Path:
+    """The live capture's log (`bench.review.live_capture`), on the SYNC clock where the planned
+    cycle is known."""
+    import time
+
+    from bench.review.live_capture import LiveCaptureError, capture, restamp_on_sync_clock
+
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    path = Path(args.out) / "bus-live" / stamp / "bus.log"
+    try:
+        got = capture(args.live, path, args.duration, lambda line: print(line, flush=True))
+    except LiveCaptureError as exc:
+        raise CliError(str(exc)) from None
+    print(
+        f"bench review --live: {got.frames} frames, {got.syncs} SYNCs captured in {got.path} "
+        f"(ended by {got.ended_by})",
+        flush=True,
+    )
+    if not got.syncs:
+        raise CliError(f"--live {args.live}: no SYNC crossed the bus; nothing to review")
+    cycle = _planned_cycle(args, sc)
+    if cycle is not None:
+        print(f"bench review --live: {restamp_on_sync_clock(got.path, cycle)}", flush=True)
+    return got.path
+
+
+def _planned_cycle(args: argparse.Namespace, sc) -> float | None:
+    """The bus's planned cycle: the scenario's control period, else the layout's or the DBC's."""
+    if sc is not None:
+        return sc.bench.control_period
+    if args.layout:
+        from drivers.can.pdo.layout import BusLayout
+
+        return BusLayout.load(args.layout).cycle_time
+    if args.dbc:
+        from drivers.can.files.dbc_import import layout_from_dbc
+
+        return layout_from_dbc(args.dbc).cycle_time
+    return None
 
 
 def _opt(v: str | None) -> Path | None:

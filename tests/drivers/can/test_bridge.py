@@ -82,8 +82,10 @@ BUS_UPU = str(Path(__file__).parents[3] / "scenarios" / "bus" / "upu.yml")
 def test_a_run_in_another_process_drives_the_served_robot(
     scenario: str, bus: tuple, tmp_path: Path, capsys
 ) -> None:
+    """water_tank: a third process (`bench review --live`) listens on the bridge meanwhile."""
     proc, url = serve(tmp_path, "--scenario", scenario, *bus)
     port = int(url.rsplit(":", 1)[1].strip("/"))
+    review = live_review(url, tmp_path / "live") if not bus else None
     try:
         assert listeners(port) == ["0100007F"]  # 127.0.0.1, nothing else
         out = tmp_path / "runs"
@@ -92,8 +94,14 @@ def test_a_run_in_another_process_drives_the_served_robot(
         err = capsys.readouterr().err
         assert code == 0 and "Traceback" not in err, err
         assert proc.wait(60) == 0
+        if review is not None:
+            r_out, r_err = review.communicate(timeout=60)
+            assert review.returncode == 0 and "Traceback" not in r_err, r_err
+            assert "(ended by nmt stop)" in r_out
     finally:
         stop(proc)
+        if review is not None:
+            review.kill()
     assert listeners(port) == []  # no listener left after exit
     run = next(out.glob(f"{scenario}/*/"))
     s = json.loads((run / "summary.json").read_text())
@@ -103,6 +111,8 @@ def test_a_run_in_another_process_drives_the_served_robot(
     assert s["dry_run"]["incomplete_cycles"] == 0  # every cycle's PDOs crossed, both ways
     assert replay_log(run / "bus.log").cycles > 1000
     assert_stream_crossed_whole(run)
+    if review is not None:
+        assert_live_review_matches_the_plan(tmp_path / "live")
     if bus:  # upu.yml: TPDO 2 on 0x3A0 + node, in the log, the layout and the DBC
         layout = BusLayout.load(run / "bus.layout.json")
         assert set(layout.cob_ids) == {("tx", 2, k, 0x3A0 + k) for k in range(1, 5)}
@@ -228,3 +238,43 @@ def test_the_bridge_carries_frames_both_ways() -> None:
         remote.shutdown()
         local.shutdown()
         bridge.close()
+
+
+def live_review(url: str, out: Path) -> subprocess.Popen:
+    """`bench review --live URL` in its own process, on the bridge before the run's first
+    frame."""
+    review = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "bench",
+            "review",
+            "--live",
+            url,
+            "--eds",
+            str(SHIPPED_EDS),
+            "--nodes",
+            *map(str, range(1, 7)),
+            "--scenario",
+            "water_tank",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    line = review.stdout.readline()  # "listening on ...": it is on the bridge
+    assert "listening on" in line, (line, review.poll())
+    return review
+
+
+def assert_live_review_matches_the_plan(out: Path) -> None:
+    """The live capture stopped at the master's NMT stop, and its review (on the SYNC clock)
+    has the arm where the simulated run puts it, as a review of the master's own log does."""
+    (folder,) = [p for p in out.glob("review_water_tank/*/") if p.name != "latest"]
+    s = json.loads((folder / "summary.json").read_text())
+    assert s["cycles"] > 1200 and not s["warnings"]
+    assert max(a["max_abs"] for a in s["beside"]["axes"].values()) < 1e-4  # rad
+    (log,) = out.glob("bus-live/*/bus.log")
+    assert log.with_name("bus.wall.log").is_file()
