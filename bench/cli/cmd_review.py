@@ -152,11 +152,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _listen(args: argparse.Namespace, sc) -> Path:
-    """The live capture's log (`bench.review.live_capture`), on the SYNC clock where the planned
-    cycle is known."""
+    """The live capture's log (`drivers.can.tools.live_capture`), on the SYNC clock where the
+    planned cycle is known."""
     import time
 
-    from bench.review.live_capture import LiveCaptureError, capture, restamp_on_sync_clock
+    from drivers.can.tools.live_capture import LiveCaptureError, capture, restamp_on_sync_clock
 
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     path = Path(args.out) / "bus-live" / stamp / "bus.log"
