@@ -20,6 +20,7 @@ import canopen
 import numpy as np
 
 from drivers.can.devices.drive import DriveNode
+from drivers.can.devices.heartbeat import KeptHeartbeat
 from drivers.can.devices.sensor import SENSOR_NODE_ID, SensorNode
 from drivers.can.files.eds import check_eds, per_node
 from drivers.plant import JointPlant, LevelSource
@@ -50,6 +51,9 @@ class DriveRack:
             raise ValueError(f"node IDs {ids} (sensor {sensor_id}): must be distinct")
         self.network = network
         self.plant = plant
+        self._heartbeats: list[KeptHeartbeat] = []
+        self._plain_periodic = network.send_periodic
+        network.send_periodic = self._send_periodic  # the nodes' heartbeats: kept by SYNC too
         units = [None] * len(ids) if units is None else list(units)
         scales = [None] * len(ids) if scales is None else list(scales)
         self.drives = [  # eds: a vendor's; units: the axes', for a file without 0x60A8; scales:
@@ -69,6 +73,15 @@ class DriveRack:
         if self.sensor is not None:
             self.sensor.attach(network)
         network.subscribe(0x80, self._on_sync)
+
+    def _send_periodic(self, can_id: int, data, period: float, remote: bool = False):
+        """canopen's `Network.send_periodic` for the nodes on this network: a heartbeat
+        (0x701-0x77F) becomes a `KeptHeartbeat`, beaten at every SYNC as well as by its timer."""
+        if remote or not 0x701 <= can_id <= 0x77F:
+            return self._plain_periodic(can_id, data, period, remote)
+        task = KeptHeartbeat(self.network.bus, can_id, bytes(data), period)
+        self._heartbeats = [t for t in self._heartbeats if not t.stopped] + [task]
+        return task
 
     def _period_fits(self, period: float) -> bool:
         steps = period / self.plant.physics_dt
@@ -94,6 +107,9 @@ class DriveRack:
             d.end_cycle(float(q[k]), float(qd[k]), cycle)
         if self.sensor is not None:
             self.sensor.on_sync(cycle)
+        for beat in self._heartbeats:  # a node answering SYNC beats on time, whatever its timer
+            if not beat.stopped:
+                beat.beat_if_due()
         end_cycle = getattr(
             self.network.bus, "end_cycle", None
         )  # a FaultInjector releases the cycle's frames
