@@ -23,15 +23,13 @@ import canopen
 from drivers.base import AxisLimits
 from drivers.can import cia402 as c
 from drivers.can.files.bus_yml import BusDevice, BusFile, BusFileError, PdoConfig, SdoWrite
-from drivers.can.files.eds import BITS_TYPE, fixed_mapping, load_eds
+from drivers.can.files.eds import TYPE_BITS, default_mapping, fixed_mapping, load_eds
 from drivers.can.files.od_access import variable, where
 from drivers.can.pdo.layout import MASTER_ID, SETPOINTS, TPDO_REQUIRED, PdoSpec, entry_of
 
 #: ros2_canopen's Cia402Driver scale_pos_to_dev when a device gives none (device units per SI)
 ROS2_SCALE_DEFAULT = 1000.0
-_SIZES = {t: k for k, t in BITS_TYPE.items()}
 _COM = {"rx": 0x1400, "tx": 0x1800}
-_MAP = {"rx": 0x1600, "tx": 0x1A00}
 _REL = 1e-9
 
 
@@ -167,27 +165,12 @@ def _entry(bus: BusFile, dev: BusDevice, od, at: str, index: int, sub: int):
     var = variable(od, index, sub)
     if var is None:
         raise _fail(bus.path, at, f"{where(index, sub)} is not in {dev.dcf.name}")
-    if var.data_type not in _SIZES:
+    if var.data_type not in TYPE_BITS:
         raise _fail(bus.path, at, f"{where(index, sub)}: not an integer object of the file")
     if not var.pdo_mappable:
         raise _fail(bus.path, at, f"{where(index, sub)}: {dev.dcf.name} does not let it be mapped")
-    bits, signed = _SIZES[var.data_type]
+    bits, signed = TYPE_BITS[var.data_type]
     return entry_of(index, sub, bits, signed)
-
-
-def _default_mapping(od, direction: str, number: int) -> tuple[tuple[int, int], ...] | None:
-    record = od.get(_MAP[direction] + number - 1)
-    if record is None or 0 not in getattr(record, "subindices", {}):
-        return None
-    count = record.subindices[0].default or 0
-    out = []
-    for sub in range(1, count + 1):
-        var = record.subindices.get(sub)
-        value = getattr(var, "default", None)
-        if not isinstance(value, int):
-            return None
-        out.append((value >> 16, (value >> 8) & 0xFF))
-    return tuple(out)
 
 
 def _default_com(od, direction: str, number: int, sub: int) -> int | None:
@@ -205,7 +188,7 @@ def _pdo(
         raise _fail(bus.path, at, f"{dev.dcf.name} has no {name.upper()} {cfg.number}")
     cob = cfg.cob_id
     if cob == "auto" and cfg.number <= 4:
-        cob = (0x200 if cfg.direction == "rx" else 0x180) + 0x100 * (cfg.number - 1) + nid
+        cob = PdoSpec(cfg.direction, cfg.number, ()).cob_id(nid)  # the pre-defined set
     elif cob == "auto":  # dcfgen: the next free ID from 0x680, in file order
         cob = auto[0]
         auto[0] += 1
@@ -225,9 +208,10 @@ def _pdo(
         )
     mapping = cfg.mapping
     if mapping is None:
-        mapping = _default_mapping(od, cfg.direction, cfg.number)
-        if mapping is None:
+        defaults = default_mapping(od, cfg.direction, cfg.number)
+        if defaults is None:
             raise _fail(bus.path, f"{at}.mapping", f"absent, and {dev.dcf.name} maps none")
+        mapping = tuple((i, s) for i, s, _ in defaults)
     entries = tuple(
         _entry(bus, dev, od, f"{at}.mapping[{k}]", i, s) for k, (i, s) in enumerate(mapping)
     )
@@ -288,9 +272,9 @@ def _sdo_list(bus: BusFile, dev: BusDevice, od) -> tuple[SdoWrite, ...]:
             raise _fail(bus.path, at, f"{where(w.index, w.subindex)} is not in {dev.dcf.name}")
         if not var.writable:
             raise _fail(bus.path, at, f"{where(w.index, w.subindex)} is read-only in the file")
-        if var.data_type not in _SIZES:
+        if var.data_type not in TYPE_BITS:
             raise _fail(bus.path, at, f"{where(w.index, w.subindex)}: not an integer object")
-        bits, signed = _SIZES[var.data_type]
+        bits, signed = TYPE_BITS[var.data_type]
         lo, hi = (-(2 ** (bits - 1)), 2 ** (bits - 1) - 1) if signed else (0, 2**bits - 1)
         if not lo <= w.value <= hi:
             raise _fail(

@@ -68,6 +68,7 @@ BITS_TYPE = {
     (16, True): I16,
     (32, True): I32,
 }
+TYPE_BITS = {t: k for k, t in BITS_TYPE.items()}  # data type -> (bits, signed)
 
 
 class EdsError(DriverError):
@@ -276,23 +277,47 @@ def checked_default(var: ODVariable, path: Path, index: int, subindex: int, what
 _SIGNED = {datatypes.INTEGER8, datatypes.INTEGER16, datatypes.INTEGER32}
 
 
+def _mapping_record(od: canopen.ObjectDictionary, direction: str, number: int):
+    record = od.get((0x1600 if direction == "rx" else 0x1A00) + number - 1)
+    ok = isinstance(record, (ODRecord, ODArray)) and 0 in record.subindices
+    return record if ok else None
+
+
+def default_mapping(
+    od: canopen.ObjectDictionary, direction: str, number: int
+) -> tuple[tuple[int, int, int], ...] | None:
+    """(index, sub-index, bits) of each object the file's defaults map into that PDO, in order
+    (none where its count has no default); None where the file has no such mapping record, or
+    a default that is no mapping value."""
+    record = _mapping_record(od, direction, number)
+    if record is None:
+        return None
+    count = record.subindices[0].default
+    out = []
+    for sub in range(1, (count if isinstance(count, int) else 0) + 1):
+        var = record.subindices.get(sub)
+        value = var.default if var is not None else None
+        if not isinstance(value, int) or value == 0:
+            return None
+        out.append((value >> 16, (value >> 8) & 0xFF, value & 0xFF))
+    return tuple(out)
+
+
 def fixed_mapping(od: canopen.ObjectDictionary, direction: str, number: int) -> PdoSpec | None:
     """A PDO whose mapping the drive does not let the master change (its mapping parameter's
     sub 0 not writable), as the file's defaults map it; None where the master maps it itself or
     the file has no such PDO. The bench then uses it as it is."""
-    record = od.get((0x1600 if direction == "rx" else 0x1A00) + number - 1)
-    if not isinstance(record, (ODRecord, ODArray)) or 0 not in record.subindices:
+    record = _mapping_record(od, direction, number)
+    if record is None:
         return None
     count = record.subindices[0]
     if count.writable or not isinstance(count.default, int):
         return None
+    mapped = default_mapping(od, direction, number)
+    if mapped is None:
+        return None  # not a mapping the bench can read: _check_pdo names it
     entries = []
-    for sub in range(1, count.default + 1):
-        var = record.subindices.get(sub)
-        value = var.default if var is not None else None
-        if not isinstance(value, int) or value == 0:
-            return None  # not a mapping the bench can read: _check_pdo names it
-        index, subindex, bits = value >> 16, (value >> 8) & 0xFF, value & 0xFF
+    for index, subindex, bits in mapped:
         target = variable(od, index, subindex)
         signed = target is not None and target.data_type in _SIGNED
         entries.append(entry_of(index, subindex, bits, signed))

@@ -16,13 +16,13 @@ from pathlib import Path
 
 from canopen.objectdictionary import datatypes
 
-from drivers.can.files.eds import BITS_TYPE, EdsError, checked_default, import_od, od_variable
+from drivers.can.files.eds import TYPE_BITS, EdsError, checked_default, import_od, od_variable
 from drivers.can.pdo.layout import SENSOR_TPDOS, BusLayout, Entry, PdoSpec
 
 COB_VALID_BIT = 1 << 31  # CiA 301 0x1400/0x1800 sub 1 bit 31: 1 = PDO does not exist (not valid)
 #: CiA 301 data type -> (bits, signed) of a PDO entry: the integers `drivers.can.files.eds` knows,
 #: and BOOLEAN
-_SIZES = {t: bits for bits, t in BITS_TYPE.items()} | {datatypes.BOOLEAN: (8, False)}
+_SIZES = TYPE_BITS | {datatypes.BOOLEAN: (8, False)}
 
 
 class PdoMapError(ValueError):
