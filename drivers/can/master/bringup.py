@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import TYPE_CHECKING
 
 import canopen
 from canopen.objectdictionary import ODVariable
@@ -22,6 +23,9 @@ from drivers.can.files.eds import file_rpdos, file_tpdos, fixed_mapping
 from drivers.can.master.sdo_retry import read_paced
 from drivers.can.pdo.layout import DRIVE_TPDOS, SENSOR_TPDOS, AxisBus, PdoSpec
 from drivers.can.pdo.map import COB_VALID_BIT
+
+if TYPE_CHECKING:
+    from drivers.can.files.bus_plan import DrivePlan
 
 INT32 = (-(2**31), 2**31 - 1)
 UINT32 = (0, 2**32 - 1)
@@ -114,9 +118,18 @@ def _limit_notes(
     return notes
 
 
-def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, int], int]) -> None:
+def _sdo_var(node: canopen.RemoteNode, index: int, sub: int | None):
+    """The SDO variable at index:sub; a plain variable is index alone (sub None or 0)."""
+    if sub is None or isinstance(node.object_dictionary[index], ODVariable):
+        return node.sdo[index]
+    return node.sdo[index][sub]
+
+
+def _write_verified(
+    node: canopen.RemoteNode, who: str, values: dict[tuple[int, int | None], int]
+) -> None:
     for (index, sub), value in values.items():
-        var = node.sdo[index] if sub is None else node.sdo[index][sub]
+        var = _sdo_var(node, index, sub)
         try:
             var.raw = value
         except SdoAbortedError as exc:
@@ -124,8 +137,7 @@ def _write_verified(node: canopen.RemoteNode, who: str, values: dict[tuple[int, 
                 f"{who}: writing 0x{index:04X}:{sub or 0} = {value} refused: {exc}"
             ) from exc
     for (index, sub), value in values.items():
-        var = node.sdo[index] if sub is None else node.sdo[index][sub]
-        got = var.raw
+        got = _sdo_var(node, index, sub).raw
         if got != value:
             raise DriverError(f"{who}: 0x{index:04X}:{sub or 0} reads back {got}, written {value}")
 
@@ -224,7 +236,7 @@ def configure_drive(
     boot_timeout: float,
     mode: str = "auto",
     scale: float | None = None,
-    bus: tuple | None = None,
+    bus: tuple[tuple[PdoSpec, ...], tuple[PdoSpec, ...], DrivePlan] | None = None,
 ) -> tuple[AxisBus, tuple[str, ...], c.PositionMode]:
     """CiA 402 configuration of one drive in a position mode (`mode`: "csp", "ip", or "auto":
     the first of those its 0x6502 offers); returns the axis with the drive's counts per SI unit,
@@ -288,18 +300,11 @@ def configure_drive(
     rpdos, tpdos = (file_rpdos(od, chosen.name), file_tpdos(od)) if bus is None else bus[:2]
     mapped = {e.index for spec in tpdos for e in spec.entries}
     for e in (e for spec in DRIVE_TPDOS for e in spec.entries if e.index not in mapped):
-        left_out = TPDO_LEFT_OUT[e.index].replace(
-            "cannot be mapped", "not mapped" if bus else "cannot be mapped"
-        )
-        notes.append(f"{where(e.index, e.subindex)} ({e.name}) {left_out}")
+        why = "not mapped" if bus is not None else "cannot be mapped"  # the file's, or the drive's
+        notes.append(f"{where(e.index, e.subindex)} ({e.name}) {why}: {TPDO_LEFT_OUT[e.index]}")
     configure_pdos(node, who, rpdos, tpdos, None if bus is None else bus[2].com)
     if bus is not None and bus[2].sdo:
-        plain = {i for i in (w.index for w in bus[2].sdo) if isinstance(od[i], ODVariable)}
-        _write_verified(
-            node,
-            who,
-            {(w.index, None if w.index in plain else w.subindex): w.value for w in bus[2].sdo},
-        )
+        _write_verified(node, who, {(w.index, w.subindex): w.value for w in bus[2].sdo})
     return AxisBus(node.id, axis, cpu), tuple(f"{who}: {n}" for n in notes), chosen
 
 
@@ -321,11 +326,11 @@ _BENCH_WRITES = {
 }
 
 
-def _check_sdo_list(who: str, drive, bench: dict[tuple[int, int | None], int]) -> None:
+def _check_sdo_list(who: str, drive: DrivePlan, bench: dict[tuple[int, int | None], int]) -> None:
     """A bus.yml SDO write that would undo a value the bench derived from the scenario: named
     before the drive's limits, cycle and PDOs are written."""
     for w in drive.sdo:
-        mine = bench.get((w.index, w.subindex or None), bench.get((w.index, w.subindex)))
+        mine = bench.get((w.index, w.subindex or None))  # the bench's keys: (index, None) or sub
         if mine is not None and mine != w.value:
             raise DriverError(
                 f"{who}: {drive.source}: device {drive.name}.sdo: {where(w.index, w.subindex)} = "
@@ -336,9 +341,9 @@ def _check_sdo_list(who: str, drive, bench: dict[tuple[int, int | None], int]) -
 
 #: what the master does without each TPDO entry a drive cannot map
 TPDO_LEFT_OUT = {
-    c.MODES_DISPLAY: "cannot be mapped: the mode is read once over SDO at bring-up",
-    c.VELOCITY_ACTUAL: "cannot be mapped: the velocity is the difference of 0x6064 over a cycle",
-    c.FOLLOWING_ERROR_ACTUAL: "cannot be mapped: the following error is demand minus 0x6064",
+    c.MODES_DISPLAY: "the mode is read once over SDO at bring-up",
+    c.VELOCITY_ACTUAL: "the velocity is the difference of 0x6064 over a cycle",
+    c.FOLLOWING_ERROR_ACTUAL: "the following error is demand minus 0x6064",
 }
 
 
