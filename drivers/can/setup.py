@@ -126,8 +126,12 @@ def open_local_pair(
     instead. `eds`: both ends build the drives' object dictionaries from it (default the shipped
     EDS), checked first. `inject`: a `drivers.can.devices.injector.FaultSpec` put between the rack
     and the master ('emcy:N' makes drive N fault when the injector arms). `driver_kwargs` go to
-    `CanDriver` (realtime, heartbeat_ms, guard, ...).
+    `CanDriver` (realtime, heartbeat_ms, guard, bus_plan: a bus.yml's, whose nodes, files and
+    scaling then hold for the rack too, ...).
     """
+    plan = driver_kwargs.get("bus_plan")
+    if plan is not None:  # a bus.yml's nodes, files and scaling, for both ends
+        node_ids, eds, driver_kwargs["scales"] = plan.node_ids, plan.dcfs, plan.scales
     ids = list(node_ids) if node_ids is not None else list(range(1, len(axes) + 1))
     scales = driver_kwargs.get("scales")
     for f in {str(f) for f in per_node(eds, len(ids)) if f is not None}:
@@ -280,8 +284,7 @@ def can_from_request(req) -> CanDriver:
     channel = req.channel or "virtual"
     drives = req.drives or "local"
     log_path = req.log_dir / "bus.log" if req.log_dir is not None else None
-    plan = _bus_plan(req, drives == "remote")
-    scales = axis_scales(req.scale, req.axes) if plan is None else plan.scales
+    plan = _bus_plan(req, drives == "remote")  # its nodes, files and scaling: CanDriver's own
     if drives == "remote":
         if channel == "virtual":
             raise DriverError(
@@ -309,9 +312,8 @@ def can_from_request(req) -> CanDriver:
             configure=False,
             survey=req.survey,
             position_mode=req.position_mode or "auto",
-            scales=scales,
+            scales=axis_scales(req.scale, req.axes),
             bus_plan=plan,
-            node_ids=None if plan is None else plan.node_ids,
         )
     if drives != "local":
         raise DriverError(f"--drives {drives}: must be 'local' or 'remote'")
@@ -333,16 +335,15 @@ def can_from_request(req) -> CanDriver:
         req.levels,
         channel=None if channel == "virtual" else channel,
         log_path=log_path,
-        eds=req.eds if plan is None else plan.dcfs,
+        eds=req.eds,
         inject=req.inject,
         realtime=req.realtime,
         guard=req.guard,
         configure=False,
         survey=req.survey,
         position_mode=req.position_mode or "auto",
-        scales=scales,
+        scales=axis_scales(req.scale, req.axes),
         bus_plan=plan,
-        node_ids=None if plan is None else plan.node_ids,
     )
 
 

@@ -134,15 +134,7 @@ def test_the_drives_end_up_as_lely_dcfgen_configures_them(tmp_path: Path, name: 
     plan = plan_bus(load_bus_file(shipped(name)), axes, sc.bench.control_period)
     generated = _dcfgen(shipped(name), tmp_path)
     plant = ServoPlant(len(axes), 1e-3, initial=np.zeros(len(axes)))
-    driver = open_local_pair(
-        plant,
-        axes,
-        sc.bench.control_period,
-        eds=plan.dcfs,
-        scales=plan.scales,
-        bus_plan=plan,
-        node_ids=plan.node_ids,
-    )
+    driver = open_local_pair(plant, axes, sc.bench.control_period, bus_plan=plan)
     try:
         checked = 0
         for drive, d in zip(driver.rack.drives, plan.drives, strict=True):
@@ -299,15 +291,7 @@ def test_an_sdo_write_that_undoes_the_benchs_value_is_named_at_bring_up(tmp_path
     _, axes = axes_of("linear_stage")
     want = r"device rail\.sdo: 0x6065 = 5 contradicts the axis's following-error"
     with pytest.raises(DriverError, match=want):
-        open_local_pair(
-            ServoPlant(1, 1e-3, initial=np.zeros(1)),
-            axes,
-            0.004,
-            eds=plan.dcfs,
-            scales=plan.scales,
-            bus_plan=plan,
-            node_ids=plan.node_ids,
-        )
+        open_local_pair(ServoPlant(1, 1e-3, initial=np.zeros(1)), axes, 0.004, bus_plan=plan)
 
 
 def test_cli_refusals_are_one_line(tmp_path: Path, capsys) -> None:
