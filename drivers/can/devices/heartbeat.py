@@ -50,12 +50,10 @@ class KeptHeartbeat:
                 self._send_locked(now)
 
     def _run(self) -> None:
-        while True:
+        while not self._stop.is_set():
+            self.beat_if_due()
             with self._lock:
-                now = time.monotonic()
-                if now - self._last >= self.period:
-                    self._send_locked(now)
-                wait = self._last + self.period - now
+                wait = self._last + self.period - time.monotonic()
             if self._stop.wait(max(wait, 0.0)):
                 return
 

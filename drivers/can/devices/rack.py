@@ -108,8 +108,7 @@ class DriveRack:
         if self.sensor is not None:
             self.sensor.on_sync(cycle)
         for beat in self._heartbeats:  # a node answering SYNC beats on time, whatever its timer
-            if not beat.stopped:
-                beat.beat_if_due()
+            beat.beat_if_due()  # (a stopped one stays silent)
         end_cycle = getattr(
             self.network.bus, "end_cycle", None
         )  # a FaultInjector releases the cycle's frames

@@ -262,7 +262,7 @@ class BusLayout:
                 tpdos,
                 d.get("mode", "csp"),
                 rpdo_map,
-                tuple(tuple(x) for x in d.get("cob_ids", ())),
+                d.get("cob_ids", ()),  # lists in JSON: __post_init__ makes them tuples
             )
         except (
             json.JSONDecodeError,

@@ -40,19 +40,14 @@ def test_a_starved_timer_does_not_lose_a_node_that_answers_sync(monkeypatch) -> 
     """Once the drives are enabled no timer beats at all; 300 cycles at a 4 ms cycle pass several
     consumer times (60 ms), and every node is still heard, from its SYNC beats."""
     starve = threading.Event()
-    plain = KeptHeartbeat._run
 
     def starved_run(self) -> None:
         while not starve.is_set() and not self._stop.is_set():
-            with self._lock:
-                now = time.monotonic()
-                if now - self._last >= self.period:
-                    self._send_locked(now)
+            self.beat_if_due()  # a timer at 5 ms resolution, until the host starves it
             self._stop.wait(0.005)
         self._stop.wait()  # the timer gets no time from here on
 
     monkeypatch.setattr(heartbeat.KeptHeartbeat, "_run", starved_run)
-    assert plain is not starved_run
     driver, rack = servo_pair()
     try:
         driver.enable()
