@@ -26,7 +26,14 @@ from drivers.can.devices.sensor import SENSOR_NODE_ID
 from drivers.can.files.log_decode import Cycle, decode_cycles
 from drivers.can.files.log_events import Emcy, StateChange, emcy_frames, state_changes, sync_stats
 from drivers.can.files.log_read import LogFrames, read_frames
-from drivers.can.pdo.layout import SYNC_ID, TPDO_LEVELS, AxisBus, BusLayout, layout_path
+from drivers.can.pdo.layout import (
+    SETPOINTS,
+    SYNC_ID,
+    TPDO_LEVELS,
+    AxisBus,
+    BusLayout,
+    layout_path,
+)
 from drivers.can.pdo.map import PdoMap
 
 PACED_TOLERANCE = 0.10  # a median SYNC period within 10 % of nominal: the stamps are the cycle
@@ -166,7 +173,7 @@ def _eds_layout(
             f"{frames.path}: {len(syncs)} SYNC frames: the cycle cannot be read from the log"
         )
     cycle = float(np.median(np.diff(syncs)))
-    ip = c.POSITION_MODES["ip"].setpoint_key
+    ip = SETPOINTS["ip"].key
     streams_ip = any(ip in {e.key for e in f.spec.entries} for f in pdos.frames.values())
     layout = BusLayout(
         cycle,

@@ -72,12 +72,6 @@ class PositionMode:
     follow_bits: int  # controlword bits set with enable operation to follow the setpoints
     label: str
 
-    @property
-    def setpoint_key(self) -> int:
-        """The setpoint's key in a decoded PDO (`drivers.can.pdo.layout.Entry.key`)."""
-        index, sub = self.setpoint
-        return index if sub == 0 else index * 256 + sub
-
 
 #: bit 4 of the controlword in interpolated position mode: "enable ip mode" (the drive takes
 #: the interpolation data while it is set, and holds its position while it is clear)

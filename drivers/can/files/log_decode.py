@@ -18,7 +18,7 @@ import numpy as np
 from drivers.base import DriveState
 from drivers.can import cia402 as c
 from drivers.can.devices.sensor import decode_level
-from drivers.can.pdo.layout import SYNC_ID, TPDO_LEVELS, BusLayout
+from drivers.can.pdo.layout import SETPOINTS, SYNC_ID, TPDO_LEVELS, BusLayout
 from drivers.can.pdo.map import PdoMap
 
 LEVEL_1, LEVEL_2 = (e.key for e in TPDO_LEVELS.entries)  # the sensor's two process values
@@ -64,7 +64,7 @@ def decode_cycles(
     cw, target = np.zeros(n, dtype=int), np.full(n, np.nan)
     seen_rx: set[int] = set()
     cycles: list[Cycle] = []
-    setpoint = c.POSITION_MODES[layout.mode].setpoint_key
+    setpoint = SETPOINTS[layout.mode].key
     for msg in frames:
         if msg.is_error_frame or msg.is_remote_frame:
             continue

@@ -15,6 +15,7 @@ import numpy as np
 from drivers.can import cia402 as c
 from drivers.can.files.bus_log import read_log
 from drivers.can.files.log_decode import decode_cycles
+from drivers.can.files.od_access import where
 from drivers.can.pdo.layout import SYNC_ID, BusLayout, layout_path
 
 UNPACED_NOTE = (
@@ -93,7 +94,7 @@ def dry_run_report(log: str | Path, layout: BusLayout | None = None) -> dict:
     report["position_mode"] = {
         "mode": mode.name,
         "label": mode.label,
-        "setpoint": f"0x{index:04X}" + (f":{sub}" if sub else ""),
+        "setpoint": where(index, sub),
         # IP: cycles commanding enable operation without the enable-ip bit (the axis holds)
         "cycles_without_follow_bits": sum(
             any(int(w) & mode.follow_bits != mode.follow_bits for w in cy.controlword)
