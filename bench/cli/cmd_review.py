@@ -156,12 +156,13 @@ def _listen(args: argparse.Namespace, sc) -> Path:
     planned cycle is known."""
     import time
 
-    from drivers.can.tools.live_capture import LiveCaptureError, capture, restamp_on_sync_clock
+    from drivers.can.tools.live_capture import LiveCaptureError, capture
 
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     path = Path(args.out) / "bus-live" / stamp / "bus.log"
+    cycle = _planned_cycle(args, sc)
     try:
-        got = capture(args.live, path, args.duration, lambda line: print(line, flush=True))
+        got = capture(args.live, path, args.duration, lambda line: print(line, flush=True), cycle)
     except LiveCaptureError as exc:
         raise CliError(str(exc)) from None
     print(
@@ -171,9 +172,9 @@ def _listen(args: argparse.Namespace, sc) -> Path:
     )
     if not got.syncs:
         raise CliError(f"--live {args.live}: no SYNC crossed the bus; nothing to review")
-    cycle = _planned_cycle(args, sc)
-    if cycle is not None:
-        print(f"bench review --live: {restamp_on_sync_clock(got.path, cycle)}", flush=True)
+    note = None if cycle is None else got.clock_note(cycle)
+    if note:
+        print(f"bench review --live: {note}", flush=True)
     return got.path
 
 

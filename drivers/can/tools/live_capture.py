@@ -11,9 +11,9 @@ stays beside the review's folder.
 The time of a CSP stream is its SYNC count: a drive interpolates one cycle per SYNC whenever the
 SYNC comes. A master that is not paced (a dry run as fast as the host and the bridge let it) sends
 SYNC at whatever wall time it gets to, and a log on wall time would put the plan's cycle on the
-wrong clock. Where the capture knows the planned cycle, the log is restamped on the SYNC clock of
-that cycle (`drivers.can.bus.bench_clock`, as the master's own log of an unpaced run is); the wall
-stamps stay in `bus.wall.log` beside it (SYNC jitter, for a paced master).
+wrong clock. Where the capture knows the planned cycle, the log is stamped on the SYNC clock of
+that cycle as the frames come (`drivers.can.bus.bench_clock`, as the master's own log of an unpaced
+run is); the wall stamps go into `bus.wall.log` beside it (SYNC jitter, for a paced master).
 """
 
 from __future__ import annotations
@@ -40,6 +40,18 @@ class Capture:
     frames: int
     syncs: int
     ended_by: str  # "nmt stop" | "channel closed" | "duration" | "interrupt"
+    wall_path: Path | None = None  # the wall-stamped capture, where `path` is on the SYNC clock
+    wall_period: float | None = None  # s: the median SYNC period on the wall
+
+    def clock_note(self, cycle: float) -> str | None:
+        """What the SYNC clock did to the stamps, in a line (None: wall stamps as captured)."""
+        if self.wall_path is None:
+            return None
+        median = "-" if self.wall_period is None else f"{self.wall_period * 1e3:.3g} ms"
+        return (
+            f"the log is on the SYNC clock of the planned {cycle * 1e3:g} ms cycle (SYNC every "
+            f"{median} of wall time, median); the wall-stamped capture is {self.wall_path.name}"
+        )
 
 
 def check_live_channel(channel: str) -> None:
@@ -59,11 +71,16 @@ def capture(
     path: Path,
     duration: float | None = None,
     say: Callable[[str], None] = print,
+    cycle: float | None = None,
 ) -> Capture:
     """Listen on `channel` into the candump log `path` until the master's NMT stop (after SYNC
-    began), `duration` s, or Ctrl-C."""
+    began), `duration` s, or Ctrl-C; on the SYNC clock of `cycle` s where given (the wall
+    stamps beside it)."""
+    import statistics
+
     import can
 
+    from drivers.can.bus.bench_clock import BenchClock
     from drivers.can.bus.channel import ChannelError, open_bus
 
     check_live_channel(channel)
@@ -73,6 +90,10 @@ def capture(
         raise LiveCaptureError(f"--live {channel}: {exc}") from None
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = can.Logger(str(path))
+    wall_path = None if cycle is None else path.with_name(path.stem + ".wall" + path.suffix)
+    wall = None if wall_path is None else can.Logger(str(wall_path))
+    clock = None if cycle is None else BenchClock(cycle)
+    sync_walls: list[float] = []
     say(
         f"bench review --live: listening on {channel} into {path} (until the master stops the "
         "drives" + (f" or {duration:g} s" if duration else "") + "; Ctrl-C ends it)"
@@ -95,51 +116,33 @@ def capture(
                 break
             if msg is None:
                 continue
-            writer.on_message_received(msg)
             frames += 1
             if msg.arbitration_id == SYNC_ID and not msg.is_error_frame:
                 syncs, last_sync = syncs + 1, time.monotonic()
+                sync_walls.append(msg.timestamp)
             elif msg.arbitration_id == NMT_ID and syncs and msg.data[:1] == bytes([NMT_STOP]):
                 stopped = True
+            if clock is None:
+                writer.on_message_received(msg)
+            else:
+                wall.on_message_received(msg)  # before the clock restamps it
+                for m in clock.take(msg):
+                    writer.on_message_received(m)
             if now - last_say >= PROGRESS_S:
                 say(f"bench review --live: {frames} frames, {syncs} SYNCs on {channel}")
                 last_say = now
     except KeyboardInterrupt:
         ended_by = "interrupt"
     finally:
+        if clock is not None:
+            for m in clock.flush():  # the frames after the last SYNC
+                writer.on_message_received(m)
+            wall.stop()
         writer.stop()
         try:
             bus.shutdown()
         except (OSError, can.CanError):  # the far end is gone already
             pass
-    return Capture(path, frames, syncs, ended_by)
-
-
-def restamp_on_sync_clock(path: Path, cycle: float) -> str:
-    """Put the log at `path` on the SYNC clock of `cycle` (the wall-stamped capture kept beside
-    it); what was done, in a line."""
-    import statistics
-
-    import can
-
-    from drivers.can.bus.bench_clock import BenchClock
-    from drivers.can.files.bus_log import read_log
-
-    stamps = [m.timestamp for m in read_log(path) if m.arbitration_id == SYNC_ID]
-    gaps = [b - a for a, b in zip(stamps, stamps[1:], strict=False)]
-    wall = path.with_name(path.stem + ".wall" + path.suffix)
-    path.rename(wall)
-    clock, writer = BenchClock(cycle), can.Logger(str(path))
-    try:
-        for msg in read_log(wall):
-            for m in clock.take(msg):
-                writer.on_message_received(m)
-        for m in clock.flush():
-            writer.on_message_received(m)
-    finally:
-        writer.stop()
-    median = f"{statistics.median(gaps) * 1e3:.3g} ms" if gaps else "-"
-    return (
-        f"the log is on the SYNC clock of the planned {cycle * 1e3:g} ms cycle (SYNC every "
-        f"{median} of wall time, median); the wall-stamped capture is {wall.name}"
-    )
+    gaps = [b - a for a, b in zip(sync_walls, sync_walls[1:], strict=False)]
+    period = statistics.median(gaps) if gaps else None
+    return Capture(path, frames, syncs, ended_by, wall_path, period)
